@@ -1,0 +1,23 @@
+# navint::common: geometry, errors, logging, file formats (scenario), strict JSON reading.
+add_library(navint_common STATIC
+  src/app.cpp
+  src/error.cpp
+  src/geometry.cpp
+  src/json_reader.cpp
+  src/logging.cpp
+  src/scenario.cpp)
+add_library(navint::common ALIAS navint_common)
+target_include_directories(navint_common PUBLIC include)
+target_link_libraries(navint_common PUBLIC nlohmann_json::nlohmann_json spdlog::spdlog)
+navint_strict(navint_common)
+
+# navint::dds: the DDS layer (participant, QoS profiles, typed writers/readers, checking helper).
+# The only part of common/ whose headers expose Fast DDS types.
+add_library(navint_dds STATIC
+  src/dds/check.cpp
+  src/dds/participant.cpp
+  src/dds/qos.cpp)
+add_library(navint::dds ALIAS navint_dds)
+target_include_directories(navint_dds PUBLIC include)
+target_link_libraries(navint_dds PUBLIC navint::common navint::msg fastrtps fastcdr)
+navint_strict(navint_dds)

@@ -1,0 +1,260 @@
+#pragma once
+// The DDS layer's face: a Participant owns one Fast DDS DomainParticipant with one publisher and one
+// subscriber, and hands out typed writers and readers for the topics of navint/dds/topics.hpp.
+// Entities are torn down in destructors (readers and writers first: they keep the participant alive).
+
+#include "navint/dds/check.hpp"
+#include "navint/dds/qos.hpp"
+#include "navint/dds/topics.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <utility>
+
+namespace navint::dds {
+
+/// Domain id from NAVINT_DOMAIN (default 0); throws ConfigError for anything but an integer in [0, 232].
+int domain_from_env();
+
+struct ParticipantOptions {
+    std::optional<int> domain_id;  // default: domain_from_env()
+    std::string name = "navint";
+    std::string topic_prefix;    // prepended to every topic name (tests use a unique one)
+    bool loopback_only = false;  // UDP on 127.0.0.1 and shared memory only, unicast discovery
+    std::string profiles_file;   // extra Fast DDS XML profiles to load (besides FASTRTPS_DEFAULT_PROFILES_FILE)
+};
+
+namespace detail {
+
+/// Shared by the Participant and every endpoint it created, so they can outlive it safely.
+struct Core {
+    eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
+    eprosima::fastdds::dds::Publisher* publisher = nullptr;
+    eprosima::fastdds::dds::Subscriber* subscriber = nullptr;
+    std::string topic_prefix;
+    std::mutex mutex;
+    std::map<std::string, eprosima::fastdds::dds::Topic*> topics;
+
+    ~Core();
+    eprosima::fastdds::dds::Topic* topic(std::string_view name, eprosima::fastdds::dds::TypeSupport type);
+};
+
+/// Waits until `count()` reaches `at_least`; polling keeps it free of listener plumbing.
+template <class Count>
+bool wait_until(Count count, std::size_t at_least, std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (count() < at_least) {
+        if (std::chrono::steady_clock::now() >= deadline) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+}
+
+}  // namespace detail
+
+/// A typed DataWriter. write() never blocks on slow readers for KEEP_LAST topics.
+template <class Sample>
+class Writer {
+public:
+    Writer(std::shared_ptr<detail::Core> core, eprosima::fastdds::dds::DataWriter* writer)
+        : core_(std::move(core)), writer_(writer) {}
+    Writer(Writer&& other) noexcept
+        : core_(std::move(other.core_)),
+          writer_(std::exchange(other.writer_, nullptr)),
+          failed_writes_(other.failed_writes_) {}
+    Writer& operator=(Writer&& other) noexcept {
+        if (this != &other) {
+            release();
+            core_ = std::move(other.core_);
+            writer_ = std::exchange(other.writer_, nullptr);
+            failed_writes_ = other.failed_writes_;
+        }
+        return *this;
+    }
+    Writer(const Writer&) = delete;
+    Writer& operator=(const Writer&) = delete;
+    ~Writer() { release(); }
+
+    /// Publishes one sample; false when Fast DDS refused it (counted in failed_writes()).
+    bool write(const Sample& sample) {
+        // Fast DDS takes a non-const pointer but does not modify the sample.
+        const bool ok = writer_->write(const_cast<Sample*>(&sample));
+        if (!ok) ++failed_writes_;
+        return ok;
+    }
+    std::size_t matched() const {
+        eprosima::fastdds::dds::PublicationMatchedStatus status;
+        writer_->get_publication_matched_status(status);
+        return static_cast<std::size_t>(status.current_count);
+    }
+    bool wait_for_matched(std::size_t at_least, std::chrono::milliseconds timeout) const {
+        return detail::wait_until([this] { return matched(); }, at_least, timeout);
+    }
+    std::uint64_t failed_writes() const { return failed_writes_; }
+    eprosima::fastdds::dds::DataWriter* raw() const { return writer_; }
+
+private:
+    void release() {
+        if (writer_ != nullptr) core_->publisher->delete_datawriter(std::exchange(writer_, nullptr));
+    }
+
+    std::shared_ptr<detail::Core> core_;
+    eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+    std::uint64_t failed_writes_ = 0;
+};
+
+/// A typed DataReader, polled (take_latest / take_all) or driven by a callback on Fast DDS's thread.
+template <class Sample>
+class Reader {
+public:
+    using Callback = std::function<void(const Sample&)>;
+
+    Reader(std::shared_ptr<detail::Core> core, eprosima::fastdds::dds::DataReader* reader,
+           std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> listener)
+        : core_(std::move(core)), reader_(reader), listener_(std::move(listener)) {}
+    Reader(Reader&& other) noexcept
+        : core_(std::move(other.core_)),
+          reader_(std::exchange(other.reader_, nullptr)),
+          listener_(std::move(other.listener_)) {}
+    Reader& operator=(Reader&& other) noexcept {
+        if (this != &other) {
+            release();
+            core_ = std::move(other.core_);
+            reader_ = std::exchange(other.reader_, nullptr);
+            listener_ = std::move(other.listener_);
+        }
+        return *this;
+    }
+    Reader(const Reader&) = delete;
+    Reader& operator=(const Reader&) = delete;
+    ~Reader() { release(); }
+
+    /// Takes every available sample, calling `on_sample` for each valid one; returns how many.
+    template <class Fn>
+    std::size_t take_all(Fn&& on_sample) {
+        return take_all_from(reader_, std::forward<Fn>(on_sample));
+    }
+    /// Takes everything available and keeps only the newest sample; false when there was none.
+    bool take_latest(Sample& out) {
+        return take_all([&out](Sample& s) { out = std::move(s); }) > 0;
+    }
+    /// Blocks until unread data arrives or the timeout passes.
+    bool wait_for_data(std::chrono::milliseconds timeout) {
+        const auto seconds = std::chrono::duration<double>(timeout).count();
+        return reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(seconds));
+    }
+    std::size_t matched() const {
+        eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+        reader_->get_subscription_matched_status(status);
+        return static_cast<std::size_t>(status.current_count);
+    }
+    bool wait_for_matched(std::size_t at_least, std::chrono::milliseconds timeout) const {
+        return detail::wait_until([this] { return matched(); }, at_least, timeout);
+    }
+    eprosima::fastdds::dds::DataReader* raw() const { return reader_; }
+
+    template <class Fn>
+    static std::size_t take_all_from(eprosima::fastdds::dds::DataReader* reader, Fn&& on_sample) {
+        std::size_t taken = 0;
+        Sample sample;
+        eprosima::fastdds::dds::SampleInfo info;
+        while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+            if (!info.valid_data) continue;
+            on_sample(sample);
+            ++taken;
+        }
+        return taken;
+    }
+
+private:
+    void release() {
+        if (reader_ == nullptr) return;
+        reader_->set_listener(nullptr);
+        core_->subscriber->delete_datareader(std::exchange(reader_, nullptr));
+    }
+
+    std::shared_ptr<detail::Core> core_;
+    eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+    std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> listener_;
+};
+
+namespace detail {
+template <class Sample>
+class CallbackListener : public eprosima::fastdds::dds::DataReaderListener {
+public:
+    explicit CallbackListener(typename Reader<Sample>::Callback callback) : callback_(std::move(callback)) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+        Reader<Sample>::take_all_from(reader, [this](const Sample& s) { callback_(s); });
+    }
+
+private:
+    typename Reader<Sample>::Callback callback_;
+};
+}  // namespace detail
+
+/// QoS adjustments a caller may make on top of a named profile (tests, tools).
+struct EndpointTweaks {
+    std::optional<std::int32_t> depth;  // a deeper KEEP_LAST history, e.g. to check that no frame is lost
+};
+
+class Participant {
+public:
+    explicit Participant(const ParticipantOptions& options = {});
+    Participant(const Participant&) = delete;
+    Participant& operator=(const Participant&) = delete;
+    ~Participant();
+
+    int domain_id() const { return domain_id_; }
+    const std::string& topic_prefix() const { return core_->topic_prefix; }
+
+    template <class Sample, class TypeSupport>
+    Writer<Sample> writer(const TopicDef<Sample, TypeSupport>& topic, const EndpointTweaks& tweaks = {}) {
+        auto* t = core_->topic(topic.name, eprosima::fastdds::dds::TypeSupport(new TypeSupport()));
+        auto qos = resolve_writer_qos(topic.qos, tweaks);
+        auto* w =
+            check_created(core_->publisher->create_datawriter(t, qos), "create_datawriter(" + t->get_name() + ")");
+        return Writer<Sample>(core_, w);
+    }
+
+    /// A reader; with a callback, every sample is delivered on Fast DDS's thread as it arrives.
+    template <class Sample, class TypeSupport>
+    Reader<Sample> reader(const TopicDef<Sample, TypeSupport>& topic, typename Reader<Sample>::Callback callback = {},
+                          const EndpointTweaks& tweaks = {}) {
+        auto* t = core_->topic(topic.name, eprosima::fastdds::dds::TypeSupport(new TypeSupport()));
+        auto qos = resolve_reader_qos(topic.qos, tweaks);
+        std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> listener;
+        if (callback) listener = std::make_unique<detail::CallbackListener<Sample>>(std::move(callback));
+        auto* r = check_created(core_->subscriber->create_datareader(t, qos, listener.get()),
+                                "create_datareader(" + t->get_name() + ")");
+        return Reader<Sample>(core_, r, std::move(listener));
+    }
+
+private:
+    eprosima::fastdds::dds::DataWriterQos resolve_writer_qos(const QosProfile& profile,
+                                                             const EndpointTweaks& tweaks) const;
+    eprosima::fastdds::dds::DataReaderQos resolve_reader_qos(const QosProfile& profile,
+                                                             const EndpointTweaks& tweaks) const;
+
+    std::shared_ptr<detail::Core> core_;
+    int domain_id_ = 0;
+};
+
+}  // namespace navint::dds

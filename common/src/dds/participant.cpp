@@ -1,0 +1,134 @@
+#include "navint/dds/participant.hpp"
+
+#include "navint/common/error.hpp"
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <charconv>
+#include <cstdlib>
+
+namespace navint::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+int domain_from_env() {
+    const char* env = std::getenv("NAVINT_DOMAIN");
+    if (env == nullptr || *env == '\0') return 0;
+    const std::string_view text(env);
+    int domain = -1;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), domain);
+    if (error != std::errc() || end != text.data() + text.size() || domain < 0 || domain > 232) {
+        throw ConfigError("NAVINT_DOMAIN='" + std::string(text) + "' is not a DDS domain id (an integer in 0..232)");
+    }
+    return domain;
+}
+
+namespace detail {
+
+Core::~Core() {
+    if (participant == nullptr) return;
+    // Readers and writers are gone (they hold this Core); remove what is left.
+    const auto rc = participant->delete_contained_entities();
+    if (rc != ReturnCode_t::RETCODE_OK) spdlog::warn("DDS: delete_contained_entities: {}", return_code_name(rc));
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+fdds::Topic* Core::topic(std::string_view name, fdds::TypeSupport type) {
+    const std::string full_name = topic_prefix + std::string(name);
+    std::lock_guard lock(mutex);
+    if (const auto it = topics.find(full_name); it != topics.end()) return it->second;
+    const std::string type_name = type.get_type_name();
+    if (participant->find_type(type_name).empty())
+        check(type.register_type(participant), "register_type(" + type_name + ")");
+    auto* topic = check_created(participant->create_topic(full_name, type_name, fdds::TOPIC_QOS_DEFAULT),
+                                "create_topic(" + full_name + ")");
+    topics.emplace(full_name, topic);
+    return topic;
+}
+
+}  // namespace detail
+
+namespace {
+
+void restrict_to_loopback(fdds::DomainParticipantQos& qos, int domain_id) {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    qos.transport().user_transports.push_back(udp);
+    qos.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    qos.transport().use_builtin_transports = false;
+    // Unicast discovery on loopback: the well-known metatraffic ports (RTPS 9.6.1.1) of the first
+    // participants of the domain, as Fast DDS computes them for a port-less initial peer.
+    auto& builtin = qos.wire_protocol().builtin;
+    builtin.avoid_builtin_multicast = true;
+    const auto& ports = qos.wire_protocol().port;
+    for (std::uint32_t participant_id = 0; participant_id < 16; ++participant_id) {
+        eprosima::fastrtps::rtps::Locator_t peer;
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+        peer.port = ports.portBase + ports.domainIDGain * static_cast<std::uint32_t>(domain_id) + ports.offsetd1 +
+                    ports.participantIDGain * participant_id;
+        builtin.initialPeersList.push_back(peer);
+    }
+}
+
+}  // namespace
+
+Participant::Participant(const ParticipantOptions& options) : core_(std::make_shared<detail::Core>()) {
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    if (!options.profiles_file.empty()) {
+        check(factory->load_XML_profiles_file(options.profiles_file),
+              "loading XML profiles '" + options.profiles_file + "'");
+    }
+    domain_id_ = options.domain_id.value_or(domain_from_env());
+    fdds::DomainParticipantQos qos;
+    check(factory->get_default_participant_qos(qos), "get_default_participant_qos");
+    qos.name(options.name);
+    if (options.loopback_only) restrict_to_loopback(qos, domain_id_);
+    core_->topic_prefix = options.topic_prefix;
+    core_->participant = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos),
+                                       "create_participant(domain " + std::to_string(domain_id_) + ")");
+    core_->publisher =
+        check_created(core_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "create_publisher");
+    core_->subscriber =
+        check_created(core_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "create_subscriber");
+}
+
+Participant::~Participant() = default;
+
+fdds::DataWriterQos Participant::resolve_writer_qos(const QosProfile& profile, const EndpointTweaks& tweaks) const {
+    fdds::DataWriterQos qos;
+    if (core_->publisher->get_datawriter_qos_from_profile(std::string(profile.name), qos) == ReturnCode_t::RETCODE_OK) {
+        spdlog::debug("DDS: writer QoS for {} from XML profile", profile.name);
+    } else {
+        qos = writer_qos(profile);
+    }
+    if (tweaks.depth) {
+        qos.history().depth = *tweaks.depth;
+        qos.resource_limits().max_samples_per_instance = *tweaks.depth;
+        qos.resource_limits().max_samples = *tweaks.depth * qos.resource_limits().max_instances;
+    }
+    return qos;
+}
+
+fdds::DataReaderQos Participant::resolve_reader_qos(const QosProfile& profile, const EndpointTweaks& tweaks) const {
+    fdds::DataReaderQos qos;
+    if (core_->subscriber->get_datareader_qos_from_profile(std::string(profile.name), qos) ==
+        ReturnCode_t::RETCODE_OK) {
+        spdlog::debug("DDS: reader QoS for {} from XML profile", profile.name);
+    } else {
+        qos = reader_qos(profile);
+    }
+    if (tweaks.depth) {
+        qos.history().depth = *tweaks.depth;
+        qos.resource_limits().max_samples_per_instance = *tweaks.depth;
+        qos.resource_limits().max_samples = *tweaks.depth * qos.resource_limits().max_instances;
+    }
+    return qos;
+}
+
+}  // namespace navint::dds

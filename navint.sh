@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# navint's one entry point for people: installs what is missing (Debian 12 packages), builds, and
+#   ./navint.sh demo      runs the demo (extra arguments go to `navint demo`)
+#   ./navint.sh test      runs every test (format check, unit, integration)
+#   ./navint.sh build     only builds
+#   ./navint.sh sanitize  builds with AddressSanitizer + UBSan in build-asan/ and runs the tests there
+# Idempotent and fast when nothing changed: packages are checked with dpkg, the build is incremental.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  cmake ninja-build g++ pkg-config git clang-format
+  libfastrtps-dev fastddsgen default-jre-headless fastdds-tools
+  libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev
+)
+
+say() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  say "installing ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  local dir=$1; shift
+  if [ ! -f "$dir/build.ninja" ]; then
+    say "configuring $dir"
+    cmake -S . -B "$dir" -G Ninja -DNAVINT_WERROR=ON "$@"
+  fi
+  say "building $dir"
+  cmake --build "$dir" --parallel "$(nproc)"
+}
+
+check_format() {
+  say "checking formatting (clang-format)"
+  local files
+  if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+    files=$(git ls-files '*.cpp' '*.hpp' '*.h' '*.cu' '*.cuh')
+  else
+    files=$(find common kernels services tools tests -name '*.cpp' -o -name '*.hpp' -o -name '*.cu' -o -name '*.cuh')
+  fi
+  # shellcheck disable=SC2086
+  clang-format --dry-run --Werror $files
+}
+
+run_tests() {
+  local dir=$1
+  say "running tests in $dir"
+  ctest --test-dir "$dir" --output-on-failure --parallel "$(nproc)" --timeout 300
+}
+
+command=${1:-help}
+[ $# -gt 0 ] && shift
+case "$command" in
+  demo)
+    install_missing
+    build build
+    exec build/bin/navint demo "$@"
+    ;;
+  test)
+    install_missing
+    check_format
+    build build
+    run_tests build
+    ;;
+  build)
+    install_missing
+    build build
+    ;;
+  sanitize)
+    install_missing
+    build build-asan -DNAVINT_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=Debug
+    ASAN_OPTIONS=detect_leaks=1 run_tests build-asan
+    ;;
+  help|-h|--help)
+    sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+    ;;
+  *)
+    echo "navint.sh: unknown command '$command' (expected demo, test, build, sanitize or help)" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,3 @@
+# One folder per executable; each is a component library (linked by the launcher and the tests)
+# plus a thin main.cpp.
+add_subdirectory(simulator)

@@ -1,0 +1,65 @@
+#pragma once
+// navint-simulator as a component: steps a World at a fixed rate and publishes map, agent info,
+// one state sample per frame and alerts; applies commands from navint/control/commands.
+
+#include "navint/common/scenario.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string_view>
+
+namespace navint::dds {
+class Participant;
+}
+
+namespace navint::sim {
+
+enum class PacingMode : std::uint8_t { realtime, fast };
+
+/// Parses "realtime" or "fast"; throws ConfigError otherwise.
+PacingMode pacing_mode_from_string(std::string_view name);
+
+struct SimulatorOptions {
+    PacingMode mode = PacingMode::realtime;
+    double time_scale = 1.0;                  // realtime only: 2.0 runs twice as fast as the wall clock
+    std::optional<double> duration_s;         // stop after this much simulated time (default: the scenario's, if set)
+    std::optional<std::uint64_t> max_frames;  // stop after this many frames
+    std::optional<std::filesystem::path> save_path;  // write the world as a scenario when stopping
+};
+
+struct SimulatorStats {
+    std::uint64_t frames = 0;
+    double sim_time_s = 0.0;
+    std::uint64_t alerts = 0;
+    std::uint64_t commands_applied = 0;
+    std::uint64_t commands_rejected = 0;
+    std::uint64_t late_frames = 0;  // realtime frames that started behind schedule
+    std::uint64_t failed_writes = 0;
+    bool finished = false;  // reached its duration or frame limit
+};
+
+class SimulatorService {
+public:
+    SimulatorService(dds::Participant& participant, Scenario scenario, SimulatorOptions options = {});
+    SimulatorService(const SimulatorService&) = delete;
+    SimulatorService& operator=(const SimulatorService&) = delete;
+    ~SimulatorService();
+
+    /// Publishes map and agent info, then steps on its own thread.
+    void start();
+    /// Stops stepping (idempotent); writes the --save file if one was asked for.
+    void stop();
+    bool finished() const;
+    SimulatorStats stats() const;
+    /// Deterministic hash of the current world state (see World::state_hash).
+    std::uint64_t state_hash() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace navint::sim

@@ -1,0 +1,66 @@
+// navint-simulator: the naval simulator as its own process. Publishes navint/world/* and
+// navint/alerts, takes navint/control/commands. Domain from NAVINT_DOMAIN.
+
+#include "navint/common/app.hpp"
+#include "navint/common/logging.hpp"
+#include "navint/common/scenario.hpp"
+#include "navint/dds/participant.hpp"
+#include "navint/simulator/simulator_service.hpp"
+
+#include <CLI/CLI.hpp>
+
+int main(int argc, char** argv) {
+    CLI::App cli{"navint-simulator: deterministic naval simulator publishing world state over DDS"};
+    std::string scenario_path;
+    std::string mode = "realtime";
+    double time_scale = 1.0;
+    std::optional<double> duration_s;
+    std::optional<std::uint64_t> frames;
+    std::string save_path;
+    std::string profiles;
+    std::string log_level;
+    cli.add_option("scenario", scenario_path, "scenario file (JSON)")->required();
+    cli.add_option("--mode", mode, "realtime (wall-clock paced) or fast (as fast as possible)")
+        ->check(CLI::IsMember({"realtime", "fast"}))
+        ->capture_default_str();
+    cli.add_option("--time-scale", time_scale, "realtime mode: simulated seconds per wall second")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cli.add_option("--duration", duration_s, "stop after this many simulated seconds (default: the scenario's)")
+        ->check(CLI::NonNegativeNumber);
+    cli.add_option("--frames", frames, "stop after this many frames");
+    cli.add_option("--save", save_path, "when stopping, save the world as a scenario file here");
+    cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
+        ->check(CLI::ExistingFile);
+    cli.add_option("--log-level", log_level,
+                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    CLI11_PARSE(cli, argc, argv);
+
+    return navint::app::guarded_main("navint-simulator", [&] {
+        navint::logging::setup(log_level);
+        navint::app::install_signal_handlers();
+        navint::Scenario scenario = navint::load_scenario(scenario_path);
+        navint::sim::SimulatorOptions options;
+        options.mode = navint::sim::pacing_mode_from_string(mode);
+        options.time_scale = time_scale;
+        options.duration_s = duration_s;
+        options.max_frames = frames;
+        if (!save_path.empty()) options.save_path = save_path;
+
+        navint::dds::ParticipantOptions participant_options;
+        participant_options.name = "navint-simulator";
+        participant_options.profiles_file = profiles;
+        navint::dds::Participant participant(participant_options);
+        navint::sim::SimulatorService simulator(participant, std::move(scenario), options);
+        simulator.start();
+        spdlog::info("navint-simulator: publishing on DDS domain {}; Ctrl-C stops", participant.domain_id());
+        while (!navint::app::shutdown_requested() && !simulator.finished()) {
+            navint::app::wait_for_shutdown(std::chrono::milliseconds(100));
+        }
+        simulator.stop();
+        const auto stats = simulator.stats();
+        spdlog::info("navint-simulator: {} frames, {:.1f} s simulated, {} alerts, {} commands applied, {} rejected",
+                     stats.frames, stats.sim_time_s, stats.alerts, stats.commands_applied, stats.commands_rejected);
+        return 0;
+    });
+}

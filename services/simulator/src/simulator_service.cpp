@@ -1,0 +1,308 @@
+#include "navint/simulator/simulator_service.hpp"
+
+#include "navint/common/error.hpp"
+#include "navint/dds/participant.hpp"
+#include "navint/simulator/world.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+namespace navint::sim {
+
+namespace {
+
+msg::AgentClass to_msg(AgentClass c) {
+    switch (c) {
+        case AgentClass::unknown:
+            return msg::AGENT_UNKNOWN;
+        case AgentClass::navy:
+            return msg::AGENT_NAVY;
+        case AgentClass::merchant:
+            return msg::AGENT_MERCHANT;
+        case AgentClass::tanker:
+            return msg::AGENT_TANKER;
+        case AgentClass::passenger:
+            return msg::AGENT_PASSENGER;
+        case AgentClass::fishing:
+            return msg::AGENT_FISHING;
+        case AgentClass::small_boat:
+            return msg::AGENT_SMALL_BOAT;
+        case AgentClass::tug:
+            return msg::AGENT_TUG;
+        case AgentClass::pleasure:
+            return msg::AGENT_PLEASURE;
+    }
+    return msg::AGENT_UNKNOWN;
+}
+
+msg::AlertKind to_msg(EventKind k) {
+    switch (k) {
+        case EventKind::restricted_zone:
+            return msg::ALERT_RESTRICTED_ZONE;
+        case EventKind::wake_zone:
+            return msg::ALERT_WAKE_ZONE;
+        case EventKind::collision:
+            return msg::ALERT_COLLISION;
+        case EventKind::aground:
+            return msg::ALERT_AGROUND;
+    }
+    return msg::ALERT_COLLISION;
+}
+
+msg::Vec2 to_msg(Vec2 p) {
+    msg::Vec2 m;
+    m.x_m(p.x_m);
+    m.y_m(p.y_m);
+    return m;
+}
+
+msg::WorldMap make_map(const Scenario& s) {
+    msg::WorldMap map;
+    map.scenario(s.name);
+    map.bounds_min(to_msg(s.bounds_min));
+    map.bounds_max(to_msg(s.bounds_max));
+    for (const LandMass& l : s.land) {
+        msg::LandMass land;
+        land.name(l.name);
+        for (Vec2 p : l.outline) land.outline().push_back(to_msg(p));
+        map.land().push_back(std::move(land));
+    }
+    return map;
+}
+
+msg::AgentInfoList make_agents(const Scenario& s) {
+    msg::AgentInfoList list;
+    list.scenario(s.name);
+    for (const AgentSpec& a : s.agents) {
+        msg::AgentInfo info;
+        info.id(a.id);
+        info.name(a.name);
+        info.agent_class(to_msg(a.agent_class));
+        info.length_m(a.length_m);
+        info.beam_m(a.beam_m);
+        info.max_speed_mps(a.max_speed_mps);
+        info.max_accel_mps2(a.max_accel_mps2);
+        info.max_turn_rate_radps(deg_to_rad(a.max_turn_rate_deg_s));
+        list.agents().push_back(std::move(info));
+    }
+    return list;
+}
+
+std::string describe(const Event& e, const Scenario& s) {
+    auto name = [&s](std::uint32_t id) {
+        const AgentSpec* a = s.find_agent(id);
+        return a != nullptr ? "'" + a->name + "' (" + std::to_string(id) + ")" : std::to_string(id);
+    };
+    const char* verb = e.active ? "" : "cleared: ";
+    switch (e.kind) {
+        case EventKind::restricted_zone:
+            return fmt::format("{}{} within {:.0f} m of naval vessel {}", verb, name(e.subject), e.distance_m,
+                               name(e.other));
+        case EventKind::wake_zone:
+            return fmt::format("{}{} at {:.1f} m/s within {:.0f} m of naval vessel {}", verb, name(e.subject),
+                               e.speed_mps, e.distance_m, name(e.other));
+        case EventKind::collision:
+            return fmt::format("{}collision between {} and {}", verb, name(e.subject), name(e.other));
+        case EventKind::aground:
+            return fmt::format("{}{} ran aground", verb, name(e.subject));
+    }
+    return "alert";
+}
+
+}  // namespace
+
+PacingMode pacing_mode_from_string(std::string_view name) {
+    if (name == "realtime") return PacingMode::realtime;
+    if (name == "fast") return PacingMode::fast;
+    throw ConfigError("unknown mode '" + std::string(name) + "' (expected realtime or fast)");
+}
+
+struct SimulatorService::Impl {
+    World world;
+    SimulatorOptions options;
+    dds::Writer<msg::WorldMap> map_writer;
+    dds::Writer<msg::AgentInfoList> agents_writer;
+    dds::Writer<msg::WorldState> state_writer;
+    dds::Writer<msg::Alert> alert_writer;
+    std::optional<dds::Reader<msg::Command>> command_reader;
+
+    mutable std::mutex stats_mutex;
+    SimulatorStats stats;
+    std::atomic<bool> stop_requested{false};
+    std::atomic<bool> finished{false};
+    std::atomic<std::uint64_t> commands_applied{0};
+    std::atomic<std::uint64_t> commands_rejected{0};
+    std::thread thread;
+    bool started = false;
+    bool saved = false;
+    msg::WorldState state_msg;  // reused every frame: no allocation once warm
+    msg::Alert alert_msg;
+    std::uint64_t alert_sequence = 0;
+
+    Impl(dds::Participant& p, Scenario scenario, SimulatorOptions opts)
+        : world(std::move(scenario)),
+          options(std::move(opts)),
+          map_writer(p.writer(dds::topics::world_map)),
+          agents_writer(p.writer(dds::topics::world_agents)),
+          state_writer(p.writer(dds::topics::world_state)),
+          alert_writer(p.writer(dds::topics::alerts)) {
+        if (!options.duration_s && world.scenario().duration_s > 0.0) options.duration_s = world.scenario().duration_s;
+        command_reader.emplace(
+            p.reader(dds::topics::control_commands, [this](const msg::Command& c) { on_command(c); }));
+    }
+
+    void on_command(const msg::Command& c) {
+        Command cmd;
+        for (const auto& w : c.waypoints()) cmd.waypoints.push_back({w.x_m(), w.y_m()});
+        cmd.loop = c.loop();
+        if (c.has_heading()) cmd.heading_rad = c.heading_rad();
+        if (c.has_speed()) cmd.speed_mps = c.speed_mps();
+        if (world.command(c.agent(), cmd)) {
+            ++commands_applied;
+        } else {
+            const auto rejected = ++commands_rejected;
+            // Bad input from the network is dropped and counted, with a warning that cannot flood the log.
+            if ((rejected & (rejected - 1)) == 0) {
+                spdlog::warn(
+                    "simulator: dropped command #{} for agent {} from '{}' (unknown agent or non-finite value)",
+                    rejected, c.agent(), c.source());
+            }
+        }
+    }
+
+    void publish_state() {
+        const auto states = world.states();
+        const auto& agents = world.scenario().agents;
+        state_msg.frame(world.frame());
+        state_msg.sim_time_s(world.sim_time_s());
+        auto& out = state_msg.agents();
+        out.resize(states.size());
+        for (std::size_t i = 0; i < states.size(); ++i) {
+            const AgentState& s = states[i];
+            out[i].id(agents[i].id);
+            out[i].x_m(s.position.x_m);
+            out[i].y_m(s.position.y_m);
+            out[i].heading_rad(s.heading_rad);
+            out[i].speed_mps(s.speed_mps);
+            out[i].turn_rate_radps(s.turn_rate_radps);
+            out[i].aground(s.aground);
+        }
+        state_writer.write(state_msg);
+    }
+
+    void publish_events() {
+        for (const Event& e : world.events()) {
+            alert_msg.sequence_number(++alert_sequence);
+            alert_msg.frame(world.frame());
+            alert_msg.sim_time_s(world.sim_time_s());
+            alert_msg.kind(to_msg(e.kind));
+            alert_msg.active(e.active);
+            alert_msg.subject(e.subject);
+            alert_msg.other(e.other);
+            alert_msg.distance_m(e.distance_m);
+            alert_msg.speed_mps(e.speed_mps);
+            alert_msg.text(describe(e, world.scenario()));
+            alert_writer.write(alert_msg);
+            spdlog::debug("alert: {}", alert_msg.text());
+        }
+    }
+
+    bool limit_reached() const {
+        if (options.max_frames && world.frame() >= *options.max_frames) return true;
+        // Compare in frames so that a duration that is a multiple of the step ends exactly there.
+        if (options.duration_s &&
+            static_cast<double>(world.frame()) >= std::round(*options.duration_s / world.time_step_s())) {
+            return true;
+        }
+        return false;
+    }
+
+    void run() {
+        using clock = std::chrono::steady_clock;
+        const auto step = std::chrono::duration_cast<clock::duration>(
+            std::chrono::duration<double>(world.time_step_s() / options.time_scale));
+        auto next = clock::now();
+        std::uint64_t alerts = 0;
+        std::uint64_t late = 0;
+        while (!stop_requested.load(std::memory_order_relaxed)) {
+            if (limit_reached()) {
+                finished = true;
+                break;
+            }
+            if (options.mode == PacingMode::realtime) {
+                const auto now = clock::now();
+                if (now < next) {
+                    std::this_thread::sleep_until(next);
+                } else if (now - next > std::chrono::seconds(1)) {
+                    next = now;  // far behind (suspended, overloaded): resume the pace from here
+                    ++late;
+                } else if (now > next + step) {
+                    ++late;
+                }
+                next += step;
+            }
+            world.step();
+            publish_state();
+            publish_events();
+            alerts += world.events().size();
+            std::lock_guard lock(stats_mutex);
+            stats.frames = world.frame();
+            stats.sim_time_s = world.sim_time_s();
+            stats.alerts = alerts;
+            stats.late_frames = late;
+            stats.failed_writes = state_writer.failed_writes() + alert_writer.failed_writes();
+        }
+        std::lock_guard lock(stats_mutex);
+        stats.finished = finished;
+    }
+};
+
+SimulatorService::SimulatorService(dds::Participant& participant, Scenario scenario, SimulatorOptions options)
+    : impl_(std::make_unique<Impl>(participant, std::move(scenario), std::move(options))) {}
+
+SimulatorService::~SimulatorService() {
+    stop();
+    impl_->command_reader.reset();  // no callback may run while the rest of Impl goes away
+}
+
+void SimulatorService::start() {
+    if (impl_->started) return;
+    impl_->started = true;
+    impl_->map_writer.write(make_map(impl_->world.scenario()));
+    impl_->agents_writer.write(make_agents(impl_->world.scenario()));
+    spdlog::info("simulator: '{}' with {} agents, {} land masses, {:.0f} Hz, {} mode", impl_->world.scenario().name,
+                 impl_->world.scenario().agents.size(), impl_->world.scenario().land.size(),
+                 1.0 / impl_->world.time_step_s(), impl_->options.mode == PacingMode::realtime ? "realtime" : "fast");
+    impl_->thread = std::thread([this] { impl_->run(); });
+}
+
+void SimulatorService::stop() {
+    impl_->stop_requested = true;
+    if (impl_->thread.joinable()) impl_->thread.join();
+    if (impl_->options.save_path && impl_->started && !impl_->saved) {
+        impl_->saved = true;
+        save_scenario(impl_->world.snapshot(), *impl_->options.save_path);
+        spdlog::info("simulator: saved the world at t={:.1f}s to {}", impl_->world.sim_time_s(),
+                     impl_->options.save_path->string());
+    }
+}
+
+bool SimulatorService::finished() const { return impl_->finished.load(); }
+
+SimulatorStats SimulatorService::stats() const {
+    std::lock_guard lock(impl_->stats_mutex);
+    SimulatorStats s = impl_->stats;
+    s.commands_applied = impl_->commands_applied.load();
+    s.commands_rejected = impl_->commands_rejected.load();
+    return s;
+}
+
+std::uint64_t SimulatorService::state_hash() const {
+    // Only meaningful once stopped or finished: the world belongs to the stepping thread.
+    return impl_->world.state_hash();
+}
+
+}  // namespace navint::sim

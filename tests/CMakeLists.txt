@@ -1,0 +1,23 @@
+include(GoogleTest)
+add_subdirectory(unit)
+add_subdirectory(integration)
+
+# Command-line behaviour: bad input gives one clear line and a non-zero exit.
+set(_expect ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
+set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/data/bad)
+add_test(NAME cli.scenarios_check_ok COMMAND ${_expect} 0 "harbour.json: ok: 'harbour', 25 agents"
+         -- $<TARGET_FILE:navint> scenarios check ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
+add_test(NAME cli.scenarios_check_duplicate_id COMMAND ${_expect} 1
+         "duplicate_id.json: /agents/1/id: duplicate agent id 1" -- $<TARGET_FILE:navint> scenarios check ${_bad}/duplicate_id.json)
+add_test(NAME cli.scenarios_check_nan COMMAND ${_expect} 1 "nan.json: line 6, column [0-9]+: .*invalid literal"
+         -- $<TARGET_FILE:navint> scenarios check ${_bad}/nan.json)
+add_test(NAME cli.run_missing_file COMMAND ${_expect} 1 "navint run: error: /nonexistent.json: cannot open file"
+         -- $<TARGET_FILE:navint> run /nonexistent.json)
+add_test(NAME cli.bad_domain COMMAND ${_expect} 2 "NAVINT_DOMAIN='x' is not a DDS domain id"
+         -- env NAVINT_DOMAIN=x $<TARGET_FILE:navint> run --mode fast --duration 1 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
+add_test(NAME cli.simulator_help COMMAND ${_expect} 0 "--mode" -- $<TARGET_FILE:navint-simulator> --help)
+add_test(NAME cli.navint_help_lists_subcommands COMMAND ${_expect} 0 "run.*demo|demo.*run" -- $<TARGET_FILE:navint> --help)
+# The whole system in fast mode, end to end through the launcher: ships move and alerts fire.
+add_test(NAME cli.run_harbour_fast COMMAND ${_expect} 0 "9000 frames, 300.0 s simulated in" "restricted zone \\(100 m\\) +1" "ALERT .*Skiff Alpha.*within [0-9]+ m of naval vessel .NV Guardian"
+         -- env NAVINT_DOMAIN=199 $<TARGET_FILE:navint> run --mode fast --duration 300 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
+set_tests_properties(cli.run_harbour_fast PROPERTIES TIMEOUT 120 LABELS system)

@@ -1,0 +1,194 @@
+// The simulator service over a private DDS domain, in one process: unique domain id and topic
+// prefix per test, loopback only. Tests wait for matching and data, never sleep and hope.
+
+#include "navint/common/scenario.hpp"
+#include "navint/dds/participant.hpp"
+#include "navint/simulator/simulator_service.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+using namespace std::chrono_literals;
+
+namespace navint {
+namespace {
+
+Scenario harbour() { return load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "harbour.json"); }
+
+class SimulatorDds : public ::testing::Test {
+protected:
+    void SetUp() override {
+        static int counter = 0;
+        options_.domain_id = 100 + static_cast<int>(::getpid() % 100);
+        options_.loopback_only = true;
+        options_.topic_prefix = "test" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "/";
+    }
+
+    dds::ParticipantOptions participant_options(const std::string& name) const {
+        auto o = options_;
+        o.name = name;
+        return o;
+    }
+
+    template <class Pred>
+    static bool eventually(Pred pred, std::chrono::milliseconds timeout = 20s) {
+        const auto deadline = std::chrono::steady_clock::now() + timeout;
+        while (!pred()) {
+            if (std::chrono::steady_clock::now() > deadline) return false;
+            std::this_thread::sleep_for(5ms);
+        }
+        return true;
+    }
+
+    dds::ParticipantOptions options_;
+};
+
+}  // namespace
+
+TEST_F(SimulatorDds, ReaderReceivesEveryFrameInOrderInFastMode) {
+    dds::Participant sim_participant(participant_options("simulator"));
+    dds::Participant watcher(participant_options("watcher"));
+    std::mutex mutex;
+    std::vector<std::uint64_t> frames;
+    dds::EndpointTweaks deep;
+    deep.depth = 1000;
+    auto reader = watcher.reader(
+        dds::topics::world_state,
+        [&](const msg::WorldState& s) {
+            std::lock_guard lock(mutex);
+            frames.push_back(s.frame());
+        },
+        deep);
+
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::fast;
+    o.max_frames = 300;
+    sim::SimulatorService simulator(sim_participant, harbour(), o);
+    // Match first: a VOLATILE reader only sees what is written after it matched.
+    ASSERT_TRUE(reader.wait_for_matched(1, 20s)) << "the reader never matched the writer";
+    simulator.start();
+    ASSERT_TRUE(eventually([&] { return simulator.finished(); }));
+    ASSERT_TRUE(eventually([&] {
+        std::lock_guard lock(mutex);
+        return !frames.empty() && frames.back() == 300;
+    })) << "the last frame never arrived";
+    std::lock_guard lock(mutex);
+    // Every frame from the first one the reader matched in time for, in order, none missing.
+    ASSERT_FALSE(frames.empty());
+    for (std::size_t i = 1; i < frames.size(); ++i)
+        ASSERT_EQ(frames[i], frames[i - 1] + 1) << "gap after frame " << frames[i - 1];
+    EXPECT_EQ(frames.front(), 1U) << "frames before matching were lost";
+}
+
+TEST_F(SimulatorDds, LateJoinerStillReceivesMapAndAgentInfo) {
+    dds::Participant sim_participant(participant_options("simulator"));
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::fast;
+    o.max_frames = 100;
+    const Scenario scenario = harbour();
+    sim::SimulatorService simulator(sim_participant, scenario, o);
+    simulator.start();
+    ASSERT_TRUE(eventually([&] { return simulator.finished(); }));
+    ASSERT_EQ(simulator.stats().frames, 100U);
+
+    // Joins after frame 100.
+    dds::Participant late(participant_options("late joiner"));
+    auto map_reader = late.reader(dds::topics::world_map);
+    auto agents_reader = late.reader(dds::topics::world_agents);
+    msg::WorldMap map;
+    msg::AgentInfoList agents;
+    ASSERT_TRUE(eventually([&] { return map_reader.take_latest(map); })) << "no map for the late joiner";
+    ASSERT_TRUE(eventually([&] { return agents_reader.take_latest(agents); })) << "no agent info for the late joiner";
+    EXPECT_EQ(map.scenario(), "harbour");
+    EXPECT_EQ(map.land().size(), scenario.land.size());
+    ASSERT_EQ(agents.agents().size(), scenario.agents.size());
+    EXPECT_EQ(agents.agents()[0].name(), scenario.agents[0].name);
+    EXPECT_EQ(agents.agents()[0].agent_class(), msg::AGENT_NAVY);
+}
+
+TEST_F(SimulatorDds, SleepingReaderNeverSlowsTheSimulator) {
+    dds::Participant sim_participant(participant_options("simulator"));
+    dds::Participant slow(participant_options("slow reader"));
+    auto reader = slow.reader(dds::topics::world_state);
+
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::fast;
+    o.max_frames = 3000;
+    sim::SimulatorService simulator(sim_participant, harbour(), o);
+    ASSERT_TRUE(reader.wait_for_matched(1, 20s)) << "the reader never matched the writer";
+
+    std::atomic<bool> stop{false};
+    std::atomic<std::uint64_t> taken{0};
+    std::atomic<std::uint64_t> last_frame{0};
+    std::thread consumer([&] {
+        msg::WorldState s;
+        while (!stop) {
+            if (reader.take_latest(s)) {
+                ++taken;
+                last_frame = s.frame();
+            }
+            std::this_thread::sleep_for(50ms);  // a consumer far slower than the simulator
+        }
+    });
+    simulator.start();
+    // Paced by this reader, 3000 frames would take 150 s and trip the watchdog.
+    const bool finished = eventually([&] { return simulator.finished(); }, 60s);
+    ASSERT_TRUE(eventually([&] { return last_frame.load() == 3000; })) << "the slow reader never got the newest frame";
+    stop = true;
+    consumer.join();
+    ASSERT_TRUE(finished);
+    EXPECT_EQ(simulator.stats().frames, 3000U);
+    EXPECT_LT(taken.load(), 300U) << "the reader saw most frames: it was not skipping to the newest";
+}
+
+TEST_F(SimulatorDds, CommandsAreAppliedAndBadOnesCounted) {
+    dds::Participant sim_participant(participant_options("simulator"));
+    dds::Participant controller(participant_options("controller"));
+    auto writer = controller.writer(dds::topics::control_commands);
+    auto state_reader = controller.reader(dds::topics::world_state);
+
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::realtime;
+    o.time_scale = 10.0;
+    sim::SimulatorService simulator(sim_participant, harbour(), o);
+    simulator.start();
+    ASSERT_TRUE(writer.wait_for_matched(1, 20s));
+
+    msg::Command stop_ship;
+    stop_ship.agent(1);  // NV Resolute, on patrol at 5 m/s
+    stop_ship.source("test");
+    stop_ship.has_speed(true);
+    stop_ship.speed_mps(0.0);
+    ASSERT_TRUE(writer.write(stop_ship));
+    msg::Command unknown = stop_ship;
+    unknown.agent(4242);
+    ASSERT_TRUE(writer.write(unknown));
+    msg::Command nan_heading = stop_ship;
+    nan_heading.agent(2);
+    nan_heading.has_heading(true);
+    nan_heading.heading_rad(std::nan(""));
+    ASSERT_TRUE(writer.write(nan_heading));
+
+    ASSERT_TRUE(eventually([&] {
+        return simulator.stats().commands_applied == 1 && simulator.stats().commands_rejected == 2;
+    })) << "applied "
+        << simulator.stats().commands_applied << ", rejected " << simulator.stats().commands_rejected;
+    // The commanded ship slows down to a stop (0.15 m/s² from 5 m/s: ~34 s simulated, ~3.4 s here).
+    msg::WorldState s;
+    ASSERT_TRUE(eventually([&] {
+        if (!state_reader.take_latest(s)) return false;
+        for (const auto& a : s.agents()) {
+            if (a.id() == 1) return a.speed_mps() == 0.0;
+        }
+        return false;
+    }));
+    simulator.stop();
+}
+
+}  // namespace navint

@@ -1,0 +1,12 @@
+add_executable(navint_unit_tests
+  test_geometry.cpp
+  test_scenario.cpp
+  test_world.cpp
+  test_dds_config.cpp)
+target_link_libraries(navint_unit_tests PRIVATE navint::common navint::sim_engine navint::dds GTest::gtest_main)
+target_compile_definitions(navint_unit_tests PRIVATE
+  NAVINT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  NAVINT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+navint_strict(navint_unit_tests)
+# A watchdog per test binary: a hung test fails instead of stalling CI.
+gtest_discover_tests(navint_unit_tests PROPERTIES TIMEOUT 120 LABELS unit DISCOVERY_TIMEOUT 60)

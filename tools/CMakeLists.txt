@@ -1,0 +1,14 @@
+# The `navint` launcher and its subcommands (tools may depend on common, kernels and services).
+add_library(navint_tools STATIC
+  src/bench_sim.cpp
+  src/run_command.cpp
+  src/scenarios_command.cpp)
+target_include_directories(navint_tools PUBLIC src)
+target_link_libraries(navint_tools PUBLIC navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
+target_compile_definitions(navint_tools PRIVATE NAVINT_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+navint_strict(navint_tools)
+
+add_executable(navint navint/main.cpp)
+target_link_libraries(navint PRIVATE navint_tools)
+target_compile_definitions(navint PRIVATE NAVINT_VERSION="${PROJECT_VERSION}")
+navint_strict(navint)

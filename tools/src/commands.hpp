@@ -1,0 +1,20 @@
+#pragma once
+// The subcommands of the `navint` launcher; each registers itself on the CLI.
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+
+namespace navint::tools {
+
+void add_run_commands(CLI::App& app);       // run, demo
+void add_bench_commands(CLI::App& app);     // bench sim
+void add_scenario_commands(CLI::App& app);  // scenarios check
+
+/// The exit code of the subcommand that ran (set by its callback).
+int& command_result();
+
+/// Where the shipped scenarios live: $NAVINT_SCENARIOS, else the source tree's scenarios/.
+std::filesystem::path scenarios_dir();
+
+}  // namespace navint::tools

@@ -1,0 +1,234 @@
+// `navint run` and `navint demo`: every service in one process on NAVINT_DOMAIN, with a live
+// summary line read back over DDS (so what it shows is what other hosts would see).
+
+#include "commands.hpp"
+
+#include "navint/common/app.hpp"
+#include "navint/common/logging.hpp"
+#include "navint/common/scenario.hpp"
+#include "navint/dds/participant.hpp"
+#include "navint/simulator/simulator_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <deque>
+#include <map>
+#include <mutex>
+
+namespace navint::tools {
+
+namespace {
+
+struct RunOptions {
+    std::string scenario;
+    std::string mode = "realtime";
+    double time_scale = 1.0;
+    std::optional<double> duration_s;
+    std::string save;
+    std::string profiles;
+    std::string log_level;
+    bool quiet_alerts = false;
+};
+
+const char* alert_kind_name(msg::AlertKind k) {
+    switch (k) {
+        case msg::ALERT_RESTRICTED_ZONE:
+            return "restricted zone (100 m)";
+        case msg::ALERT_WAKE_ZONE:
+            return "wake zone (500 m)";
+        case msg::ALERT_COLLISION:
+            return "collision";
+        case msg::ALERT_AGROUND:
+            return "aground";
+        case msg::ALERT_GROUP_FORMED:
+            return "group formed";
+        case msg::ALERT_GROUP_BROKEN:
+            return "group broken";
+        case msg::ALERT_HIDING:
+            return "hiding";
+        case msg::ALERT_PLAN_DETECTED:
+            return "plan detected";
+    }
+    return "alert";
+}
+
+/// Watches the system's topics like any other participant would.
+class Monitor {
+public:
+    explicit Monitor(dds::Participant& p)
+        : state_reader_(p.reader(dds::topics::world_state, [this](const msg::WorldState& s) { on_state(s); })),
+          alert_reader_(p.reader(dds::topics::alerts, [this](const msg::Alert& a) { on_alert(a); })) {}
+
+    struct Snapshot {
+        std::uint64_t frame = 0;
+        double sim_time_s = 0.0;
+        std::size_t agents = 0;
+        std::size_t moving = 0;
+        std::size_t aground = 0;
+        std::uint64_t frames_received = 0;
+        std::uint64_t alerts_active = 0;
+    };
+
+    Snapshot snapshot() {
+        std::lock_guard lock(mutex_);
+        return latest_;
+    }
+    std::deque<std::string> take_alert_lines() {
+        std::lock_guard lock(mutex_);
+        return std::exchange(alert_lines_, {});
+    }
+    std::map<std::string, std::uint64_t> alerts_by_kind() {
+        std::lock_guard lock(mutex_);
+        return by_kind_;
+    }
+
+private:
+    void on_state(const msg::WorldState& s) {
+        std::size_t moving = 0;
+        std::size_t aground = 0;
+        for (const auto& a : s.agents()) {
+            if (a.speed_mps() > 0.1) ++moving;
+            if (a.aground()) ++aground;
+        }
+        std::lock_guard lock(mutex_);
+        latest_.frame = s.frame();
+        latest_.sim_time_s = s.sim_time_s();
+        latest_.agents = s.agents().size();
+        latest_.moving = moving;
+        latest_.aground = aground;
+        ++latest_.frames_received;
+    }
+    void on_alert(const msg::Alert& a) {
+        std::lock_guard lock(mutex_);
+        if (!a.active()) return;
+        ++latest_.alerts_active;
+        ++by_kind_[alert_kind_name(a.kind())];
+        alert_lines_.push_back(
+            fmt::format("  ALERT t={:7.1f}s  {:<24} {}", a.sim_time_s(), alert_kind_name(a.kind()), a.text()));
+    }
+
+    std::mutex mutex_;
+    Snapshot latest_;
+    std::deque<std::string> alert_lines_;
+    std::map<std::string, std::uint64_t> by_kind_;
+    dds::Reader<msg::WorldState> state_reader_;
+    dds::Reader<msg::Alert> alert_reader_;
+};
+
+int run_system(const RunOptions& o) {
+    logging::setup(o.log_level);
+    app::install_signal_handlers();
+    Scenario scenario = load_scenario(o.scenario);
+    sim::SimulatorOptions sim_options;
+    sim_options.mode = sim::pacing_mode_from_string(o.mode);
+    sim_options.time_scale = o.time_scale;
+    sim_options.duration_s = o.duration_s;
+    if (!o.save.empty()) sim_options.save_path = o.save;
+    const std::optional<double> duration = o.duration_s                ? o.duration_s
+                                           : scenario.duration_s > 0.0 ? std::optional(scenario.duration_s)
+                                                                       : std::nullopt;
+
+    dds::ParticipantOptions participant_options;
+    participant_options.name = "navint-run";
+    participant_options.profiles_file = o.profiles;
+    dds::Participant participant(participant_options);
+    Monitor monitor(participant);
+    sim::SimulatorService simulator(participant, std::move(scenario), sim_options);
+    simulator.start();
+    spdlog::info(
+        "navint run: services up on DDS domain {} (watch from another terminal with the same NAVINT_DOMAIN); "
+        "Ctrl-C stops",
+        participant.domain_id());
+
+    app::StatusLine status;
+    const auto started = std::chrono::steady_clock::now();
+    auto last_wall = std::chrono::steady_clock::now();
+    std::uint64_t last_frames = 0;
+    double fps = 0.0;
+    auto draw = [&] {
+        for (const std::string& line : monitor.take_alert_lines()) {
+            if (!o.quiet_alerts) status.print_above(line);
+        }
+        const auto snap = monitor.snapshot();
+        const auto now = std::chrono::steady_clock::now();
+        const double wall = std::chrono::duration<double>(now - last_wall).count();
+        if (wall >= 1.0) {
+            fps = static_cast<double>(snap.frames_received - last_frames) / wall;
+            last_frames = snap.frames_received;
+            last_wall = now;
+        }
+        const std::string text =
+            fmt::format("t={:7.1f}s  frame {:>7}  {:6.1f} fps  agents {:>4} ({} moving, {} aground)  alerts {}",
+                        snap.sim_time_s, snap.frame, fps, snap.agents, snap.moving, snap.aground, snap.alerts_active);
+        status.update(text, duration ? std::optional(snap.sim_time_s / *duration) : std::nullopt);
+    };
+    while (!app::shutdown_requested() && !simulator.finished()) {
+        app::wait_for_shutdown(std::chrono::milliseconds(100));
+        draw();
+    }
+    simulator.stop();
+    draw();
+    status.finish();
+    const auto stats = simulator.stats();
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::fprintf(stderr,
+                 "navint run: %llu frames, %.1f s simulated in %.1f s wall (%.0f frames/s), %llu alerts (%llu commands "
+                 "applied, %llu rejected)\n",
+                 static_cast<unsigned long long>(stats.frames), stats.sim_time_s, wall_s,
+                 static_cast<double>(stats.frames) / std::max(wall_s, 1e-9),
+                 static_cast<unsigned long long>(stats.alerts), static_cast<unsigned long long>(stats.commands_applied),
+                 static_cast<unsigned long long>(stats.commands_rejected));
+    for (const auto& [kind, count] : monitor.alerts_by_kind()) {
+        std::fprintf(stderr, "  %-26s %llu\n", kind.c_str(), static_cast<unsigned long long>(count));
+    }
+    return 0;
+}
+
+void add_common_run_options(CLI::App& cmd, RunOptions& o) {
+    cmd.add_option("--mode", o.mode, "realtime (wall-clock paced) or fast (as fast as possible)")
+        ->check(CLI::IsMember({"realtime", "fast"}))
+        ->capture_default_str();
+    cmd.add_option("--time-scale", o.time_scale, "realtime mode: simulated seconds per wall second")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd.add_option("--save", o.save, "when stopping, save the world as a scenario file here");
+    cmd.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
+        ->check(CLI::ExistingFile);
+    cmd.add_flag("--quiet-alerts", o.quiet_alerts, "count alerts without printing each one");
+    cmd.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off");
+}
+
+}  // namespace
+
+std::filesystem::path scenarios_dir() {
+    if (const char* env = std::getenv("NAVINT_SCENARIOS"); env != nullptr && *env != '\0') return env;
+    return NAVINT_SOURCE_SCENARIOS_DIR;
+}
+
+void add_run_commands(CLI::App& app) {
+    auto options = std::make_shared<RunOptions>();
+    auto* run = app.add_subcommand("run", "run the whole system on a scenario, in one process");
+    run->add_option("scenario", options->scenario, "scenario file (JSON)")->required();
+    run->add_option("--duration", options->duration_s,
+                    "stop after this many simulated seconds (default: the scenario's)")
+        ->check(CLI::NonNegativeNumber);
+    add_common_run_options(*run, *options);
+    run->callback(
+        [options] { command_result() = app::guarded_main("navint run", [&] { return run_system(*options); }); });
+
+    auto demo_options = std::make_shared<RunOptions>();
+    demo_options->duration_s = 60.0;
+    auto* demo = app.add_subcommand("demo", "run the default scenario (scenarios/harbour.json) in real time");
+    demo->add_option("--duration", demo_options->duration_s, "simulated seconds to run")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    add_common_run_options(*demo, *demo_options);
+    demo->callback([demo_options] {
+        demo_options->scenario = (scenarios_dir() / "harbour.json").string();
+        command_result() = app::guarded_main("navint demo", [&] { return run_system(*demo_options); });
+    });
+}
+
+}  // namespace navint::tools
