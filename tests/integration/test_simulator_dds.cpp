@@ -192,3 +192,32 @@ TEST_F(SimulatorDds, CommandsAreAppliedAndBadOnesCounted) {
 }
 
 }  // namespace navint
+
+namespace navint {
+
+TEST(QosOverride, XmlProfileReplacesTheInCodeProfile) {
+    dds::ParticipantOptions o;
+    o.domain_id = 100 + static_cast<int>(::getpid() % 100);
+    o.loopback_only = true;
+    o.topic_prefix = "qos" + std::to_string(::getpid()) + "/";
+    o.profiles_file = NAVINT_DEPLOY_DIR "/profiles/qos_overrides.xml";
+    dds::Participant participant(o);
+    auto state = participant.writer(dds::topics::world_state);
+    auto alerts = participant.writer(dds::topics::alerts);
+    EXPECT_EQ(state.raw()->get_qos().history().depth, 30);                            // from the XML
+    EXPECT_EQ(alerts.raw()->get_qos().history().depth, dds::profiles::alerts.depth);  // not in the XML: in-code
+    EXPECT_EQ(alerts.raw()->get_qos().durability().kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+}
+
+TEST(QosOverride, MissingProfilesFileFailsLoudly) {
+    dds::ParticipantOptions o;
+    o.profiles_file = "/nonexistent/profiles.xml";
+    try {
+        dds::Participant participant(o);
+        ADD_FAILURE() << "accepted a missing profiles file";
+    } catch (const dds::DdsError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/profiles.xml"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace navint

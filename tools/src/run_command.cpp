@@ -174,11 +174,12 @@ int run_system(const RunOptions& o) {
     const auto stats = simulator.stats();
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     std::fprintf(stderr,
-                 "navint run: %llu frames, %.1f s simulated in %.1f s wall (%.0f frames/s), %llu alerts (%llu commands "
-                 "applied, %llu rejected)\n",
+                 "navint run: %llu frames, %.1f s simulated in %.1f s wall (%.0f frames/s), %llu alerts raised (%llu "
+                 "commands applied, %llu rejected)\n",
                  static_cast<unsigned long long>(stats.frames), stats.sim_time_s, wall_s,
                  static_cast<double>(stats.frames) / std::max(wall_s, 1e-9),
-                 static_cast<unsigned long long>(stats.alerts), static_cast<unsigned long long>(stats.commands_applied),
+                 static_cast<unsigned long long>(monitor.snapshot().alerts_active),
+                 static_cast<unsigned long long>(stats.commands_applied),
                  static_cast<unsigned long long>(stats.commands_rejected));
     for (const auto& [kind, count] : monitor.alerts_by_kind()) {
         std::fprintf(stderr, "  %-26s %llu\n", kind.c_str(), static_cast<unsigned long long>(count));

@@ -66,13 +66,17 @@ struct World::Impl {
     std::vector<Navigation> nav;
     std::vector<const AgentPlan*> plan_of;  // per agent, may be null
     std::map<std::uint32_t, std::size_t> index;
-    std::vector<std::size_t> navy;  // indices of naval vessels
+    std::vector<std::size_t> navy;      // indices of naval vessels
+    std::vector<std::size_t> civilian;  // indices of everyone else
     std::vector<Event> events;
 
     std::mutex command_mutex;
     std::vector<std::pair<std::size_t, Command>> pending;
 
-    std::set<std::pair<std::uint32_t, std::uint32_t>> in_restricted, in_wake, colliding;
+    // Per agent, the naval vessels (indices) whose restricted / wake zone it is in now: tiny lists,
+    // so the per-pair check is a distance and, only near a naval vessel, a short scan.
+    std::vector<std::vector<std::size_t>> in_restricted, in_wake;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> colliding;
 
     // Bullet collision world.
     btDefaultCollisionConfiguration config;
@@ -96,7 +100,7 @@ struct World::Impl {
                 {a.start_position, wrap_two_pi(deg_to_rad(a.start_heading_deg)), a.start_speed_mps, 0.0, false});
             nav[i].hold_heading_rad = states.back().heading_rad;
             nav[i].desired_speed_mps = a.start_speed_mps;
-            if (a.agent_class == AgentClass::navy) navy.push_back(i);
+            (a.agent_class == AgentClass::navy ? navy : civilian).push_back(i);
         }
         for (const AgentPlan& plan : scenario.plans) {
             const auto it = index.find(plan.agent);
@@ -104,6 +108,8 @@ struct World::Impl {
                 throw Error("scenario '" + scenario.name + "': plan for unknown agent " + std::to_string(plan.agent));
             plan_of[it->second] = &plan;
         }
+        in_restricted.resize(states.size());
+        in_wake.resize(states.size());
         build_collision_world();
     }
 
@@ -290,31 +296,32 @@ struct World::Impl {
 
     void check_rules() {
         const Rules& r = scenario.rules;
+        const double outer_m = std::max(r.restricted_range_m, r.wake_range_m);
         for (const std::size_t n : navy) {
-            const std::uint32_t navy_id = scenario.agents[n].id;
-            for (std::size_t o = 0; o < states.size(); ++o) {
-                if (scenario.agents[o].agent_class == AgentClass::navy) continue;
-                const std::uint32_t id = scenario.agents[o].id;
-                const double d = distance(states[o].position, states[n].position);
+            const Vec2 navy_position = states[n].position;
+            for (const std::size_t o : civilian) {
+                const Vec2 d_vec = states[o].position - navy_position;
+                const bool near = std::abs(d_vec.x_m) <= outer_m && std::abs(d_vec.y_m) <= outer_m;
+                if (!near && in_restricted[o].empty() && in_wake[o].empty()) continue;
+                const double d = norm(d_vec);
                 const double v = states[o].speed_mps;
-                update_zone(in_restricted, EventKind::restricted_zone, d <= r.restricted_range_m, id, navy_id, d, v);
-                update_zone(in_wake, EventKind::wake_zone, d <= r.wake_range_m && v > r.wake_speed_mps, id, navy_id, d,
-                            v);
+                update_zone(in_restricted[o], EventKind::restricted_zone, d <= r.restricted_range_m, o, n, d, v);
+                update_zone(in_wake[o], EventKind::wake_zone, d <= r.wake_range_m && v > r.wake_speed_mps, o, n, d, v);
             }
         }
     }
 
-    void update_zone(std::set<std::pair<std::uint32_t, std::uint32_t>>& active, EventKind kind, bool inside,
-                     std::uint32_t subject, std::uint32_t navy_id, double d, double v) {
-        const auto key = std::pair{subject, navy_id};
-        const bool was = active.contains(key);
+    void update_zone(std::vector<std::size_t>& active_with, EventKind kind, bool inside, std::size_t subject,
+                     std::size_t navy_index, double d, double v) {
+        const auto it = std::find(active_with.begin(), active_with.end(), navy_index);
+        const bool was = it != active_with.end();
         if (inside == was) return;
         if (inside) {
-            active.insert(key);
+            active_with.push_back(navy_index);
         } else {
-            active.erase(key);
+            active_with.erase(it);
         }
-        events.push_back({kind, inside, subject, navy_id, d, v});
+        events.push_back({kind, inside, scenario.agents[subject].id, scenario.agents[navy_index].id, d, v});
     }
 
     void step() {

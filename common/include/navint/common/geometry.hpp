@@ -21,7 +21,8 @@ struct Vec2 {
 
 inline double dot(Vec2 a, Vec2 b) { return a.x_m * b.x_m + a.y_m * b.y_m; }
 inline double cross(Vec2 a, Vec2 b) { return a.x_m * b.y_m - a.y_m * b.x_m; }
-inline double norm(Vec2 a) { return std::hypot(a.x_m, a.y_m); }
+// sqrt, not hypot: hypot guards against overflow we cannot have here and is several times slower.
+inline double norm(Vec2 a) { return std::sqrt(dot(a, a)); }
 inline double distance(Vec2 a, Vec2 b) { return norm(a - b); }
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
