@@ -3,6 +3,7 @@ add_library(navint_common STATIC
   src/app.cpp
   src/error.cpp
   src/geometry.cpp
+  src/intention.cpp
   src/json_reader.cpp
   src/logging.cpp
   src/scenario.cpp)
@@ -21,3 +22,11 @@ add_library(navint::dds ALIAS navint_dds)
 target_include_directories(navint_dds PUBLIC include)
 target_link_libraries(navint_dds PUBLIC navint::common navint::msg fastrtps fastcdr)
 navint_strict(navint_dds)
+
+# navint::behaviours: what ships act out (approach, pass, ... hide, loiter) and the Director that runs
+# a scenario's behaviour orders and keeps the ground-truth labels. No DDS.
+add_library(navint_behaviours STATIC src/behaviours/behaviours.cpp)
+add_library(navint::behaviours ALIAS navint_behaviours)
+target_include_directories(navint_behaviours PUBLIC include)
+target_link_libraries(navint_behaviours PUBLIC navint::common)
+navint_strict(navint_behaviours)

@@ -87,6 +87,53 @@ AgentSpec parse_agent(const nlohmann::json& value, const std::string& ptr, const
     return a;
 }
 
+BehaviourSpec parse_behaviour(JsonObject o, const AgentSpec& agent, const Scenario& s) {
+    BehaviourSpec b;
+    const std::string type = o.string("type");
+    const auto kind = intention_from_string(type);
+    if (!kind) o.fail("type", "unknown behaviour '" + type + "' (expected one of " + intention_names() + ")");
+    b.kind = *kind;
+    auto agent_ref = [&](std::string_view key) {
+        const auto id = static_cast<std::uint32_t>(o.unsigned_integer(key, UINT32_MAX));
+        if (s.find_agent(id) == nullptr) o.fail(key, "no agent with id " + std::to_string(id));
+        if (id == agent.id) o.fail(key, "an agent cannot " + type + " itself");
+        return id;
+    };
+    const bool needs_target = b.kind != Intention::loiter && b.kind != Intention::transit;
+    if (needs_target) b.target = agent_ref("target");
+    if (b.kind == Intention::hide) {
+        b.shield = agent_ref("shield");
+        if (b.shield == b.target) o.fail("shield", "the shield must differ from the watcher (target)");
+    }
+    b.speed_mps = o.optional_number("speed_mps");
+    if (b.speed_mps && (*b.speed_mps <= 0.0 || *b.speed_mps > agent.max_speed_mps)) {
+        o.fail("speed_mps", "must be within (0, max_speed_mps = " + fmt_number(agent.max_speed_mps) + "] of agent " +
+                                std::to_string(agent.id) + ", got " + fmt_number(*b.speed_mps));
+    }
+    const bool lateral = b.kind == Intention::pass || b.kind == Intention::overtake || b.kind == Intention::group_join;
+    if (lateral) b.offset_m = o.number_or("offset_m", b.kind == Intention::group_join ? 0.0 : 150.0);
+    const bool astern = b.kind == Intention::follow || b.kind == Intention::group_join || b.kind == Intention::approach;
+    if (astern) {
+        b.distance_m = o.number_or("distance_m", b.kind == Intention::approach ? 150.0 : 300.0);
+        if (b.distance_m < 0.0) o.fail("distance_m", "must be >= 0, got " + fmt_number(b.distance_m));
+    }
+    if (b.kind == Intention::loiter) {
+        b.centre = o.point("centre");
+        b.radius_m = o.number("radius_m");
+        if (!(b.radius_m > 0.0)) o.fail("radius_m", "must be > 0, got " + fmt_number(b.radius_m));
+    }
+    if (b.kind == Intention::transit) {
+        const auto& wps = o.array("waypoints");
+        for (std::size_t i = 0; i < wps.size(); ++i) {
+            b.waypoints.push_back(json_point(wps[i], o.pointer("waypoints") + "/" + std::to_string(i), o.file()));
+        }
+        if (b.waypoints.empty()) o.fail("waypoints", "transit needs at least one waypoint");
+        b.loop = o.boolean_or("loop", false);
+    }
+    o.finish();
+    return b;
+}
+
 Order parse_order(const nlohmann::json& value, const std::string& ptr, const std::string& file, const AgentSpec& agent,
                   const Scenario& s) {
     JsonObject o(value, ptr, file);
@@ -113,9 +160,15 @@ Order parse_order(const nlohmann::json& value, const std::string& ptr, const std
     if (order.heading_deg && !order.waypoints.empty()) {
         o.fail("heading_deg", "an order holds a heading or follows waypoints, not both");
     }
+    if (o.has("behaviour")) {
+        if (!order.waypoints.empty() || order.heading_deg || order.speed_mps || order.loop) {
+            o.fail("behaviour", "an order starts a behaviour or gives waypoints/heading/speed, not both");
+        }
+        order.behaviour = parse_behaviour(o.object("behaviour"), agent, s);
+    }
     if (order.loop && order.waypoints.empty()) o.fail("loop", "loop needs waypoints");
-    if (order.waypoints.empty() && !order.speed_mps && !order.heading_deg) {
-        o.fail("", "an order needs waypoints, speed_mps or heading_deg");
+    if (order.waypoints.empty() && !order.speed_mps && !order.heading_deg && !order.behaviour) {
+        o.fail("", "an order needs waypoints, speed_mps, heading_deg or a behaviour");
     }
     o.finish();
     return order;
@@ -253,6 +306,32 @@ Scenario load_scenario(const std::filesystem::path& path) {
     return scenario_from_json(read_json_file(path), path.string());
 }
 
+namespace {
+nlohmann::json behaviour_to_json(const BehaviourSpec& b) {
+    nlohmann::json j = {{"type", std::string(to_string(b.kind))}};
+    if (b.kind != Intention::loiter && b.kind != Intention::transit) j["target"] = b.target;
+    if (b.kind == Intention::hide) j["shield"] = b.shield;
+    if (b.speed_mps) j["speed_mps"] = *b.speed_mps;
+    if (b.kind == Intention::pass || b.kind == Intention::overtake || b.kind == Intention::group_join) {
+        j["offset_m"] = b.offset_m;
+    }
+    if (b.kind == Intention::follow || b.kind == Intention::group_join || b.kind == Intention::approach) {
+        j["distance_m"] = b.distance_m;
+    }
+    if (b.kind == Intention::loiter) {
+        j["centre"] = {b.centre.x_m, b.centre.y_m};
+        j["radius_m"] = b.radius_m;
+    }
+    if (b.kind == Intention::transit) {
+        nlohmann::json wps = nlohmann::json::array();
+        for (Vec2 w : b.waypoints) wps.push_back({w.x_m, w.y_m});
+        j["waypoints"] = wps;
+        if (b.loop) j["loop"] = true;
+    }
+    return j;
+}
+}  // namespace
+
 nlohmann::json scenario_to_json(const Scenario& s) {
     using nlohmann::json;
     auto point = [](Vec2 p) { return json::array({p.x_m, p.y_m}); };
@@ -303,6 +382,7 @@ nlohmann::json scenario_to_json(const Scenario& s) {
             if (o.loop) order["loop"] = true;
             if (o.speed_mps) order["speed_mps"] = *o.speed_mps;
             if (o.heading_deg) order["heading_deg"] = *o.heading_deg;
+            if (o.behaviour) order["behaviour"] = behaviour_to_json(*o.behaviour);
             orders.push_back(order);
         }
         plans.push_back({{"agent", p.agent}, {"orders", orders}});

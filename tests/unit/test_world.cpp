@@ -90,7 +90,7 @@ TEST(Kinematics, TurnsTheShortWayRound) {
 TEST(Navigation, ArrivesAtEachWaypointThenStops) {
     Scenario s = open_sea({ship(1, AgentClass::merchant, {0, 0}, 0.0, 5.0)});
     const std::vector<Vec2> route{{0, 1000}, {1000, 1000}};
-    s.plans.push_back({1, {Order{0.0, route, false, 5.0, std::nullopt}}});
+    s.plans.push_back({1, {Order{0.0, route, false, 5.0, std::nullopt, std::nullopt}}});
     World w(std::move(s));
     double closest_first = 1e9;
     double closest_second = 1e9;
@@ -107,7 +107,7 @@ TEST(Navigation, ArrivesAtEachWaypointThenStops) {
 
 TEST(Navigation, LoopingRouteKeepsGoing) {
     Scenario s = open_sea({ship(1, AgentClass::merchant, {0, 0}, 0.0, 5.0)});
-    s.plans.push_back({1, {Order{0.0, {{0, 800}, {800, 800}, {800, 0}, {0, 0}}, true, 5.0, std::nullopt}}});
+    s.plans.push_back({1, {Order{0.0, {{0, 800}, {800, 800}, {800, 0}, {0, 0}}, true, 5.0, std::nullopt, std::nullopt}}});
     World w(std::move(s));
     for (int i = 0; i < 30 * 1200; ++i) w.step();
     EXPECT_GT(w.states()[0].speed_mps, 4.9);
@@ -115,7 +115,7 @@ TEST(Navigation, LoopingRouteKeepsGoing) {
 
 TEST(Navigation, ScriptedOrdersApplyAtTheirTime) {
     Scenario s = open_sea({ship(1, AgentClass::merchant, {0, 0}, 0.0, 5.0)});
-    s.plans.push_back({1, {Order{10.0, {}, false, 0.0, std::nullopt}}});
+    s.plans.push_back({1, {Order{10.0, {}, false, 0.0, std::nullopt, std::nullopt}}});
     World w(std::move(s));
     for (int i = 0; i < 30 * 10 - 1; ++i) w.step();
     EXPECT_DOUBLE_EQ(w.states()[0].speed_mps, 5.0);

@@ -28,7 +28,8 @@ struct Navigation {
     bool loop = false;
     std::optional<double> hold_heading_rad;
     double desired_speed_mps = 0.0;
-    std::size_t next_order = 0;  // index into the agent's scripted orders
+    std::size_t next_order = 0;                    // index into the agent's scripted orders
+    std::optional<std::size_t> running_behaviour;  // order index of the behaviour the controller runs
 };
 
 std::uint64_t fnv1a(std::uint64_t hash, double value) {
@@ -191,7 +192,17 @@ struct World::Impl {
             // Orders due by the end of this step's start time; half a step of slack so that an order at
             // t = k·dt is not missed by rounding.
             while (n.next_order < plan->orders.size() && plan->orders[n.next_order].at_s <= now_s + dt_s / 2.0) {
-                const Order& o = plan->orders[n.next_order++];
+                const std::size_t order_index = n.next_order++;
+                const Order& o = plan->orders[order_index];
+                n.running_behaviour.reset();
+                if (o.behaviour) {
+                    // The controller steers from here on; until its first command, hold course and speed.
+                    n.running_behaviour = order_index;
+                    Command hold;
+                    hold.heading_rad = states[i].heading_rad;
+                    apply(i, hold);
+                    continue;
+                }
                 Command c;
                 c.waypoints = o.waypoints;
                 c.loop = o.loop;
@@ -408,6 +419,11 @@ Scenario World::snapshot() const {
             current.heading_deg = rad_to_deg(*n.hold_heading_rad);
         }
         plan.orders.push_back(current);
+        if (const AgentPlan* scripted = w.plan_of[i]; scripted != nullptr && n.running_behaviour) {
+            Order o = scripted->orders[*n.running_behaviour];  // the behaviour goes on from here
+            o.at_s = 0.0;
+            plan.orders.push_back(std::move(o));
+        }
         if (const AgentPlan* scripted = w.plan_of[i]) {
             for (std::size_t k = n.next_order; k < scripted->orders.size(); ++k) {
                 Order o = scripted->orders[k];

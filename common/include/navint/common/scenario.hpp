@@ -3,6 +3,7 @@
 // states, scripted plans and the maritime-law rules. See scenarios/README.md for the full format.
 
 #include "navint/common/geometry.hpp"
+#include "navint/common/intention.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -38,13 +39,32 @@ struct AgentSpec {
     friend bool operator==(const AgentSpec&, const AgentSpec&) = default;
 };
 
-/// One scripted order: at `at_s` the agent takes a new route and/or speed and/or heading.
+/// A behaviour an agent acts out toward others (run by the controller, see navint/behaviours/).
+/// Which fields matter depends on the kind; scenarios/README.md lists them.
+struct BehaviourSpec {
+    Intention kind = Intention::transit;
+    std::uint32_t target = 0;         // the ship acted upon (hide: the watcher; group_join: the leader)
+    std::uint32_t shield = 0;         // hide: the larger ship to keep between oneself and the watcher
+    std::optional<double> speed_mps;  // cruise speed (default per behaviour)
+    double offset_m = 0.0;            // pass, overtake, group_join: lateral offset, + to the target's starboard
+    double distance_m = 0.0;          // follow, group_join: distance astern; approach: range to stop at
+    Vec2 centre;                      // loiter
+    double radius_m = 0.0;            // loiter
+    std::vector<Vec2> waypoints;      // transit
+    bool loop = false;                // transit
+
+    friend bool operator==(const BehaviourSpec&, const BehaviourSpec&) = default;
+};
+
+/// One scripted order: at `at_s` the agent takes a new route and/or speed and/or heading, or starts a
+/// behaviour.
 struct Order {
     double at_s = 0.0;
-    std::vector<Vec2> waypoints;        // empty: keep the current route
-    bool loop = false;                  // restart the route after its last waypoint
-    std::optional<double> speed_mps;    // new desired speed
-    std::optional<double> heading_deg;  // hold a heading (only when no waypoints are given)
+    std::vector<Vec2> waypoints;             // empty: keep the current route
+    bool loop = false;                       // restart the route after its last waypoint
+    std::optional<double> speed_mps;         // new desired speed
+    std::optional<double> heading_deg;       // hold a heading (only when no waypoints are given)
+    std::optional<BehaviourSpec> behaviour;  // exclusive with waypoints, heading and speed
 
     friend bool operator==(const Order&, const Order&) = default;
 };
