@@ -48,7 +48,13 @@ public:
         if (target == nullptr) return std::nullopt;
         const double range = distance(self.position, target->position);
         if (!complete() && range <= spec_.distance_m) mark_complete();
-        if (complete()) return track_point(self, actor_, target->position, target->velocity(), actor_.max_speed_mps);
+        if (complete()) {
+            // Arrived: keep station at the stop range on the side we came from.
+            const Vec2 from_target = self.position - target->position;
+            const Vec2 u = range > 1e-6 ? from_target * (1.0 / range) : heading_vector(target->heading_rad);
+            return track_point(self, actor_, target->position + u * spec_.distance_m, target->velocity(),
+                               actor_.max_speed_mps);
+        }
         Steer s;
         s.heading_rad = bearing_rad(self.position, target->position);
         s.speed_mps = speed_;
