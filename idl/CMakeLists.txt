@@ -5,5 +5,6 @@ navint_idl_library(navint_msg IDL
   visibility.idl
   intent.idl
   alerts.idl
-  control.idl)
+  control.idl
+  truth.idl)
 add_library(navint::msg ALIAS navint_msg)

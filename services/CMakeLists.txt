@@ -1,3 +1,4 @@
 # One folder per executable; each is a component library (linked by the launcher and the tests)
 # plus a thin main.cpp.
 add_subdirectory(simulator)
+add_subdirectory(controller)

@@ -2,7 +2,9 @@
 // prefix per test, loopback only. Tests wait for matching and data, never sleep and hope.
 
 #include "navint/common/scenario.hpp"
+#include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/simulator/runner.hpp"
 #include "navint/simulator/simulator_service.hpp"
 
 #include <gtest/gtest.h>
@@ -83,7 +85,7 @@ TEST_F(SimulatorDds, ReaderReceivesEveryFrameInOrderInFastMode) {
     ASSERT_FALSE(frames.empty());
     for (std::size_t i = 1; i < frames.size(); ++i)
         ASSERT_EQ(frames[i], frames[i - 1] + 1) << "gap after frame " << frames[i - 1];
-    EXPECT_EQ(frames.front(), 1U) << "frames before matching were lost";
+    EXPECT_EQ(frames.front(), 0U) << "frames before matching were lost (frame 0 holds the start states)";
 }
 
 TEST_F(SimulatorDds, LateJoinerStillReceivesMapAndAgentInfo) {
@@ -218,6 +220,88 @@ TEST(QosOverride, MissingProfilesFileFailsLoudly) {
     } catch (const dds::DdsError& e) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent/profiles.xml"), std::string::npos) << e.what();
     }
+}
+
+}  // namespace navint
+
+namespace navint {
+
+namespace {
+
+Scenario behaviour_scenario() {
+    Scenario s;
+    s.name = "intercept and follow";
+    s.bounds_min = {-20000, -20000};
+    s.bounds_max = {20000, 20000};
+    auto ship = [](std::uint32_t id, AgentClass cls, Vec2 at, double heading_deg, double speed) {
+        AgentSpec a;
+        a.id = id;
+        a.name = "ship " + std::to_string(id);
+        a.agent_class = cls;
+        a.length_m = 50.0;
+        a.beam_m = 8.0;
+        a.max_speed_mps = 12.0;
+        a.max_accel_mps2 = 0.3;
+        a.max_turn_rate_deg_s = 5.0;
+        a.start_position = at;
+        a.start_heading_deg = heading_deg;
+        a.start_speed_mps = speed;
+        return a;
+    };
+    s.agents = {ship(1, AgentClass::navy, {0, 0}, 0.0, 5.0), ship(2, AgentClass::small_boat, {3000, 2000}, 270.0, 6.0),
+                ship(3, AgentClass::fishing, {-500, -1500}, 0.0, 4.0)};
+    Order intercept;
+    intercept.behaviour = BehaviourSpec{};
+    intercept.behaviour->kind = Intention::intercept;
+    intercept.behaviour->target = 1;
+    Order follow;
+    follow.at_s = 5.0;
+    follow.behaviour = BehaviourSpec{};
+    follow.behaviour->kind = Intention::follow;
+    follow.behaviour->target = 1;
+    follow.behaviour->distance_m = 300.0;
+    s.plans = {{2, {intercept}}, {3, {follow}}};
+    return s;
+}
+
+}  // namespace
+
+TEST_F(SimulatorDds, ControllerOverDdsSteersExactlyAsTheInProcessRun) {
+    constexpr std::uint64_t kFrames = 30 * 400;
+    sim::Runner reference(behaviour_scenario());
+    for (std::uint64_t i = 0; i < kFrames; ++i) reference.step();
+
+    dds::Participant sim_participant(participant_options("simulator"));
+    dds::Participant control_participant(participant_options("controller"));
+    controller::ControllerService controller(control_participant, behaviour_scenario());
+    controller.start();
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::fast;
+    o.max_frames = kFrames;
+    o.wait_for_state_readers = 1;
+    o.wait_for_command_writers = 1;
+    sim::SimulatorService simulator(sim_participant, behaviour_scenario(), o);
+    simulator.start();
+    ASSERT_TRUE(eventually([&] { return simulator.finished(); }, 60s));
+    // In one process Fast DDS delivers intraprocess and synchronously, so commands computed from
+    // frame k reach the simulator before step k+1, exactly as in the Runner: bit for bit.
+    EXPECT_EQ(simulator.state_hash(), reference.world().state_hash());
+    EXPECT_EQ(controller.stats().frames_seen, kFrames + 1);  // frame 0 and every step
+    EXPECT_GT(simulator.stats().commands_applied, 10U);
+
+    // The ground truth is there for a late joiner, with the intercept closed and the follow open.
+    dds::Participant late(participant_options("late"));
+    auto truth_reader = late.reader(dds::topics::truth_labels);
+    msg::GroundTruth truth;
+    ASSERT_TRUE(eventually([&] { return truth_reader.take_latest(truth) && truth.labels().size() == 2; }));
+    EXPECT_EQ(truth.labels()[0].intention(), "intercept");
+    EXPECT_EQ(truth.labels()[0].actor(), 2U);
+    EXPECT_FALSE(truth.labels()[0].open()) << "the intercept never reached its target";
+    EXPECT_EQ(truth.labels()[1].intention(), "follow");
+    EXPECT_TRUE(truth.labels()[1].open());
+    const auto& labels = reference.director().labels();
+    ASSERT_EQ(labels.size(), 2U);
+    EXPECT_DOUBLE_EQ(truth.labels()[0].end_sim_time_s(), *labels[0].end_s);
 }
 
 }  // namespace navint

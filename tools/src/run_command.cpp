@@ -6,6 +6,7 @@
 #include "navint/common/app.hpp"
 #include "navint/common/logging.hpp"
 #include "navint/common/scenario.hpp"
+#include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
 #include "navint/simulator/simulator_service.hpp"
 
@@ -59,7 +60,9 @@ class Monitor {
 public:
     explicit Monitor(dds::Participant& p)
         : state_reader_(p.reader(dds::topics::world_state, [this](const msg::WorldState& s) { on_state(s); })),
-          alert_reader_(p.reader(dds::topics::alerts, [this](const msg::Alert& a) { on_alert(a); })) {}
+          alert_reader_(p.reader(dds::topics::alerts, [this](const msg::Alert& a) { on_alert(a); })),
+          agents_reader_(p.reader(dds::topics::world_agents, [this](const msg::AgentInfoList& l) { on_agents(l); })),
+          truth_reader_(p.reader(dds::topics::truth_labels, [this](const msg::GroundTruth& t) { on_truth(t); })) {}
 
     struct Snapshot {
         std::uint64_t frame = 0;
@@ -109,12 +112,45 @@ private:
             fmt::format("  ALERT t={:7.1f}s  {:<24} {}", a.sim_time_s(), alert_kind_name(a.kind()), a.text()));
     }
 
+    void on_agents(const msg::AgentInfoList& list) {
+        std::lock_guard lock(mutex_);
+        for (const auto& a : list.agents()) names_[a.id()] = a.name();
+    }
+    std::string name(std::uint32_t id) const {
+        const auto it = names_.find(id);
+        return it == names_.end() ? std::to_string(id) : "'" + it->second + "' (" + std::to_string(id) + ")";
+    }
+    void on_truth(const msg::GroundTruth& truth) {
+        std::lock_guard lock(mutex_);
+        const auto& labels = truth.labels();
+        for (std::size_t i = 0; i < labels.size(); ++i) {
+            const auto& l = labels[i];
+            const bool known = i < truth_seen_.size();
+            const bool was_open = known && truth_seen_[i];
+            if (!known) {
+                truth_seen_.push_back(l.open());
+                const std::string toward = l.target() != 0 ? " toward " + name(l.target()) : "";
+                alert_lines_.push_back(fmt::format("  TRUTH t={:7.1f}s  {} begins {}{}", l.start_sim_time_s(),
+                                                   name(l.actor()), l.intention(), toward));
+            }
+            if ((was_open || !known) && !l.open()) {
+                truth_seen_[i] = false;
+                alert_lines_.push_back(
+                    fmt::format("  TRUTH t={:7.1f}s  {} ends {}", l.end_sim_time_s(), name(l.actor()), l.intention()));
+            }
+        }
+    }
+
     std::mutex mutex_;
+    std::map<std::uint32_t, std::string> names_;
+    std::vector<bool> truth_seen_;  // per label index: still open when last seen
     Snapshot latest_;
     std::deque<std::string> alert_lines_;
     std::map<std::string, std::uint64_t> by_kind_;
     dds::Reader<msg::WorldState> state_reader_;
     dds::Reader<msg::Alert> alert_reader_;
+    dds::Reader<msg::AgentInfoList> agents_reader_;
+    dds::Reader<msg::GroundTruth> truth_reader_;
 };
 
 int run_system(const RunOptions& o) {
@@ -135,6 +171,12 @@ int run_system(const RunOptions& o) {
     participant_options.profiles_file = o.profiles;
     dds::Participant participant(participant_options);
     Monitor monitor(participant);
+    // The controller first, and the simulator waits for it and the monitor, so behaviours steer from
+    // frame 0 and the monitor sees every frame.
+    controller::ControllerService controller(participant, scenario);
+    controller.start();
+    sim_options.wait_for_state_readers = 2;
+    sim_options.wait_for_command_writers = 1;
     sim::SimulatorService simulator(participant, std::move(scenario), sim_options);
     simulator.start();
     spdlog::info(
@@ -169,6 +211,7 @@ int run_system(const RunOptions& o) {
         draw();
     }
     simulator.stop();
+    controller.stop();
     draw();
     status.finish();
     const auto stats = simulator.stats();

@@ -220,7 +220,23 @@ struct SimulatorService::Impl {
         return false;
     }
 
+    void wait_for_peers() {
+        const auto timeout = std::chrono::milliseconds(static_cast<std::int64_t>(options.match_timeout_s * 1000.0));
+        if (options.wait_for_state_readers > 0 &&
+            !state_writer.wait_for_matched(options.wait_for_state_readers, timeout)) {
+            spdlog::warn("simulator: only {} of {} world-state readers matched after {:.0f} s; starting anyway",
+                         state_writer.matched(), options.wait_for_state_readers, options.match_timeout_s);
+        }
+        if (options.wait_for_command_writers > 0 &&
+            !command_reader->wait_for_matched(options.wait_for_command_writers, timeout)) {
+            spdlog::warn("simulator: only {} of {} command writers matched after {:.0f} s; starting anyway",
+                         command_reader->matched(), options.wait_for_command_writers, options.match_timeout_s);
+        }
+    }
+
     void run() {
+        wait_for_peers();
+        publish_state();  // frame 0: the start states, so behaviours steer from the first step
         using clock = std::chrono::steady_clock;
         const auto step = std::chrono::duration_cast<clock::duration>(
             std::chrono::duration<double>(world.time_step_s() / options.time_scale));

@@ -30,6 +30,7 @@ inline constexpr QosProfile visibility_views{"navint/visibility/views", true, fa
 inline constexpr QosProfile intent_low{"navint/intent/low", true, false, 1, 1024};  // keyed by shard
 inline constexpr QosProfile intent_high{"navint/intent/high", true, false, 1, 1};
 inline constexpr QosProfile alerts{"navint/alerts", true, true, 256, 1};  // late joiners see recent alerts
+inline constexpr QosProfile truth_labels{"navint/truth/labels", true, true, 1, 1};
 inline constexpr QosProfile control_commands{"navint/control/commands", true, false, 1, 100000};  // keyed by agent
 }  // namespace profiles
 

@@ -10,6 +10,8 @@
 #include "controlPubSubTypes.h"
 #include "intent.h"
 #include "intentPubSubTypes.h"
+#include "truth.h"
+#include "truthPubSubTypes.h"
 #include "visibility.h"
 #include "visibilityPubSubTypes.h"
 #include "world.h"
@@ -41,6 +43,8 @@ inline constexpr TopicDef<m::LowLevelIntents, m::LowLevelIntentsPubSubType> inte
 inline constexpr TopicDef<m::HighLevelIntents, m::HighLevelIntentsPubSubType> intent_high{"navint/intent/high",
                                                                                           profiles::intent_high};
 inline constexpr TopicDef<m::Alert, m::AlertPubSubType> alerts{"navint/alerts", profiles::alerts};
+inline constexpr TopicDef<m::GroundTruth, m::GroundTruthPubSubType> truth_labels{"navint/truth/labels",
+                                                                                 profiles::truth_labels};
 inline constexpr TopicDef<m::Command, m::CommandPubSubType> control_commands{"navint/control/commands",
                                                                              profiles::control_commands};
 }  // namespace topics

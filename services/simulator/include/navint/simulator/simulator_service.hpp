@@ -28,6 +28,11 @@ struct SimulatorOptions {
     std::optional<double> duration_s;         // stop after this much simulated time (default: the scenario's, if set)
     std::optional<std::uint64_t> max_frames;  // stop after this many frames
     std::optional<std::filesystem::path> save_path;  // write the world as a scenario when stopping
+    // Before the first step, wait (up to `match_timeout_s`) for this many world-state readers and
+    // command writers, so that a controller started alongside steers from frame 0.
+    std::size_t wait_for_state_readers = 0;
+    std::size_t wait_for_command_writers = 0;
+    double match_timeout_s = 10.0;
 };
 
 struct SimulatorStats {

@@ -1,0 +1,41 @@
+#pragma once
+// navint-controller as a component: runs the behaviour orders of a scenario against the world state
+// it receives, publishes navint/control/commands (the simulator then only integrates physics) and
+// the ground truth on navint/truth/labels.
+
+#include "navint/common/scenario.hpp"
+
+#include <cstdint>
+#include <memory>
+
+namespace navint::dds {
+class Participant;
+}
+
+namespace navint::controller {
+
+struct ControllerStats {
+    std::uint64_t frames_seen = 0;
+    std::uint64_t commands_sent = 0;
+    std::uint64_t labels = 0;
+    std::uint64_t stale_frames = 0;  // frames older than one already handled (dropped)
+};
+
+class ControllerService {
+public:
+    ControllerService(dds::Participant& participant, Scenario scenario);
+    ControllerService(const ControllerService&) = delete;
+    ControllerService& operator=(const ControllerService&) = delete;
+    ~ControllerService();
+
+    /// Publishes the (empty) ground truth and starts reacting to world state.
+    void start();
+    void stop();
+    ControllerStats stats() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace navint::controller
