@@ -1,6 +1,7 @@
 # The `navint` launcher and its subcommands (tools may depend on common, kernels and services).
 add_library(navint_tools STATIC
   src/bench_sim.cpp
+  src/generators.cpp
   src/run_command.cpp
   src/scenarios_command.cpp)
 target_include_directories(navint_tools PUBLIC src)

@@ -298,6 +298,31 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
             s.plans.push_back(std::move(plan));
         }
     }
+    if (const nlohmann::json* truth = root.find("truth")) {
+        if (!truth->is_array()) root.fail("truth", "expected an array, got " + json_type_name(*truth));
+        for (std::size_t i = 0; i < truth->size(); ++i) {
+            JsonObject o((*truth)[i], "/truth/" + std::to_string(i), source);
+            TruthLabel label;
+            label.actor = static_cast<std::uint32_t>(o.unsigned_integer("actor", UINT32_MAX));
+            if (s.find_agent(label.actor) == nullptr)
+                o.fail("actor", "no agent with id " + std::to_string(label.actor));
+            label.target = static_cast<std::uint32_t>(o.unsigned_integer_or("target", 0, UINT32_MAX));
+            if (label.target != 0 && s.find_agent(label.target) == nullptr) {
+                o.fail("target", "no agent with id " + std::to_string(label.target));
+            }
+            const std::string name = o.string("intention");
+            const auto intention = intention_from_string(name);
+            if (!intention)
+                o.fail("intention", "unknown intention '" + name + "' (expected one of " + intention_names() + ")");
+            label.intention = *intention;
+            label.start_s = o.number("start_s");
+            label.end_s = o.optional_number("end_s");
+            if (label.start_s < 0.0) o.fail("start_s", "must be >= 0");
+            if (label.end_s && *label.end_s < label.start_s) o.fail("end_s", "must not be before start_s");
+            o.finish();
+            s.truth.push_back(label);
+        }
+    }
     root.finish();
     return s;
 }
@@ -388,6 +413,17 @@ nlohmann::json scenario_to_json(const Scenario& s) {
         plans.push_back({{"agent", p.agent}, {"orders", orders}});
     }
     doc["plans"] = plans;
+    if (!s.truth.empty()) {
+        json truth = json::array();
+        for (const TruthLabel& l : s.truth) {
+            json label = {
+                {"actor", l.actor}, {"intention", std::string(to_string(l.intention))}, {"start_s", l.start_s}};
+            if (l.target != 0) label["target"] = l.target;
+            if (l.end_s) label["end_s"] = *l.end_s;
+            truth.push_back(label);
+        }
+        doc["truth"] = truth;
+    }
     return doc;
 }
 

@@ -2,10 +2,13 @@
 
 #include "commands.hpp"
 
+#include "generators.hpp"
 #include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
 #include "navint/common/scenario.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
 
 namespace navint::tools {
@@ -13,6 +16,63 @@ namespace navint::tools {
 void add_scenario_commands(CLI::App& app) {
     auto* scenarios = app.add_subcommand("scenarios", "work with scenario files");
     scenarios->require_subcommand(1);
+    struct GenerateOptions {
+        std::string intention = "all";
+        std::uint64_t count = 20;
+        std::uint64_t seed = 1;
+        std::string set;
+        std::string out;
+    };
+    auto g = std::make_shared<GenerateOptions>();
+    auto* generate = scenarios->add_subcommand(
+        "generate", "write randomized two-ship scenarios with ground truth (training: seeds " +
+                        std::to_string(kTrainingSeeds.first) + ".." +
+                        std::to_string(kTrainingSeeds.first + kTrainingSeeds.count - 1) + ", test: seeds " +
+                        std::to_string(kTestSeeds.first) + ".." +
+                        std::to_string(kTestSeeds.first + kTestSeeds.count - 1) + ")");
+    generate->add_option("--intention", g->intention, "approach, pass, overtake, follow, intercept or all")
+        ->capture_default_str();
+    generate->add_option("--count", g->count, "scenarios per intention")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    generate->add_option("--seed", g->seed, "first seed")->capture_default_str();
+    generate->add_option("--set", g->set, "a standard set: training (20 per intention) or test (40 per intention)")
+        ->check(CLI::IsMember({"training", "test"}));
+    generate->add_option("--out", g->out, "output directory (created if missing)")->required();
+    generate->callback([g] {
+        command_result() = app::guarded_main("navint scenarios generate", [&] {
+            std::vector<Intention> intentions;
+            if (g->intention == "all") {
+                intentions = generated_intentions();
+            } else {
+                const auto i = intention_from_string(g->intention);
+                if (!i || !is_low_level(*i)) {
+                    throw ConfigError("--intention: '" + g->intention +
+                                      "' is not one of approach, pass, overtake, follow, intercept, all");
+                }
+                intentions = {*i};
+            }
+            SeedRange seeds{g->seed, g->count};
+            if (g->set == "training") seeds = kTrainingSeeds;
+            if (g->set == "test") seeds = kTestSeeds;
+            std::filesystem::create_directories(g->out);
+            app::StatusLine status(stderr, std::chrono::seconds(2));
+            const std::size_t total = intentions.size() * seeds.count;
+            std::size_t done = 0;
+            for (Intention intention : intentions) {
+                for (std::uint64_t seed = seeds.first; seed < seeds.first + seeds.count; ++seed) {
+                    const auto path = std::filesystem::path(g->out) / generated_file_name(intention, seed);
+                    save_scenario(generate_scenario(intention, seed), path);
+                    ++done;
+                    status.update(path.filename().string(), static_cast<double>(done) / static_cast<double>(total));
+                }
+            }
+            status.finish();
+            std::printf("wrote %zu scenarios to %s\n", total, g->out.c_str());
+            return 0;
+        });
+    });
+
     auto files = std::make_shared<std::vector<std::string>>();
     auto* check = scenarios->add_subcommand("check", "validate scenario files (exit 1 on the first bad one)");
     check->add_option("files", *files, "scenario files")->required();

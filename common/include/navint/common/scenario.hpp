@@ -104,6 +104,9 @@ struct Scenario {
     std::vector<LandMass> land;
     std::vector<AgentSpec> agents;
     std::vector<AgentPlan> plans;
+    /// Ground truth that the file states: for generated scenarios the labels the behaviours produced,
+    /// for the complex scenarios the key intentions of the story, with the interval they must cover.
+    std::vector<TruthLabel> truth;
 
     double time_step_s() const { return 1.0 / physics_hz; }
     const AgentSpec* find_agent(std::uint32_t id) const;

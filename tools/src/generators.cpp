@@ -1,0 +1,186 @@
+#include "generators.hpp"
+
+#include "navint/common/error.hpp"
+#include "navint/simulator/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace navint::tools {
+
+namespace {
+
+/// SplitMix64: a tiny generator whose sequence is the same on every platform and standard library
+/// (std::uniform_real_distribution is not), so a seed names one scenario everywhere.
+class Random {
+public:
+    explicit Random(std::uint64_t seed) : state_(seed) {}
+    std::uint64_t next() {
+        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return z ^ (z >> 31);
+    }
+    double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
+    double sign() { return (next() & 1U) != 0 ? 1.0 : -1.0; }
+    /// Rounded to a centimetre / a hundredth, so files stay readable.
+    double nice(double lo, double hi) { return std::round(uniform(lo, hi) * 100.0) / 100.0; }
+
+private:
+    std::uint64_t state_;
+};
+
+AgentSpec make_ship(std::uint32_t id, const std::string& name, AgentClass cls, Random& rng) {
+    AgentSpec a;
+    a.id = id;
+    a.name = name;
+    a.agent_class = cls;
+    a.length_m = rng.nice(30.0, 120.0);
+    a.beam_m = std::round(a.length_m / 6.0 * 100.0) / 100.0;
+    a.max_speed_mps = rng.nice(11.0, 14.0);
+    a.max_accel_mps2 = rng.nice(0.15, 0.4);
+    a.max_turn_rate_deg_s = rng.nice(3.0, 6.0);
+    return a;
+}
+
+/// Position in the target's frame: `along` metres ahead of the target, `across` to its starboard.
+Vec2 relative(double target_heading_rad, double along, double across) {
+    const Vec2 ahead = heading_vector(target_heading_rad);
+    const Vec2 starboard{std::cos(target_heading_rad), -std::sin(target_heading_rad)};
+    return ahead * along + starboard * across;
+}
+
+double round2(double v) { return std::round(v * 100.0) / 100.0; }
+
+}  // namespace
+
+std::vector<Intention> generated_intentions() {
+    return {Intention::approach, Intention::pass, Intention::overtake, Intention::follow, Intention::intercept};
+}
+
+std::string generated_file_name(Intention intention, std::uint64_t seed) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_%06llu.json", std::string(to_string(intention)).c_str(),
+                  static_cast<unsigned long long>(seed));
+    return name;
+}
+
+Scenario generate_scenario(Intention intention, std::uint64_t seed) {
+    if (!is_low_level(intention)) {
+        throw ConfigError("no generator for '" + std::string(to_string(intention)) +
+                          "' (generators exist for approach, pass, overtake, follow, intercept)");
+    }
+    // One stream per (intention, seed): the same seed gives unrelated scenarios for two intentions.
+    Random rng(seed * 0x100000001b3ULL + static_cast<std::uint64_t>(intention) + 1);
+    Scenario s;
+    s.name = std::string(to_string(intention)) + "-" + std::to_string(seed);
+    s.description =
+        "Generated: ship 2 " + std::string(to_string(intention)) + "s ship 1 (seed " + std::to_string(seed) + ")";
+    s.seed = seed;
+    s.bounds_min = {-20000.0, -20000.0};
+    s.bounds_max = {20000.0, 20000.0};
+
+    AgentSpec target = make_ship(1, "target", AgentClass::merchant, rng);
+    const double target_heading_deg = rng.nice(0.0, 360.0);
+    const double th = deg_to_rad(target_heading_deg);
+    target.start_position = {0.0, 0.0};
+    target.start_heading_deg = target_heading_deg;
+    target.start_speed_mps = rng.nice(3.0, 6.0);
+
+    const AgentClass actor_class = std::array{AgentClass::merchant, AgentClass::fishing, AgentClass::small_boat,
+                                              AgentClass::passenger}[rng.next() % 4];
+    AgentSpec actor = make_ship(2, "actor", actor_class, rng);
+    BehaviourSpec b;
+    b.kind = intention;
+    b.target = 1;
+    Vec2 at;
+    double heading_deg = 0.0;
+    double speed = 0.0;
+    switch (intention) {
+        case Intention::approach: {
+            const double range = rng.uniform(1500.0, 3500.0);
+            const double bearing = rng.uniform(0.0, kTwoPi);
+            at = Vec2{std::sin(bearing), std::cos(bearing)} * range;
+            heading_deg = rad_to_deg(wrap_two_pi(bearing + std::numbers::pi + deg_to_rad(rng.uniform(-60.0, 60.0))));
+            speed = rng.nice(4.0, 8.0);
+            // Fast enough to close from astern too.
+            b.speed_mps = rng.nice(std::max(speed, target.start_speed_mps + 4.5), actor.max_speed_mps);
+            b.distance_m = rng.nice(100.0, 250.0);
+            break;
+        }
+        case Intention::pass: {
+            b.offset_m = rng.sign() * rng.nice(100.0, 400.0);
+            at = relative(th, rng.uniform(3000.0, 5000.0), b.offset_m + rng.uniform(-300.0, 300.0));
+            heading_deg = wrap_two_pi(th + std::numbers::pi + deg_to_rad(rng.uniform(-20.0, 20.0)));
+            heading_deg = rad_to_deg(heading_deg);
+            speed = rng.nice(4.0, 9.0);
+            b.speed_mps = speed;
+            break;
+        }
+        case Intention::overtake: {
+            b.offset_m = rng.sign() * rng.nice(100.0, 300.0);
+            at = relative(th, -rng.uniform(1000.0, 2000.0), b.offset_m + rng.uniform(-200.0, 200.0));
+            heading_deg = rad_to_deg(wrap_two_pi(th + deg_to_rad(rng.uniform(-15.0, 15.0))));
+            b.speed_mps = round2(std::min(actor.max_speed_mps, target.start_speed_mps + rng.uniform(3.0, 5.0)));
+            speed = *b.speed_mps;
+            break;
+        }
+        case Intention::follow: {
+            b.distance_m = rng.nice(200.0, 500.0);
+            at = relative(th, -rng.uniform(600.0, 1500.0), rng.uniform(-400.0, 400.0));
+            heading_deg = rad_to_deg(wrap_two_pi(th + deg_to_rad(rng.uniform(-20.0, 20.0))));
+            speed = round2(target.start_speed_mps + rng.uniform(-1.0, 2.0));
+            break;
+        }
+        case Intention::intercept: {
+            const double range = rng.uniform(2500.0, 4500.0);
+            // From ahead or abeam: an intercept from astern would be indistinguishable from a chase.
+            const double rel_bearing = rng.sign() * deg_to_rad(rng.uniform(30.0, 150.0));
+            at = heading_vector(th + rel_bearing) * range;
+            heading_deg = rad_to_deg(wrap_two_pi(bearing_rad(at, {0, 0}) + deg_to_rad(rng.uniform(-45.0, 45.0))));
+            speed = rng.nice(5.0, 9.0);
+            b.speed_mps = rng.nice(std::max(speed, target.start_speed_mps + 3.0), actor.max_speed_mps);
+            break;
+        }
+        default:
+            break;
+    }
+    actor.start_position = {round2(at.x_m), round2(at.y_m)};
+    actor.start_heading_deg = round2(heading_deg);
+    actor.start_speed_mps = std::clamp(speed, 0.0, actor.max_speed_mps);
+    s.agents = {target, actor};
+    Order order;
+    order.behaviour = b;
+    s.plans.push_back({2, {order}});
+
+    // Run it once to find when the behaviour completes (follow never does: it runs 10 minutes).
+    constexpr double kLongest_s = 1200.0;
+    s.duration_s = kLongest_s;
+    sim::Runner runner(s);
+    const auto frames = static_cast<std::uint64_t>(kLongest_s * s.physics_hz);
+    std::optional<double> ended;
+    for (std::uint64_t i = 0; i < frames; ++i) {
+        runner.step();
+        const auto& labels = runner.director().labels();
+        if (!labels.empty() && labels[0].end_s) {
+            ended = labels[0].end_s;
+            break;
+        }
+        if (intention == Intention::follow && runner.world().sim_time_s() >= 600.0) break;
+    }
+    // Approach and intercept end when they arrive; pass and overtake show half a minute of drawing
+    // clear, which is what tells them apart from the others.
+    const double tail_s = intention == Intention::pass || intention == Intention::overtake ? 30.0 : 5.0;
+    s.duration_s = ended ? std::ceil(*ended) + tail_s : std::min(kLongest_s, std::ceil(runner.world().sim_time_s()));
+    TruthLabel truth;
+    truth.actor = 2;
+    truth.target = 1;
+    truth.intention = intention;
+    truth.start_s = 0.0;
+    truth.end_s = ended ? *ended : s.duration_s;
+    s.truth = {truth};
+    return s;
+}
+
+}  // namespace navint::tools
