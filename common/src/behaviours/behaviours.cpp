@@ -145,8 +145,12 @@ public:
         if (target == nullptr) return std::nullopt;
         if (!complete() && distance(self.position, target->position) <= contact_m_) mark_complete();
         if (complete()) {
-            // Stay on the target: the blockade holds.
-            return track_point(self, actor_, target->position, target->velocity(), actor_.max_speed_mps);
+            // Stay with the target at contact range on our side of it: the blockade holds.
+            const Vec2 from_target = self.position - target->position;
+            const double range = norm(from_target);
+            const Vec2 u = range > 1e-6 ? from_target * (1.0 / range) : heading_vector(target->heading_rad);
+            return track_point(self, actor_, target->position + u * contact_m_, target->velocity(),
+                               actor_.max_speed_mps);
         }
         Steer s;
         const auto meet = intercept_point(self.position, speed_, target->position, target->velocity());
@@ -165,7 +169,11 @@ private:
 class Hide final : public Behaviour {
 public:
     Hide(const BehaviourSpec& spec, const AgentSpec& actor, const AgentSpec& shield)
-        : spec_(spec), actor_(actor), standoff_m_(shield.beam_m / 2.0 + actor.beam_m / 2.0 + 25.0) {}
+        : spec_(spec),
+          actor_(actor),
+          half_length_m_(shield.length_m / 2.0),
+          half_beam_m_(shield.beam_m / 2.0),
+          margin_m_(actor.length_m / 2.0 + 25.0) {}
     std::optional<Steer> update(const ShipState& self, const Situation& situation) override {
         const ShipState* watcher = situation.find(spec_.target);
         const ShipState* shield = situation.find(spec_.shield);
@@ -173,14 +181,22 @@ public:
         const Vec2 away = shield->position - watcher->position;
         const double d = norm(away);
         const Vec2 u = d > 1e-6 ? away * (1.0 / d) : starboard(shield->heading_rad);
-        const Vec2 spot = shield->position + u * standoff_m_;
+        // Just outside the shield's hull on the far side from the watcher: where the ray from the
+        // hull's centre along u leaves its length × beam rectangle, plus a margin.
+        const double along = std::abs(dot(u, heading_vector(shield->heading_rad)));
+        const double across = std::abs(dot(u, starboard(shield->heading_rad)));
+        const double to_edge =
+            std::min(along > 1e-9 ? half_length_m_ / along : 1e12, across > 1e-9 ? half_beam_m_ / across : 1e12);
+        const Vec2 spot = shield->position + u * (to_edge + margin_m_);
         return track_point(self, actor_, spot, shield->velocity(), cruise(spec_, actor_, 1.0));
     }
 
 private:
     BehaviourSpec spec_;
     AgentSpec actor_;
-    double standoff_m_;
+    double half_length_m_;
+    double half_beam_m_;
+    double margin_m_;
 };
 
 /// Loiter and transit: a route given once.
