@@ -71,6 +71,7 @@ TEST_F(SimulatorDds, ReaderReceivesEveryFrameInOrderInFastMode) {
     sim::SimulatorOptions o;
     o.mode = sim::PacingMode::fast;
     o.max_frames = 300;
+    o.wait_for_state_readers = 1;  // matched from the writer's side as well
     sim::SimulatorService simulator(sim_participant, harbour(), o);
     // Match first: a VOLATILE reader only sees what is written after it matched.
     ASSERT_TRUE(reader.wait_for_matched(1, 20s)) << "the reader never matched the writer";
@@ -122,6 +123,7 @@ TEST_F(SimulatorDds, SleepingReaderNeverSlowsTheSimulator) {
     sim::SimulatorOptions o;
     o.mode = sim::PacingMode::fast;
     o.max_frames = 3000;
+    o.wait_for_state_readers = 1;
     sim::SimulatorService simulator(sim_participant, harbour(), o);
     ASSERT_TRUE(reader.wait_for_matched(1, 20s)) << "the reader never matched the writer";
 
@@ -281,6 +283,9 @@ TEST_F(SimulatorDds, ControllerOverDdsSteersExactlyAsTheInProcessRun) {
     o.wait_for_state_readers = 1;
     o.wait_for_command_writers = 1;
     sim::SimulatorService simulator(sim_participant, behaviour_scenario(), o);
+    // Both directions matched, from the writers' side too: a reader can learn of a writer before the
+    // writer learns of it, and a command written then would be lost.
+    ASSERT_TRUE(controller.wait_for_simulator(20s));
     simulator.start();
     ASSERT_TRUE(eventually([&] { return simulator.finished(); }, 60s));
     // In one process Fast DDS delivers intraprocess and synchronously, so commands computed from

@@ -178,6 +178,9 @@ int run_system(const RunOptions& o) {
     sim_options.wait_for_state_readers = 2;
     sim_options.wait_for_command_writers = 1;
     sim::SimulatorService simulator(participant, std::move(scenario), sim_options);
+    if (!controller.wait_for_simulator(std::chrono::seconds(10))) {
+        spdlog::warn("navint run: the controller did not match the simulator within 10 s; behaviours may start late");
+    }
     simulator.start();
     spdlog::info(
         "navint run: services up on DDS domain {} (watch from another terminal with the same NAVINT_DOMAIN); "

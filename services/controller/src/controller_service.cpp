@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 
@@ -109,6 +110,15 @@ void ControllerService::start() {
 void ControllerService::stop() {
     impl_->running = false;
     impl_->state_reader.reset();  // no callback runs after this
+}
+
+bool ControllerService::wait_for_simulator(std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    if (!impl_->command_writer.wait_for_matched(1, timeout)) return false;
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    return impl_->state_reader &&
+           impl_->state_reader->wait_for_matched(1, std::max(left, std::chrono::milliseconds(0)));
 }
 
 ControllerStats ControllerService::stats() const {

@@ -5,6 +5,7 @@
 
 #include "navint/common/scenario.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 
@@ -31,6 +32,9 @@ public:
     /// Publishes the (empty) ground truth and starts reacting to world state.
     void start();
     void stop();
+    /// Waits until the simulator's world state reaches this controller and its commands reach the
+    /// simulator (both directions matched); false on timeout. Call after start().
+    bool wait_for_simulator(std::chrono::milliseconds timeout) const;
     ControllerStats stats() const;
 
 private:
