@@ -1,5 +1,5 @@
 # The controller service component and its executable.
-add_library(navint_controller STATIC src/controller_service.cpp)
+add_library(navint_controller STATIC src/controller_service.cpp src/policy.cpp)
 add_library(navint::controller ALIAS navint_controller)
 target_include_directories(navint_controller PUBLIC include)
 target_link_libraries(navint_controller PUBLIC navint::common PRIVATE navint::behaviours navint::dds)

@@ -310,3 +310,79 @@ TEST_F(SimulatorDds, ControllerOverDdsSteersExactlyAsTheInProcessRun) {
 }
 
 }  // namespace navint
+
+namespace navint {
+
+TEST_F(SimulatorDds, NavalVesselTurnsAwayWhenTheRecognizerReportsAnIntercept) {
+    Scenario s;
+    s.name = "react";
+    s.bounds_min = {-20000, -20000};
+    s.bounds_max = {20000, 20000};
+    AgentSpec navy;
+    navy.id = 1;
+    navy.name = "NV Test";
+    navy.agent_class = AgentClass::navy;
+    navy.length_m = 100;
+    navy.beam_m = 15;
+    navy.max_speed_mps = 12;
+    navy.max_accel_mps2 = 0.5;
+    navy.max_turn_rate_deg_s = 6;
+    navy.start_heading_deg = 0;
+    navy.start_speed_mps = 5;
+    AgentSpec boat = navy;
+    boat.id = 2;
+    boat.name = "intruder";
+    boat.agent_class = AgentClass::small_boat;
+    boat.length_m = 10;
+    boat.start_position = {2000, 0};  // due east of the naval vessel
+    boat.start_heading_deg = 270;
+    s.agents = {navy, boat};
+
+    controller::ControllerOptions options;
+    options.policy = controller::load_policy(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "policies" / "evade.json");
+    dds::Participant sim_participant(participant_options("simulator"));
+    dds::Participant control_participant(participant_options("controller"));
+    dds::Participant recognizer(participant_options("recognizer"));
+    controller::ControllerService controller(control_participant, s, options);
+    controller.start();
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::realtime;
+    o.time_scale = 10.0;
+    sim::SimulatorService simulator(sim_participant, s, o);
+    ASSERT_TRUE(controller.wait_for_simulator(20s));
+    auto intents = recognizer.writer(dds::topics::intent_low);
+    ASSERT_TRUE(intents.wait_for_matched(1, 20s));
+    auto states = recognizer.reader(dds::topics::world_state);
+    simulator.start();
+
+    msg::LowLevelIntents report;
+    report.shard(0);
+    report.shard_count(1);
+    msg::PairIntent intercept;
+    intercept.actor(2);
+    intercept.target(1);
+    intercept.intention(msg::INTENT_INTERCEPT);
+    intercept.confidence(0.9F);
+    msg::PairIntent unknown = intercept;
+    unknown.actor(77);  // no such agent: dropped and counted
+    msg::PairIntent unsure = intercept;
+    unsure.confidence(0.3F);  // below the rule's 0.6: ignored
+    report.pairs() = {intercept, unknown, unsure};
+    ASSERT_TRUE(intents.write(report));
+
+    // Away from the intruder (due east) is due west, at the vessel's max speed.
+    msg::WorldState w;
+    ASSERT_TRUE(eventually(
+        [&] {
+            if (!states.take_latest(w)) return false;
+            const auto& a = w.agents()[0];
+            return std::abs(rad_to_deg(wrap_pi(a.heading_rad() - deg_to_rad(270.0)))) < 5.0 && a.speed_mps() > 11.0;
+        },
+        30s))
+        << "the naval vessel did not turn away and speed up";
+    EXPECT_EQ(controller.stats().reactions, 1U);
+    EXPECT_EQ(controller.stats().bad_reports, 1U);
+    simulator.stop();
+}
+
+}  // namespace navint

@@ -1,6 +1,7 @@
 #include "navint/common/error.hpp"
 #include "navint/common/json_reader.hpp"
 #include "navint/common/scenario.hpp"
+#include "navint/controller/policy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -192,4 +193,63 @@ TEST(ScenarioErrors, UnreadableFile) {
     } catch (const FileError& e) {
         EXPECT_EQ(e.problem(), "cannot open file");
     }
+}
+
+
+TEST(Policy, LoadsTheShippedExample) {
+    const auto p = controller::load_policy(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "policies" / "evade.json");
+    ASSERT_EQ(p.rules.size(), 2U);
+    EXPECT_EQ(p.rules[0].when_intention, Intention::intercept);
+    EXPECT_EQ(p.rules[0].vessel_class, AgentClass::navy);
+    EXPECT_EQ(p.rules[1].when_threat_above, 0.7);
+}
+
+TEST(Policy, BadFilesNameTheField) {
+    auto expect_policy_error = [](const std::string& text, const std::string& field, const std::string& needle) {
+        const auto path = write_temp(text);
+        try {
+            controller::load_policy(path);
+            ADD_FAILURE() << "accepted " << text;
+        } catch (const FileError& e) {
+            EXPECT_EQ(e.field(), field) << e.what();
+            EXPECT_NE(e.problem().find(needle), std::string::npos) << e.what();
+        }
+        std::filesystem::remove(path);
+    };
+    expect_policy_error(R"({"navint_policy": 1, "rules": [{"when_intention": "hide"}]})", "/rules/0/when_intention",
+                        "unknown intention 'hide'");
+    expect_policy_error(R"({"navint_policy": 1, "rules": [{"when_threat_above": 1.5}]})", "/rules/0/when_threat_above",
+                        "within [0, 1]");
+    expect_policy_error(R"({"navint_policy": 1, "rules": [{"turn_away": true}]})", "/rules/0",
+                        "needs when_intention or when_threat_above");
+    expect_policy_error(R"({"navint_policy": 1, "rules": [{"when_intention": "pass", "colour": 1}]})",
+                        "/rules/0/colour", "unknown field");
+}
+
+TEST(ScenarioErrors, BadBehaviours) {
+    expect_error(
+        [](json& d) {
+            d["plans"][0]["orders"][1] =
+                json::parse(R"({"at_s": 60, "behaviour": {"type": "intercept", "target": 9}})");
+        },
+        "/plans/0/orders/1/behaviour/target", "no agent with id 9");
+    expect_error(
+        [](json& d) {
+            d["plans"][0]["orders"][1] = json::parse(R"({"at_s": 60, "behaviour": {"type": "dance", "target": 1}})");
+        },
+        "/plans/0/orders/1/behaviour/type", "unknown behaviour 'dance'");
+    expect_error(
+        [](json& d) {
+            d["plans"][0]["orders"][1] = json::parse(R"({"at_s": 60, "behaviour": {"type": "follow", "target": 2}})");
+        },
+        "/plans/0/orders/1/behaviour/target", "cannot follow itself");
+    expect_error(
+        [](json& d) {
+            d["plans"][0]["orders"][1] =
+                json::parse(R"({"at_s": 60, "speed_mps": 2, "behaviour": {"type": "follow", "target": 1}})");
+        },
+        "/plans/0/orders/1/behaviour", "not both");
+    expect_error(
+        [](json& d) { d["truth"] = json::parse(R"([{"actor": 2, "intention": "pass", "start_s": 5, "end_s": 1}])"); },
+        "/truth/0/end_s", "before start_s");
 }

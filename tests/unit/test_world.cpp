@@ -107,7 +107,8 @@ TEST(Navigation, ArrivesAtEachWaypointThenStops) {
 
 TEST(Navigation, LoopingRouteKeepsGoing) {
     Scenario s = open_sea({ship(1, AgentClass::merchant, {0, 0}, 0.0, 5.0)});
-    s.plans.push_back({1, {Order{0.0, {{0, 800}, {800, 800}, {800, 0}, {0, 0}}, true, 5.0, std::nullopt, std::nullopt}}});
+    s.plans.push_back(
+        {1, {Order{0.0, {{0, 800}, {800, 800}, {800, 0}, {0, 0}}, true, 5.0, std::nullopt, std::nullopt}}});
     World w(std::move(s));
     for (int i = 0; i < 30 * 1200; ++i) w.step();
     EXPECT_GT(w.states()[0].speed_mps, 4.9);

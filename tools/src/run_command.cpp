@@ -29,6 +29,7 @@ struct RunOptions {
     std::optional<double> duration_s;
     std::string save;
     std::string profiles;
+    std::string policy;
     std::string log_level;
     bool quiet_alerts = false;
 };
@@ -173,7 +174,9 @@ int run_system(const RunOptions& o) {
     Monitor monitor(participant);
     // The controller first, and the simulator waits for it and the monitor, so behaviours steer from
     // frame 0 and the monitor sees every frame.
-    controller::ControllerService controller(participant, scenario);
+    controller::ControllerOptions controller_options;
+    if (!o.policy.empty()) controller_options.policy = controller::load_policy(o.policy);
+    controller::ControllerService controller(participant, scenario, controller_options);
     controller.start();
     sim_options.wait_for_state_readers = 2;
     sim_options.wait_for_command_writers = 1;
@@ -243,6 +246,7 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
     cmd.add_option("--save", o.save, "when stopping, save the world as a scenario file here");
     cmd.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
+    cmd.add_option("--policy", o.policy, "controller reaction policy file, e.g. scenarios/policies/evade.json");
     cmd.add_flag("--quiet-alerts", o.quiet_alerts, "count alerts without printing each one");
     cmd.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off");
 }

@@ -315,6 +315,10 @@ Director::Director(Scenario scenario) : scenario_(std::move(scenario)), dt_s_(sc
     }
 }
 
+void Director::resend(std::uint32_t agent) {
+    if (const auto it = agents_.find(agent); it != agents_.end()) it->second.last_sent.reset();
+}
+
 void Director::close_label(Running& r, double at_s) {
     if (!r.label) return;
     labels_[*r.label].end_s = at_s;

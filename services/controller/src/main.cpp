@@ -13,8 +13,10 @@ int main(int argc, char** argv) {
     CLI::App cli{"navint-controller: runs a scenario's behaviours and publishes ship commands over DDS"};
     std::string scenario_path;
     std::string profiles;
+    std::string policy;
     std::string log_level;
     cli.add_option("scenario", scenario_path, "scenario file (JSON), the same one the simulator runs")->required();
+    cli.add_option("--policy", policy, "reaction policy file (JSON), e.g. scenarios/policies/evade.json");
     cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
     cli.add_option("--log-level", log_level,
@@ -29,7 +31,9 @@ int main(int argc, char** argv) {
         participant_options.name = "navint-controller";
         participant_options.profiles_file = profiles;
         navint::dds::Participant participant(participant_options);
-        navint::controller::ControllerService controller(participant, std::move(scenario));
+        navint::controller::ControllerOptions options;
+        if (!policy.empty()) options.policy = navint::controller::load_policy(policy);
+        navint::controller::ControllerService controller(participant, std::move(scenario), options);
         controller.start();
         spdlog::info("navint-controller: on DDS domain {}; Ctrl-C stops", participant.domain_id());
         while (!navint::app::wait_for_shutdown(std::chrono::seconds(1))) {

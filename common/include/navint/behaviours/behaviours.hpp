@@ -93,6 +93,10 @@ public:
     /// last call (so sending them over DDS or applying them in-process is the same).
     const std::vector<AgentCommand>& update(double sim_time_s, std::span<const ShipState> ships);
 
+    /// Forgets what was last sent to `agent`, so the next update sends its behaviour's command again
+    /// (after something else, e.g. a reaction, steered it for a while).
+    void resend(std::uint32_t agent);
+
     /// Every label so far, in the order they started; open ones have no end yet.
     const std::vector<TruthLabel>& labels() const { return labels_; }
     /// Whether the last update opened or closed a label.

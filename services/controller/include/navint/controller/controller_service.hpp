@@ -4,6 +4,7 @@
 // the ground truth on navint/truth/labels.
 
 #include "navint/common/scenario.hpp"
+#include "navint/controller/policy.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -20,11 +21,17 @@ struct ControllerStats {
     std::uint64_t commands_sent = 0;
     std::uint64_t labels = 0;
     std::uint64_t stale_frames = 0;  // frames older than one already handled (dropped)
+    std::uint64_t reactions = 0;     // reactions started by the policy
+    std::uint64_t bad_reports = 0;   // recognizer samples naming unknown agents (dropped)
+};
+
+struct ControllerOptions {
+    Policy policy;  // no rules: the controller only runs the scenario's behaviours
 };
 
 class ControllerService {
 public:
-    ControllerService(dds::Participant& participant, Scenario scenario);
+    ControllerService(dds::Participant& participant, Scenario scenario, ControllerOptions options = {});
     ControllerService(const ControllerService&) = delete;
     ControllerService& operator=(const ControllerService&) = delete;
     ~ControllerService();
