@@ -17,6 +17,17 @@ add_test(NAME cli.bad_domain COMMAND ${_expect} 2 "NAVINT_DOMAIN='x' is not a DD
          -- env NAVINT_DOMAIN=x $<TARGET_FILE:navint> run --mode fast --duration 1 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
 add_test(NAME cli.simulator_help COMMAND ${_expect} 0 "--mode" -- $<TARGET_FILE:navint-simulator> --help)
 add_test(NAME cli.navint_help_lists_subcommands COMMAND ${_expect} 0 "run.*demo|demo.*run" -- $<TARGET_FILE:navint> --help)
+add_test(NAME cli.scenarios_generate COMMAND ${_expect} 0 "wrote 3 scenarios to"
+         -- $<TARGET_FILE:navint> scenarios generate --intention intercept --count 3 --seed 5
+            --out ${CMAKE_CURRENT_BINARY_DIR}/generated_cli)
+add_test(NAME cli.scenarios_generate_bad_intention COMMAND ${_expect} 2 "--intention: 'hide' is not one of"
+         -- $<TARGET_FILE:navint> scenarios generate --intention hide --out ${CMAKE_CURRENT_BINARY_DIR}/generated_bad)
+add_test(NAME cli.run_with_bad_policy COMMAND ${_expect} 1 "colour.json: /rules/0/colour: unknown field"
+         -- $<TARGET_FILE:navint> run --mode fast --duration 1 --policy ${_bad}/colour.json ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
+add_test(NAME cli.run_hide_story COMMAND ${_expect} 0 "TRUTH .*Go-Fast Boat.* begins hide toward .NV Sentinel"
+         "ALERT .*restricted zone.*Go-Fast Boat" -- env NAVINT_DOMAIN=198 $<TARGET_FILE:navint> run --mode fast
+         ${PROJECT_SOURCE_DIR}/scenarios/hide.json)
+set_tests_properties(cli.run_hide_story PROPERTIES TIMEOUT 120 LABELS system)
 # The whole system in fast mode, end to end through the launcher: ships move and alerts fire.
 add_test(NAME cli.run_harbour_fast COMMAND ${_expect} 0 "9000 frames, 300.0 s simulated in" "restricted zone \\(100 m\\) +1" "ALERT .*Skiff Alpha.*within [0-9]+ m of naval vessel .NV Guardian"
          -- env NAVINT_DOMAIN=199 $<TARGET_FILE:navint> run --mode fast --duration 300 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)

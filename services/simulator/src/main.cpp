@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     std::string save_path;
     std::string profiles;
     std::string log_level;
+    bool wait_for_controller = false;
     cli.add_option("scenario", scenario_path, "scenario file (JSON)")->required();
     cli.add_option("--mode", mode, "realtime (wall-clock paced) or fast (as fast as possible)")
         ->check(CLI::IsMember({"realtime", "fast"}))
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
     cli.add_option("--duration", duration_s, "stop after this many simulated seconds (default: the scenario's)")
         ->check(CLI::NonNegativeNumber);
     cli.add_option("--frames", frames, "stop after this many frames");
+    cli.add_flag(
+        "--wait-for-controller", wait_for_controller,
+        "before the first step, wait (up to 60 s) for a navint-controller to match, so behaviours steer from frame 0");
     cli.add_option("--save", save_path, "when stopping, save the world as a scenario file here");
     cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
@@ -46,6 +50,11 @@ int main(int argc, char** argv) {
         options.duration_s = duration_s;
         options.max_frames = frames;
         if (!save_path.empty()) options.save_path = save_path;
+        if (wait_for_controller) {
+            options.wait_for_state_readers = 1;
+            options.wait_for_command_writers = 1;
+            options.match_timeout_s = 60.0;
+        }
 
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-simulator";
