@@ -4,6 +4,7 @@
 #   ./navint.sh test      runs every test (format check, unit, integration)
 #   ./navint.sh build     only builds
 #   ./navint.sh sanitize  builds with AddressSanitizer + UBSan in build-asan/ and runs the tests there
+#   ./navint.sh format    reformats every C++ file with clang-format (the test command checks it)
 # Idempotent and fast when nothing changed: packages are checked with dpkg, the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -39,16 +40,20 @@ build() {
   cmake --build "$dir" --parallel "$(nproc)"
 }
 
-check_format() {
-  say "checking formatting (clang-format)"
+cxx_files() {
   local files
   if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
     files=$(git ls-files '*.cpp' '*.hpp' '*.h' '*.cu' '*.cuh')
   else
     files=$(find common kernels services tools tests -name '*.cpp' -o -name '*.hpp' -o -name '*.cu' -o -name '*.cuh')
   fi
-  # shellcheck disable=SC2086
-  clang-format --dry-run --Werror $files
+  echo "$files"
+}
+
+check_format() {
+  say "checking formatting (clang-format)"
+  # shellcheck disable=SC2046
+  clang-format --dry-run --Werror $(cxx_files)
 }
 
 run_tests() {
@@ -80,11 +85,15 @@ case "$command" in
     build build-asan -DNAVINT_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=Debug
     ASAN_OPTIONS=detect_leaks=1 run_tests build-asan
     ;;
+  format)
+    # shellcheck disable=SC2046
+    clang-format -i $(cxx_files)
+    ;;
   help|-h|--help)
-    sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
     ;;
   *)
-    echo "navint.sh: unknown command '$command' (expected demo, test, build, sanitize or help)" >&2
+    echo "navint.sh: unknown command '$command' (expected demo, test, build, sanitize, format or help)" >&2
     exit 2
     ;;
 esac

@@ -195,7 +195,6 @@ TEST(ScenarioErrors, UnreadableFile) {
     }
 }
 
-
 TEST(Policy, LoadsTheShippedExample) {
     const auto p = controller::load_policy(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "policies" / "evade.json");
     ASSERT_EQ(p.rules.size(), 2U);

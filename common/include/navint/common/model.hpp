@@ -1,0 +1,95 @@
+#pragma once
+// The model file format (JSON) of the low-level recognizer: which evidence variables make a symbol,
+// the symbol period, how the forward filter runs (sliding window or forgetting), the threshold below
+// which nothing is recognized, and one discrete HMM per intention (states, π, A, B).
+
+#include "navint/common/intention.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace navint {
+
+/// Evidence variables of one ordered pair (actor → target) between two symbol steps.
+enum class Feature : std::uint8_t {
+    distance_trend,      // 3: increasing, decreasing, constant (|Δd| ≤ threshold_m per step)
+    bearing_trend,       // 3: bearing actor→target increasing, decreasing, constant (threshold in degrees)
+    actor_faces_target,  // 2: the target within ±threshold degrees of the actor's heading
+    target_faces_actor,  // 2: the actor within ±threshold degrees of the target's heading
+    headings_alike,      // 2: headings within threshold degrees
+    relative_speed,      // 3: actor faster, slower, same (threshold in m/s)
+    target_aspect,       // 4: where the actor is seen from the target: ahead, starboard, astern, port
+};
+
+std::string_view to_string(Feature feature);
+std::optional<Feature> feature_from_string(std::string_view name);
+std::string feature_names();
+/// Number of values the feature takes.
+int alphabet_size(Feature feature);
+
+struct FeatureSpec {
+    Feature kind = Feature::distance_trend;
+    double threshold = 0.0;  // unit per kind (see Feature); 0: the default of default_threshold()
+
+    friend bool operator==(const FeatureSpec&, const FeatureSpec&) = default;
+};
+
+double default_threshold(Feature feature);
+/// The thesis's five evidence variables: 3·3·2·2·2 = 72 symbols.
+std::vector<FeatureSpec> thesis_features();
+
+/// How the forward algorithm scores the recent past.
+struct FilterConfig {
+    enum class Mode : std::uint8_t {
+        window,      // forward algorithm over the last `window_symbols` symbols, from π, every step
+        forgetting,  // online filter: α carried forward, log-likelihood decayed by `forgetting` per step
+    };
+    Mode mode = Mode::window;
+    int window_symbols = 30;
+    double forgetting = 0.95;
+
+    friend bool operator==(const FilterConfig&, const FilterConfig&) = default;
+};
+
+struct HmmModel {
+    Intention intention = Intention::approach;
+    int states = 0;
+    std::vector<double> pi;  // states
+    std::vector<double> a;   // states × states, row-major: a[i*states + j] = P(j | i)
+    std::vector<double> b;   // states × symbols, row-major: b[i*symbols + k] = P(k | i)
+
+    friend bool operator==(const HmmModel&, const HmmModel&) = default;
+};
+
+struct ModelSet {
+    std::vector<FeatureSpec> features;
+    double symbol_period_s = 2.0;
+    FilterConfig filter;
+    double threshold_per_symbol = -6.0;  // mean log-likelihood per symbol below which: no intention
+    int min_symbols = 3;                 // no intention before this many symbols of a pair
+    std::vector<HmmModel> models;        // at most one per low-level intention
+    std::string training_info;           // JSON text: how the models were trained (kept verbatim)
+
+    int symbols() const;
+
+    friend bool operator==(const ModelSet& x, const ModelSet& y) {
+        return x.features == y.features && x.symbol_period_s == y.symbol_period_s && x.filter == y.filter &&
+               x.threshold_per_symbol == y.threshold_per_symbol && x.min_symbols == y.min_symbols &&
+               x.models == y.models;
+    }
+};
+
+/// Reads and validates a model file; throws FileError naming the file, the field and the problem
+/// (rows not summing to 1, wrong sizes, negative or non-finite values, unknown feature...).
+ModelSet load_model_set(const std::filesystem::path& path);
+ModelSet model_set_from_json(const nlohmann::json& document, const std::string& source);
+nlohmann::json model_set_to_json(const ModelSet& models);
+void save_model_set(const ModelSet& models, const std::filesystem::path& path);
+
+}  // namespace navint
