@@ -1,0 +1,200 @@
+#include "navint/kernels/hmm.hpp"
+#include "navint/kernels/recognizer.hpp"
+#include "navint/kernels/symbolizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace navint;
+using namespace navint::kernels;
+
+namespace {
+
+HmmModel two_state() {
+    HmmModel m;
+    m.states = 2;
+    m.pi = {0.6, 0.4};
+    m.a = {0.7, 0.3, 0.4, 0.6};
+    m.b = {0.5, 0.4, 0.1, 0.1, 0.3, 0.6};  // 3 symbols
+    return m;
+}
+
+ModelSet random_set(int symbols_features_dummy, FilterConfig filter, std::uint64_t seed) {
+    (void)symbols_features_dummy;
+    ModelSet s;
+    s.features = thesis_features();  // 72 symbols
+    s.filter = filter;
+    s.min_symbols = 1;
+    s.threshold_per_symbol = -1e9;
+    const int states[] = {2, 3, 5, 4, 6};
+    for (int i = 0; i < 5; ++i) {
+        s.models.push_back(random_model(static_cast<Intention>(i), states[i], s.symbols(), seed + static_cast<std::uint64_t>(i)));
+    }
+    return s;
+}
+
+}  // namespace
+
+TEST(Forward, MatchesAHandComputedValue) {
+    // α1 = π∘B[:,0] = (0.30, 0.04); α2 = (α1 A)∘B[:,2] = (0.226·0.1, 0.114·0.6) = (0.0226, 0.0684)
+    const std::vector<int> seq{0, 2};
+    EXPECT_NEAR(forward_probability_unscaled(two_state(), 3, seq), 0.0226 + 0.0684, 1e-12);
+    EXPECT_NEAR(forward_log_likelihood(two_state(), 3, seq), std::log(0.091), 1e-12);
+}
+
+TEST(Forward, ScaledAgreesWithTheFloat64ReferenceOnRandomModels) {
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+        const HmmModel m = random_model(Intention::pass, 2 + static_cast<int>(seed % 5), 7, seed);
+        const auto seq = sample(m, 7, 40, seed + 100);
+        const double reference = std::log(forward_probability_unscaled(m, 7, seq));
+        EXPECT_NEAR(forward_log_likelihood(m, 7, seq), reference, 1e-9 * std::abs(reference)) << seed;
+    }
+}
+
+TEST(Forward, NeverUnderflowsOverTenThousandSteps) {
+    const HmmModel m = random_model(Intention::follow, 4, 72, 3);
+    const auto seq = sample(m, 72, 10000, 4);
+    EXPECT_EQ(forward_probability_unscaled(m, 72, seq), 0.0);  // the naive product underflows ...
+    const double ll = forward_log_likelihood(m, 72, seq);
+    EXPECT_TRUE(std::isfinite(ll));  // ... the scaled one does not
+    EXPECT_LT(ll, -10000.0);
+    EXPECT_GT(ll, -10000.0 * std::log(72.0) * 1.5);
+}
+
+TEST(BaumWelch, NeverDecreasesTheLikelihood) {
+    const HmmModel truth = random_model(Intention::approach, 3, 6, 11);
+    std::vector<Sequence> seqs;
+    for (std::uint64_t i = 0; i < 10; ++i) seqs.push_back(sample(truth, 6, 80, 50 + i));
+    BaumWelchOptions o;
+    o.restarts = 1;
+    o.max_iterations = 60;
+    o.tolerance = 0.0;
+    o.floor = 1e-12;  // a floor re-normalises and may cost a hair of likelihood: keep it negligible here
+    const auto result = baum_welch(seqs, Intention::approach, 3, 6, o);
+    ASSERT_GT(result.history.size(), 10U);
+    for (std::size_t i = 1; i < result.history.size(); ++i) {
+        EXPECT_GE(result.history[i], result.history[i - 1] - 1e-6 * std::abs(result.history[i - 1])) << "iteration " << i;
+    }
+}
+
+TEST(BaumWelch, RecoversAKnownTwoStateModel) {
+    HmmModel truth;
+    truth.states = 2;
+    truth.pi = {0.5, 0.5};
+    truth.a = {0.95, 0.05, 0.05, 0.95};
+    truth.b = {0.9, 0.1, 0.2, 0.8};
+    std::vector<Sequence> seqs;
+    for (std::uint64_t i = 0; i < 20; ++i) seqs.push_back(sample(truth, 2, 200, 900 + i));
+    BaumWelchOptions o;
+    o.restarts = 3;
+    const auto r = baum_welch(seqs, Intention::pass, 2, 2, o);
+    // States may come out in either order.
+    const bool swapped = r.model.b[0] < r.model.b[2];
+    const auto s = [&](int i) { return swapped ? 1 - i : i; };
+    EXPECT_NEAR(r.model.b[static_cast<std::size_t>(s(0)) * 2 + 0], 0.9, 0.05);
+    EXPECT_NEAR(r.model.b[static_cast<std::size_t>(s(1)) * 2 + 1], 0.8, 0.05);
+    EXPECT_NEAR(r.model.a[static_cast<std::size_t>(s(0)) * 2 + static_cast<std::size_t>(s(0))], 0.95, 0.03);
+    EXPECT_NEAR(r.model.a[static_cast<std::size_t>(s(1)) * 2 + static_cast<std::size_t>(s(1))], 0.95, 0.03);
+}
+
+TEST(BaumWelch, CrossValidationPrefersEnoughStates) {
+    // Three sticky states, each emitting mostly its own pair of symbols: one state cannot explain it.
+    HmmModel truth;
+    truth.states = 3;
+    truth.pi = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+    truth.a = {0.9, 0.05, 0.05, 0.05, 0.9, 0.05, 0.05, 0.05, 0.9};
+    truth.b.assign(3 * 8, 0.2 / 6.0);
+    for (std::size_t i = 0; i < 3; ++i) truth.b[i * 8 + 2 * i] = truth.b[i * 8 + 2 * i + 1] = 0.4;
+    std::vector<Sequence> seqs;
+    for (std::uint64_t i = 0; i < 12; ++i) seqs.push_back(sample(truth, 8, 100, 300 + i));
+    const int candidates[] = {1, 3};
+    BaumWelchOptions o;
+    o.restarts = 2;
+    const auto cv = cross_validate_states(seqs, Intention::intercept, 8, candidates, 3, o);
+    ASSERT_EQ(cv.mean_log_likelihood_per_symbol.size(), 2U);
+    EXPECT_EQ(cv.best_states, 3);
+}
+
+TEST(Symbolizer, EachEvidenceVariable) {
+    const Kinematics t0{{0, 0}, 0.0, 5.0};
+    const Kinematics t1{{0, 10}, 0.0, 5.0};
+    // An actor 1 km east heading west toward the target, closing.
+    const Kinematics a0{{1000, 0}, deg_to_rad(270.0), 8.0};
+    const Kinematics a1{{984, 0}, deg_to_rad(270.0), 8.0};
+    auto value = [&](Feature f, const Kinematics& x0, const Kinematics& x1) {
+        return feature_value({f, default_threshold(f)}, x0, t0, x1, t1);
+    };
+    EXPECT_EQ(value(Feature::distance_trend, a0, a1), 1);  // decreasing
+    EXPECT_EQ(value(Feature::distance_trend, a1, a0), 0);  // increasing (time reversed)
+    EXPECT_EQ(value(Feature::distance_trend, a0, a0), 2);  // only the target moved, 10 m across the line: ~0.05 m
+    EXPECT_EQ(value(Feature::actor_faces_target, a0, a1), 1);
+    EXPECT_EQ(value(Feature::target_faces_actor, a0, a1), 0);  // the target heads north, the actor is east
+    EXPECT_EQ(value(Feature::headings_alike, a0, a1), 0);
+    EXPECT_EQ(value(Feature::relative_speed, a0, a1), 0);      // faster
+    EXPECT_EQ(value(Feature::target_aspect, a0, a1), 1);       // starboard of the target
+    // Bearing from the actor to the target turns as the target moves north: from 270° toward 270.6°.
+    EXPECT_EQ(value(Feature::bearing_trend, a0, a1), 0);
+    const auto thesis = thesis_features();
+    const int symbol = symbolize(thesis, a0, t0, a1, t1);
+    EXPECT_EQ(symbol, (((1 * 3 + 0) * 2 + 1) * 2 + 0) * 2 + 0);
+    EXPECT_LT(symbol, 72);
+}
+
+TEST(Symbolizer, ConstantDistanceWithinTheThreshold) {
+    const Kinematics t0{{0, 0}, 0.0, 5.0};
+    const Kinematics t1{{0, 10}, 0.0, 5.0};
+    const Kinematics a0{{0, -300}, 0.0, 5.0};  // following 300 m astern at the same speed
+    const Kinematics a1{{0, -290}, 0.0, 5.0};
+    EXPECT_EQ(feature_value({Feature::distance_trend, 5.0}, a0, t0, a1, t1), 2);
+    EXPECT_EQ(feature_value({Feature::bearing_trend, 0.5}, a0, t0, a1, t1), 2);
+    EXPECT_EQ(feature_value({Feature::headings_alike, 45.0}, a0, t0, a1, t1), 1);
+    EXPECT_EQ(feature_value({Feature::target_aspect, 0.0}, a0, t0, a1, t1), 2);  // astern
+}
+
+TEST(Backends, BatchedAndSerialAgree) {
+    for (const auto mode : {FilterConfig::Mode::window, FilterConfig::Mode::forgetting}) {
+        FilterConfig filter;
+        filter.mode = mode;
+        filter.window_symbols = 12;
+        filter.forgetting = 0.9;
+        const ModelSet set = random_set(0, filter, 77);
+        auto serial = make_backend(BackendKind::serial, set);
+        auto cpu = make_backend(BackendKind::cpu, set);
+        constexpr std::size_t kPairs = 37;  // not a multiple of anything
+        serial->resize(kPairs);
+        cpu->resize(kPairs);
+        const auto stream = sample(set.models[2], set.symbols(), 40 * kPairs, 5);
+        for (int t = 0; t < 40; ++t) {
+            std::vector<int> symbols(kPairs);
+            for (std::size_t p = 0; p < kPairs; ++p) {
+                symbols[p] = (p + static_cast<std::size_t>(t)) % 7 == 0 ? -1 : stream[static_cast<std::size_t>(t) * kPairs + p];
+            }
+            if (t == 20) {
+                serial->reset_pair(3);
+                cpu->reset_pair(3);
+            }
+            serial->step(symbols);
+            cpu->step(symbols);
+            const auto a = serial->log_likelihoods();
+            const auto b = cpu->log_likelihoods();
+            ASSERT_EQ(a.size(), b.size());
+            for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-5 * std::max(1.0, std::abs(a[i]))) << i;
+            for (std::size_t p = 0; p < kPairs; ++p) ASSERT_EQ(serial->symbol_counts()[p], cpu->symbol_counts()[p]);
+        }
+    }
+}
+
+TEST(Selection, PicksTheMostLikelyOrNone) {
+    ModelSet set;
+    set.features = thesis_features();
+    set.min_symbols = 3;
+    set.threshold_per_symbol = -3.0;
+    set.filter.window_symbols = 10;
+    const std::vector<double> ll{-20.0, -12.0, -30.0};
+    EXPECT_EQ(select(set, ll, 2).model, -1);  // too few symbols
+    const auto r = select(set, ll, 10);
+    EXPECT_EQ(r.model, 1);
+    EXPECT_NEAR(r.confidence, 1.0 / (1.0 + std::exp(-8.0) + std::exp(-18.0)), 1e-6);
+    EXPECT_EQ(select(set, std::vector<double>{-40.0, -35.0}, 10).model, -1);  // -3.5 per symbol: below the threshold
+}
