@@ -2,6 +2,7 @@
 # cross-validation) behind one interface with a serial reference and a batched CPU implementation.
 # The CUDA twin arrives with issue 5 and is built only when NAVINT_CUDA_ENABLED.
 add_library(navint_kernels STATIC
+  src/frame_recognizer.cpp
   src/hmm.cpp
   src/recognizer.cpp
   src/symbolizer.cpp)

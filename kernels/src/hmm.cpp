@@ -54,7 +54,8 @@ int draw(const double* probabilities, std::size_t n, double u) {
 }
 
 void check_symbol(int symbol, int symbols) {
-    if (symbol < 0 || symbol >= symbols) throw std::out_of_range("HMM symbol " + std::to_string(symbol) + " out of range");
+    if (symbol < 0 || symbol >= symbols)
+        throw std::out_of_range("HMM symbol " + std::to_string(symbol) + " out of range");
 }
 
 }  // namespace
@@ -151,8 +152,8 @@ double train_from(HmmModel& m, std::span<const Sequence> sequences, int symbols,
     std::vector<double> pi_acc(n);
     std::vector<double> a_num(n * n);
     std::vector<double> b_num(n * k);
-    std::vector<double> state_acc(n);   // Σ γ over all t (for B)
-    std::vector<double> from_acc(n);    // Σ γ over t < T-1 (for A)
+    std::vector<double> state_acc(n);  // Σ γ over all t (for B)
+    std::vector<double> from_acc(n);   // Σ γ over t < T-1 (for A)
     double previous = -std::numeric_limits<double>::infinity();
     double total = previous;
     for (int iteration = 0; iteration < o.max_iterations; ++iteration) {
@@ -222,8 +223,10 @@ double train_from(HmmModel& m, std::span<const Sequence> sequences, int symbols,
         // Re-estimate, with a floor so symbols unseen in training stay possible.
         for (std::size_t i = 0; i < n; ++i) {
             m.pi[i] = pi_acc[i];
-            for (std::size_t j = 0; j < n; ++j) m.a[i * n + j] = from_acc[i] > 0.0 ? a_num[i * n + j] / from_acc[i] : 0.0;
-            for (std::size_t s = 0; s < k; ++s) m.b[i * k + s] = state_acc[i] > 0.0 ? b_num[i * k + s] / state_acc[i] : 0.0;
+            for (std::size_t j = 0; j < n; ++j)
+                m.a[i * n + j] = from_acc[i] > 0.0 ? a_num[i * n + j] / from_acc[i] : 0.0;
+            for (std::size_t s = 0; s < k; ++s)
+                m.b[i * k + s] = state_acc[i] > 0.0 ? b_num[i * k + s] / state_acc[i] : 0.0;
         }
         normalise(m.pi.data(), n);
         apply_floor(m.a, n, n, o.floor);

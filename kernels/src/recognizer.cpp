@@ -15,8 +15,8 @@ namespace {
 /// Symbols each pair has seen, as a ring buffer of the last W (window mode).
 struct History {
     int window = 1;
-    std::vector<int> ring;    // pairs × window
-    std::vector<int> count;   // symbols seen per pair
+    std::vector<int> ring;   // pairs × window
+    std::vector<int> count;  // symbols seen per pair
     void resize(std::size_t pairs, int w) {
         window = w;
         ring.assign(pairs * static_cast<std::size_t>(w), 0);
@@ -32,7 +32,8 @@ struct History {
         out.resize(static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i) {
             const int t = count[p] - n + i;
-            out[static_cast<std::size_t>(i)] = ring[p * static_cast<std::size_t>(window) + static_cast<std::size_t>(t % window)];
+            out[static_cast<std::size_t>(i)] =
+                ring[p * static_cast<std::size_t>(window) + static_cast<std::size_t>(t % window)];
         }
     }
 };
@@ -62,7 +63,8 @@ public:
             history_.push(p, symbols[p]);
             if (models_.filter.mode == FilterConfig::Mode::window) {
                 history_.window_of(p, window);
-                for (std::size_t m = 0; m < nm; ++m) ll_[p * nm + m] = forward_log_likelihood(models_.models[m], symbols_, window);
+                for (std::size_t m = 0; m < nm; ++m)
+                    ll_[p * nm + m] = forward_log_likelihood(models_.models[m], symbols_, window);
             } else {
                 for (std::size_t m = 0; m < nm; ++m) {
                     ll_[p * nm + m] = models_.filter.forgetting * ll_[p * nm + m] +
@@ -159,7 +161,8 @@ public:
                 const bool first = history_.count[p] == 1;
                 for (std::size_t mi = 0; mi < nm_; ++mi) {
                     double* alpha = alpha_.data() + (p * nm_ + mi) * n_;
-                    ll_[p * nm_ + mi] = models_.filter.forgetting * ll_[p * nm_ + mi] + advance(mi, alpha, symbol, first);
+                    ll_[p * nm_ + mi] =
+                        models_.filter.forgetting * ll_[p * nm_ + mi] + advance(mi, alpha, symbol, first);
                 }
             }
         }
@@ -171,7 +174,8 @@ private:
     /// α ← normalise((α A or π) ∘ B[:, symbol]); returns log of the normaliser.
     double advance(std::size_t mi, double* alpha, int symbol, bool first) {
         const double* a = a_.data() + mi * n_ * n_;
-        const double* b = bt_.data() + (mi * static_cast<std::size_t>(symbols_) + static_cast<std::size_t>(symbol)) * n_;
+        const double* b =
+            bt_.data() + (mi * static_cast<std::size_t>(symbols_) + static_cast<std::size_t>(symbol)) * n_;
         double c = 0.0;
         for (std::size_t j = 0; j < n_; ++j) {
             double s = 0.0;
@@ -206,8 +210,10 @@ private:
 
 std::unique_ptr<RecognizerBackend> make_backend(BackendKind kind, const ModelSet& models) {
     switch (kind) {
-        case BackendKind::serial: return std::make_unique<SerialBackend>(models);
-        case BackendKind::cpu: return std::make_unique<CpuBackend>(models);
+        case BackendKind::serial:
+            return std::make_unique<SerialBackend>(models);
+        case BackendKind::cpu:
+            return std::make_unique<CpuBackend>(models);
     }
     throw std::invalid_argument("unknown backend");
 }
@@ -219,8 +225,9 @@ PairResult select(const ModelSet& models, std::span<const double> ll, int symbol
     if (!std::isfinite(*best)) return r;
     double denominator = 0.0;
     for (double v : ll) denominator += std::exp(v - *best);
-    const int effective = models.filter.mode == FilterConfig::Mode::window ? std::min(symbol_count, models.filter.window_symbols)
-                                                                           : symbol_count;
+    const int effective = models.filter.mode == FilterConfig::Mode::window
+                              ? std::min(symbol_count, models.filter.window_symbols)
+                              : symbol_count;
     // Mean log-likelihood per symbol: over the window, or over the decayed weights Σ λ^i of the
     // forgetting filter ((1 - λⁿ) / (1 - λ), or n when λ = 1).
     const double lambda = models.filter.forgetting;

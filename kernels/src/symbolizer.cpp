@@ -26,14 +26,18 @@ int feature_value(const FeatureSpec& f, const Kinematics& a0, const Kinematics& 
         case Feature::distance_trend:
             return trend(distance(a1.position, t1.position) - distance(a0.position, t0.position), f.threshold);
         case Feature::bearing_trend: {
-            const double change = rad_to_deg(wrap_pi(bearing_rad(a1.position, t1.position) - bearing_rad(a0.position, t0.position)));
+            const double change =
+                rad_to_deg(wrap_pi(bearing_rad(a1.position, t1.position) - bearing_rad(a0.position, t0.position)));
             return trend(change, f.threshold);
         }
-        case Feature::actor_faces_target: return off_bow_deg(a1, t1.position) <= f.threshold ? 1 : 0;
-        case Feature::target_faces_actor: return off_bow_deg(t1, a1.position) <= f.threshold ? 1 : 0;
+        case Feature::actor_faces_target:
+            return off_bow_deg(a1, t1.position) <= f.threshold ? 1 : 0;
+        case Feature::target_faces_actor:
+            return off_bow_deg(t1, a1.position) <= f.threshold ? 1 : 0;
         case Feature::headings_alike:
             return std::abs(rad_to_deg(wrap_pi(a1.heading_rad - t1.heading_rad))) <= f.threshold ? 1 : 0;
-        case Feature::relative_speed: return trend(a1.speed_mps - t1.speed_mps, f.threshold);
+        case Feature::relative_speed:
+            return trend(a1.speed_mps - t1.speed_mps, f.threshold);
         case Feature::target_aspect: {
             // Relative bearing of the actor from the target's bow: 0 ahead, 1 starboard, 2 astern, 3 port.
             const double rel = rad_to_deg(wrap_two_pi(bearing_rad(t1.position, a1.position) - t1.heading_rad));

@@ -29,7 +29,8 @@ ModelSet random_set(int symbols_features_dummy, FilterConfig filter, std::uint64
     s.threshold_per_symbol = -1e9;
     const int states[] = {2, 3, 5, 4, 6};
     for (int i = 0; i < 5; ++i) {
-        s.models.push_back(random_model(static_cast<Intention>(i), states[i], s.symbols(), seed + static_cast<std::uint64_t>(i)));
+        s.models.push_back(
+            random_model(static_cast<Intention>(i), states[i], s.symbols(), seed + static_cast<std::uint64_t>(i)));
     }
     return s;
 }
@@ -74,7 +75,8 @@ TEST(BaumWelch, NeverDecreasesTheLikelihood) {
     const auto result = baum_welch(seqs, Intention::approach, 3, 6, o);
     ASSERT_GT(result.history.size(), 10U);
     for (std::size_t i = 1; i < result.history.size(); ++i) {
-        EXPECT_GE(result.history[i], result.history[i - 1] - 1e-6 * std::abs(result.history[i - 1])) << "iteration " << i;
+        EXPECT_GE(result.history[i], result.history[i - 1] - 1e-6 * std::abs(result.history[i - 1]))
+            << "iteration " << i;
     }
 }
 
@@ -131,8 +133,8 @@ TEST(Symbolizer, EachEvidenceVariable) {
     EXPECT_EQ(value(Feature::actor_faces_target, a0, a1), 1);
     EXPECT_EQ(value(Feature::target_faces_actor, a0, a1), 0);  // the target heads north, the actor is east
     EXPECT_EQ(value(Feature::headings_alike, a0, a1), 0);
-    EXPECT_EQ(value(Feature::relative_speed, a0, a1), 0);      // faster
-    EXPECT_EQ(value(Feature::target_aspect, a0, a1), 1);       // starboard of the target
+    EXPECT_EQ(value(Feature::relative_speed, a0, a1), 0);  // faster
+    EXPECT_EQ(value(Feature::target_aspect, a0, a1), 1);   // starboard of the target
     // Bearing from the actor to the target turns as the target moves north: from 270° toward 270.6°.
     EXPECT_EQ(value(Feature::bearing_trend, a0, a1), 0);
     const auto thesis = thesis_features();
@@ -168,7 +170,8 @@ TEST(Backends, BatchedAndSerialAgree) {
         for (int t = 0; t < 40; ++t) {
             std::vector<int> symbols(kPairs);
             for (std::size_t p = 0; p < kPairs; ++p) {
-                symbols[p] = (p + static_cast<std::size_t>(t)) % 7 == 0 ? -1 : stream[static_cast<std::size_t>(t) * kPairs + p];
+                symbols[p] =
+                    (p + static_cast<std::size_t>(t)) % 7 == 0 ? -1 : stream[static_cast<std::size_t>(t) * kPairs + p];
             }
             if (t == 20) {
                 serial->reset_pair(3);
@@ -179,7 +182,8 @@ TEST(Backends, BatchedAndSerialAgree) {
             const auto a = serial->log_likelihoods();
             const auto b = cpu->log_likelihoods();
             ASSERT_EQ(a.size(), b.size());
-            for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-5 * std::max(1.0, std::abs(a[i]))) << i;
+            for (std::size_t i = 0; i < a.size(); ++i)
+                ASSERT_NEAR(a[i], b[i], 1e-5 * std::max(1.0, std::abs(a[i]))) << i;
             for (std::size_t p = 0; p < kPairs; ++p) ASSERT_EQ(serial->symbol_counts()[p], cpu->symbol_counts()[p]);
         }
     }

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     navint::tools::add_run_commands(app);
     navint::tools::add_scenario_commands(app);
+    navint::tools::add_recognition_commands(app);
     navint::tools::add_bench_commands(app);
     CLI11_PARSE(app, argc, argv);
     return navint::tools::command_result();

@@ -7,9 +7,10 @@
 
 namespace navint::tools {
 
-void add_run_commands(CLI::App& app);       // run, demo
-void add_bench_commands(CLI::App& app);     // bench sim
-void add_scenario_commands(CLI::App& app);  // scenarios check
+void add_run_commands(CLI::App& app);          // run, demo
+void add_bench_commands(CLI::App& app);        // bench sim
+void add_scenario_commands(CLI::App& app);     // scenarios check
+void add_recognition_commands(CLI::App& app);  // train, eval lowlevel
 
 /// The exit code of the subcommand that ran (set by its callback).
 int& command_result();

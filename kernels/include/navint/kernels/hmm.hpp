@@ -27,16 +27,16 @@ Sequence sample(const HmmModel& model, int symbols, std::size_t length, std::uin
 
 struct BaumWelchOptions {
     int max_iterations = 100;
-    double tolerance = 1e-4;     // stop when the total log-likelihood improves by less (relative)
-    int restarts = 4;            // random initialisations; the best is kept
-    double floor = 1e-4;         // smallest emission/transition probability (keeps unseen symbols possible)
+    double tolerance = 1e-4;  // stop when the total log-likelihood improves by less (relative)
+    int restarts = 4;         // random initialisations; the best is kept
+    double floor = 1e-4;      // smallest emission/transition probability (keeps unseen symbols possible)
     std::uint64_t seed = 1;
 };
 
 struct BaumWelchResult {
     HmmModel model;
-    double log_likelihood = 0.0;            // of the training sequences under the result
-    std::vector<double> history;            // total log-likelihood per iteration of the best restart
+    double log_likelihood = 0.0;  // of the training sequences under the result
+    std::vector<double> history;  // total log-likelihood per iteration of the best restart
 };
 
 /// Trains a model on several sequences. Deterministic for a seed.

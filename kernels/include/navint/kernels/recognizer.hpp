@@ -24,8 +24,8 @@ namespace navint::kernels {
 
 /// What was recognized for one pair.
 struct PairResult {
-    int model = -1;                    // index into ModelSet::models, -1: none
-    float confidence = 0.0F;           // posterior of that model among all (softmax of log-likelihoods)
+    int model = -1;           // index into ModelSet::models, -1: none
+    float confidence = 0.0F;  // posterior of that model among all (softmax of log-likelihoods)
     float log_likelihood_per_symbol = 0.0F;
 };
 

@@ -1,0 +1,213 @@
+#include "lowlevel.hpp"
+
+#include "navint/common/error.hpp"
+#include "navint/kernels/frame_recognizer.hpp"
+#include "navint/simulator/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace navint::tools {
+
+namespace {
+
+class Random {
+public:
+    explicit Random(std::uint64_t seed) : state_(seed) {}
+    std::uint64_t next() {
+        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+    double normal() {  // Box-Muller
+        const double u1 = std::max(uniform(), 1e-300);
+        const double u2 = uniform();
+        return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+    }
+
+private:
+    std::uint64_t state_;
+};
+
+const TruthLabel& low_level_label(const Scenario& s) {
+    for (const TruthLabel& l : s.truth) {
+        if (is_low_level(l.intention)) return l;
+    }
+    throw Error("scenario '" + s.name + "' has no low-level truth label");
+}
+
+/// A model set with the right features and period and one uniform model: enough to sample symbols.
+ModelSet sampling_set(const ModelSet& like) {
+    ModelSet s;
+    s.features = like.features;
+    s.symbol_period_s = like.symbol_period_s;
+    s.filter.window_symbols = 1;
+    HmmModel uniform;
+    uniform.states = 1;
+    uniform.pi = {1.0};
+    uniform.a = {1.0};
+    uniform.b.assign(static_cast<std::size_t>(s.symbols()), 1.0 / s.symbols());
+    s.models = {uniform};
+    return s;
+}
+
+void agent_samples(const sim::World& world, std::vector<kernels::AgentSample>& out) {
+    const auto states = world.states();
+    out.resize(states.size());
+    for (std::size_t i = 0; i < states.size(); ++i) {
+        out[i] = {world.scenario().agents[i].id, {states[i].position, states[i].heading_rad, states[i].speed_mps}};
+    }
+}
+
+}  // namespace
+
+kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& like) {
+    const TruthLabel& label = low_level_label(scenario);
+    kernels::FrameRecognizer sampler(sampling_set(like), kernels::BackendKind::cpu);
+    sim::Runner runner(scenario);
+    std::vector<kernels::AgentSample> agents;
+    kernels::Sequence symbols;
+    std::size_t slot = 0;
+    const auto frames = static_cast<std::uint64_t>(std::llround(scenario.duration_s * scenario.physics_hz));
+    for (std::uint64_t f = 0; f <= frames; ++f) {
+        if (f > 0) runner.step();
+        agent_samples(runner.world(), agents);
+        const double t = runner.world().sim_time_s();
+        if (t < label.start_s || t > label.end_s.value_or(scenario.duration_s)) continue;
+        if (sampler.observe(t, agents)) {
+            const auto& recs = sampler.recognitions();
+            for (slot = 0; slot < recs.size(); ++slot) {
+                if (recs[slot].actor == label.actor && recs[slot].target == label.target) break;
+            }
+            if (slot < recs.size() && sampler.last_symbols()[slot] >= 0) symbols.push_back(sampler.last_symbols()[slot]);
+        }
+    }
+    return symbols;
+}
+
+std::vector<Scenario> load_labelled_scenarios(const std::filesystem::path& dir) {
+    if (!std::filesystem::is_directory(dir)) throw FileError(dir.string(), "", "not a directory of scenario files");
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        if (e.path().extension() == ".json") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    std::vector<Scenario> out;
+    for (const auto& f : files) {
+        Scenario s = load_scenario(f);
+        const auto n = std::count_if(s.truth.begin(), s.truth.end(), [](const TruthLabel& l) { return is_low_level(l.intention); });
+        if (n != 1) throw FileError(f.string(), "/truth", "needs exactly one low-level label, has " + std::to_string(n));
+        out.push_back(std::move(s));
+    }
+    if (out.empty()) throw FileError(dir.string(), "", "no scenario files (*.json) here");
+    return out;
+}
+
+TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
+                  const std::function<void(const std::string&, double)>& progress) {
+    TrainReport report;
+    ModelSet& m = report.models;
+    m.features = o.features;
+    m.symbol_period_s = o.symbol_period_s;
+    m.filter = o.filter;
+    m.threshold_per_symbol = o.threshold_per_symbol;
+    m.min_symbols = o.min_symbols;
+    std::map<Intention, std::vector<kernels::Sequence>> by_intention;
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+        by_intention[low_level_label(scenarios[i]).intention].push_back(labelled_symbols(scenarios[i], m));
+        if (progress) progress("symbols of " + scenarios[i].name, 0.3 * static_cast<double>(i + 1) / static_cast<double>(scenarios.size()));
+    }
+    std::size_t done = 0;
+    for (const auto& [intention, sequences] : by_intention) {
+        const auto cv = kernels::cross_validate_states(sequences, intention, m.symbols(), o.state_candidates, o.folds, o.baum_welch);
+        auto result = kernels::baum_welch(sequences, intention, cv.best_states, m.symbols(), o.baum_welch);
+        result.model.intention = intention;
+        m.models.push_back(std::move(result.model));
+        report.cross_validation.emplace_back(intention, cv);
+        ++done;
+        if (progress) progress("trained " + std::string(to_string(intention)), 0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(by_intention.size()));
+    }
+    return report;
+}
+
+RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise) {
+    const TruthLabel& label = low_level_label(scenario);
+    RunTrace trace;
+    trace.truth = label.intention;
+    trace.duration_s = scenario.duration_s;
+    kernels::FrameRecognizer recognizer(models, kernels::BackendKind::cpu);
+    sim::Runner runner(scenario);
+    Random rng(noise.seed * 1000003 + scenario.seed);
+    std::vector<kernels::AgentSample> agents;
+    std::optional<Intention> current;
+    const auto frames = static_cast<std::uint64_t>(std::llround(scenario.duration_s * scenario.physics_hz));
+    for (std::uint64_t f = 0; f <= frames; ++f) {
+        if (f > 0) runner.step();
+        const double t = runner.world().sim_time_s();
+        const bool dropped = noise.drop_frames > 0.0 && rng.uniform() < noise.drop_frames;
+        if (!dropped) {
+            agent_samples(runner.world(), agents);
+            if (noise.any()) {
+                for (auto& a : agents) {
+                    a.kinematics.position.x_m += noise.position_m * rng.normal();
+                    a.kinematics.position.y_m += noise.position_m * rng.normal();
+                    a.kinematics.heading_rad = wrap_two_pi(a.kinematics.heading_rad + deg_to_rad(noise.heading_deg) * rng.normal());
+                    a.kinematics.speed_mps = std::max(0.0, a.kinematics.speed_mps + noise.speed_mps * rng.normal());
+                }
+            }
+            if (recognizer.observe(t, agents)) {
+                const auto r = recognizer.result(label.actor, label.target);
+                current = r && r->model >= 0 ? std::optional(models.models[static_cast<std::size_t>(r->model)].intention)
+                                             : std::nullopt;
+            }
+        }
+        trace.time_s.push_back(t);
+        trace.recognized.push_back(current);
+    }
+    return trace;
+}
+
+IntentionScore score(const std::vector<RunTrace>& traces) {
+    IntentionScore s;
+    s.runs = static_cast<int>(traces.size());
+    s.correct_at_percent.assign(101, 0.0);
+    if (traces.empty()) return s;
+    double accuracy = 0.0;
+    double early = 0.0;
+    double duration = 0.0;
+    for (const RunTrace& t : traces) {
+        const std::size_t n = t.recognized.size();
+        if (n == 0) continue;
+        const double T = t.duration_s > 0.0 ? t.duration_s : t.time_s.back();
+        auto right = [&](std::size_t i) { return t.recognized[i] == t.truth; };
+        const bool final_right = right(n - 1);
+        accuracy += final_right ? 1.0 : 0.0;
+        // t*: the earliest time from which the right intention holds without a break to the end.
+        double t_star = T;
+        if (final_right) {
+            std::size_t i = n - 1;
+            while (i > 0 && right(i - 1)) --i;
+            t_star = t.time_s[i];
+        }
+        early += t_star / T;
+        // C: the total time the right intention is recognized (each frame stands for one step).
+        std::size_t correct_frames = 0;
+        for (std::size_t i = 0; i < n; ++i) correct_frames += right(i) ? 1 : 0;
+        duration += static_cast<double>(correct_frames) / static_cast<double>(n);
+        for (int p = 0; p <= 100; ++p) {
+            const auto i = std::min(n - 1, static_cast<std::size_t>(std::llround(p / 100.0 * static_cast<double>(n - 1))));
+            s.correct_at_percent[static_cast<std::size_t>(p)] += right(i) ? 1.0 : 0.0;
+        }
+    }
+    const double runs = static_cast<double>(traces.size());
+    s.accuracy = 100.0 * accuracy / runs;
+    s.early_detection = 100.0 * early / runs;
+    s.correct_duration = 100.0 * duration / runs;
+    for (double& v : s.correct_at_percent) v = 100.0 * v / runs;
+    return s;
+}
+
+}  // namespace navint::tools

@@ -1,0 +1,72 @@
+#pragma once
+// Training and evaluation of the low-level recognizer, in-process (no DDS): scenarios run through
+// the Runner (World + behaviours), frames through the same FrameRecognizer the service uses.
+
+#include "navint/common/model.hpp"
+#include "navint/common/scenario.hpp"
+#include "navint/kernels/hmm.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace navint::tools {
+
+/// Sensor noise and frame loss applied to what the recognizer sees (evaluation robustness).
+struct Noise {
+    double position_m = 0.0;
+    double heading_deg = 0.0;
+    double speed_mps = 0.0;
+    double drop_frames = 0.0;  // fraction of frames the recognizer never sees
+    std::uint64_t seed = 1;
+    bool any() const { return position_m > 0 || heading_deg > 0 || speed_mps > 0 || drop_frames > 0; }
+};
+
+/// The symbols of the scenario's labelled pair (its first truth label), sampled exactly as the
+/// recognizer samples them.
+kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& features_and_period);
+
+/// Scenarios with exactly one low-level truth label, from a directory (sorted by file name).
+std::vector<Scenario> load_labelled_scenarios(const std::filesystem::path& dir);
+
+struct TrainOptions {
+    std::vector<FeatureSpec> features = thesis_features();
+    double symbol_period_s = 2.0;
+    FilterConfig filter;
+    std::vector<int> state_candidates{2, 3, 4, 5, 6};
+    int folds = 4;
+    kernels::BaumWelchOptions baum_welch;
+    double threshold_per_symbol = -6.0;
+    int min_symbols = 3;
+};
+
+struct TrainReport {
+    ModelSet models;
+    // per intention: the cross-validation curve
+    std::vector<std::pair<Intention, kernels::CrossValidation>> cross_validation;
+};
+
+TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& options,
+                  const std::function<void(const std::string&, double)>& progress = {});
+
+struct RunTrace {
+    Intention truth = Intention::approach;
+    double duration_s = 0.0;
+    std::vector<double> time_s;              // per frame
+    std::vector<std::optional<Intention>> recognized;  // per frame (held between symbol steps)
+};
+
+RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise);
+
+struct IntentionScore {
+    double accuracy = 0.0;            // % of runs whose final recognition is right
+    double early_detection = 0.0;     // mean t*/T, %
+    double correct_duration = 0.0;    // mean C/T, %
+    int runs = 0;
+    std::vector<double> correct_at_percent;  // 101 values: share of runs right at each 1% of time
+};
+
+IntentionScore score(const std::vector<RunTrace>& traces);
+
+}  // namespace navint::tools

@@ -1,0 +1,265 @@
+// `navint train` and `navint eval lowlevel`: the low-level recognizer trained and judged in-process.
+
+#include "commands.hpp"
+#include "generators.hpp"
+#include "lowlevel.hpp"
+
+#include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
+#include "navint/common/logging.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace navint::tools {
+
+namespace {
+
+struct TrainCli {
+    std::string out;
+    std::string scenarios;
+    std::vector<std::string> features{"distance_trend", "bearing_trend", "actor_faces_target", "target_faces_actor",
+                                      "headings_alike"};
+    double symbol_period_s = 2.0;
+    std::string filter = "window";
+    int window = 30;
+    double forgetting = 0.95;
+    std::vector<int> states{2, 3, 4, 5, 6};
+    int folds = 4;
+    int restarts = 3;
+    std::uint64_t seed = 1;
+    double threshold = -6.0;
+};
+
+struct EvalCli {
+    std::string models;
+    std::string scenarios;
+    std::string seeds;
+    bool json = false;
+    std::string csv;
+    std::string plot;
+    Noise noise;
+};
+
+/// The thesis's Table 4.1, for comparison.
+const std::map<Intention, std::array<double, 3>>& thesis_table() {
+    static const std::map<Intention, std::array<double, 3>> table{
+        {Intention::approach, {100, 8.95, 90.9}}, {Intention::pass, {100, 68.0, 96.5}},
+        {Intention::overtake, {100, 56.8, 64.6}}, {Intention::follow, {100, 1.92, 99.3}},
+        {Intention::intercept, {100, 11.3, 88.8}}};
+    return table;
+}
+
+std::vector<FeatureSpec> parse_features(const std::vector<std::string>& names) {
+    std::vector<FeatureSpec> out;
+    for (const std::string& n : names) {
+        const auto f = feature_from_string(n);
+        if (!f) throw ConfigError("--features: unknown feature '" + n + "' (expected " + feature_names() + ")");
+        out.push_back({*f, default_threshold(*f)});
+    }
+    return out;
+}
+
+int run_train(const TrainCli& c) {
+    logging::setup("warn");
+    TrainOptions o;
+    o.features = parse_features(c.features);
+    o.symbol_period_s = c.symbol_period_s;
+    o.filter.mode = c.filter == "window" ? FilterConfig::Mode::window : FilterConfig::Mode::forgetting;
+    o.filter.window_symbols = c.window;
+    o.filter.forgetting = c.forgetting;
+    o.state_candidates = c.states;
+    o.folds = c.folds;
+    o.baum_welch.restarts = c.restarts;
+    o.baum_welch.seed = c.seed;
+    o.threshold_per_symbol = c.threshold;
+    const std::filesystem::path dir = c.scenarios.empty() ? scenarios_dir() / "generated" / "training" : std::filesystem::path(c.scenarios);
+    const auto scenarios = load_labelled_scenarios(dir);
+    app::StatusLine status(stderr, std::chrono::seconds(2));
+    const auto started = std::chrono::steady_clock::now();
+    TrainReport report = train(scenarios, o, [&](const std::string& what, double f) { status.update(what, f); });
+    status.finish();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    nlohmann::json info = {{"scenarios", dir.string()},
+                           {"sequences", scenarios.size()},
+                           {"seed", c.seed},
+                           {"restarts", c.restarts},
+                           {"folds", c.folds},
+                           {"seconds", std::round(seconds * 10) / 10}};
+    nlohmann::json cv = nlohmann::json::object();
+    std::printf("%-10s %7s   held-out log-likelihood per symbol by state count\n", "intention", "states");
+    for (const auto& [intention, result] : report.cross_validation) {
+        std::string curve;
+        nlohmann::json per = nlohmann::json::object();
+        for (const auto& [states, ll] : result.mean_log_likelihood_per_symbol) {
+            char buf[48];
+            std::snprintf(buf, sizeof buf, "  %d: %.4f", states, ll);
+            curve += buf;
+            per[std::to_string(states)] = std::round(ll * 1e4) / 1e4;
+        }
+        cv[std::string(to_string(intention))] = per;
+        std::printf("%-10s %7d %s\n", std::string(to_string(intention)).c_str(), result.best_states, curve.c_str());
+    }
+    info["cross_validation"] = cv;
+    report.models.training_info = info.dump();
+    const std::filesystem::path out = c.out.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.out);
+    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+    save_model_set(report.models, out);
+    std::printf("wrote %s (%d symbols, %.1f s)\n", out.string().c_str(), report.models.symbols(), seconds);
+    return 0;
+}
+
+std::string svg_plot(const std::map<Intention, IntentionScore>& scores) {
+    // Share of runs recognized correctly at each 1% of scenario time (thesis Figures 4.1/4.2).
+    const int w = 640, h = 400, left = 60, right = 150, top = 30, bottom = 50;
+    const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd"};
+    std::ostringstream s;
+    s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif' font-size='12'>\n"
+      << "<rect width='100%' height='100%' fill='white'/>\n"
+      << "<text x='" << left << "' y='18' font-size='14'>Share of runs with the right intention, by share of scenario time</text>\n";
+    const int pw = w - left - right, ph = h - top - bottom;
+    for (int g = 0; g <= 100; g += 20) {
+        const int y = top + ph - ph * g / 100;
+        const int x = left + pw * g / 100;
+        s << "<line x1='" << left << "' y1='" << y << "' x2='" << left + pw << "' y2='" << y << "' stroke='#ddd'/>"
+          << "<text x='" << left - 8 << "' y='" << y + 4 << "' text-anchor='end'>" << g << "%</text>\n"
+          << "<text x='" << x << "' y='" << top + ph + 18 << "' text-anchor='middle'>" << g << "%</text>\n";
+    }
+    s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph << "' fill='none' stroke='#333'/>\n"
+      << "<text x='" << left + pw / 2 << "' y='" << h - 12 << "' text-anchor='middle'>scenario time</text>\n";
+    int k = 0;
+    for (const auto& [intention, sc] : scores) {
+        s << "<polyline fill='none' stroke-width='2' stroke='" << colours[k % 5] << "' points='";
+        for (int p = 0; p <= 100; ++p) {
+            s << left + pw * p / 100 << ',' << top + ph - ph * sc.correct_at_percent[static_cast<std::size_t>(p)] / 100.0 << ' ';
+        }
+        s << "'/>\n<text x='" << left + pw + 12 << "' y='" << top + 20 + 18 * k << "' fill='" << colours[k % 5] << "'>"
+          << to_string(intention) << "</text>\n";
+        ++k;
+    }
+    s << "</svg>\n";
+    return s.str();
+}
+
+int run_eval(const EvalCli& c) {
+    logging::setup("warn");
+    const std::filesystem::path models_path = c.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.models);
+    const ModelSet models = load_model_set(models_path);
+    std::vector<Scenario> scenarios;
+    std::string source;
+    if (!c.seeds.empty()) {
+        const auto colon = c.seeds.find(':');
+        std::uint64_t first = 0, count = 0;
+        try {
+            if (colon == std::string::npos) throw std::invalid_argument("no colon");
+            first = std::stoull(c.seeds.substr(0, colon));
+            count = std::stoull(c.seeds.substr(colon + 1));
+        } catch (const std::exception&) {
+            throw ConfigError("--seeds: expected FIRST:COUNT, e.g. 200001:40, got '" + c.seeds + "'");
+        }
+        for (Intention i : generated_intentions()) {
+            for (std::uint64_t s = first; s < first + count; ++s) scenarios.push_back(generate_scenario(i, s));
+        }
+        source = "generated seeds " + c.seeds;
+    } else {
+        const std::filesystem::path dir = c.scenarios.empty() ? scenarios_dir() / "generated" / "test" : std::filesystem::path(c.scenarios);
+        scenarios = load_labelled_scenarios(dir);
+        source = dir.string();
+    }
+    std::map<Intention, std::vector<RunTrace>> traces;
+    app::StatusLine status(stderr, std::chrono::seconds(2));
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+        RunTrace t = evaluate_scenario(scenarios[i], models, c.noise);
+        traces[t.truth].push_back(std::move(t));
+        status.update(scenarios[i].name, static_cast<double>(i + 1) / static_cast<double>(scenarios.size()));
+    }
+    status.finish();
+    std::map<Intention, IntentionScore> scores;
+    for (const auto& [intention, runs] : traces) scores[intention] = score(runs);
+
+    if (c.json) {
+        nlohmann::json out = {{"models", models_path.string()}, {"scenarios", source}};
+        for (const auto& [intention, sc] : scores) {
+            out["intentions"][std::string(to_string(intention))] = {{"accuracy", std::round(sc.accuracy * 100) / 100},
+                                                                   {"early_detection", std::round(sc.early_detection * 100) / 100},
+                                                                   {"correct_duration", std::round(sc.correct_duration * 100) / 100},
+                                                                   {"runs", sc.runs}};
+        }
+        std::printf("%s\n", out.dump().c_str());
+    } else {
+        std::printf("Table 4.1 — low-level recognition on %zu scenarios (%s)\n", scenarios.size(), source.c_str());
+        std::printf("%-10s %5s | %9s %9s | %11s %11s | %11s %11s\n", "intention", "runs", "accuracy", "(thesis)", "early det.",
+                    "(thesis)", "correct dur", "(thesis)");
+        for (const auto& [intention, sc] : scores) {
+            const auto& t = thesis_table().at(intention);
+            std::printf("%-10s %5d | %8.1f%% %8.1f%% | %10.1f%% %10.1f%% | %10.1f%% %10.1f%%\n",
+                        std::string(to_string(intention)).c_str(), sc.runs, sc.accuracy, t[0], sc.early_detection, t[1],
+                        sc.correct_duration, t[2]);
+        }
+        std::printf("early detection: lower is better; accuracy and correct duration: higher is better\n");
+    }
+    if (!c.csv.empty()) {
+        std::ofstream csv(c.csv);
+        if (!csv) throw FileError(c.csv, "", "cannot open for writing");
+        csv << "percent_of_time";
+        for (const auto& [intention, sc] : scores) csv << ',' << to_string(intention);
+        csv << '\n';
+        for (int p = 0; p <= 100; ++p) {
+            csv << p;
+            for (const auto& [intention, sc] : scores) csv << ',' << sc.correct_at_percent[static_cast<std::size_t>(p)];
+            csv << '\n';
+        }
+    }
+    if (!c.plot.empty()) {
+        std::ofstream svg(c.plot);
+        if (!svg) throw FileError(c.plot, "", "cannot open for writing");
+        svg << svg_plot(scores);
+    }
+    return 0;
+}
+
+}  // namespace
+
+void add_recognition_commands(CLI::App& app) {
+    auto t = std::make_shared<TrainCli>();
+    auto* train_cmd = app.add_subcommand("train", "train the low-level HMMs (Baum-Welch, cross-validated state counts)");
+    train_cmd->add_option("--out", t->out, "model file to write (default: scenarios/models/default.json)");
+    train_cmd->add_option("--scenarios", t->scenarios, "training scenarios (default: scenarios/generated/training)");
+    train_cmd->add_option("--features", t->features, "evidence variables (" + feature_names() + ")")
+        ->delimiter(',')
+        ->capture_default_str();
+    train_cmd->add_option("--symbol-period", t->symbol_period_s, "seconds of simulated time per symbol")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    train_cmd->add_option("--filter", t->filter, "window or forgetting")->check(CLI::IsMember({"window", "forgetting"}))->capture_default_str();
+    train_cmd->add_option("--window", t->window, "window length in symbols")->check(CLI::PositiveNumber)->capture_default_str();
+    train_cmd->add_option("--forgetting", t->forgetting, "forgetting factor per symbol")->check(CLI::Range(0.01, 1.0))->capture_default_str();
+    train_cmd->add_option("--states", t->states, "hidden-state counts to cross-validate")->delimiter(',')->capture_default_str();
+    train_cmd->add_option("--folds", t->folds, "cross-validation folds")->check(CLI::Range(2, 20))->capture_default_str();
+    train_cmd->add_option("--restarts", t->restarts, "random restarts of Baum-Welch")->check(CLI::Range(1, 100))->capture_default_str();
+    train_cmd->add_option("--seed", t->seed, "seed of the initialisations")->capture_default_str();
+    train_cmd->add_option("--threshold", t->threshold, "mean log-likelihood per symbol below which: no intention")->capture_default_str();
+    train_cmd->callback([t] { command_result() = app::guarded_main("navint train", [&] { return run_train(*t); }); });
+
+    auto e = std::make_shared<EvalCli>();
+    auto* eval = app.add_subcommand("eval", "evaluate the recognizers in-process");
+    eval->require_subcommand(1);
+    auto* low = eval->add_subcommand("lowlevel", "Table 4.1: accuracy, early detection and correct duration per intention");
+    low->add_option("--models", e->models, "model file (default: scenarios/models/default.json)");
+    low->add_option("--scenarios", e->scenarios, "directory of scenarios with ground truth (default: scenarios/generated/test)");
+    low->add_option("--seeds", e->seeds, "generate the test scenarios from seeds FIRST:COUNT instead");
+    low->add_flag("--json", e->json, "one JSON object");
+    low->add_option("--csv", e->csv, "write the per-percent curve (Figures 4.1/4.2) as CSV");
+    low->add_option("--plot", e->plot, "write the per-percent curve as an SVG plot");
+    low->add_option("--position-noise-m", e->noise.position_m, "sensor noise: position σ")->check(CLI::NonNegativeNumber);
+    low->add_option("--heading-noise-deg", e->noise.heading_deg, "sensor noise: heading σ")->check(CLI::NonNegativeNumber);
+    low->add_option("--speed-noise-mps", e->noise.speed_mps, "sensor noise: speed σ")->check(CLI::NonNegativeNumber);
+    low->add_option("--drop-frames", e->noise.drop_frames, "fraction of frames never seen")->check(CLI::Range(0.0, 0.99));
+    low->callback([e] { command_result() = app::guarded_main("navint eval lowlevel", [&] { return run_eval(*e); }); });
+}
+
+}  // namespace navint::tools
