@@ -56,8 +56,10 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
         const auto& r = recognitions_[slot];
         const auto pa = previous_.find(r.actor);
         const auto pt = previous_.find(r.target);
-        const bool observed = pa != previous_.end() && pt != previous_.end() && (!pair_filter || pair_filter(r.actor, r.target));
-        symbols_[slot] = observed ? symbolize(models_.features, pa->second, pt->second, *now[r.actor], *now[r.target]) : -1;
+        const bool observed =
+            pa != previous_.end() && pt != previous_.end() && (!pair_filter || pair_filter(r.actor, r.target));
+        symbols_[slot] =
+            observed ? symbolize(models_.features, pa->second, pt->second, *now[r.actor], *now[r.target]) : -1;
     }
     backend_->step(symbols_);
     const auto ll = backend_->log_likelihoods();

@@ -82,7 +82,8 @@ kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& lik
             for (slot = 0; slot < recs.size(); ++slot) {
                 if (recs[slot].actor == label.actor && recs[slot].target == label.target) break;
             }
-            if (slot < recs.size() && sampler.last_symbols()[slot] >= 0) symbols.push_back(sampler.last_symbols()[slot]);
+            if (slot < recs.size() && sampler.last_symbols()[slot] >= 0)
+                symbols.push_back(sampler.last_symbols()[slot]);
         }
     }
     return symbols;
@@ -98,8 +99,10 @@ std::vector<Scenario> load_labelled_scenarios(const std::filesystem::path& dir) 
     std::vector<Scenario> out;
     for (const auto& f : files) {
         Scenario s = load_scenario(f);
-        const auto n = std::count_if(s.truth.begin(), s.truth.end(), [](const TruthLabel& l) { return is_low_level(l.intention); });
-        if (n != 1) throw FileError(f.string(), "/truth", "needs exactly one low-level label, has " + std::to_string(n));
+        const auto n = std::count_if(s.truth.begin(), s.truth.end(),
+                                     [](const TruthLabel& l) { return is_low_level(l.intention); });
+        if (n != 1)
+            throw FileError(f.string(), "/truth", "needs exactly one low-level label, has " + std::to_string(n));
         out.push_back(std::move(s));
     }
     if (out.empty()) throw FileError(dir.string(), "", "no scenario files (*.json) here");
@@ -118,17 +121,22 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
     std::map<Intention, std::vector<kernels::Sequence>> by_intention;
     for (std::size_t i = 0; i < scenarios.size(); ++i) {
         by_intention[low_level_label(scenarios[i]).intention].push_back(labelled_symbols(scenarios[i], m));
-        if (progress) progress("symbols of " + scenarios[i].name, 0.3 * static_cast<double>(i + 1) / static_cast<double>(scenarios.size()));
+        if (progress)
+            progress("symbols of " + scenarios[i].name,
+                     0.3 * static_cast<double>(i + 1) / static_cast<double>(scenarios.size()));
     }
     std::size_t done = 0;
     for (const auto& [intention, sequences] : by_intention) {
-        const auto cv = kernels::cross_validate_states(sequences, intention, m.symbols(), o.state_candidates, o.folds, o.baum_welch);
+        const auto cv = kernels::cross_validate_states(sequences, intention, m.symbols(), o.state_candidates, o.folds,
+                                                       o.baum_welch);
         auto result = kernels::baum_welch(sequences, intention, cv.best_states, m.symbols(), o.baum_welch);
         result.model.intention = intention;
         m.models.push_back(std::move(result.model));
         report.cross_validation.emplace_back(intention, cv);
         ++done;
-        if (progress) progress("trained " + std::string(to_string(intention)), 0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(by_intention.size()));
+        if (progress)
+            progress("trained " + std::string(to_string(intention)),
+                     0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(by_intention.size()));
     }
     return report;
 }
@@ -154,14 +162,16 @@ RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, con
                 for (auto& a : agents) {
                     a.kinematics.position.x_m += noise.position_m * rng.normal();
                     a.kinematics.position.y_m += noise.position_m * rng.normal();
-                    a.kinematics.heading_rad = wrap_two_pi(a.kinematics.heading_rad + deg_to_rad(noise.heading_deg) * rng.normal());
+                    a.kinematics.heading_rad =
+                        wrap_two_pi(a.kinematics.heading_rad + deg_to_rad(noise.heading_deg) * rng.normal());
                     a.kinematics.speed_mps = std::max(0.0, a.kinematics.speed_mps + noise.speed_mps * rng.normal());
                 }
             }
             if (recognizer.observe(t, agents)) {
                 const auto r = recognizer.result(label.actor, label.target);
-                current = r && r->model >= 0 ? std::optional(models.models[static_cast<std::size_t>(r->model)].intention)
-                                             : std::nullopt;
+                current = r && r->model >= 0
+                              ? std::optional(models.models[static_cast<std::size_t>(r->model)].intention)
+                              : std::nullopt;
             }
         }
         trace.time_s.push_back(t);
@@ -198,7 +208,8 @@ IntentionScore score(const std::vector<RunTrace>& traces) {
         for (std::size_t i = 0; i < n; ++i) correct_frames += right(i) ? 1 : 0;
         duration += static_cast<double>(correct_frames) / static_cast<double>(n);
         for (int p = 0; p <= 100; ++p) {
-            const auto i = std::min(n - 1, static_cast<std::size_t>(std::llround(p / 100.0 * static_cast<double>(n - 1))));
+            const auto i =
+                std::min(n - 1, static_cast<std::size_t>(std::llround(p / 100.0 * static_cast<double>(n - 1))));
             s.correct_at_percent[static_cast<std::size_t>(p)] += right(i) ? 1.0 : 0.0;
         }
     }

@@ -53,16 +53,16 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& op
 struct RunTrace {
     Intention truth = Intention::approach;
     double duration_s = 0.0;
-    std::vector<double> time_s;              // per frame
+    std::vector<double> time_s;                        // per frame
     std::vector<std::optional<Intention>> recognized;  // per frame (held between symbol steps)
 };
 
 RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise);
 
 struct IntentionScore {
-    double accuracy = 0.0;            // % of runs whose final recognition is right
-    double early_detection = 0.0;     // mean t*/T, %
-    double correct_duration = 0.0;    // mean C/T, %
+    double accuracy = 0.0;          // % of runs whose final recognition is right
+    double early_detection = 0.0;   // mean t*/T, %
+    double correct_duration = 0.0;  // mean C/T, %
     int runs = 0;
     std::vector<double> correct_at_percent;  // 101 values: share of runs right at each 1% of time
 };

@@ -22,8 +22,11 @@ namespace {
 struct TrainCli {
     std::string out;
     std::string scenarios;
-    std::vector<std::string> features{"distance_trend", "bearing_trend", "actor_faces_target", "target_faces_actor",
-                                      "headings_alike"};
+    // The thesis's five variables with thresholds tuned on the training set (a tighter "faces" cone
+    // and a finer bearing trend separate approach from intercept), plus where the actor is seen
+    // from the target (ahead, starboard, astern, port): 3·3·2·2·2·4 = 288 symbols.
+    std::vector<std::string> features{"distance_trend",     "bearing_trend:0.15", "actor_faces_target:5",
+                                      "target_faces_actor", "headings_alike:30",  "target_aspect"};
     double symbol_period_s = 2.0;
     std::string filter = "window";
     int window = 30;
@@ -47,19 +50,31 @@ struct EvalCli {
 
 /// The thesis's Table 4.1, for comparison.
 const std::map<Intention, std::array<double, 3>>& thesis_table() {
-    static const std::map<Intention, std::array<double, 3>> table{
-        {Intention::approach, {100, 8.95, 90.9}}, {Intention::pass, {100, 68.0, 96.5}},
-        {Intention::overtake, {100, 56.8, 64.6}}, {Intention::follow, {100, 1.92, 99.3}},
-        {Intention::intercept, {100, 11.3, 88.8}}};
+    static const std::map<Intention, std::array<double, 3>> table{{Intention::approach, {100, 8.95, 90.9}},
+                                                                  {Intention::pass, {100, 68.0, 96.5}},
+                                                                  {Intention::overtake, {100, 56.8, 64.6}},
+                                                                  {Intention::follow, {100, 1.92, 99.3}},
+                                                                  {Intention::intercept, {100, 11.3, 88.8}}};
     return table;
 }
 
 std::vector<FeatureSpec> parse_features(const std::vector<std::string>& names) {
     std::vector<FeatureSpec> out;
-    for (const std::string& n : names) {
+    for (const std::string& item : names) {
+        // NAME or NAME:THRESHOLD
+        const auto colon = item.find(':');
+        const std::string n = item.substr(0, colon);
         const auto f = feature_from_string(n);
         if (!f) throw ConfigError("--features: unknown feature '" + n + "' (expected " + feature_names() + ")");
-        out.push_back({*f, default_threshold(*f)});
+        double threshold = default_threshold(*f);
+        if (colon != std::string::npos) {
+            try {
+                threshold = std::stod(item.substr(colon + 1));
+            } catch (const std::exception&) {
+                throw ConfigError("--features: '" + item + "': the threshold after ':' is not a number");
+            }
+        }
+        out.push_back({*f, threshold});
     }
     return out;
 }
@@ -77,7 +92,8 @@ int run_train(const TrainCli& c) {
     o.baum_welch.restarts = c.restarts;
     o.baum_welch.seed = c.seed;
     o.threshold_per_symbol = c.threshold;
-    const std::filesystem::path dir = c.scenarios.empty() ? scenarios_dir() / "generated" / "training" : std::filesystem::path(c.scenarios);
+    const std::filesystem::path dir =
+        c.scenarios.empty() ? scenarios_dir() / "generated" / "training" : std::filesystem::path(c.scenarios);
     const auto scenarios = load_labelled_scenarios(dir);
     app::StatusLine status(stderr, std::chrono::seconds(2));
     const auto started = std::chrono::steady_clock::now();
@@ -106,7 +122,8 @@ int run_train(const TrainCli& c) {
     }
     info["cross_validation"] = cv;
     report.models.training_info = info.dump();
-    const std::filesystem::path out = c.out.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.out);
+    const std::filesystem::path out =
+        c.out.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.out);
     if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
     save_model_set(report.models, out);
     std::printf("wrote %s (%d symbols, %.1f s)\n", out.string().c_str(), report.models.symbols(), seconds);
@@ -118,9 +135,11 @@ std::string svg_plot(const std::map<Intention, IntentionScore>& scores) {
     const int w = 640, h = 400, left = 60, right = 150, top = 30, bottom = 50;
     const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd"};
     std::ostringstream s;
-    s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif' font-size='12'>\n"
+    s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
+      << "' font-family='sans-serif' font-size='12'>\n"
       << "<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << left << "' y='18' font-size='14'>Share of runs with the right intention, by share of scenario time</text>\n";
+      << "<text x='" << left
+      << "' y='18' font-size='14'>Share of runs with the right intention, by share of scenario time</text>\n";
     const int pw = w - left - right, ph = h - top - bottom;
     for (int g = 0; g <= 100; g += 20) {
         const int y = top + ph - ph * g / 100;
@@ -129,13 +148,15 @@ std::string svg_plot(const std::map<Intention, IntentionScore>& scores) {
           << "<text x='" << left - 8 << "' y='" << y + 4 << "' text-anchor='end'>" << g << "%</text>\n"
           << "<text x='" << x << "' y='" << top + ph + 18 << "' text-anchor='middle'>" << g << "%</text>\n";
     }
-    s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph << "' fill='none' stroke='#333'/>\n"
+    s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph
+      << "' fill='none' stroke='#333'/>\n"
       << "<text x='" << left + pw / 2 << "' y='" << h - 12 << "' text-anchor='middle'>scenario time</text>\n";
     int k = 0;
     for (const auto& [intention, sc] : scores) {
         s << "<polyline fill='none' stroke-width='2' stroke='" << colours[k % 5] << "' points='";
         for (int p = 0; p <= 100; ++p) {
-            s << left + pw * p / 100 << ',' << top + ph - ph * sc.correct_at_percent[static_cast<std::size_t>(p)] / 100.0 << ' ';
+            s << left + pw * p / 100 << ','
+              << top + ph - ph * sc.correct_at_percent[static_cast<std::size_t>(p)] / 100.0 << ' ';
         }
         s << "'/>\n<text x='" << left + pw + 12 << "' y='" << top + 20 + 18 * k << "' fill='" << colours[k % 5] << "'>"
           << to_string(intention) << "</text>\n";
@@ -147,7 +168,8 @@ std::string svg_plot(const std::map<Intention, IntentionScore>& scores) {
 
 int run_eval(const EvalCli& c) {
     logging::setup("warn");
-    const std::filesystem::path models_path = c.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.models);
+    const std::filesystem::path models_path =
+        c.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.models);
     const ModelSet models = load_model_set(models_path);
     std::vector<Scenario> scenarios;
     std::string source;
@@ -166,7 +188,8 @@ int run_eval(const EvalCli& c) {
         }
         source = "generated seeds " + c.seeds;
     } else {
-        const std::filesystem::path dir = c.scenarios.empty() ? scenarios_dir() / "generated" / "test" : std::filesystem::path(c.scenarios);
+        const std::filesystem::path dir =
+            c.scenarios.empty() ? scenarios_dir() / "generated" / "test" : std::filesystem::path(c.scenarios);
         scenarios = load_labelled_scenarios(dir);
         source = dir.string();
     }
@@ -184,23 +207,35 @@ int run_eval(const EvalCli& c) {
     if (c.json) {
         nlohmann::json out = {{"models", models_path.string()}, {"scenarios", source}};
         for (const auto& [intention, sc] : scores) {
-            out["intentions"][std::string(to_string(intention))] = {{"accuracy", std::round(sc.accuracy * 100) / 100},
-                                                                   {"early_detection", std::round(sc.early_detection * 100) / 100},
-                                                                   {"correct_duration", std::round(sc.correct_duration * 100) / 100},
-                                                                   {"runs", sc.runs}};
+            out["intentions"][std::string(to_string(intention))] = {
+                {"accuracy", std::round(sc.accuracy * 100) / 100},
+                {"early_detection", std::round(sc.early_detection * 100) / 100},
+                {"correct_duration", std::round(sc.correct_duration * 100) / 100},
+                {"runs", sc.runs}};
         }
         std::printf("%s\n", out.dump().c_str());
     } else {
         std::printf("Table 4.1 — low-level recognition on %zu scenarios (%s)\n", scenarios.size(), source.c_str());
-        std::printf("%-10s %5s | %9s %9s | %11s %11s | %11s %11s\n", "intention", "runs", "accuracy", "(thesis)", "early det.",
-                    "(thesis)", "correct dur", "(thesis)");
+        std::printf("%-10s %5s | %9s %9s | %11s %11s | %11s %11s\n", "intention", "runs", "accuracy", "(thesis)",
+                    "early det.", "(thesis)", "correct dur", "(thesis)");
         for (const auto& [intention, sc] : scores) {
             const auto& t = thesis_table().at(intention);
             std::printf("%-10s %5d | %8.1f%% %8.1f%% | %10.1f%% %10.1f%% | %10.1f%% %10.1f%%\n",
                         std::string(to_string(intention)).c_str(), sc.runs, sc.accuracy, t[0], sc.early_detection, t[1],
                         sc.correct_duration, t[2]);
         }
-        std::printf("early detection: lower is better; accuracy and correct duration: higher is better\n");
+        std::printf("early detection: lower is better; accuracy and correct duration: higher is better\n\n");
+        // Where the wrong final answers went.
+        std::printf("final recognition (rows: truth) %10s", "none");
+        for (const auto& [intention, sc] : scores) std::printf(" %10s", std::string(to_string(intention)).c_str());
+        std::printf("\n");
+        for (const auto& [truth, runs] : traces) {
+            std::map<std::optional<Intention>, int> finals;
+            for (const RunTrace& r : runs) ++finals[r.recognized.empty() ? std::nullopt : r.recognized.back()];
+            std::printf("%-31s %10d", std::string(to_string(truth)).c_str(), finals[std::nullopt]);
+            for (const auto& [intention, sc] : scores) std::printf(" %10d", finals[intention]);
+            std::printf("\n");
+        }
     }
     if (!c.csv.empty()) {
         std::ofstream csv(c.csv);
@@ -226,39 +261,59 @@ int run_eval(const EvalCli& c) {
 
 void add_recognition_commands(CLI::App& app) {
     auto t = std::make_shared<TrainCli>();
-    auto* train_cmd = app.add_subcommand("train", "train the low-level HMMs (Baum-Welch, cross-validated state counts)");
+    auto* train_cmd =
+        app.add_subcommand("train", "train the low-level HMMs (Baum-Welch, cross-validated state counts)");
     train_cmd->add_option("--out", t->out, "model file to write (default: scenarios/models/default.json)");
     train_cmd->add_option("--scenarios", t->scenarios, "training scenarios (default: scenarios/generated/training)");
-    train_cmd->add_option("--features", t->features, "evidence variables (" + feature_names() + ")")
+    train_cmd
+        ->add_option("--features", t->features, "evidence variables, NAME or NAME:THRESHOLD (" + feature_names() + ")")
         ->delimiter(',')
         ->capture_default_str();
     train_cmd->add_option("--symbol-period", t->symbol_period_s, "seconds of simulated time per symbol")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
-    train_cmd->add_option("--filter", t->filter, "window or forgetting")->check(CLI::IsMember({"window", "forgetting"}))->capture_default_str();
-    train_cmd->add_option("--window", t->window, "window length in symbols")->check(CLI::PositiveNumber)->capture_default_str();
-    train_cmd->add_option("--forgetting", t->forgetting, "forgetting factor per symbol")->check(CLI::Range(0.01, 1.0))->capture_default_str();
-    train_cmd->add_option("--states", t->states, "hidden-state counts to cross-validate")->delimiter(',')->capture_default_str();
-    train_cmd->add_option("--folds", t->folds, "cross-validation folds")->check(CLI::Range(2, 20))->capture_default_str();
-    train_cmd->add_option("--restarts", t->restarts, "random restarts of Baum-Welch")->check(CLI::Range(1, 100))->capture_default_str();
+    train_cmd->add_option("--filter", t->filter, "window or forgetting")
+        ->check(CLI::IsMember({"window", "forgetting"}))
+        ->capture_default_str();
+    train_cmd->add_option("--window", t->window, "window length in symbols")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    train_cmd->add_option("--forgetting", t->forgetting, "forgetting factor per symbol")
+        ->check(CLI::Range(0.01, 1.0))
+        ->capture_default_str();
+    train_cmd->add_option("--states", t->states, "hidden-state counts to cross-validate")
+        ->delimiter(',')
+        ->capture_default_str();
+    train_cmd->add_option("--folds", t->folds, "cross-validation folds")
+        ->check(CLI::Range(2, 20))
+        ->capture_default_str();
+    train_cmd->add_option("--restarts", t->restarts, "random restarts of Baum-Welch")
+        ->check(CLI::Range(1, 100))
+        ->capture_default_str();
     train_cmd->add_option("--seed", t->seed, "seed of the initialisations")->capture_default_str();
-    train_cmd->add_option("--threshold", t->threshold, "mean log-likelihood per symbol below which: no intention")->capture_default_str();
+    train_cmd->add_option("--threshold", t->threshold, "mean log-likelihood per symbol below which: no intention")
+        ->capture_default_str();
     train_cmd->callback([t] { command_result() = app::guarded_main("navint train", [&] { return run_train(*t); }); });
 
     auto e = std::make_shared<EvalCli>();
     auto* eval = app.add_subcommand("eval", "evaluate the recognizers in-process");
     eval->require_subcommand(1);
-    auto* low = eval->add_subcommand("lowlevel", "Table 4.1: accuracy, early detection and correct duration per intention");
+    auto* low =
+        eval->add_subcommand("lowlevel", "Table 4.1: accuracy, early detection and correct duration per intention");
     low->add_option("--models", e->models, "model file (default: scenarios/models/default.json)");
-    low->add_option("--scenarios", e->scenarios, "directory of scenarios with ground truth (default: scenarios/generated/test)");
+    low->add_option("--scenarios", e->scenarios,
+                    "directory of scenarios with ground truth (default: scenarios/generated/test)");
     low->add_option("--seeds", e->seeds, "generate the test scenarios from seeds FIRST:COUNT instead");
     low->add_flag("--json", e->json, "one JSON object");
     low->add_option("--csv", e->csv, "write the per-percent curve (Figures 4.1/4.2) as CSV");
     low->add_option("--plot", e->plot, "write the per-percent curve as an SVG plot");
-    low->add_option("--position-noise-m", e->noise.position_m, "sensor noise: position σ")->check(CLI::NonNegativeNumber);
-    low->add_option("--heading-noise-deg", e->noise.heading_deg, "sensor noise: heading σ")->check(CLI::NonNegativeNumber);
+    low->add_option("--position-noise-m", e->noise.position_m, "sensor noise: position σ")
+        ->check(CLI::NonNegativeNumber);
+    low->add_option("--heading-noise-deg", e->noise.heading_deg, "sensor noise: heading σ")
+        ->check(CLI::NonNegativeNumber);
     low->add_option("--speed-noise-mps", e->noise.speed_mps, "sensor noise: speed σ")->check(CLI::NonNegativeNumber);
-    low->add_option("--drop-frames", e->noise.drop_frames, "fraction of frames never seen")->check(CLI::Range(0.0, 0.99));
+    low->add_option("--drop-frames", e->noise.drop_frames, "fraction of frames never seen")
+        ->check(CLI::Range(0.0, 0.99));
     low->callback([e] { command_result() = app::guarded_main("navint eval lowlevel", [&] { return run_eval(*e); }); });
 }
 

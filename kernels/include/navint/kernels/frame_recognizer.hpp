@@ -60,9 +60,9 @@ private:
     ModelSet models_;
     std::unique_ptr<RecognizerBackend> backend_;
     std::optional<double> next_symbol_s_;
-    std::vector<std::uint32_t> ids_;                 // agents of the current pair layout, sorted
-    std::map<std::uint32_t, Kinematics> previous_;   // states at the previous symbol step
-    std::vector<Recognition> recognitions_;          // pair slots
+    std::vector<std::uint32_t> ids_;                // agents of the current pair layout, sorted
+    std::map<std::uint32_t, Kinematics> previous_;  // states at the previous symbol step
+    std::vector<Recognition> recognitions_;         // pair slots
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> slot_of_;
     std::vector<int> symbols_;
     std::uint64_t steps_ = 0;

@@ -1,0 +1,132 @@
+// Training and evaluation of the low-level recognizer, in-process.
+
+#include "lowlevel.hpp"
+
+#include "navint/common/error.hpp"
+#include "navint/common/json_reader.hpp"
+#include "navint/common/model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <unistd.h>
+
+using namespace navint;
+using namespace navint::tools;
+
+namespace {
+
+std::filesystem::path models_path() { return std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json"; }
+
+TrainOptions committed_options(const ModelSet& committed) {
+    TrainOptions o;
+    o.features = committed.features;
+    o.symbol_period_s = committed.symbol_period_s;
+    o.filter = committed.filter;
+    o.threshold_per_symbol = committed.threshold_per_symbol;
+    o.min_symbols = committed.min_symbols;
+    o.baum_welch.restarts = 3;
+    o.baum_welch.seed = 1;
+    return o;
+}
+
+void expect_model_error(const std::function<void(nlohmann::json&)>& mutate, const std::string& field,
+                        const std::string& needle) {
+    nlohmann::json doc = read_json_file(models_path());
+    mutate(doc);
+    try {
+        model_set_from_json(doc, "m.json");
+        ADD_FAILURE() << "accepted a bad model file; expected an error at " << field;
+    } catch (const FileError& e) {
+        EXPECT_EQ(e.field(), field) << e.what();
+        EXPECT_NE(e.problem().find(needle), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+
+TEST(Models, CommittedModelsAreWhatTrainingGivesNow) {
+    const ModelSet committed = load_model_set(models_path());
+    const auto scenarios = load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "training");
+    const TrainReport report = train(scenarios, committed_options(committed));
+    ASSERT_EQ(report.models.models.size(), 5U);
+    EXPECT_TRUE(report.models == committed) << "scenarios/models/default.json is stale: run `navint train`";
+}
+
+TEST(Models, RoundTripThroughTheFile) {
+    const ModelSet m = load_model_set(models_path());
+    const auto tmp = std::filesystem::temp_directory_path() / ("navint_models_" + std::to_string(::getpid()) + ".json");
+    save_model_set(m, tmp);
+    EXPECT_TRUE(load_model_set(tmp) == m);
+    std::filesystem::remove(tmp);
+}
+
+TEST(Models, BadFilesNameTheField) {
+    expect_model_error([](nlohmann::json& d) { d["models"][0]["a"][0][0] = 0.9; }, "/models/0/a/0", "sum to");
+    expect_model_error([](nlohmann::json& d) { d["models"][1]["pi"].erase(0); }, "/models/1/pi", "expected");
+    expect_model_error([](nlohmann::json& d) { d["models"][0]["b"][0][0] = -0.1; }, "/models/0/b/0/0", "negative");
+    expect_model_error([](nlohmann::json& d) { d["features"][0]["name"] = "vibes"; }, "/features/0/name",
+                       "unknown feature 'vibes'");
+    expect_model_error([](nlohmann::json& d) { d["models"][2]["intention"] = "hide"; }, "/models/2/intention",
+                       "unknown intention");
+    expect_model_error([](nlohmann::json& d) { d["filter"]["mode"] = "kalman"; }, "/filter/mode", "unknown filter mode");
+    expect_model_error([](nlohmann::json& d) { d["models"][0]["b"][0] = nlohmann::json::array({0.5, 0.5}); }, "/models/0/b/0",
+                       "expected 288 values");
+}
+
+TEST(Models, NanIsRefusedWithItsLine) {
+    const auto tmp = std::filesystem::temp_directory_path() / ("navint_nan_" + std::to_string(::getpid()) + ".json");
+    std::ofstream(tmp) << "{\n \"navint_models\": 1,\n \"symbol_period_s\": NaN\n}\n";
+    try {
+        load_model_set(tmp);
+        ADD_FAILURE();
+    } catch (const FileError& e) {
+        EXPECT_NE(e.field().find("line 3"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(tmp);
+}
+
+// Not a bar, a floor: what the committed models reach on the 200 test scenarios today (README,
+// "Recognition"), so a change that makes recognition worse fails here.
+TEST(Evaluation, TestSetStaysAtTodaysFigures) {
+    const ModelSet models = load_model_set(models_path());
+    const auto scenarios = load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "test");
+    ASSERT_EQ(scenarios.size(), 200U);
+    std::map<Intention, std::vector<RunTrace>> traces;
+    for (const Scenario& s : scenarios) {
+        RunTrace t = evaluate_scenario(s, models, {});
+        traces[t.truth].push_back(std::move(t));
+    }
+    const std::map<Intention, double> accuracy_floor{{Intention::approach, 75.0},
+                                                     {Intention::pass, 100.0},
+                                                     {Intention::overtake, 92.5},
+                                                     {Intention::follow, 100.0},
+                                                     {Intention::intercept, 85.0}};
+    for (const auto& [intention, runs] : traces) {
+        const IntentionScore s = score(runs);
+        EXPECT_EQ(s.runs, 40);
+        EXPECT_GE(s.accuracy, accuracy_floor.at(intention)) << to_string(intention);
+    }
+    const IntentionScore pass = score(traces[Intention::pass]);
+    EXPECT_LE(pass.early_detection, 25.0);  // the bar for pass and overtake
+    EXPECT_GE(pass.correct_duration, 90.0);
+    const IntentionScore overtake = score(traces[Intention::overtake]);
+    EXPECT_LE(overtake.early_detection, 25.0);
+    EXPECT_GE(overtake.correct_duration, 90.0);
+}
+
+TEST(Evaluation, ScoreFollowsTheDefinitions) {
+    RunTrace t;
+    t.truth = Intention::pass;
+    t.duration_s = 10.0;
+    for (int i = 0; i <= 10; ++i) {
+        t.time_s.push_back(i);
+        // wrong until t=2, right at 2..3, wrong at 4, right from 5 on
+        const bool right = (i >= 2 && i <= 3) || i >= 5;
+        t.recognized.push_back(right ? std::optional(Intention::pass) : std::optional(Intention::follow));
+    }
+    const IntentionScore s = score({t});
+    EXPECT_DOUBLE_EQ(s.accuracy, 100.0);
+    EXPECT_DOUBLE_EQ(s.early_detection, 50.0);  // right without a break from t = 5 of 10
+    EXPECT_NEAR(s.correct_duration, 100.0 * 8.0 / 11.0, 1e-9);
+}
