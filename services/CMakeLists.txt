@@ -2,3 +2,4 @@
 # plus a thin main.cpp.
 add_subdirectory(simulator)
 add_subdirectory(controller)
+add_subdirectory(recognizer)

@@ -7,7 +7,7 @@ add_library(navint_tools STATIC
   src/run_command.cpp
   src/scenarios_command.cpp)
 target_include_directories(navint_tools PUBLIC src)
-target_link_libraries(navint_tools PUBLIC navint::kernels navint::controller navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
+target_link_libraries(navint_tools PUBLIC navint::kernels navint::recognizer navint::controller navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
 target_compile_definitions(navint_tools PRIVATE NAVINT_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 navint_strict(navint_tools)
 

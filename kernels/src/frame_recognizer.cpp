@@ -56,8 +56,12 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
         const auto& r = recognitions_[slot];
         const auto pa = previous_.find(r.actor);
         const auto pt = previous_.find(r.target);
-        const bool observed =
-            pa != previous_.end() && pt != previous_.end() && (!pair_filter || pair_filter(r.actor, r.target));
+        const bool known = pa != previous_.end() && pt != previous_.end();
+        const bool in_range = models_.max_range_m <= 0.0 ||
+                              distance(now[r.actor]->position, now[r.target]->position) <= models_.max_range_m;
+        if (known && !in_range && backend_->symbol_counts()[slot] > 0)
+            backend_->reset_pair(slot);  // out of range: forget
+        const bool observed = known && in_range && (!pair_filter || pair_filter(r.actor, r.target));
         symbols_[slot] =
             observed ? symbolize(models_.features, pa->second, pt->second, *now[r.actor], *now[r.target]) : -1;
     }

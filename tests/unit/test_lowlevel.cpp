@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <unistd.h>
+#include <fstream>
 
 using namespace navint;
 using namespace navint::tools;
@@ -47,7 +47,8 @@ void expect_model_error(const std::function<void(nlohmann::json&)>& mutate, cons
 
 TEST(Models, CommittedModelsAreWhatTrainingGivesNow) {
     const ModelSet committed = load_model_set(models_path());
-    const auto scenarios = load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "training");
+    const auto scenarios =
+        load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "training");
     const TrainReport report = train(scenarios, committed_options(committed));
     ASSERT_EQ(report.models.models.size(), 5U);
     EXPECT_TRUE(report.models == committed) << "scenarios/models/default.json is stale: run `navint train`";
@@ -69,9 +70,13 @@ TEST(Models, BadFilesNameTheField) {
                        "unknown feature 'vibes'");
     expect_model_error([](nlohmann::json& d) { d["models"][2]["intention"] = "hide"; }, "/models/2/intention",
                        "unknown intention");
-    expect_model_error([](nlohmann::json& d) { d["filter"]["mode"] = "kalman"; }, "/filter/mode", "unknown filter mode");
-    expect_model_error([](nlohmann::json& d) { d["models"][0]["b"][0] = nlohmann::json::array({0.5, 0.5}); }, "/models/0/b/0",
-                       "expected 288 values");
+    expect_model_error([](nlohmann::json& d) { d["filter"]["mode"] = "kalman"; }, "/filter/mode",
+                       "unknown filter mode");
+    expect_model_error(
+        [](nlohmann::json& d) {
+            d["models"][0]["b"][0] = nlohmann::json::array({0.5, 0.5});
+        },
+        "/models/0/b/0", "expected 288 values");
 }
 
 TEST(Models, NanIsRefusedWithItsLine) {

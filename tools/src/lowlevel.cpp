@@ -45,6 +45,7 @@ ModelSet sampling_set(const ModelSet& like) {
     s.features = like.features;
     s.symbol_period_s = like.symbol_period_s;
     s.filter.window_symbols = 1;
+    s.max_range_m = 0.0;  // training sees the whole labelled interval
     HmmModel uniform;
     uniform.states = 1;
     uniform.pi = {1.0};

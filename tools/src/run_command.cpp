@@ -8,6 +8,7 @@
 #include "navint/common/scenario.hpp"
 #include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/simulator_service.hpp"
 
 #include <spdlog/spdlog.h>
@@ -17,6 +18,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
 
 namespace navint::tools {
 
@@ -30,6 +32,9 @@ struct RunOptions {
     std::string save;
     std::string profiles;
     std::string policy;
+    std::string models;
+    std::string backend = "auto";
+    bool no_recognizer = false;
     std::string log_level;
     bool quiet_alerts = false;
 };
@@ -63,7 +68,8 @@ public:
         : state_reader_(p.reader(dds::topics::world_state, [this](const msg::WorldState& s) { on_state(s); })),
           alert_reader_(p.reader(dds::topics::alerts, [this](const msg::Alert& a) { on_alert(a); })),
           agents_reader_(p.reader(dds::topics::world_agents, [this](const msg::AgentInfoList& l) { on_agents(l); })),
-          truth_reader_(p.reader(dds::topics::truth_labels, [this](const msg::GroundTruth& t) { on_truth(t); })) {}
+          truth_reader_(p.reader(dds::topics::truth_labels, [this](const msg::GroundTruth& t) { on_truth(t); })),
+          intent_reader_(p.reader(dds::topics::intent_low, [this](const msg::LowLevelIntents& i) { on_intents(i); })) {}
 
     struct Snapshot {
         std::uint64_t frame = 0;
@@ -73,6 +79,7 @@ public:
         std::size_t aground = 0;
         std::uint64_t frames_received = 0;
         std::uint64_t alerts_active = 0;
+        std::size_t pairs_recognized = 0;
     };
 
     Snapshot snapshot() {
@@ -115,7 +122,46 @@ private:
 
     void on_agents(const msg::AgentInfoList& list) {
         std::lock_guard lock(mutex_);
-        for (const auto& a : list.agents()) names_[a.id()] = a.name();
+        for (const auto& a : list.agents()) {
+            names_[a.id()] = a.name();
+            if (a.agent_class() == msg::AGENT_NAVY) navy_.insert(a.id());
+        }
+    }
+    static const char* intention_name(msg::Intention i) {
+        switch (i) {
+            case msg::INTENT_APPROACH:
+                return "approach";
+            case msg::INTENT_PASS:
+                return "pass";
+            case msg::INTENT_OVERTAKE:
+                return "overtake";
+            case msg::INTENT_FOLLOW:
+                return "follow";
+            case msg::INTENT_INTERCEPT:
+                return "intercept";
+            default:
+                return "none";
+        }
+    }
+    /// Prints when an approach or intercept toward a naval vessel is first recognized (what a watch
+    /// officer would want called out); the full picture is on navint/intent/low.
+    void on_intents(const msg::LowLevelIntents& intents) {
+        std::lock_guard lock(mutex_);
+        latest_.pairs_recognized = intents.pairs().size();
+        std::map<std::pair<std::uint32_t, std::uint32_t>, msg::Intention> now;
+        for (const auto& p : intents.pairs()) {
+            const bool hostile = p.intention() == msg::INTENT_APPROACH || p.intention() == msg::INTENT_INTERCEPT;
+            if (hostile && navy_.contains(p.target()) && !navy_.contains(p.actor()) && p.confidence() >= 0.9F) {
+                now[{p.actor(), p.target()}] = p.intention();
+            }
+        }
+        for (const auto& [pair, intention] : now) {
+            const auto it = shown_.find(pair);
+            if (it != shown_.end() && it->second == intention) continue;
+            alert_lines_.push_back(fmt::format("  SEEN  t={:7.1f}s  {} {} {}", intents.sim_time_s(), name(pair.first),
+                                               intention_name(intention), name(pair.second)));
+        }
+        shown_ = std::move(now);
     }
     std::string name(std::uint32_t id) const {
         const auto it = names_.find(id);
@@ -144,6 +190,8 @@ private:
 
     std::mutex mutex_;
     std::map<std::uint32_t, std::string> names_;
+    std::set<std::uint32_t> navy_;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, msg::Intention> shown_;
     std::vector<bool> truth_seen_;  // per label index: still open when last seen
     Snapshot latest_;
     std::deque<std::string> alert_lines_;
@@ -152,6 +200,7 @@ private:
     dds::Reader<msg::Alert> alert_reader_;
     dds::Reader<msg::AgentInfoList> agents_reader_;
     dds::Reader<msg::GroundTruth> truth_reader_;
+    dds::Reader<msg::LowLevelIntents> intent_reader_;
 };
 
 int run_system(const RunOptions& o) {
@@ -177,8 +226,17 @@ int run_system(const RunOptions& o) {
     controller::ControllerOptions controller_options;
     if (!o.policy.empty()) controller_options.policy = controller::load_policy(o.policy);
     controller::ControllerService controller(participant, scenario, controller_options);
+    std::optional<recognizer::RecognizerService> recognizer;
+    if (!o.no_recognizer) {
+        recognizer::RecognizerOptions recognizer_options;
+        recognizer_options.backend = o.backend;
+        const std::filesystem::path models =
+            o.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(o.models);
+        recognizer.emplace(participant, load_model_set(models), recognizer_options);
+        recognizer->start();
+    }
     controller.start();
-    sim_options.wait_for_state_readers = 2;
+    sim_options.wait_for_state_readers = o.no_recognizer ? 2 : 3;
     sim_options.wait_for_command_writers = 1;
     sim::SimulatorService simulator(participant, std::move(scenario), sim_options);
     if (!controller.wait_for_simulator(std::chrono::seconds(10))) {
@@ -218,6 +276,11 @@ int run_system(const RunOptions& o) {
     }
     simulator.stop();
     controller.stop();
+    std::optional<recognizer::RecognizerStats> recognizer_stats;
+    if (recognizer) {
+        recognizer->stop();
+        recognizer_stats = recognizer->stats();
+    }
     draw();
     status.finish();
     const auto stats = simulator.stats();
@@ -230,6 +293,12 @@ int run_system(const RunOptions& o) {
                  static_cast<unsigned long long>(monitor.snapshot().alerts_active),
                  static_cast<unsigned long long>(stats.commands_applied),
                  static_cast<unsigned long long>(stats.commands_rejected));
+    if (recognizer_stats) {
+        std::fprintf(stderr, "  recognizer: %llu frames processed, %llu skipped (newest first), %llu symbol steps\n",
+                     static_cast<unsigned long long>(recognizer_stats->frames_processed),
+                     static_cast<unsigned long long>(recognizer_stats->frames_dropped),
+                     static_cast<unsigned long long>(recognizer_stats->symbol_steps));
+    }
     for (const auto& [kind, count] : monitor.alerts_by_kind()) {
         std::fprintf(stderr, "  %-26s %llu\n", kind.c_str(), static_cast<unsigned long long>(count));
     }
@@ -247,6 +316,11 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
     cmd.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
     cmd.add_option("--policy", o.policy, "controller reaction policy file, e.g. scenarios/policies/evade.json");
+    cmd.add_option("--models", o.models, "recognizer model file (default: scenarios/models/default.json)");
+    cmd.add_option("--backend", o.backend, "recognizer backend: cpu, serial, cuda or auto")
+        ->check(CLI::IsMember({"cpu", "serial", "cuda", "auto"}))
+        ->capture_default_str();
+    cmd.add_flag("--no-recognizer", o.no_recognizer, "run without the low-level recognizer");
     cmd.add_flag("--quiet-alerts", o.quiet_alerts, "count alerts without printing each one");
     cmd.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off");
 }

@@ -31,12 +31,13 @@ struct Recognition {
 
 class FrameRecognizer {
 public:
-    /// `pair_filter(actor, target)`, when given, limits recognition to the pairs it accepts (e.g.
-    /// pairs in view); a pair outside it gets no symbol that step.
     FrameRecognizer(ModelSet models, BackendKind backend);
     FrameRecognizer(ModelSet models, std::unique_ptr<RecognizerBackend> backend);
 
     /// Feeds one frame; returns true when a symbol step happened (recognitions() updated).
+    /// `pair_filter(actor, target)`, when given, limits recognition to the pairs it accepts (e.g. pairs
+    /// in view); a pair outside it gets no symbol that step. Pairs farther apart than the model set's
+    /// max_range_m get none either, and forget their history.
     bool observe(double sim_time_s, std::span<const AgentSample> agents,
                  const std::function<bool(std::uint32_t, std::uint32_t)>& pair_filter = {});
 

@@ -1,0 +1,11 @@
+# The low-level recognizer service component and its executable.
+add_library(navint_recognizer STATIC src/recognizer_service.cpp)
+add_library(navint::recognizer ALIAS navint_recognizer)
+target_include_directories(navint_recognizer PUBLIC include)
+target_link_libraries(navint_recognizer PUBLIC navint::common PRIVATE navint::kernels navint::dds)
+navint_strict(navint_recognizer)
+
+add_executable(navint-recognizer src/main.cpp)
+target_link_libraries(navint-recognizer PRIVATE navint::recognizer navint::dds CLI11::CLI11)
+target_compile_definitions(navint-recognizer PRIVATE NAVINT_DEFAULT_MODELS="${PROJECT_SOURCE_DIR}/scenarios/models/default.json")
+navint_strict(navint-recognizer)

@@ -1,0 +1,56 @@
+#pragma once
+// navint-recognizer as a component: low-level intent recognition of every ordered pair of ships
+// from navint/world/state, published on navint/intent/low at every symbol step. Frames are taken on
+// Fast DDS's thread and processed on the service's own thread, newest first: a slow recognizer skips
+// frames (counted) and never slows the simulator; symbols are sampled by simulation time, so a
+// skipped frame never corrupts an HMM sequence.
+
+#include "navint/common/model.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace navint::dds {
+class Participant;
+}
+
+namespace navint::recognizer {
+
+struct RecognizerOptions {
+    std::string backend = "auto";       // cpu, serial, cuda, auto
+    bool log_likelihoods = false;       // publish every model's log-likelihood per pair
+    bool only_recognized = true;        // publish only pairs with an intention (not "none")
+};
+
+struct RecognizerStats {
+    std::uint64_t frames_received = 0;
+    std::uint64_t frames_processed = 0;
+    std::uint64_t frames_dropped = 0;    // frames never processed (skipped to a newer one, or lost)
+    std::uint64_t bad_samples = 0;       // non-finite poses, frames going backwards (ignored)
+    std::uint64_t symbol_steps = 0;
+    std::uint64_t publications = 0;
+};
+
+/// Resolves --backend: "auto" picks CUDA when built and a device answers, else the CPU; "cuda"
+/// without CUDA is an error (ConfigError).
+std::string resolve_backend(const std::string& requested);
+
+class RecognizerService {
+public:
+    RecognizerService(dds::Participant& participant, ModelSet models, RecognizerOptions options = {});
+    RecognizerService(const RecognizerService&) = delete;
+    RecognizerService& operator=(const RecognizerService&) = delete;
+    ~RecognizerService();
+
+    void start();
+    void stop();
+    RecognizerStats stats() const;
+    const std::string& backend() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace navint::recognizer

@@ -1,0 +1,48 @@
+// navint-recognizer: low-level intent recognition of every ordered pair of ships, from
+// navint/world/state to navint/intent/low. Domain from NAVINT_DOMAIN.
+
+#include "navint/common/app.hpp"
+#include "navint/common/logging.hpp"
+#include "navint/common/model.hpp"
+#include "navint/dds/participant.hpp"
+#include "navint/recognizer/recognizer_service.hpp"
+
+#include <CLI/CLI.hpp>
+
+int main(int argc, char** argv) {
+    CLI::App cli{"navint-recognizer: recognizes approach, pass, overtake, follow and intercept between every pair of ships"};
+    std::string models_path = NAVINT_DEFAULT_MODELS;
+    navint::recognizer::RecognizerOptions options;
+    std::string profiles;
+    std::string log_level;
+    cli.add_option("--models", models_path, "model file (navint train writes one)")->capture_default_str();
+    cli.add_option("--backend", options.backend, "cpu, serial (the thesis's baseline), cuda, or auto")
+        ->check(CLI::IsMember({"cpu", "serial", "cuda", "auto"}))
+        ->capture_default_str();
+    cli.add_flag("--log-likelihoods", options.log_likelihoods, "publish every model's log-likelihood per pair");
+    cli.add_flag("!--only-recognized", options.only_recognized, "also publish pairs with no intention");
+    cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
+        ->check(CLI::ExistingFile);
+    cli.add_option("--log-level", log_level, "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    CLI11_PARSE(cli, argc, argv);
+
+    return navint::app::guarded_main("navint-recognizer", [&] {
+        navint::logging::setup(log_level);
+        navint::app::install_signal_handlers();
+        navint::ModelSet models = navint::load_model_set(models_path);
+        navint::dds::ParticipantOptions participant_options;
+        participant_options.name = "navint-recognizer";
+        participant_options.profiles_file = profiles;
+        navint::dds::Participant participant(participant_options);
+        navint::recognizer::RecognizerService recognizer(participant, std::move(models), options);
+        recognizer.start();
+        spdlog::info("navint-recognizer: on DDS domain {}; Ctrl-C stops", participant.domain_id());
+        while (!navint::app::wait_for_shutdown(std::chrono::seconds(1))) {
+        }
+        recognizer.stop();
+        const auto s = recognizer.stats();
+        spdlog::info("navint-recognizer: {} frames received, {} processed, {} dropped, {} bad, {} symbol steps", s.frames_received,
+                     s.frames_processed, s.frames_dropped, s.bad_samples, s.symbol_steps);
+        return 0;
+    });
+}
