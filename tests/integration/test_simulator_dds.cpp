@@ -1,9 +1,12 @@
 // The simulator service over a private DDS domain, in one process: unique domain id and topic
 // prefix per test, loopback only. Tests wait for matching and data, never sleep and hope.
 
+#include "navint/common/error.hpp"
+#include "navint/common/model.hpp"
 #include "navint/common/scenario.hpp"
 #include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/runner.hpp"
 #include "navint/simulator/simulator_service.hpp"
 
@@ -383,6 +386,66 @@ TEST_F(SimulatorDds, NavalVesselTurnsAwayWhenTheRecognizerReportsAnIntercept) {
     EXPECT_EQ(controller.stats().reactions, 1U);
     EXPECT_EQ(controller.stats().bad_reports, 1U);
     simulator.stop();
+}
+
+}  // namespace navint
+
+namespace navint {
+
+// The recognizer service over a private DDS domain: simulator, controller and recognizer as
+// separate participants, a generated approach scenario, the labelled pair reported as approach.
+TEST_F(SimulatorDds, RecognizerServiceRecognizesAnApproach) {
+    const Scenario s =
+        load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "test" / "approach_100001.json");
+    const ModelSet models = load_model_set(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json");
+    dds::Participant sim_participant(participant_options("simulator"));
+    dds::Participant control_participant(participant_options("controller"));
+    dds::Participant recognizer_participant(participant_options("recognizer"));
+    dds::Participant watcher(participant_options("watcher"));
+    std::mutex mutex;
+    std::vector<std::pair<double, msg::Intention>> seen;  // the labelled pair's intention per publication
+    std::uint64_t publications = 0;
+    auto intents = watcher.reader(dds::topics::intent_low, [&](const msg::LowLevelIntents& i) {
+        std::lock_guard lock(mutex);
+        ++publications;
+        for (const auto& p : i.pairs()) {
+            if (p.actor() == 2 && p.target() == 1) seen.emplace_back(i.sim_time_s(), p.intention());
+        }
+    });
+    controller::ControllerService controller(control_participant, s);
+    controller.start();
+    recognizer::RecognizerOptions ro;
+    ro.backend = "cpu";
+    recognizer::RecognizerService recognizer(recognizer_participant, models, ro);
+    recognizer.start();
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::realtime;
+    o.time_scale = 25.0;
+    o.wait_for_state_readers = 2;
+    sim::SimulatorService simulator(sim_participant, s, o);
+    ASSERT_TRUE(controller.wait_for_simulator(20s));
+    ASSERT_TRUE(intents.wait_for_matched(1, 20s));
+    simulator.start();
+    ASSERT_TRUE(eventually([&] { return simulator.finished(); }, 90s));
+    ASSERT_TRUE(eventually([&] {
+        std::lock_guard lock(mutex);
+        return !seen.empty() && seen.back().first >= s.duration_s - 2.0 * models.symbol_period_s;
+    }));
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(seen.back().second, msg::INTENT_APPROACH) << "final recognition of the approach";
+    const auto right =
+        std::count_if(seen.begin(), seen.end(), [](const auto& x) { return x.second == msg::INTENT_APPROACH; });
+    EXPECT_GT(right * 2, static_cast<long>(seen.size())) << "approach recognized less than half the time";
+    const auto stats = recognizer.stats();
+    EXPECT_EQ(stats.bad_samples, 0U);
+    EXPECT_GT(stats.symbol_steps, 10U);
+    EXPECT_EQ(stats.publications, stats.symbol_steps);
+}
+
+TEST(RecognizerBackend, CudaIsRefusedUntilItExists) {
+    EXPECT_THROW(recognizer::resolve_backend("cuda"), ConfigError);
+    EXPECT_EQ(recognizer::resolve_backend("auto"), "cpu");
+    EXPECT_THROW(recognizer::resolve_backend("gpu"), ConfigError);
 }
 
 }  // namespace navint

@@ -10,7 +10,8 @@
 #include <CLI/CLI.hpp>
 
 int main(int argc, char** argv) {
-    CLI::App cli{"navint-recognizer: recognizes approach, pass, overtake, follow and intercept between every pair of ships"};
+    CLI::App cli{
+        "navint-recognizer: recognizes approach, pass, overtake, follow and intercept between every pair of ships"};
     std::string models_path = NAVINT_DEFAULT_MODELS;
     navint::recognizer::RecognizerOptions options;
     std::string profiles;
@@ -23,7 +24,8 @@ int main(int argc, char** argv) {
     cli.add_flag("!--only-recognized", options.only_recognized, "also publish pairs with no intention");
     cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
-    cli.add_option("--log-level", log_level, "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    cli.add_option("--log-level", log_level,
+                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
     CLI11_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-recognizer", [&] {
@@ -41,8 +43,8 @@ int main(int argc, char** argv) {
         }
         recognizer.stop();
         const auto s = recognizer.stats();
-        spdlog::info("navint-recognizer: {} frames received, {} processed, {} dropped, {} bad, {} symbol steps", s.frames_received,
-                     s.frames_processed, s.frames_dropped, s.bad_samples, s.symbol_steps);
+        spdlog::info("navint-recognizer: {} frames received, {} processed, {} dropped, {} bad, {} symbol steps",
+                     s.frames_received, s.frames_processed, s.frames_dropped, s.bad_samples, s.symbol_steps);
         return 0;
     });
 }

@@ -18,7 +18,8 @@ std::string resolve_backend(const std::string& requested) {
     if (requested == "cpu" || requested == "serial") return requested;
     if (requested == "auto") return "cpu";  // the CUDA implementation (issue 5) is not built yet
     if (requested == "cuda") {
-        throw ConfigError("--backend cuda: this build has no CUDA implementation of the recognizer yet; use cpu or auto");
+        throw ConfigError(
+            "--backend cuda: this build has no CUDA implementation of the recognizer yet; use cpu or auto");
     }
     throw ConfigError("--backend: unknown backend '" + requested + "' (expected cpu, serial, cuda or auto)");
 }
@@ -27,12 +28,18 @@ namespace {
 
 msg::Intention to_msg(Intention i) {
     switch (i) {
-        case Intention::approach: return msg::INTENT_APPROACH;
-        case Intention::pass: return msg::INTENT_PASS;
-        case Intention::overtake: return msg::INTENT_OVERTAKE;
-        case Intention::follow: return msg::INTENT_FOLLOW;
-        case Intention::intercept: return msg::INTENT_INTERCEPT;
-        default: return msg::INTENT_NONE;
+        case Intention::approach:
+            return msg::INTENT_APPROACH;
+        case Intention::pass:
+            return msg::INTENT_PASS;
+        case Intention::overtake:
+            return msg::INTENT_OVERTAKE;
+        case Intention::follow:
+            return msg::INTENT_FOLLOW;
+        case Intention::intercept:
+            return msg::INTENT_INTERCEPT;
+        default:
+            return msg::INTENT_NONE;
     }
 }
 
@@ -82,7 +89,9 @@ struct RecognizerService::Impl {
         ++stats.frames_received;
         if (!valid(s) || (last_frame_seen && s.frame() <= *last_frame_seen)) {
             const auto bad = ++stats.bad_samples;
-            if ((bad & (bad - 1)) == 0) spdlog::warn("recognizer: ignored world state #{} (frame {}): non-finite or out of order", bad, s.frame());
+            if ((bad & (bad - 1)) == 0)
+                spdlog::warn("recognizer: ignored world state #{} (frame {}): non-finite or out of order", bad,
+                             s.frame());
             return;
         }
         last_frame_seen = s.frame();
@@ -161,8 +170,8 @@ void RecognizerService::start() {
     impl_->worker = std::thread([this] { impl_->run(); });
     impl_->reader.emplace(
         impl_->participant.reader(dds::topics::world_state, [this](const msg::WorldState& s) { impl_->on_state(s); }));
-    spdlog::info("recognizer: {} models over {} symbols, {} backend, symbol period {:.1f} s", impl_->models.models.size(),
-                 impl_->models.symbols(), impl_->backend, impl_->models.symbol_period_s);
+    spdlog::info("recognizer: {} models over {} symbols, {} backend, symbol period {:.1f} s",
+                 impl_->models.models.size(), impl_->models.symbols(), impl_->backend, impl_->models.symbol_period_s);
 }
 
 void RecognizerService::stop() {

@@ -18,16 +18,16 @@ class Participant;
 namespace navint::recognizer {
 
 struct RecognizerOptions {
-    std::string backend = "auto";       // cpu, serial, cuda, auto
-    bool log_likelihoods = false;       // publish every model's log-likelihood per pair
-    bool only_recognized = true;        // publish only pairs with an intention (not "none")
+    std::string backend = "auto";  // cpu, serial, cuda, auto
+    bool log_likelihoods = false;  // publish every model's log-likelihood per pair
+    bool only_recognized = true;   // publish only pairs with an intention (not "none")
 };
 
 struct RecognizerStats {
     std::uint64_t frames_received = 0;
     std::uint64_t frames_processed = 0;
-    std::uint64_t frames_dropped = 0;    // frames never processed (skipped to a newer one, or lost)
-    std::uint64_t bad_samples = 0;       // non-finite poses, frames going backwards (ignored)
+    std::uint64_t frames_dropped = 0;  // frames never processed (skipped to a newer one, or lost)
+    std::uint64_t bad_samples = 0;     // non-finite poses, frames going backwards (ignored)
     std::uint64_t symbol_steps = 0;
     std::uint64_t publications = 0;
 };
