@@ -104,7 +104,7 @@ TEST(Evaluation, TestSetStaysAtTodaysFigures) {
     }
     const std::map<Intention, double> accuracy_floor{{Intention::approach, 75.0},
                                                      {Intention::pass, 100.0},
-                                                     {Intention::overtake, 92.5},
+                                                     {Intention::overtake, 97.5},
                                                      {Intention::follow, 100.0},
                                                      {Intention::intercept, 85.0}};
     for (const auto& [intention, runs] : traces) {

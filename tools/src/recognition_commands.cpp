@@ -29,7 +29,7 @@ struct TrainCli {
                                       "target_faces_actor", "headings_alike:30",  "target_aspect"};
     double symbol_period_s = 2.0;
     std::string filter = "window";
-    int window = 30;
+    int window = 45;
     double forgetting = 0.95;
     std::vector<int> states{2, 3, 4, 5, 6};
     int folds = 4;
