@@ -1,5 +1,7 @@
 #include "navint/kernels/hmm.hpp"
 
+#include "navint/common/random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,21 +12,7 @@ namespace navint::kernels {
 
 namespace {
 
-/// SplitMix64: the same numbers on every platform, so training is reproducible everywhere.
-class Random {
-public:
-    explicit Random(std::uint64_t seed) : state_(seed) {}
-    std::uint64_t next() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
-private:
-    std::uint64_t state_;
-};
+using Random = SplitMix64;
 
 void normalise(double* row, std::size_t n) {
     double sum = 0.0;

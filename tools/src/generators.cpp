@@ -1,6 +1,7 @@
 #include "generators.hpp"
 
 #include "navint/common/error.hpp"
+#include "navint/common/random.hpp"
 #include "navint/simulator/runner.hpp"
 
 #include <algorithm>
@@ -11,24 +12,11 @@ namespace navint::tools {
 
 namespace {
 
-/// SplitMix64: a tiny generator whose sequence is the same on every platform and standard library
-/// (std::uniform_real_distribution is not), so a seed names one scenario everywhere.
-class Random {
+/// The platform-independent generator, plus rounding to a centimetre / a hundredth so files stay readable.
+class Random : public SplitMix64 {
 public:
-    explicit Random(std::uint64_t seed) : state_(seed) {}
-    std::uint64_t next() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
-    double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
-    double sign() { return (next() & 1U) != 0 ? 1.0 : -1.0; }
-    /// Rounded to a centimetre / a hundredth, so files stay readable.
+    using SplitMix64::SplitMix64;
     double nice(double lo, double hi) { return std::round(uniform(lo, hi) * 100.0) / 100.0; }
-
-private:
-    std::uint64_t state_;
 };
 
 AgentSpec make_ship(std::uint32_t id, const std::string& name, AgentClass cls, Random& rng) {

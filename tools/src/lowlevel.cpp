@@ -1,6 +1,7 @@
 #include "lowlevel.hpp"
 
 #include "navint/common/error.hpp"
+#include "navint/common/random.hpp"
 #include "navint/kernels/frame_recognizer.hpp"
 #include "navint/simulator/runner.hpp"
 
@@ -12,25 +13,7 @@ namespace navint::tools {
 
 namespace {
 
-class Random {
-public:
-    explicit Random(std::uint64_t seed) : state_(seed) {}
-    std::uint64_t next() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-    double normal() {  // Box-Muller
-        const double u1 = std::max(uniform(), 1e-300);
-        const double u2 = uniform();
-        return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
-    }
-
-private:
-    std::uint64_t state_;
-};
+using Random = SplitMix64;
 
 const TruthLabel& low_level_label(const Scenario& s) {
     for (const TruthLabel& l : s.truth) {
