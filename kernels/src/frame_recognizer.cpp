@@ -11,25 +11,42 @@ FrameRecognizer::FrameRecognizer(ModelSet models, BackendKind backend)
 FrameRecognizer::FrameRecognizer(ModelSet models, std::unique_ptr<RecognizerBackend> backend)
     : models_(std::move(models)), backend_(std::move(backend)) {}
 
-void FrameRecognizer::rebuild_pairs(std::span<const AgentSample> agents) {
-    std::vector<std::uint32_t> ids;
-    ids.reserve(agents.size());
-    for (const auto& a : agents) ids.push_back(a.id);
-    std::sort(ids.begin(), ids.end());
-    if (ids == ids_) return;
-    // New layout: keep nothing (a new or vanished ship changes the pair set; simplest correct choice).
-    ids_ = std::move(ids);
+bool FrameRecognizer::rebuild_pairs(std::span<const AgentSample> agents) {
+    bool same = agents.size() == ids_.size();
+    for (std::size_t i = 0; same && i < agents.size(); ++i) {
+        same = std::binary_search(ids_.begin(), ids_.end(), agents[i].id);
+    }
+    if (same) return false;
+    // A ship appeared or vanished: new slots, all histories reset (the simplest correct choice; it
+    // costs every pair one symbol step).
+    ids_.clear();
+    for (const auto& a : agents) ids_.push_back(a.id);
+    std::sort(ids_.begin(), ids_.end());
+    ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
     recognitions_.clear();
+    slot_agents_.clear();
     slot_of_.clear();
-    for (std::uint32_t actor : ids_) {
-        for (std::uint32_t target : ids_) {
-            if (actor == target) continue;
-            slot_of_.emplace(std::pair{actor, target}, recognitions_.size());
-            recognitions_.push_back({actor, target, {}});
+    for (std::size_t ai = 0; ai < ids_.size(); ++ai) {
+        for (std::size_t ti = 0; ti < ids_.size(); ++ti) {
+            if (ai == ti) continue;
+            slot_of_.emplace(std::pair{ids_[ai], ids_[ti]}, recognitions_.size());
+            recognitions_.push_back({ids_[ai], ids_[ti], {}});
+            slot_agents_.emplace_back(ai, ti);
         }
     }
     symbols_.assign(recognitions_.size(), -1);
+    previous_.assign(ids_.size(), {});
+    now_.assign(ids_.size(), {});
+    have_previous_ = false;
     backend_->resize(recognitions_.size());
+    return true;
+}
+
+void FrameRecognizer::gather(std::span<const AgentSample> agents) {
+    for (const auto& a : agents) {
+        const auto it = std::lower_bound(ids_.begin(), ids_.end(), a.id);
+        now_[static_cast<std::size_t>(it - ids_.begin())] = a.kinematics;
+    }
 }
 
 bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> agents,
@@ -37,11 +54,13 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
     const double period = models_.symbol_period_s;
     if (!next_symbol_s_) {
         rebuild_pairs(agents);
-        for (const auto& a : agents) previous_[a.id] = a.kinematics;
+        gather(agents);
+        previous_ = now_;
+        have_previous_ = true;
         next_symbol_s_ = sim_time_s + period;
         return false;
     }
-    // Half a frame of slack: at 30 Hz, frame times are multiples of 1/30 s in floating point.
+    // Frame times are multiples of the physics step in floating point: allow a hair of slack.
     if (sim_time_s + 1e-6 < *next_symbol_s_) return false;
     int periods = 0;
     while (*next_symbol_s_ <= sim_time_s + 1e-6) {
@@ -50,20 +69,17 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
     }
     if (periods > 1) ++stretched_;
     rebuild_pairs(agents);
-    std::map<std::uint32_t, const Kinematics*> now;
-    for (const auto& a : agents) now[a.id] = &a.kinematics;
+    gather(agents);
     for (std::size_t slot = 0; slot < recognitions_.size(); ++slot) {
         const auto& r = recognitions_[slot];
-        const auto pa = previous_.find(r.actor);
-        const auto pt = previous_.find(r.target);
-        const bool known = pa != previous_.end() && pt != previous_.end();
-        const bool in_range = models_.max_range_m <= 0.0 ||
-                              distance(now[r.actor]->position, now[r.target]->position) <= models_.max_range_m;
-        if (known && !in_range && backend_->symbol_counts()[slot] > 0)
-            backend_->reset_pair(slot);  // out of range: forget
-        const bool observed = known && in_range && (!pair_filter || pair_filter(r.actor, r.target));
-        symbols_[slot] =
-            observed ? symbolize(models_.features, pa->second, pt->second, *now[r.actor], *now[r.target]) : -1;
+        const auto [ai, ti] = slot_agents_[slot];
+        const Kinematics& actor = now_[ai];
+        const Kinematics& target = now_[ti];
+        const bool in_range =
+            models_.max_range_m <= 0.0 || distance(actor.position, target.position) <= models_.max_range_m;
+        if (!in_range && backend_->symbol_counts()[slot] > 0) backend_->reset_pair(slot);  // out of range: forget
+        const bool observed = have_previous_ && in_range && (!pair_filter || pair_filter(r.actor, r.target));
+        symbols_[slot] = observed ? symbolize(models_.features, previous_[ai], previous_[ti], actor, target) : -1;
     }
     backend_->step(symbols_);
     const auto ll = backend_->log_likelihoods();
@@ -72,8 +88,8 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
     for (std::size_t slot = 0; slot < recognitions_.size(); ++slot) {
         recognitions_[slot].result = select(models_, ll.subspan(slot * nm, nm), counts[slot]);
     }
-    previous_.clear();
-    for (const auto& a : agents) previous_[a.id] = a.kinematics;
+    previous_.swap(now_);
+    have_previous_ = true;
     ++steps_;
     return true;
 }

@@ -56,14 +56,20 @@ public:
     std::string_view backend_name() const { return backend_->name(); }
 
 private:
-    void rebuild_pairs(std::span<const AgentSample> agents);
+    /// Rebuilds the pair slots when the set of ships changed; returns true when it did.
+    bool rebuild_pairs(std::span<const AgentSample> agents);
+    /// Copies the frame's states into `now_` in the order of ids_ (no allocation once warm).
+    void gather(std::span<const AgentSample> agents);
 
     ModelSet models_;
     std::unique_ptr<RecognizerBackend> backend_;
     std::optional<double> next_symbol_s_;
-    std::vector<std::uint32_t> ids_;                // agents of the current pair layout, sorted
-    std::map<std::uint32_t, Kinematics> previous_;  // states at the previous symbol step
-    std::vector<Recognition> recognitions_;         // pair slots
+    std::vector<std::uint32_t> ids_;                                // agents of the current pair layout, sorted
+    std::vector<Kinematics> previous_;                              // per ids_ entry: state at the previous symbol step
+    std::vector<Kinematics> now_;                                   // per ids_ entry: state now
+    bool have_previous_ = false;                                    // previous_ belongs to the current layout
+    std::vector<Recognition> recognitions_;                         // pair slots
+    std::vector<std::pair<std::size_t, std::size_t>> slot_agents_;  // per slot: actor, target index in ids_
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> slot_of_;
     std::vector<int> symbols_;
     std::uint64_t steps_ = 0;
