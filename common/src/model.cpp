@@ -155,6 +155,8 @@ ModelSet model_set_from_json(const nlohmann::json& document, const std::string& 
     m.threshold_per_symbol = root.number("threshold_per_symbol");
     m.min_symbols = static_cast<int>(root.unsigned_integer_or("min_symbols", 3, 100000));
     m.max_range_m = root.number_or("max_range_m", m.max_range_m);
+    m.min_actor_speed_mps = root.number_or("min_actor_speed_mps", m.min_actor_speed_mps);
+    if (m.min_actor_speed_mps < 0.0) root.fail("min_actor_speed_mps", "must be >= 0");
     if (m.max_range_m < 0.0) root.fail("max_range_m", "must be >= 0 (0: no limit)");
     if (const nlohmann::json* training = root.find("training")) m.training_info = training->dump();
 
@@ -210,6 +212,7 @@ nlohmann::json model_set_to_json(const ModelSet& m) {
     doc["threshold_per_symbol"] = m.threshold_per_symbol;
     doc["min_symbols"] = m.min_symbols;
     doc["max_range_m"] = m.max_range_m;
+    doc["min_actor_speed_mps"] = m.min_actor_speed_mps;
     if (!m.training_info.empty()) doc["training"] = json::parse(m.training_info);
     const auto symbols = static_cast<std::size_t>(m.symbols());
     json models = json::array();

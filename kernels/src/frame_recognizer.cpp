@@ -78,7 +78,8 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
         const bool in_range =
             models_.max_range_m <= 0.0 || distance(actor.position, target.position) <= models_.max_range_m;
         if (!in_range && backend_->symbol_counts()[slot] > 0) backend_->reset_pair(slot);  // out of range: forget
-        const bool observed = have_previous_ && in_range && (!pair_filter || pair_filter(r.actor, r.target));
+        const bool moving = actor.speed_mps >= models_.min_actor_speed_mps;
+        const bool observed = have_previous_ && in_range && moving && (!pair_filter || pair_filter(r.actor, r.target));
         symbols_[slot] = observed ? symbolize(models_.features, previous_[ai], previous_[ti], actor, target) : -1;
     }
     backend_->step(symbols_);

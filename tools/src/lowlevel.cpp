@@ -29,6 +29,7 @@ ModelSet sampling_set(const ModelSet& like) {
     s.symbol_period_s = like.symbol_period_s;
     s.filter.window_symbols = 1;
     s.max_range_m = 0.0;  // training sees the whole labelled interval
+    s.min_actor_speed_mps = 0.0;
     HmmModel uniform;
     uniform.states = 1;
     uniform.pi = {1.0};

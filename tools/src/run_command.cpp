@@ -143,8 +143,8 @@ private:
                 return "none";
         }
     }
-    /// Prints when an approach or intercept toward a naval vessel is first recognized (what a watch
-    /// officer would want called out); the full picture is on navint/intent/low.
+    /// Prints when an approach or intercept toward a naval vessel has been recognized steadily (what a
+    /// watch officer would want called out); the full picture is on navint/intent/low.
     void on_intents(const msg::LowLevelIntents& intents) {
         std::lock_guard lock(mutex_);
         latest_.pairs_recognized = intents.pairs().size();
@@ -155,13 +155,19 @@ private:
                 now[{p.actor(), p.target()}] = p.intention();
             }
         }
+        // Called out once it has held for kSteadySteps symbol steps in a row.
+        constexpr int kSteadySteps = 5;
+        std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<msg::Intention, int>> streaks;
         for (const auto& [pair, intention] : now) {
-            const auto it = shown_.find(pair);
-            if (it != shown_.end() && it->second == intention) continue;
-            alert_lines_.push_back(fmt::format("  SEEN  t={:7.1f}s  {} {} {}", intents.sim_time_s(), name(pair.first),
-                                               intention_name(intention), name(pair.second)));
+            const auto it = streaks_.find(pair);
+            const int run = it != streaks_.end() && it->second.first == intention ? it->second.second + 1 : 1;
+            streaks[pair] = {intention, run};
+            if (run == kSteadySteps) {
+                alert_lines_.push_back(fmt::format("  SEEN  t={:7.1f}s  {} {} {}", intents.sim_time_s(),
+                                                   name(pair.first), intention_name(intention), name(pair.second)));
+            }
         }
-        shown_ = std::move(now);
+        streaks_ = std::move(streaks);
     }
     std::string name(std::uint32_t id) const {
         const auto it = names_.find(id);
@@ -191,7 +197,7 @@ private:
     std::mutex mutex_;
     std::map<std::uint32_t, std::string> names_;
     std::set<std::uint32_t> navy_;
-    std::map<std::pair<std::uint32_t, std::uint32_t>, msg::Intention> shown_;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<msg::Intention, int>> streaks_;
     std::vector<bool> truth_seen_;  // per label index: still open when last seen
     Snapshot latest_;
     std::deque<std::string> alert_lines_;

@@ -73,6 +73,7 @@ struct ModelSet {
     FilterConfig filter;
     double threshold_per_symbol = -6.0;  // mean log-likelihood per symbol below which: no intention
     int min_symbols = 3;                 // no intention before this many symbols of a pair
+    double min_actor_speed_mps = 0.5;    // a ship slower than this intends nothing toward anyone (no symbol)
     double max_range_m = 6000.0;         // pairs farther apart are not recognized (their history resets); 0: no limit
     std::vector<HmmModel> models;        // at most one per low-level intention
     std::string training_info;           // JSON text: how the models were trained (kept verbatim)
@@ -82,7 +83,7 @@ struct ModelSet {
     friend bool operator==(const ModelSet& x, const ModelSet& y) {
         return x.features == y.features && x.symbol_period_s == y.symbol_period_s && x.filter == y.filter &&
                x.threshold_per_symbol == y.threshold_per_symbol && x.min_symbols == y.min_symbols &&
-               x.max_range_m == y.max_range_m && x.models == y.models;
+               x.max_range_m == y.max_range_m && x.min_actor_speed_mps == y.min_actor_speed_mps && x.models == y.models;
     }
 };
 

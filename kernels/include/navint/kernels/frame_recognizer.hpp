@@ -37,7 +37,8 @@ public:
     /// Feeds one frame; returns true when a symbol step happened (recognitions() updated).
     /// `pair_filter(actor, target)`, when given, limits recognition to the pairs it accepts (e.g. pairs
     /// in view); a pair outside it gets no symbol that step. Pairs farther apart than the model set's
-    /// max_range_m get none either, and forget their history.
+    /// max_range_m get none either, and forget their history; an actor slower than min_actor_speed_mps
+    /// gets no symbol (a ship lying still intends nothing toward anyone).
     bool observe(double sim_time_s, std::span<const AgentSample> agents,
                  const std::function<bool(std::uint32_t, std::uint32_t)>& pair_filter = {});
 
