@@ -46,6 +46,19 @@ int feature_value(const FeatureSpec& f, const Kinematics& a0, const Kinematics& 
             if (rel < 225.0) return 2;
             return 3;
         }
+        case Feature::closest_approach: {
+            // Relative motion of the actor seen from the target; CPA = the distance at the closest point.
+            const Vec2 r = a1.position - t1.position;
+            const Vec2 v =
+                heading_vector(a1.heading_rad) * a1.speed_mps - heading_vector(t1.heading_rad) * t1.speed_mps;
+            const double vv = dot(v, v);
+            const double tcpa = vv > 1e-9 ? -dot(r, v) / vv : 0.0;
+            if (tcpa <= 0.0) return 2;  // opening, or no relative motion
+            const double cpa = norm(r + v * tcpa);
+            if (cpa < f.threshold) return 0;
+            if (cpa < 10.0 * f.threshold) return 1;
+            return 2;
+        }
     }
     return 0;
 }

@@ -76,7 +76,7 @@ TEST(Models, BadFilesNameTheField) {
         [](nlohmann::json& d) {
             d["models"][0]["b"][0] = nlohmann::json::array({0.5, 0.5});
         },
-        "/models/0/b/0", "expected 288 values");
+        "/models/0/b/0", "expected 864 values");
 }
 
 TEST(Models, NanIsRefusedWithItsLine) {
@@ -106,7 +106,7 @@ TEST(Evaluation, TestSetStaysAtTodaysFigures) {
                                                      {Intention::pass, 100.0},
                                                      {Intention::overtake, 97.5},
                                                      {Intention::follow, 100.0},
-                                                     {Intention::intercept, 85.0}};
+                                                     {Intention::intercept, 97.5}};
     for (const auto& [intention, runs] : traces) {
         const IntentionScore s = score(runs);
         EXPECT_EQ(s.runs, 40);

@@ -129,6 +129,7 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
 RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise) {
     const TruthLabel& label = low_level_label(scenario);
     RunTrace trace;
+    trace.scenario = scenario.name;
     trace.truth = label.intention;
     trace.duration_s = scenario.duration_s;
     kernels::FrameRecognizer recognizer(models, kernels::BackendKind::cpu);
@@ -159,9 +160,14 @@ RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, con
                               : std::nullopt;
             }
         }
-        trace.time_s.push_back(t);
-        trace.recognized.push_back(current);
+        // Judged over the labelled interval only: before it the intention has not begun, after it
+        // (an approach that has arrived, a pass that is clear) it is over.
+        if (t >= label.start_s && t <= label.end_s.value_or(scenario.duration_s)) {
+            trace.time_s.push_back(t - label.start_s);
+            trace.recognized.push_back(current);
+        }
     }
+    trace.duration_s = label.end_s.value_or(scenario.duration_s) - label.start_s;
     return trace;
 }
 

@@ -51,6 +51,7 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& op
                   const std::function<void(const std::string&, double)>& progress = {});
 
 struct RunTrace {
+    std::string scenario;
     Intention truth = Intention::approach;
     double duration_s = 0.0;
     std::vector<double> time_s;                        // per frame

@@ -23,10 +23,12 @@ struct TrainCli {
     std::string out;
     std::string scenarios;
     // The thesis's five variables with thresholds tuned on the training set (a tighter "faces" cone
-    // and a finer bearing trend separate approach from intercept), plus where the actor is seen
-    // from the target (ahead, starboard, astern, port): 3·3·2·2·2·4 = 288 symbols.
+    // and a finer bearing trend), plus where the actor is seen from the target (ahead, starboard,
+    // astern, port) and the predicted closest point of approach (collision, near, clear), which is
+    // what tells an intercept from an overtake: 3·3·2·2·2·4·3 = 864 symbols.
     std::vector<std::string> features{"distance_trend",     "bearing_trend:0.15", "actor_faces_target:5",
-                                      "target_faces_actor", "headings_alike:30",  "target_aspect"};
+                                      "target_faces_actor", "headings_alike:30",  "target_aspect",
+                                      "closest_approach"};
     double symbol_period_s = 2.0;
     std::string filter = "window";
     int window = 45;
@@ -43,6 +45,7 @@ struct EvalCli {
     std::string scenarios;
     std::string seeds;
     bool json = false;
+    bool failures = false;
     std::string csv;
     std::string plot;
     Noise noise;
@@ -237,6 +240,17 @@ int run_eval(const EvalCli& c) {
             std::printf("\n");
         }
     }
+    if (c.failures) {
+        std::printf("\nruns whose final recognition is wrong:\n");
+        for (const auto& [truth, runs] : traces) {
+            for (const RunTrace& r : runs) {
+                const auto final_answer = r.recognized.empty() ? std::nullopt : r.recognized.back();
+                if (final_answer == truth) continue;
+                std::printf("  %-22s truth %-10s final %s\n", r.scenario.c_str(), std::string(to_string(truth)).c_str(),
+                            final_answer ? std::string(to_string(*final_answer)).c_str() : "none");
+            }
+        }
+    }
     if (!c.csv.empty()) {
         std::ofstream csv(c.csv);
         if (!csv) throw FileError(c.csv, "", "cannot open for writing");
@@ -305,6 +319,7 @@ void add_recognition_commands(CLI::App& app) {
                     "directory of scenarios with ground truth (default: scenarios/generated/test)");
     low->add_option("--seeds", e->seeds, "generate the test scenarios from seeds FIRST:COUNT instead");
     low->add_flag("--json", e->json, "one JSON object");
+    low->add_flag("--failures", e->failures, "list the runs whose final recognition is wrong");
     low->add_option("--csv", e->csv, "write the per-percent curve (Figures 4.1/4.2) as CSV");
     low->add_option("--plot", e->plot, "write the per-percent curve as an SVG plot");
     low->add_option("--position-noise-m", e->noise.position_m, "sensor noise: position σ")

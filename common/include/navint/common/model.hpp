@@ -25,6 +25,8 @@ enum class Feature : std::uint8_t {
     headings_alike,      // 2: headings within threshold degrees
     relative_speed,      // 3: actor faster, slower, same (threshold in m/s)
     target_aspect,       // 4: where the actor is seen from the target: ahead, starboard, astern, port
+    closest_approach,    // 3: predicted closest point of approach (CPA) from the relative velocity:
+                         //    collision (< threshold_m), near (< 10 × threshold), clear (farther, or opening)
 };
 
 std::string_view to_string(Feature feature);
