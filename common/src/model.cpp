@@ -165,18 +165,26 @@ ModelSet model_set_from_json(const nlohmann::json& document, const std::string& 
     const auto& models = root.array("models");
     if (models.empty()) root.fail("models", "at least one model is needed");
     std::set<Intention> intentions;
+    bool background_seen = false;
     for (std::size_t i = 0; i < models.size(); ++i) {
         const std::string ptr = "/models/" + std::to_string(i);
         JsonObject o(models[i], ptr, source);
         HmmModel h;
         const std::string name = o.string("intention");
-        const auto intention = intention_from_string(name);
-        if (!intention || !is_low_level(*intention)) {
-            o.fail("intention",
-                   "unknown intention '" + name + "' (expected approach, pass, overtake, follow or intercept)");
+        if (name == "none") {
+            if (background_seen) o.fail("intention", "a second background ('none') model");
+            background_seen = true;
+            h.background = true;
+            h.intention = Intention::transit;  // by convention; a background model has no intention
+        } else {
+            const auto intention = intention_from_string(name);
+            if (!intention || !is_low_level(*intention)) {
+                o.fail("intention", "unknown intention '" + name +
+                                        "' (expected approach, pass, overtake, follow, intercept or none)");
+            }
+            if (!intentions.insert(*intention).second) o.fail("intention", "a second model for '" + name + "'");
+            h.intention = *intention;
         }
-        if (!intentions.insert(*intention).second) o.fail("intention", "a second model for '" + name + "'");
-        h.intention = *intention;
         h.states = static_cast<int>(o.unsigned_integer("states", 1000));
         if (h.states < 1) o.fail("states", "must be >= 1");
         const auto n = static_cast<std::size_t>(h.states);
@@ -227,7 +235,7 @@ nlohmann::json model_set_to_json(const ModelSet& m) {
             b.push_back(std::vector<double>(h.b.begin() + static_cast<std::ptrdiff_t>(i * symbols),
                                             h.b.begin() + static_cast<std::ptrdiff_t>((i + 1) * symbols)));
         }
-        models.push_back({{"intention", std::string(to_string(h.intention))},
+        models.push_back({{"intention", h.background ? std::string("none") : std::string(to_string(h.intention))},
                           {"states", h.states},
                           {"pi", h.pi},
                           {"a", a},

@@ -237,7 +237,9 @@ PairResult select(const ModelSet& models, std::span<const double> ll, int symbol
     const double per_symbol = *best / weight;
     r.log_likelihood_per_symbol = static_cast<float>(per_symbol);
     if (per_symbol < models.threshold_per_symbol) return r;
-    r.model = static_cast<int>(best - ll.begin());
+    const auto index = static_cast<std::size_t>(best - ll.begin());
+    if (index < models.models.size() && models.models[index].background) return r;  // "none" is most likely
+    r.model = static_cast<int>(index);
     r.confidence = static_cast<float>(1.0 / denominator);
     return r;
 }

@@ -201,4 +201,11 @@ TEST(Selection, PicksTheMostLikelyOrNone) {
     EXPECT_EQ(r.model, 1);
     EXPECT_NEAR(r.confidence, 1.0 / (1.0 + std::exp(-8.0) + std::exp(-18.0)), 1e-6);
     EXPECT_EQ(select(set, std::vector<double>{-40.0, -35.0}, 10).model, -1);  // -3.5 per symbol: below the threshold
+    // A background model that wins means no intention.
+    set.models.resize(3);
+    set.models[1].background = true;
+    EXPECT_EQ(select(set, ll, 10).model, -1);
+    set.models[1].background = false;
+    set.models[2].background = true;
+    EXPECT_EQ(select(set, ll, 10).model, 1);
 }

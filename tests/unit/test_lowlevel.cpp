@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <fstream>
 
 using namespace navint;
@@ -50,7 +51,10 @@ TEST(Models, CommittedModelsAreWhatTrainingGivesNow) {
     const auto scenarios =
         load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "training");
     const TrainReport report = train(scenarios, committed_options(committed));
-    ASSERT_EQ(report.models.models.size(), 5U);
+    ASSERT_EQ(report.models.models.size(), 6U);  // five intentions and the background
+    EXPECT_EQ(std::count_if(report.models.models.begin(), report.models.models.end(),
+                            [](const HmmModel& h) { return h.background; }),
+              1);
     EXPECT_TRUE(report.models == committed) << "scenarios/models/default.json is stale: run `navint train`";
 }
 

@@ -171,4 +171,43 @@ Scenario generate_scenario(Intention intention, std::uint64_t seed) {
     return s;
 }
 
+Scenario generate_background(std::uint64_t seed) {
+    Random rng(seed * 0x100000001b3ULL + 977);
+    Scenario s;
+    s.name = "background-" + std::to_string(seed);
+    s.description = "Generated: two ships with no intention toward each other (seed " + std::to_string(seed) + ")";
+    s.seed = seed;
+    s.bounds_min = {-20000.0, -20000.0};
+    s.bounds_max = {20000.0, 20000.0};
+    s.duration_s = 600.0;
+    AgentSpec one = make_ship(1, "ship one", AgentClass::merchant, rng);
+    one.start_heading_deg = rng.nice(0.0, 360.0);
+    one.start_speed_mps = rng.nice(2.0, 7.0);
+    AgentSpec two = make_ship(2, "ship two", AgentClass::fishing, rng);
+    const double range = rng.uniform(1500.0, 5000.0);
+    const double bearing = rng.uniform(0.0, kTwoPi);
+    two.start_position = {round2(range * std::sin(bearing)), round2(range * std::cos(bearing))};
+    two.start_heading_deg = rng.nice(0.0, 360.0);
+    two.start_speed_mps = rng.nice(1.0, 8.0);
+    s.agents = {one, two};
+    for (const AgentSpec& a : s.agents) {
+        AgentPlan plan;
+        plan.agent = a.id;
+        Order turn;
+        turn.at_s = std::round(rng.uniform(100.0, 400.0));
+        turn.heading_deg = rng.nice(0.0, 360.0);
+        turn.speed_mps =
+            std::round(std::min(a.max_speed_mps, a.start_speed_mps * rng.uniform(0.6, 1.4)) * 100.0) / 100.0;
+        plan.orders.push_back(turn);
+        s.plans.push_back(std::move(plan));
+    }
+    TruthLabel truth;
+    truth.actor = 2;
+    truth.intention = Intention::transit;
+    truth.start_s = 0.0;
+    truth.end_s = s.duration_s;
+    s.truth = {truth};
+    return s;
+}
+
 }  // namespace navint::tools

@@ -20,6 +20,8 @@ struct SeedRange {
 /// 20 scenarios per intention to train on, 40 to test on (the thesis's sizes), disjoint.
 inline constexpr SeedRange kTrainingSeeds{1, 20};
 inline constexpr SeedRange kTestSeeds{100001, 40};
+/// Background pairs for the "none" model (generated in-process by `navint train`).
+inline constexpr SeedRange kBackgroundSeeds{200001, 20};
 
 /// The five intentions the generators know (the low-level ones).
 std::vector<Intention> generated_intentions();
@@ -29,6 +31,11 @@ std::vector<Intention> generated_intentions();
 /// scenarios/README.md). Runs it once in-process to set the duration and record the ground-truth
 /// label in `truth`. The same intention and seed always give the same scenario, bit for bit.
 Scenario generate_scenario(Intention intention, std::uint64_t seed);
+
+/// Two ships within 1.5–5 km of each other going about their own business (straight courses at
+/// their own speeds, a random turn or two): no intention toward each other. The ground truth is a
+/// `transit` label for ship 2 (no target) over the whole scenario.
+Scenario generate_background(std::uint64_t seed);
 
 /// File name of a generated scenario: "<intention>_<seed, 6 digits>.json".
 std::string generated_file_name(Intention intention, std::uint64_t seed);

@@ -1,5 +1,7 @@
 #include "lowlevel.hpp"
 
+#include "generators.hpp"
+
 #include "navint/common/error.hpp"
 #include "navint/common/random.hpp"
 #include "navint/kernels/frame_recognizer.hpp"
@@ -49,29 +51,34 @@ void agent_samples(const sim::World& world, std::vector<kernels::AgentSample>& o
 
 }  // namespace
 
-kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& like) {
-    const TruthLabel& label = low_level_label(scenario);
+kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, double start_s,
+                               double end_s, const ModelSet& like) {
     kernels::FrameRecognizer sampler(sampling_set(like), kernels::BackendKind::cpu);
     sim::Runner runner(scenario);
     std::vector<kernels::AgentSample> agents;
     kernels::Sequence symbols;
-    std::size_t slot = 0;
     const auto frames = static_cast<std::uint64_t>(std::llround(scenario.duration_s * scenario.physics_hz));
     for (std::uint64_t f = 0; f <= frames; ++f) {
         if (f > 0) runner.step();
         agent_samples(runner.world(), agents);
         const double t = runner.world().sim_time_s();
-        if (t < label.start_s || t > label.end_s.value_or(scenario.duration_s)) continue;
+        if (t < start_s || t > end_s) continue;
         if (sampler.observe(t, agents)) {
             const auto& recs = sampler.recognitions();
-            for (slot = 0; slot < recs.size(); ++slot) {
-                if (recs[slot].actor == label.actor && recs[slot].target == label.target) break;
+            for (std::size_t slot = 0; slot < recs.size(); ++slot) {
+                if (recs[slot].actor == actor && recs[slot].target == target && sampler.last_symbols()[slot] >= 0) {
+                    symbols.push_back(sampler.last_symbols()[slot]);
+                }
             }
-            if (slot < recs.size() && sampler.last_symbols()[slot] >= 0)
-                symbols.push_back(sampler.last_symbols()[slot]);
         }
     }
     return symbols;
+}
+
+kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& like) {
+    const TruthLabel& label = low_level_label(scenario);
+    return pair_symbols(scenario, label.actor, label.target, label.start_s, label.end_s.value_or(scenario.duration_s),
+                        like);
 }
 
 std::vector<Scenario> load_labelled_scenarios(const std::filesystem::path& dir) {
@@ -110,7 +117,22 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
             progress("symbols of " + scenarios[i].name,
                      0.3 * static_cast<double>(i + 1) / static_cast<double>(scenarios.size()));
     }
+    std::vector<kernels::Sequence> background;
+    for (std::uint64_t k = 0; k < o.background_runs; ++k) {
+        const Scenario b = generate_background(kBackgroundSeeds.first + k);
+        background.push_back(pair_symbols(b, 2, 1, 0.0, b.duration_s, m));
+    }
     std::size_t done = 0;
+    const std::size_t total = by_intention.size() + (background.empty() ? 0 : 1);
+    if (!background.empty()) {
+        const auto cv = kernels::cross_validate_states(background, Intention::transit, m.symbols(), o.state_candidates,
+                                                       o.folds, o.baum_welch);
+        auto result = kernels::baum_welch(background, Intention::transit, cv.best_states, m.symbols(), o.baum_welch);
+        result.model.background = true;
+        report.background_cross_validation = cv;
+        m.models.push_back(std::move(result.model));
+        ++done;
+    }
     for (const auto& [intention, sequences] : by_intention) {
         const auto cv = kernels::cross_validate_states(sequences, intention, m.symbols(), o.state_candidates, o.folds,
                                                        o.baum_welch);
@@ -121,7 +143,7 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
         ++done;
         if (progress)
             progress("trained " + std::string(to_string(intention)),
-                     0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(by_intention.size()));
+                     0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(total));
     }
     return report;
 }

@@ -26,6 +26,9 @@ struct Noise {
 /// The symbols of the scenario's labelled pair (its first truth label), sampled exactly as the
 /// recognizer samples them.
 kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& features_and_period);
+/// The symbols of ship 2 toward ship 1 over the whole scenario (background pairs).
+kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, double start_s,
+                               double end_s, const ModelSet& features_and_period);
 
 /// Scenarios with exactly one low-level truth label, from a directory (sorted by file name).
 std::vector<Scenario> load_labelled_scenarios(const std::filesystem::path& dir);
@@ -39,12 +42,14 @@ struct TrainOptions {
     kernels::BaumWelchOptions baum_welch;
     double threshold_per_symbol = -6.0;
     int min_symbols = 3;
+    std::uint64_t background_runs = 20;  // background pairs for the "none" model (0: no background model)
 };
 
 struct TrainReport {
     ModelSet models;
     // per intention: the cross-validation curve
     std::vector<std::pair<Intention, kernels::CrossValidation>> cross_validation;
+    std::optional<kernels::CrossValidation> background_cross_validation;
 };
 
 TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& options,

@@ -38,6 +38,7 @@ struct TrainCli {
     int restarts = 3;
     std::uint64_t seed = 1;
     double threshold = -6.0;
+    std::uint64_t background = 20;
 };
 
 struct EvalCli {
@@ -95,6 +96,7 @@ int run_train(const TrainCli& c) {
     o.baum_welch.restarts = c.restarts;
     o.baum_welch.seed = c.seed;
     o.threshold_per_symbol = c.threshold;
+    o.background_runs = c.background;
     const std::filesystem::path dir =
         c.scenarios.empty() ? scenarios_dir() / "generated" / "training" : std::filesystem::path(c.scenarios);
     const auto scenarios = load_labelled_scenarios(dir);
@@ -123,7 +125,20 @@ int run_train(const TrainCli& c) {
         cv[std::string(to_string(intention))] = per;
         std::printf("%-10s %7d %s\n", std::string(to_string(intention)).c_str(), result.best_states, curve.c_str());
     }
+    if (report.background_cross_validation) {
+        std::string curve;
+        nlohmann::json per = nlohmann::json::object();
+        for (const auto& [states, ll] : report.background_cross_validation->mean_log_likelihood_per_symbol) {
+            char buf[48];
+            std::snprintf(buf, sizeof buf, "  %d: %.4f", states, ll);
+            curve += buf;
+            per[std::to_string(states)] = std::round(ll * 1e4) / 1e4;
+        }
+        cv["none"] = per;
+        std::printf("%-10s %7d %s\n", "none", report.background_cross_validation->best_states, curve.c_str());
+    }
     info["cross_validation"] = cv;
+    info["background_runs"] = c.background;
     report.models.training_info = info.dump();
     const std::filesystem::path out =
         c.out.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.out);
@@ -306,6 +321,10 @@ void add_recognition_commands(CLI::App& app) {
         ->capture_default_str();
     train_cmd->add_option("--seed", t->seed, "seed of the initialisations")->capture_default_str();
     train_cmd->add_option("--threshold", t->threshold, "mean log-likelihood per symbol below which: no intention")
+        ->capture_default_str();
+    train_cmd
+        ->add_option("--background", t->background,
+                     "background pairs (two ships with no intention toward each other) for the 'none' model; 0: none")
         ->capture_default_str();
     train_cmd->callback([t] { command_result() = app::guarded_main("navint train", [&] { return run_train(*t); }); });
 

@@ -149,6 +149,7 @@ struct RecognizerService::Impl {
                 std::vector<float> ll(kLowLevelIntentionCount, -INFINITY);
                 const auto values = recognizer.log_likelihoods(r.actor, r.target);
                 for (std::size_t m = 0; m < values.size(); ++m) {
+                    if (models.models[m].background) continue;
                     ll[static_cast<std::size_t>(models.models[m].intention)] = static_cast<float>(values[m]);
                 }
                 p.log_likelihood(std::move(ll));

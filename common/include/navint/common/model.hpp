@@ -61,6 +61,7 @@ struct FilterConfig {
 
 struct HmmModel {
     Intention intention = Intention::approach;
+    bool background = false;  // the "none" model (ships with no intention toward each other); intention = transit
     int states = 0;
     std::vector<double> pi;  // states
     std::vector<double> a;   // states × states, row-major: a[i*states + j] = P(j | i)
@@ -77,7 +78,7 @@ struct ModelSet {
     int min_symbols = 3;                 // no intention before this many symbols of a pair
     double min_actor_speed_mps = 0.5;    // a ship slower than this intends nothing toward anyone (no symbol)
     double max_range_m = 6000.0;         // pairs farther apart are not recognized (their history resets); 0: no limit
-    std::vector<HmmModel> models;        // at most one per low-level intention
+    std::vector<HmmModel> models;        // at most one per low-level intention, and at most one background
     std::string training_info;           // JSON text: how the models were trained (kept verbatim)
 
     int symbols() const;

@@ -51,7 +51,8 @@ enum class BackendKind { serial, cpu };
 std::unique_ptr<RecognizerBackend> make_backend(BackendKind kind, const ModelSet& models);
 
 /// Selection: the most likely model for a pair, or none while it has fewer than min_symbols
-/// symbols or when the best mean log-likelihood per symbol is below the threshold.
+/// symbols, when the best mean log-likelihood per symbol is below the threshold, or when the
+/// background model is the most likely.
 PairResult select(const ModelSet& models, std::span<const double> log_likelihoods, int symbol_count);
 
 }  // namespace navint::kernels
