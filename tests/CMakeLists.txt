@@ -32,3 +32,9 @@ set_tests_properties(cli.run_hide_story PROPERTIES TIMEOUT 120 LABELS system)
 add_test(NAME cli.run_harbour_fast COMMAND ${_expect} 0 "9000 frames, 300.0 s simulated in" "restricted zone \\(100 m\\) +1" "ALERT .*Skiff Alpha.*within [0-9]+ m of naval vessel .NV Guardian"
          -- env NAVINT_DOMAIN=199 $<TARGET_FILE:navint> run --mode fast --duration 300 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
 set_tests_properties(cli.run_harbour_fast PROPERTIES TIMEOUT 120 LABELS system)
+
+# Each service as its own process, over DDS only.
+add_test(NAME system.three_processes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/three_processes.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR}/scenarios/hide.json 196)
+set_tests_properties(system.three_processes PROPERTIES TIMEOUT 150 LABELS system)

@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+
 int main(int argc, char** argv) {
     CLI::App cli{"navint-simulator: deterministic naval simulator publishing world state over DDS"};
     std::string scenario_path;
@@ -20,6 +22,7 @@ int main(int argc, char** argv) {
     std::string profiles;
     std::string log_level;
     bool wait_for_controller = false;
+    std::size_t wait_for_readers = 0;
     cli.add_option("scenario", scenario_path, "scenario file (JSON)")->required();
     cli.add_option("--mode", mode, "realtime (wall-clock paced) or fast (as fast as possible)")
         ->check(CLI::IsMember({"realtime", "fast"}))
@@ -33,6 +36,9 @@ int main(int argc, char** argv) {
     cli.add_flag(
         "--wait-for-controller", wait_for_controller,
         "before the first step, wait (up to 60 s) for a navint-controller to match, so behaviours steer from frame 0");
+    cli.add_option(
+        "--wait-for-readers", wait_for_readers,
+        "before the first step, wait (up to 60 s) for this many world-state readers (recognizers, viewers...)");
     cli.add_option("--save", save_path, "when stopping, save the world as a scenario file here");
     cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
@@ -53,8 +59,9 @@ int main(int argc, char** argv) {
         if (wait_for_controller) {
             options.wait_for_state_readers = 1;
             options.wait_for_command_writers = 1;
-            options.match_timeout_s = 60.0;
         }
+        options.wait_for_state_readers = std::max(options.wait_for_state_readers, wait_for_readers);
+        options.match_timeout_s = 60.0;
 
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-simulator";
