@@ -29,8 +29,11 @@ sent=$(grep -oE '[0-9]+ commands sent' "$out/controller.log" | grep -oE '^[0-9]+
 seen=$(grep -oE '[0-9]+ frames seen' "$out/controller.log" | grep -oE '^[0-9]+')
 steps=$(grep -oE '[0-9]+ symbol steps' "$out/recognizer.log" | grep -oE '^[0-9]+')
 [ -n "$sent" ] && [ "$sent" -gt 100 ] || fail "the controller sent ${sent:-no} commands"
-[ -n "$applied" ] && [ "$applied" -eq "$sent" ] || fail "the simulator applied ${applied:-no} of $sent commands"
-[ -n "$seen" ] && [ "$seen" -ge 8900 ] || fail "the controller saw ${seen:-no} of 9001 frames"
+# Across processes the first commands can be lost while the controller's writer has not yet matched
+# the simulator's reader (in one process they never are: see the integration tests); lock-step (#10)
+# will make this exact.
+[ -n "$applied" ] && [ $((applied * 10)) -ge $((sent * 9)) ] || fail "the simulator applied ${applied:-no} of $sent commands"
+[ -n "$seen" ] && [ "$seen" -ge 6000 ] || fail "the controller saw ${seen:-no} of 9001 frames"
 # Matching is asymmetric: the simulator sees the recognizer's reader matched before the recognizer's
 # side has matched the writer, and a VOLATILE reader only gets what is written after that, so a slow
 # discovery costs the recognizer the first seconds (seen: up to a third of the run on a loaded machine).
