@@ -39,6 +39,14 @@ Steer track_point(const ShipState& self, const AgentSpec& actor, Vec2 point, Vec
     return s;
 }
 
+/// Keeps station `range_m` from the target on our side of it (after an approach or an intercept).
+Steer keep_station(const ShipState& self, const AgentSpec& actor, const ShipState& target, double range_m) {
+    const Vec2 from_target = self.position - target.position;
+    const double range = norm(from_target);
+    const Vec2 u = range > 1e-6 ? from_target * (1.0 / range) : heading_vector(target.heading_rad);
+    return track_point(self, actor, target.position + u * range_m, target.velocity(), actor.max_speed_mps);
+}
+
 class Approach final : public Behaviour {
 public:
     Approach(const BehaviourSpec& spec, const AgentSpec& actor)
@@ -48,13 +56,7 @@ public:
         if (target == nullptr) return std::nullopt;
         const double range = distance(self.position, target->position);
         if (!complete() && range <= spec_.distance_m) mark_complete();
-        if (complete()) {
-            // Arrived: keep station at the stop range on the side we came from.
-            const Vec2 from_target = self.position - target->position;
-            const Vec2 u = range > 1e-6 ? from_target * (1.0 / range) : heading_vector(target->heading_rad);
-            return track_point(self, actor_, target->position + u * spec_.distance_m, target->velocity(),
-                               actor_.max_speed_mps);
-        }
+        if (complete()) return keep_station(self, actor_, *target, spec_.distance_m);  // arrived
         Steer s;
         s.heading_rad = bearing_rad(self.position, target->position);
         s.speed_mps = speed_;
@@ -102,24 +104,11 @@ private:
     bool same_course_;
 };
 
-class Follow final : public Behaviour {
+/// Follow and group join: keep a slot `distance_m` astern of the target (the leader) and
+/// `offset_m` to its starboard (follow: no offset).
+class Formation final : public Behaviour {
 public:
-    Follow(const BehaviourSpec& spec, const AgentSpec& actor) : spec_(spec), actor_(actor) {}
-    std::optional<Steer> update(const ShipState& self, const Situation& situation) override {
-        const ShipState* target = situation.find(spec_.target);
-        if (target == nullptr) return std::nullopt;
-        const Vec2 slot = target->position - heading_vector(target->heading_rad) * spec_.distance_m;
-        return track_point(self, actor_, slot, target->velocity(), cruise(spec_, actor_, 1.0));
-    }
-
-private:
-    BehaviourSpec spec_;
-    AgentSpec actor_;
-};
-
-class GroupJoin final : public Behaviour {
-public:
-    GroupJoin(const BehaviourSpec& spec, const AgentSpec& actor) : spec_(spec), actor_(actor) {}
+    Formation(const BehaviourSpec& spec, const AgentSpec& actor) : spec_(spec), actor_(actor) {}
     std::optional<Steer> update(const ShipState& self, const Situation& situation) override {
         const ShipState* leader = situation.find(spec_.target);
         if (leader == nullptr) return std::nullopt;
@@ -144,14 +133,7 @@ public:
         const ShipState* target = situation.find(spec_.target);
         if (target == nullptr) return std::nullopt;
         if (!complete() && distance(self.position, target->position) <= contact_m_) mark_complete();
-        if (complete()) {
-            // Stay with the target at contact range on our side of it: the blockade holds.
-            const Vec2 from_target = self.position - target->position;
-            const double range = norm(from_target);
-            const Vec2 u = range > 1e-6 ? from_target * (1.0 / range) : heading_vector(target->heading_rad);
-            return track_point(self, actor_, target->position + u * contact_m_, target->velocity(),
-                               actor_.max_speed_mps);
-        }
+        if (complete()) return keep_station(self, actor_, *target, contact_m_);  // the blockade holds
         Steer s;
         const auto meet = intercept_point(self.position, speed_, target->position, target->velocity());
         s.heading_rad = bearing_rad(self.position, meet.value_or(target->position));
@@ -285,7 +267,7 @@ std::unique_ptr<Behaviour> make_behaviour(const BehaviourSpec& spec, const Agent
             return std::make_unique<OffsetTrack>(spec, actor, true);
         case Intention::follow:
             agent(spec.target);
-            return std::make_unique<Follow>(spec, actor);
+            return std::make_unique<Formation>(spec, actor);
         case Intention::intercept:
             return std::make_unique<Intercept>(spec, actor, agent(spec.target));
         case Intention::hide:
@@ -293,7 +275,7 @@ std::unique_ptr<Behaviour> make_behaviour(const BehaviourSpec& spec, const Agent
             return std::make_unique<Hide>(spec, actor, agent(spec.shield));
         case Intention::group_join:
             agent(spec.target);
-            return std::make_unique<GroupJoin>(spec, actor);
+            return std::make_unique<Formation>(spec, actor);
         case Intention::loiter:
             return std::make_unique<Route>(circle(spec.centre, spec.radius_m), true, cruise(spec, actor, 0.3));
         case Intention::transit:
