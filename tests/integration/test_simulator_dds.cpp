@@ -9,6 +9,7 @@
 #include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/runner.hpp"
 #include "navint/simulator/simulator_service.hpp"
+#include "test_ships.hpp"
 
 #include <gtest/gtest.h>
 
@@ -238,20 +239,9 @@ Scenario behaviour_scenario() {
     s.name = "intercept and follow";
     s.bounds_min = {-20000, -20000};
     s.bounds_max = {20000, 20000};
-    auto ship = [](std::uint32_t id, AgentClass cls, Vec2 at, double heading_deg, double speed) {
-        AgentSpec a;
-        a.id = id;
-        a.name = "ship " + std::to_string(id);
-        a.agent_class = cls;
-        a.length_m = 50.0;
-        a.beam_m = 8.0;
-        a.max_speed_mps = 12.0;
-        a.max_accel_mps2 = 0.3;
-        a.max_turn_rate_deg_s = 5.0;
-        a.start_position = at;
-        a.start_heading_deg = heading_deg;
-        a.start_speed_mps = speed;
-        return a;
+    const test_support::Hull hull{50.0, 8.0, 12.0, 0.3, 5.0};
+    auto ship = [&hull](std::uint32_t id, AgentClass cls, Vec2 at, double heading_deg, double speed) {
+        return test_support::test_ship(id, cls, hull, at, heading_deg, speed);
     };
     s.agents = {ship(1, AgentClass::navy, {0, 0}, 0.0, 5.0), ship(2, AgentClass::small_boat, {3000, 2000}, 270.0, 6.0),
                 ship(3, AgentClass::fishing, {-500, -1500}, 0.0, 4.0)};
@@ -321,24 +311,12 @@ TEST_F(SimulatorDds, NavalVesselTurnsAwayWhenTheRecognizerReportsAnIntercept) {
     s.name = "react";
     s.bounds_min = {-20000, -20000};
     s.bounds_max = {20000, 20000};
-    AgentSpec navy;
-    navy.id = 1;
+    AgentSpec navy = test_support::test_ship(1, AgentClass::navy, {100.0, 15.0, 12.0, 0.5, 6.0}, {0, 0}, 0.0, 5.0);
     navy.name = "NV Test";
-    navy.agent_class = AgentClass::navy;
-    navy.length_m = 100;
-    navy.beam_m = 15;
-    navy.max_speed_mps = 12;
-    navy.max_accel_mps2 = 0.5;
-    navy.max_turn_rate_deg_s = 6;
-    navy.start_heading_deg = 0;
-    navy.start_speed_mps = 5;
-    AgentSpec boat = navy;
-    boat.id = 2;
+    // Due east of the naval vessel, heading west toward it.
+    AgentSpec boat =
+        test_support::test_ship(2, AgentClass::small_boat, {10.0, 15.0, 12.0, 0.5, 6.0}, {2000, 0}, 270.0, 5.0);
     boat.name = "intruder";
-    boat.agent_class = AgentClass::small_boat;
-    boat.length_m = 10;
-    boat.start_position = {2000, 0};  // due east of the naval vessel
-    boat.start_heading_deg = 270;
     s.agents = {navy, boat};
 
     controller::ControllerOptions options;

@@ -2,6 +2,7 @@
 
 #include "navint/behaviours/behaviours.hpp"
 #include "navint/simulator/runner.hpp"
+#include "test_ships.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,19 +14,7 @@ namespace {
 
 AgentSpec vessel(std::uint32_t id, AgentClass cls, Vec2 at, double heading_deg, double speed_mps,
                  double length_m = 60.0) {
-    AgentSpec a;
-    a.id = id;
-    a.name = "vessel " + std::to_string(id);
-    a.agent_class = cls;
-    a.length_m = length_m;
-    a.beam_m = length_m / 6.0;
-    a.max_speed_mps = 14.0;
-    a.max_accel_mps2 = 0.3;
-    a.max_turn_rate_deg_s = 4.0;
-    a.start_position = at;
-    a.start_heading_deg = heading_deg;
-    a.start_speed_mps = speed_mps;
-    return a;
+    return test_support::test_ship(id, cls, {length_m, length_m / 6.0, 14.0, 0.3, 4.0}, at, heading_deg, speed_mps);
 }
 
 Order behaviour_order(double at_s, BehaviourSpec spec) {

@@ -1,5 +1,6 @@
 #include "navint/common/scenario.hpp"
 #include "navint/simulator/world.hpp"
+#include "test_ships.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,29 +13,10 @@ using sim::World;
 namespace {
 
 AgentSpec ship(std::uint32_t id, AgentClass cls, Vec2 at, double heading_deg, double speed_mps) {
-    AgentSpec a;
-    a.id = id;
-    a.name = "ship " + std::to_string(id);
-    a.agent_class = cls;
-    a.length_m = 20.0;
-    a.beam_m = 5.0;
-    a.max_speed_mps = 10.0;
-    a.max_accel_mps2 = 0.5;
-    a.max_turn_rate_deg_s = 6.0;
-    a.start_position = at;
-    a.start_heading_deg = heading_deg;
-    a.start_speed_mps = speed_mps;
-    return a;
+    return test_support::test_ship(id, cls, {20.0, 5.0, 10.0, 0.5, 6.0}, at, heading_deg, speed_mps);
 }
 
-Scenario open_sea(std::vector<AgentSpec> agents) {
-    Scenario s;
-    s.name = "open sea";
-    s.bounds_min = {-20000, -20000};
-    s.bounds_max = {20000, 20000};
-    s.agents = std::move(agents);
-    return s;
-}
+using test_support::open_sea;
 
 std::vector<sim::Event> step_collecting(World& w, int steps) {
     std::vector<sim::Event> all;

@@ -47,28 +47,6 @@ Steer keep_station(const ShipState& self, const AgentSpec& actor, const ShipStat
     return track_point(self, actor, target.position + u * range_m, target.velocity(), actor.max_speed_mps);
 }
 
-class Approach final : public Behaviour {
-public:
-    Approach(const BehaviourSpec& spec, const AgentSpec& actor)
-        : spec_(spec), actor_(actor), speed_(cruise(spec, actor, 0.8)) {}
-    std::optional<Steer> update(const ShipState& self, const Situation& situation) override {
-        const ShipState* target = situation.find(spec_.target);
-        if (target == nullptr) return std::nullopt;
-        const double range = distance(self.position, target->position);
-        if (!complete() && range <= spec_.distance_m) mark_complete();
-        if (complete()) return keep_station(self, actor_, *target, spec_.distance_m);  // arrived
-        Steer s;
-        s.heading_rad = bearing_rad(self.position, target->position);
-        s.speed_mps = speed_;
-        return s;
-    }
-
-private:
-    BehaviourSpec spec_;
-    AgentSpec actor_;
-    double speed_;
-};
-
 /// Pass and overtake: line-of-sight guidance onto the track offset from the target's, opposite
 /// (pass) or the same (overtake) course; complete once clear of the target.
 class OffsetTrack final : public Behaviour {
@@ -122,30 +100,32 @@ private:
     AgentSpec actor_;
 };
 
-class Intercept final : public Behaviour {
+/// Approach and intercept: close on the target until within `stop_range_m`, then keep station
+/// there. An approach heads for where the target is (pure pursuit); an intercept for where it will
+/// meet it (lead pursuit: constant bearing, decreasing range).
+class CloseIn final : public Behaviour {
 public:
-    Intercept(const BehaviourSpec& spec, const AgentSpec& actor, const AgentSpec& target)
-        : spec_(spec),
-          actor_(actor),
-          speed_(cruise(spec, actor, 1.0)),
-          contact_m_((actor.length_m + target.length_m) / 2.0 + 30.0) {}
+    CloseIn(std::uint32_t target, double speed_mps, double stop_range_m, bool lead, const AgentSpec& actor)
+        : target_(target), speed_(speed_mps), stop_range_m_(stop_range_m), lead_(lead), actor_(actor) {}
     std::optional<Steer> update(const ShipState& self, const Situation& situation) override {
-        const ShipState* target = situation.find(spec_.target);
+        const ShipState* target = situation.find(target_);
         if (target == nullptr) return std::nullopt;
-        if (!complete() && distance(self.position, target->position) <= contact_m_) mark_complete();
-        if (complete()) return keep_station(self, actor_, *target, contact_m_);  // the blockade holds
+        if (!complete() && distance(self.position, target->position) <= stop_range_m_) mark_complete();
+        if (complete()) return keep_station(self, actor_, *target, stop_range_m_);  // arrived; a blockade holds
+        const auto meet =
+            lead_ ? intercept_point(self.position, speed_, target->position, target->velocity()) : std::nullopt;
         Steer s;
-        const auto meet = intercept_point(self.position, speed_, target->position, target->velocity());
         s.heading_rad = bearing_rad(self.position, meet.value_or(target->position));
         s.speed_mps = speed_;
         return s;
     }
 
 private:
-    BehaviourSpec spec_;
-    AgentSpec actor_;
+    std::uint32_t target_;
     double speed_;
-    double contact_m_;
+    double stop_range_m_;
+    bool lead_;
+    AgentSpec actor_;
 };
 
 class Hide final : public Behaviour {
@@ -258,7 +238,7 @@ std::unique_ptr<Behaviour> make_behaviour(const BehaviourSpec& spec, const Agent
     switch (spec.kind) {
         case Intention::approach:
             agent(spec.target);
-            return std::make_unique<Approach>(spec, actor);
+            return std::make_unique<CloseIn>(spec.target, cruise(spec, actor, 0.8), spec.distance_m, false, actor);
         case Intention::pass:
             agent(spec.target);
             return std::make_unique<OffsetTrack>(spec, actor, false);
@@ -268,8 +248,11 @@ std::unique_ptr<Behaviour> make_behaviour(const BehaviourSpec& spec, const Agent
         case Intention::follow:
             agent(spec.target);
             return std::make_unique<Formation>(spec, actor);
-        case Intention::intercept:
-            return std::make_unique<Intercept>(spec, actor, agent(spec.target));
+        case Intention::intercept: {
+            // Contact: half the two hulls plus a margin.
+            const double contact_m = (actor.length_m + agent(spec.target).length_m) / 2.0 + 30.0;
+            return std::make_unique<CloseIn>(spec.target, cruise(spec, actor, 1.0), contact_m, true, actor);
+        }
         case Intention::hide:
             agent(spec.target);
             return std::make_unique<Hide>(spec, actor, agent(spec.shield));

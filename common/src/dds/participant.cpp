@@ -55,6 +55,14 @@ fdds::Topic* Core::topic(std::string_view name, fdds::TypeSupport type) {
 
 namespace {
 
+template <class Qos>
+void apply(const EndpointTweaks& tweaks, Qos& qos) {
+    if (!tweaks.depth) return;
+    qos.history().depth = *tweaks.depth;
+    qos.resource_limits().max_samples_per_instance = *tweaks.depth;
+    qos.resource_limits().max_samples = *tweaks.depth * qos.resource_limits().max_instances;
+}
+
 void restrict_to_loopback(fdds::DomainParticipantQos& qos, int domain_id) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
@@ -107,11 +115,7 @@ fdds::DataWriterQos Participant::resolve_writer_qos(const QosProfile& profile, c
     } else {
         qos = writer_qos(profile);
     }
-    if (tweaks.depth) {
-        qos.history().depth = *tweaks.depth;
-        qos.resource_limits().max_samples_per_instance = *tweaks.depth;
-        qos.resource_limits().max_samples = *tweaks.depth * qos.resource_limits().max_instances;
-    }
+    apply(tweaks, qos);
     return qos;
 }
 
@@ -123,11 +127,7 @@ fdds::DataReaderQos Participant::resolve_reader_qos(const QosProfile& profile, c
     } else {
         qos = reader_qos(profile);
     }
-    if (tweaks.depth) {
-        qos.history().depth = *tweaks.depth;
-        qos.resource_limits().max_samples_per_instance = *tweaks.depth;
-        qos.resource_limits().max_samples = *tweaks.depth * qos.resource_limits().max_instances;
-    }
+    apply(tweaks, qos);
     return qos;
 }
 
