@@ -15,7 +15,7 @@ TEST(Generators, TrainingAndTestSeedsAreDisjoint) {
     for (std::uint64_t s = kTrainingSeeds.first; s < kTrainingSeeds.first + kTrainingSeeds.count; ++s) {
         EXPECT_FALSE(kTestSeeds.contains(s)) << s;
     }
-    EXPECT_EQ(kTrainingSeeds.count, 20U);
+    EXPECT_EQ(kTrainingSeeds.count, 100U);
     EXPECT_EQ(kTestSeeds.count, 40U);
 }
 
@@ -68,5 +68,5 @@ TEST(Generators, CommittedSetsAreCurrent) {
         }
     }
     std::filesystem::remove_all(tmp);
-    EXPECT_EQ(files, 300U);
+    EXPECT_EQ(files, generated_intentions().size() * (kTrainingSeeds.count + kTestSeeds.count));
 }

@@ -80,7 +80,7 @@ TEST(Models, BadFilesNameTheField) {
         [](nlohmann::json& d) {
             d["models"][0]["b"][0] = nlohmann::json::array({0.5, 0.5});
         },
-        "/models/0/b/0", "expected 864 values");
+        "/models/0/b/0", "expected " + std::to_string(load_model_set(models_path()).symbols()) + " values");
 }
 
 TEST(Models, NanIsRefusedWithItsLine) {
@@ -95,9 +95,10 @@ TEST(Models, NanIsRefusedWithItsLine) {
     std::filesystem::remove(tmp);
 }
 
-// Not a bar, a floor: what the committed models reach on the 200 test scenarios today (README,
-// "Recognition"), so a change that makes recognition worse fails here.
-TEST(Evaluation, TestSetStaysAtTodaysFigures) {
+// The bars, which the committed models meet on the 200 test scenarios (README,
+// "Recognition"): accuracy 100% for every intention, early detection and correct duration at
+// least as good as the thesis's Table 4.1, and ≤ 25% / ≥ 90% for pass and overtake.
+TEST(Evaluation, TestSetMeetsTheThesisBars) {
     const ModelSet models = load_model_set(models_path());
     const auto scenarios = load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "test");
     ASSERT_EQ(scenarios.size(), 200U);
@@ -106,22 +107,20 @@ TEST(Evaluation, TestSetStaysAtTodaysFigures) {
         RunTrace t = evaluate_scenario(s, models, {});
         traces[t.truth].push_back(std::move(t));
     }
-    const std::map<Intention, double> accuracy_floor{{Intention::approach, 75.0},
-                                                     {Intention::pass, 100.0},
-                                                     {Intention::overtake, 97.5},
-                                                     {Intention::follow, 100.0},
-                                                     {Intention::intercept, 97.5}};
+    // Thesis Table 4.1: early detection, correct duration (%).
+    const std::map<Intention, std::pair<double, double>> thesis{{Intention::approach, {8.95, 90.9}},
+                                                                {Intention::pass, {25.0, 96.5}},
+                                                                {Intention::overtake, {25.0, 90.0}},
+                                                                {Intention::follow, {1.92, 99.3}},
+                                                                {Intention::intercept, {11.3, 88.8}}};
+    ASSERT_EQ(traces.size(), thesis.size());
     for (const auto& [intention, runs] : traces) {
         const IntentionScore s = score(runs);
         EXPECT_EQ(s.runs, 40);
-        EXPECT_GE(s.accuracy, accuracy_floor.at(intention)) << to_string(intention);
+        EXPECT_DOUBLE_EQ(s.accuracy, 100.0) << to_string(intention);
+        EXPECT_LE(s.early_detection, thesis.at(intention).first) << to_string(intention);
+        EXPECT_GE(s.correct_duration, thesis.at(intention).second) << to_string(intention);
     }
-    const IntentionScore pass = score(traces[Intention::pass]);
-    EXPECT_LE(pass.early_detection, 25.0);  // the bar for pass and overtake
-    EXPECT_GE(pass.correct_duration, 90.0);
-    const IntentionScore overtake = score(traces[Intention::overtake]);
-    EXPECT_LE(overtake.early_detection, 25.0);
-    EXPECT_GE(overtake.correct_duration, 90.0);
 }
 
 TEST(Evaluation, ScoreFollowsTheDefinitions) {

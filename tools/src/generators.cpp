@@ -115,10 +115,13 @@ Scenario generate_scenario(Intention intention, std::uint64_t seed) {
             break;
         }
         case Intention::follow: {
+            // Already near the station astern: a ship still closing from far behind at full speed is
+            // approaching, not yet following, and labelling that phase "follow" would teach the
+            // follow model an approach from astern.
             b.distance_m = rng.nice(200.0, 500.0);
-            at = relative(th, -rng.uniform(600.0, 1500.0), rng.uniform(-400.0, 400.0));
-            heading_deg = rad_to_deg(wrap_two_pi(th + deg_to_rad(rng.uniform(-20.0, 20.0))));
-            speed = round2(target.start_speed_mps + rng.uniform(-1.0, 2.0));
+            at = relative(th, -b.distance_m * rng.uniform(1.0, 1.6), rng.uniform(-150.0, 150.0));
+            heading_deg = rad_to_deg(wrap_two_pi(th + deg_to_rad(rng.uniform(-15.0, 15.0))));
+            speed = round2(target.start_speed_mps + rng.uniform(-0.5, 1.0));
             break;
         }
         case Intention::intercept: {

@@ -17,8 +17,9 @@ struct SeedRange {
     constexpr bool contains(std::uint64_t seed) const { return seed >= first && seed < first + count; }
 };
 
-/// 20 scenarios per intention to train on, 40 to test on (the thesis's sizes), disjoint.
-inline constexpr SeedRange kTrainingSeeds{1, 20};
+/// 100 scenarios per intention to train on (the thesis used 20: too few to see every geometry of
+/// 864 symbols, e.g. head-on approaches), 40 to test on (the thesis's size), disjoint.
+inline constexpr SeedRange kTrainingSeeds{1, 100};
 inline constexpr SeedRange kTestSeeds{100001, 40};
 /// Background pairs for the "none" model (generated in-process by `navint train`).
 inline constexpr SeedRange kBackgroundSeeds{200001, 20};

@@ -49,6 +49,30 @@ void agent_samples(const sim::World& world, std::vector<kernels::AgentSample>& o
     }
 }
 
+void record_step(const kernels::FrameRecognizer& recognizer, std::span<const kernels::AgentSample> agents,
+                 const TruthLabel& label, double t, std::vector<SymbolStep>& steps) {
+    SymbolStep step;
+    step.time_s = t;
+    const auto find = [&](std::uint32_t id) {
+        return std::find_if(agents.begin(), agents.end(), [id](const auto& a) { return a.id == id; });
+    };
+    const auto actor = find(label.actor);
+    const auto target = find(label.target);
+    if (actor != agents.end() && target != agents.end()) {
+        step.distance_m = distance(actor->kinematics.position, target->kinematics.position);
+    }
+    const auto& recs = recognizer.recognitions();
+    for (std::size_t slot = 0; slot < recs.size(); ++slot) {
+        if (recs[slot].actor == label.actor && recs[slot].target == label.target) {
+            step.symbol = recognizer.last_symbols()[slot];
+            step.result = recs[slot].result;
+        }
+    }
+    const auto ll = recognizer.log_likelihoods(label.actor, label.target);
+    step.log_likelihoods.assign(ll.begin(), ll.end());
+    steps.push_back(std::move(step));
+}
+
 }  // namespace
 
 kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, double start_s,
@@ -148,7 +172,8 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
     return report;
 }
 
-RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise) {
+RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise,
+                           std::vector<SymbolStep>* steps) {
     const TruthLabel& label = low_level_label(scenario);
     RunTrace trace;
     trace.scenario = scenario.name;
@@ -180,6 +205,7 @@ RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, con
                 current = r && r->model >= 0
                               ? std::optional(models.models[static_cast<std::size_t>(r->model)].intention)
                               : std::nullopt;
+                if (steps != nullptr) record_step(recognizer, agents, label, t, *steps);
             }
         }
         // Judged over the labelled interval only: before it the intention has not begun, after it

@@ -5,6 +5,7 @@
 #include "navint/common/model.hpp"
 #include "navint/common/scenario.hpp"
 #include "navint/kernels/hmm.hpp"
+#include "navint/kernels/recognizer.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -63,7 +64,19 @@ struct RunTrace {
     std::vector<std::optional<Intention>> recognized;  // per frame (held between symbol steps)
 };
 
-RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise);
+/// One symbol step of the labelled pair, for `navint eval trace`: what the recognizer saw and thought.
+struct SymbolStep {
+    double time_s = 0.0;
+    double distance_m = 0.0;
+    int symbol = -1;                      // -1: no symbol this step (out of range, actor still…)
+    std::vector<double> log_likelihoods;  // per model
+    kernels::PairResult result;           // what was selected
+};
+
+/// Runs one scenario through the recognizer and judges its labelled pair; `steps`, when given,
+/// receives every symbol step of that pair.
+RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise,
+                           std::vector<SymbolStep>* steps = nullptr);
 
 struct IntentionScore {
     double accuracy = 0.0;          // % of runs whose final recognition is right

@@ -22,17 +22,21 @@ namespace {
 struct TrainCli {
     std::string out;
     std::string scenarios;
-    // The thesis's five variables with thresholds tuned on the training set (a tighter "faces" cone
+    // The thesis's five variables with thresholds tuned on the training set (a 1° "faces" cone, which
+    // is what tells a pure-pursuit approach, dead on, from a head-on pass offset by 100 m or more,
     // and a finer bearing trend), plus where the actor is seen from the target (ahead, starboard,
-    // astern, port) and the predicted closest point of approach (collision, near, clear), which is
-    // what tells an intercept from an overtake: 3·3·2·2·2·4·3 = 864 symbols.
-    std::vector<std::string> features{"distance_trend",     "bearing_trend:0.15", "actor_faces_target:5",
+    // astern, port), the predicted closest point of approach (collision, near, clear), which is what
+    // tells an intercept from an overtake, and whether the actor is faster or slower than the target
+    // by 2.5 m/s, which tells an overtake from a follower still settling onto its station:
+    // 3·3·2·2·2·4·3·3 = 2592 symbols.
+    std::vector<std::string> features{"distance_trend",     "bearing_trend:0.15", "actor_faces_target:1",
                                       "target_faces_actor", "headings_alike:30",  "target_aspect",
-                                      "closest_approach"};
+                                      "closest_approach",   "relative_speed:2.5"};
     double symbol_period_s = 2.0;
-    std::string filter = "window";
+    std::string filter = "forgetting";
     int window = 45;
-    double forgetting = 0.95;
+    double forgetting = 0.98;
+    int min_symbols = 1;
     std::vector<int> states{2, 3, 4, 5, 6};
     int folds = 4;
     int restarts = 3;
@@ -96,6 +100,7 @@ int run_train(const TrainCli& c) {
     o.baum_welch.restarts = c.restarts;
     o.baum_welch.seed = c.seed;
     o.threshold_per_symbol = c.threshold;
+    o.min_symbols = c.min_symbols;
     o.background_runs = c.background;
     const std::filesystem::path dir =
         c.scenarios.empty() ? scenarios_dir() / "generated" / "training" : std::filesystem::path(c.scenarios);
@@ -286,6 +291,53 @@ int run_eval(const EvalCli& c) {
     return 0;
 }
 
+struct TraceCli {
+    std::string scenario;
+    std::string models;
+};
+
+/// One line per symbol step of a scenario's labelled pair: distance, each evidence variable, the
+/// mean log-likelihood per symbol under each model and what was selected. The tool for "why did it
+/// say pass?".
+int run_trace(const TraceCli& c) {
+    logging::setup("warn");
+    const std::filesystem::path models_path =
+        c.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.models);
+    const ModelSet models = load_model_set(models_path);
+    const Scenario scenario = load_scenario(c.scenario);
+    std::vector<SymbolStep> steps;
+    const RunTrace run = evaluate_scenario(scenario, models, Noise{}, &steps);
+    std::printf("%s: truth %s over %.0f s; models %s\n", scenario.name.c_str(),
+                std::string(to_string(run.truth)).c_str(), run.duration_s, models_path.string().c_str());
+    std::printf("%7s %8s ", "t_s", "range_m");
+    for (const FeatureSpec& f : models.features) std::printf(" %.4s", std::string(to_string(f.kind)).c_str());
+    std::printf(" |");
+    for (const HmmModel& m : models.models)
+        std::printf(" %9.9s", m.background ? "none" : to_string(m.intention).data());
+    std::printf(" | selected\n");
+    for (const SymbolStep& s : steps) {
+        std::printf("%7.1f %8.0f ", s.time_s, s.distance_m);
+        std::vector<int> values(models.features.size(), -1);
+        if (s.symbol >= 0) {
+            int rest = s.symbol;
+            for (std::size_t i = models.features.size(); i-- > 0;) {
+                const int k = alphabet_size(models.features[i].kind);
+                values[i] = rest % k;
+                rest /= k;
+            }
+        }
+        for (int v : values) v < 0 ? std::printf("    -") : std::printf(" %4d", v);
+        std::printf(" |");
+        for (double ll : s.log_likelihoods) std::printf(" %9.1f", ll);
+        const std::string chosen =
+            s.result.model >= 0
+                ? std::string(to_string(models.models[static_cast<std::size_t>(s.result.model)].intention))
+                : "none";
+        std::printf(" | %s %.2f\n", chosen.c_str(), s.result.confidence);
+    }
+    return 0;
+}
+
 }  // namespace
 
 void add_recognition_commands(CLI::App& app) {
@@ -320,6 +372,9 @@ void add_recognition_commands(CLI::App& app) {
         ->check(CLI::Range(1, 100))
         ->capture_default_str();
     train_cmd->add_option("--seed", t->seed, "seed of the initialisations")->capture_default_str();
+    train_cmd->add_option("--min-symbols", t->min_symbols, "symbols a pair must have seen before it is judged")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     train_cmd->add_option("--threshold", t->threshold, "mean log-likelihood per symbol below which: no intention")
         ->capture_default_str();
     train_cmd
@@ -348,6 +403,13 @@ void add_recognition_commands(CLI::App& app) {
     low->add_option("--speed-noise-mps", e->noise.speed_mps, "sensor noise: speed σ")->check(CLI::NonNegativeNumber);
     low->add_option("--drop-frames", e->noise.drop_frames, "fraction of frames never seen")
         ->check(CLI::Range(0.0, 0.99));
+    auto tr = std::make_shared<TraceCli>();
+    auto* trace = eval->add_subcommand(
+        "trace", "one scenario's labelled pair symbol by symbol: evidence, log-likelihood per model, selection");
+    trace->add_option("scenario", tr->scenario, "scenario file with a low-level truth label")->required();
+    trace->add_option("--models", tr->models, "model file (default: scenarios/models/default.json)");
+    trace->callback(
+        [tr] { command_result() = app::guarded_main("navint eval trace", [&] { return run_trace(*tr); }); });
     low->callback([e] { command_result() = app::guarded_main("navint eval lowlevel", [&] { return run_eval(*e); }); });
 }
 

@@ -36,7 +36,10 @@ void add_scenario_commands(CLI::App& app) {
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     generate->add_option("--seed", g->seed, "first seed")->capture_default_str();
-    generate->add_option("--set", g->set, "a standard set: training (20 per intention) or test (40 per intention)")
+    generate
+        ->add_option("--set", g->set,
+                     "a standard set: training (" + std::to_string(kTrainingSeeds.count) + " per intention) or test (" +
+                         std::to_string(kTestSeeds.count) + " per intention)")
         ->check(CLI::IsMember({"training", "test"}));
     generate->add_option("--out", g->out, "output directory (created if missing)")->required();
     generate->callback([g] {
