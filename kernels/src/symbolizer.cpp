@@ -1,73 +1,53 @@
 #include "navint/kernels/symbolizer.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace navint::kernels {
 
-namespace {
+static_assert(pair_math::distance_trend == static_cast<int>(Feature::distance_trend));
+static_assert(pair_math::bearing_trend == static_cast<int>(Feature::bearing_trend));
+static_assert(pair_math::actor_faces_target == static_cast<int>(Feature::actor_faces_target));
+static_assert(pair_math::target_faces_actor == static_cast<int>(Feature::target_faces_actor));
+static_assert(pair_math::headings_alike == static_cast<int>(Feature::headings_alike));
+static_assert(pair_math::relative_speed == static_cast<int>(Feature::relative_speed));
+static_assert(pair_math::target_aspect == static_cast<int>(Feature::target_aspect));
+static_assert(pair_math::closest_approach == static_cast<int>(Feature::closest_approach));
 
-/// 0: increasing, 1: decreasing, 2: constant.
-int trend(double delta, double threshold) {
-    if (delta > threshold) return 0;
-    if (delta < -threshold) return 1;
-    return 2;
+pair_math::Ship to_ship(const Kinematics& k) {
+    return {k.position.x_m, k.position.y_m, std::sin(k.heading_rad), std::cos(k.heading_rad), k.speed_mps};
 }
 
-/// Angle between a ship's heading and the direction to a point, in degrees (0..180).
-double off_bow_deg(const Kinematics& ship, Vec2 point) {
-    return std::abs(rad_to_deg(wrap_pi(bearing_rad(ship.position, point) - ship.heading_rad)));
+std::vector<pair_math::FeatureParams> feature_params(std::span<const FeatureSpec> features) {
+    if (features.size() > static_cast<std::size_t>(pair_math::kMaxFeatures)) {
+        throw std::invalid_argument("at most " + std::to_string(pair_math::kMaxFeatures) + " features, got " +
+                                    std::to_string(features.size()));
+    }
+    std::vector<pair_math::FeatureParams> out;
+    for (const FeatureSpec& f : features) {
+        pair_math::FeatureParams p;
+        p.code = static_cast<int>(f.kind);
+        p.radix = alphabet_size(f.kind);
+        p.threshold = f.threshold;
+        p.cos_threshold = std::cos(deg_to_rad(f.threshold));
+        p.tan_threshold = std::tan(deg_to_rad(std::min(f.threshold, 89.999)));
+        out.push_back(p);
+    }
+    return out;
 }
-
-}  // namespace
 
 int feature_value(const FeatureSpec& f, const Kinematics& a0, const Kinematics& t0, const Kinematics& a1,
                   const Kinematics& t1) {
-    switch (f.kind) {
-        case Feature::distance_trend:
-            return trend(distance(a1.position, t1.position) - distance(a0.position, t0.position), f.threshold);
-        case Feature::bearing_trend: {
-            const double change =
-                rad_to_deg(wrap_pi(bearing_rad(a1.position, t1.position) - bearing_rad(a0.position, t0.position)));
-            return trend(change, f.threshold);
-        }
-        case Feature::actor_faces_target:
-            return off_bow_deg(a1, t1.position) <= f.threshold ? 1 : 0;
-        case Feature::target_faces_actor:
-            return off_bow_deg(t1, a1.position) <= f.threshold ? 1 : 0;
-        case Feature::headings_alike:
-            return std::abs(rad_to_deg(wrap_pi(a1.heading_rad - t1.heading_rad))) <= f.threshold ? 1 : 0;
-        case Feature::relative_speed:
-            return trend(a1.speed_mps - t1.speed_mps, f.threshold);
-        case Feature::target_aspect: {
-            // Relative bearing of the actor from the target's bow: 0 ahead, 1 starboard, 2 astern, 3 port.
-            const double rel = rad_to_deg(wrap_two_pi(bearing_rad(t1.position, a1.position) - t1.heading_rad));
-            if (rel < 45.0 || rel >= 315.0) return 0;
-            if (rel < 135.0) return 1;
-            if (rel < 225.0) return 2;
-            return 3;
-        }
-        case Feature::closest_approach: {
-            // Relative motion of the actor seen from the target; CPA = the distance at the closest point.
-            const Vec2 r = a1.position - t1.position;
-            const Vec2 v =
-                heading_vector(a1.heading_rad) * a1.speed_mps - heading_vector(t1.heading_rad) * t1.speed_mps;
-            const double vv = dot(v, v);
-            const double tcpa = vv > 1e-9 ? -dot(r, v) / vv : 0.0;
-            if (tcpa <= 0.0) return 2;  // opening, or no relative motion
-            const double cpa = norm(r + v * tcpa);
-            if (cpa < f.threshold) return 0;
-            if (cpa < 10.0 * f.threshold) return 1;
-            return 2;
-        }
-    }
-    return 0;
+    const auto p = feature_params(std::span(&f, 1));
+    return pair_math::feature_value(p[0], to_ship(a0), to_ship(t0), to_ship(a1), to_ship(t1));
 }
 
 int symbolize(std::span<const FeatureSpec> features, const Kinematics& a0, const Kinematics& t0, const Kinematics& a1,
               const Kinematics& t1) {
-    int symbol = 0;
-    for (const FeatureSpec& f : features) symbol = symbol * alphabet_size(f.kind) + feature_value(f, a0, t0, a1, t1);
-    return symbol;
+    const auto p = feature_params(features);
+    return pair_math::symbol(p.data(), static_cast<int>(p.size()), to_ship(a0), to_ship(t0), to_ship(a1), to_ship(t1));
 }
 
 }  // namespace navint::kernels

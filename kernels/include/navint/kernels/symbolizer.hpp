@@ -1,12 +1,15 @@
 #pragma once
 // Observation symbols of an ordered pair (actor → target): the evidence variables of the model
 // file's feature set, computed from both ships' states at the previous and the current symbol step,
-// combined into one symbol (mixed radix, first feature most significant).
+// combined into one symbol (mixed radix, first feature most significant). The arithmetic is in
+// pair_math.hpp, shared with the CUDA kernel.
 
 #include "navint/common/geometry.hpp"
 #include "navint/common/model.hpp"
+#include "navint/kernels/pair_math.hpp"
 
 #include <span>
+#include <vector>
 
 namespace navint::kernels {
 
@@ -15,6 +18,13 @@ struct Kinematics {
     double heading_rad = 0.0;
     double speed_mps = 0.0;
 };
+
+/// A ship's state as the pair computations read it (its heading vector computed once).
+pair_math::Ship to_ship(const Kinematics& k);
+
+/// The feature set as the pair computations read it (thresholds' trigonometry precomputed).
+/// Throws std::invalid_argument beyond pair_math::kMaxFeatures features.
+std::vector<pair_math::FeatureParams> feature_params(std::span<const FeatureSpec> features);
 
 /// The value of one feature (0 .. alphabet_size - 1).
 int feature_value(const FeatureSpec& feature, const Kinematics& actor_before, const Kinematics& target_before,

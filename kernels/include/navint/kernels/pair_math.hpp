@@ -1,0 +1,128 @@
+#pragma once
+// The evidence variables of one ordered pair (actor → target), in vector arithmetic only: no
+// trigonometry per pair (each ship's heading vector is computed once per frame), float64 throughout.
+// This header is the single definition every backend uses: the serial baseline and the CPU
+// implementation include it from C++, the CUDA kernel from CUDA C++, so all of them give the same
+// symbol for the same states (parity tests compare the symbols exactly).
+//
+// Angle thresholds are compared through their cosine or tangent, precomputed per feature.
+
+#include <cmath>
+
+#if defined(__CUDACC__)
+#define NAVINT_HD __host__ __device__ __forceinline__
+#else
+#define NAVINT_HD inline
+#endif
+
+namespace navint::kernels::pair_math {
+
+/// One ship at one symbol step, as the pair computations read it.
+struct Ship {
+    double x = 0.0;  // m east
+    double y = 0.0;  // m north
+    double hx = 0.0;  // unit heading vector: sin(heading)
+    double hy = 1.0;  //                      cos(heading)
+    double speed = 0.0;  // m/s
+};
+
+/// Feature codes, in the order of navint::Feature.
+enum Code : int {
+    distance_trend = 0,
+    bearing_trend = 1,
+    actor_faces_target = 2,
+    target_faces_actor = 3,
+    headings_alike = 4,
+    relative_speed = 5,
+    target_aspect = 6,
+    closest_approach = 7,
+};
+
+/// One feature as the kernels use it: its code, alphabet size, threshold (metres, m/s or degrees as
+/// the feature's own) and the threshold's precomputed trigonometry.
+struct FeatureParams {
+    int code = 0;
+    int radix = 1;
+    double threshold = 0.0;
+    double cos_threshold = 1.0;  // angle features: cos(threshold)
+    double tan_threshold = 0.0;  // bearing trend: tan(threshold), threshold < 90°
+};
+
+inline constexpr int kMaxFeatures = 12;
+
+/// 0: increasing, 1: decreasing, 2: constant.
+NAVINT_HD int trend(double delta, double threshold) {
+    if (delta > threshold) return 0;
+    if (delta < -threshold) return 1;
+    return 2;
+}
+
+NAVINT_HD double length(double x, double y) { return sqrt(x * x + y * y); }
+
+/// Whether the point (dx, dy) away lies within the cone of `cos_threshold` around heading (hx, hy).
+NAVINT_HD bool within_cone(double hx, double hy, double dx, double dy, double cos_threshold) {
+    return hx * dx + hy * dy >= cos_threshold * length(dx, dy);
+}
+
+NAVINT_HD int feature_value(const FeatureParams& f, const Ship& a0, const Ship& t0, const Ship& a1, const Ship& t1) {
+    switch (f.code) {
+        case distance_trend:
+            return trend(length(t1.x - a1.x, t1.y - a1.y) - length(t0.x - a0.x, t0.y - a0.y), f.threshold);
+        case bearing_trend: {
+            // The bearing actor→target turns clockwise (increases) when the line of sight rotates
+            // clockwise: s = -cross(r0, r1) > 0. |Δ| > threshold ⇔ |s| > tan(threshold)·c for c > 0;
+            // for c ≤ 0 the turn is 90° or more, beyond any threshold.
+            const double r0x = t0.x - a0.x, r0y = t0.y - a0.y;
+            const double r1x = t1.x - a1.x, r1y = t1.y - a1.y;
+            const double s = -(r0x * r1y - r0y * r1x);
+            const double c = r0x * r1x + r0y * r1y;
+            if (c <= 0.0) return s >= 0.0 ? 0 : 1;
+            if (s > f.tan_threshold * c) return 0;
+            if (s < -f.tan_threshold * c) return 1;
+            return 2;
+        }
+        case actor_faces_target:
+            return within_cone(a1.hx, a1.hy, t1.x - a1.x, t1.y - a1.y, f.cos_threshold) ? 1 : 0;
+        case target_faces_actor:
+            return within_cone(t1.hx, t1.hy, a1.x - t1.x, a1.y - t1.y, f.cos_threshold) ? 1 : 0;
+        case headings_alike:
+            return a1.hx * t1.hx + a1.hy * t1.hy >= f.cos_threshold ? 1 : 0;
+        case relative_speed:
+            return trend(a1.speed - t1.speed, f.threshold);
+        case target_aspect: {
+            // The actor in the target's frame: ahead along its heading, to starboard across it.
+            const double dx = a1.x - t1.x, dy = a1.y - t1.y;
+            const double ahead = dx * t1.hx + dy * t1.hy;
+            const double starboard = dx * t1.hy - dy * t1.hx;
+            const double across = starboard < 0.0 ? -starboard : starboard;
+            if (ahead > across) return 0;   // within 45° of the bow
+            if (-ahead > across) return 2;  // within 45° of the stern
+            return starboard > 0.0 ? 1 : 3;
+        }
+        case closest_approach: {
+            // Relative motion of the actor seen from the target; CPA = the distance at its closest point.
+            const double rx = a1.x - t1.x, ry = a1.y - t1.y;
+            const double vx = a1.hx * a1.speed - t1.hx * t1.speed;
+            const double vy = a1.hy * a1.speed - t1.hy * t1.speed;
+            const double vv = vx * vx + vy * vy;
+            const double tcpa = vv > 1e-9 ? -(rx * vx + ry * vy) / vv : 0.0;
+            if (tcpa <= 0.0) return 2;  // opening, or no relative motion
+            const double cpa = length(rx + vx * tcpa, ry + vy * tcpa);
+            if (cpa < f.threshold) return 0;
+            if (cpa < 10.0 * f.threshold) return 1;
+            return 2;
+        }
+        default:
+            return 0;
+    }
+}
+
+/// The symbol of the pair over one symbol step (mixed radix, first feature most significant).
+NAVINT_HD int symbol(const FeatureParams* features, int count, const Ship& a0, const Ship& t0, const Ship& a1,
+                     const Ship& t1) {
+    int s = 0;
+    for (int i = 0; i < count; ++i) s = s * features[i].radix + feature_value(features[i], a0, t0, a1, t1);
+    return s;
+}
+
+}  // namespace navint::kernels::pair_math
