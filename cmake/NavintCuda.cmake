@@ -14,9 +14,15 @@ if(NOT NAVINT_CUDA STREQUAL "OFF")
     enable_language(CUDA)
     find_package(CUDAToolkit REQUIRED)
     set(NAVINT_CUDA_ENABLED ON)
-    # Native code for Hopper (H100/H200), PTX for everything older that the toolkit supports.
-    if(NOT CMAKE_CUDA_ARCHITECTURES OR CMAKE_CUDA_ARCHITECTURES STREQUAL "52")
-      set(CMAKE_CUDA_ARCHITECTURES 90-real 75-virtual)
+    # Native code for Hopper (H100/H200), PTX for everything older that the toolkit supports
+    # (set on the CUDA targets; -DNAVINT_CUDA_ARCHITECTURES=... overrides).
+    set(NAVINT_CUDA_ARCHITECTURES "90-real;75-virtual" CACHE STRING "CUDA architectures of the device code")
+    # CMake 3.25 predates nvcc's C++20 support and cannot name its flag: teach it.
+    if(NOT CMAKE_CUDA20_STANDARD_COMPILE_OPTION)
+      set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION "-std=c++20")
+      set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
+      list(APPEND CMAKE_CUDA_COMPILE_FEATURES cuda_std_20)
+      set(CMAKE_CUDA20_COMPILE_FEATURES cuda_std_20)
     endif()
   elseif(NAVINT_CUDA STREQUAL "ON")
     message(FATAL_ERROR "NAVINT_CUDA=ON but no working nvcc was found (looked in PATH and /usr/local/cuda/bin)")

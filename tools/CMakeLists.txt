@@ -1,12 +1,16 @@
 # The `navint` launcher and its subcommands (tools may depend on common, kernels and services).
 add_library(navint_tools STATIC
+  src/bench_recognize.cpp
   src/bench_sim.cpp
   src/generators.cpp
   src/lowlevel.cpp
   src/recognition_commands.cpp
   src/run_command.cpp
-  src/scenarios_command.cpp)
+  src/scenarios_command.cpp
+  src/svg_plot.cpp)
 target_include_directories(navint_tools PUBLIC src)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+target_link_libraries(navint_tools PRIVATE OpenMP::OpenMP_CXX)
 target_link_libraries(navint_tools PUBLIC navint::kernels navint::recognizer navint::controller navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
 target_compile_definitions(navint_tools PRIVATE NAVINT_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 navint_strict(navint_tools)

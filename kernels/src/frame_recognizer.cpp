@@ -5,47 +5,35 @@
 
 namespace navint::kernels {
 
-FrameRecognizer::FrameRecognizer(ModelSet models, BackendKind backend)
-    : FrameRecognizer(models, make_backend(backend, models)) {}
+FrameRecognizer::FrameRecognizer(ModelSet models, CoreKind core) : FrameRecognizer(models, make_core(core, models)) {}
 
-FrameRecognizer::FrameRecognizer(ModelSet models, std::unique_ptr<RecognizerBackend> backend)
-    : models_(std::move(models)), backend_(std::move(backend)) {}
+FrameRecognizer::FrameRecognizer(ModelSet models, std::unique_ptr<RecognitionCore> core)
+    : models_(std::move(models)), core_(std::move(core)) {}
 
-bool FrameRecognizer::rebuild_pairs(std::span<const AgentSample> agents) {
+bool FrameRecognizer::rebuild(std::span<const AgentSample> agents) {
     bool same = agents.size() == ids_.size();
     for (std::size_t i = 0; same && i < agents.size(); ++i) {
         same = std::binary_search(ids_.begin(), ids_.end(), agents[i].id);
     }
     if (same) return false;
-    // A ship appeared or vanished: new slots, all histories reset (the simplest correct choice; it
-    // costs every pair one symbol step).
+    // A ship appeared or vanished: a new layout, all histories reset (the simplest correct choice;
+    // it costs every pair its history).
     ids_.clear();
     for (const auto& a : agents) ids_.push_back(a.id);
     std::sort(ids_.begin(), ids_.end());
     ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
-    recognitions_.clear();
-    slot_agents_.clear();
-    slot_of_.clear();
-    for (std::size_t ai = 0; ai < ids_.size(); ++ai) {
-        for (std::size_t ti = 0; ti < ids_.size(); ++ti) {
-            if (ai == ti) continue;
-            slot_of_.emplace(std::pair{ids_[ai], ids_[ti]}, recognitions_.size());
-            recognitions_.push_back({ids_[ai], ids_[ti], {}});
-            slot_agents_.emplace_back(ai, ti);
-        }
-    }
-    symbols_.assign(recognitions_.size(), -1);
     previous_.assign(ids_.size(), {});
     now_.assign(ids_.size(), {});
     have_previous_ = false;
-    backend_->resize(recognitions_.size());
+    core_->resize(ids_.size());
+    recognitions_.clear();
     return true;
 }
 
 void FrameRecognizer::gather(std::span<const AgentSample> agents) {
     for (const auto& a : agents) {
         const auto it = std::lower_bound(ids_.begin(), ids_.end(), a.id);
-        now_[static_cast<std::size_t>(it - ids_.begin())] = a.kinematics;
+        now_[static_cast<std::size_t>(it - ids_.begin())] = to_ship(a.kinematics);
     }
 }
 
@@ -53,7 +41,7 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
                               const std::function<bool(std::uint32_t, std::uint32_t)>& pair_filter) {
     const double period = models_.symbol_period_s;
     if (!next_symbol_s_) {
-        rebuild_pairs(agents);
+        rebuild(agents);
         gather(agents);
         previous_ = now_;
         have_previous_ = true;
@@ -68,44 +56,74 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
         ++periods;
     }
     if (periods > 1) ++stretched_;
-    rebuild_pairs(agents);
+    rebuild(agents);
     gather(agents);
-    for (std::size_t slot = 0; slot < recognitions_.size(); ++slot) {
-        const auto& r = recognitions_[slot];
-        const auto [ai, ti] = slot_agents_[slot];
-        const Kinematics& actor = now_[ai];
-        const Kinematics& target = now_[ti];
-        const bool in_range =
-            models_.max_range_m <= 0.0 || distance(actor.position, target.position) <= models_.max_range_m;
-        if (!in_range && backend_->symbol_counts()[slot] > 0) backend_->reset_pair(slot);  // out of range: forget
-        const bool moving = actor.speed_mps >= models_.min_actor_speed_mps;
-        const bool observed = have_previous_ && in_range && moving && (!pair_filter || pair_filter(r.actor, r.target));
-        symbols_[slot] = observed ? symbolize(models_.features, previous_[ai], previous_[ti], actor, target) : -1;
+    if (!have_previous_) {
+        // A new layout: this frame becomes the previous state of the next step.
+        previous_ = now_;
+        have_previous_ = true;
+        ++steps_;
+        return true;
     }
-    backend_->step(symbols_);
-    const auto ll = backend_->log_likelihoods();
-    const auto counts = backend_->symbol_counts();
-    const std::size_t nm = models_.models.size();
-    for (std::size_t slot = 0; slot < recognitions_.size(); ++slot) {
-        recognitions_[slot].result = select(models_, ll.subspan(slot * nm, nm), counts[slot]);
+    const std::size_t n = ids_.size();
+    if (pair_filter) {
+        mask_.resize(core_->pairs());
+        for (std::size_t p = 0; p < mask_.size(); ++p) {
+            const auto [ai, ti] = pair_agents(n, p);
+            mask_[p] = pair_filter(ids_[ai], ids_[ti]) ? 1 : 0;
+        }
+    }
+    const auto intents = core_->step(
+        previous_, now_, pair_filter ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>());
+    recognitions_.clear();
+    for (const PairIntent& i : intents) {
+        const auto [ai, ti] = pair_agents(n, i.pair);
+        recognitions_.push_back({ids_[ai], ids_[ti], {i.model, i.confidence, i.log_likelihood_per_symbol}});
     }
     previous_.swap(now_);
-    have_previous_ = true;
     ++steps_;
     return true;
 }
 
-std::optional<PairResult> FrameRecognizer::result(std::uint32_t actor, std::uint32_t target) const {
-    const auto it = slot_of_.find({actor, target});
-    if (it == slot_of_.end()) return std::nullopt;
-    return recognitions_[it->second].result;
+std::vector<Recognition> FrameRecognizer::all_pairs() const {
+    std::vector<Recognition> out;
+    if (core_->pairs() == 0) return out;
+    const auto results = core_->all_results();
+    out.reserve(results.size());
+    for (const PairIntent& i : results) {
+        const auto [ai, ti] = pair_agents(ids_.size(), i.pair);
+        out.push_back({ids_[ai], ids_[ti], {i.model, i.confidence, i.log_likelihood_per_symbol}});
+    }
+    return out;
 }
 
-std::span<const double> FrameRecognizer::log_likelihoods(std::uint32_t actor, std::uint32_t target) const {
-    const auto it = slot_of_.find({actor, target});
-    if (it == slot_of_.end()) return {};
-    const std::size_t nm = models_.models.size();
-    return backend_->log_likelihoods().subspan(it->second * nm, nm);
+std::optional<std::size_t> FrameRecognizer::pair_of(std::uint32_t actor, std::uint32_t target) const {
+    const auto a = std::lower_bound(ids_.begin(), ids_.end(), actor);
+    const auto t = std::lower_bound(ids_.begin(), ids_.end(), target);
+    if (actor == target || a == ids_.end() || *a != actor || t == ids_.end() || *t != target) return std::nullopt;
+    if (core_->pairs() == 0) return std::nullopt;
+    return pair_index(ids_.size(), static_cast<std::size_t>(a - ids_.begin()),
+                      static_cast<std::size_t>(t - ids_.begin()));
+}
+
+std::optional<PairResult> FrameRecognizer::result(std::uint32_t actor, std::uint32_t target) const {
+    if (!pair_of(actor, target)) return std::nullopt;
+    const auto it = std::lower_bound(recognitions_.begin(), recognitions_.end(), std::pair{actor, target},
+                                     [](const Recognition& r, const std::pair<std::uint32_t, std::uint32_t>& key) {
+                                         return std::pair{r.actor, r.target} < key;
+                                     });
+    if (it != recognitions_.end() && it->actor == actor && it->target == target) return it->result;
+    return PairResult{};
+}
+
+std::vector<double> FrameRecognizer::log_likelihoods(std::uint32_t actor, std::uint32_t target) const {
+    const auto p = pair_of(actor, target);
+    return p ? core_->log_likelihoods(*p) : std::vector<double>{};
+}
+
+int FrameRecognizer::last_symbol(std::uint32_t actor, std::uint32_t target) const {
+    const auto p = pair_of(actor, target);
+    return p ? core_->symbol(*p) : -1;
 }
 
 }  // namespace navint::kernels

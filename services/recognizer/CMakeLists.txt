@@ -2,7 +2,7 @@
 add_library(navint_recognizer STATIC src/recognizer_service.cpp)
 add_library(navint::recognizer ALIAS navint_recognizer)
 target_include_directories(navint_recognizer PUBLIC include)
-target_link_libraries(navint_recognizer PUBLIC navint::common PRIVATE navint::kernels navint::dds)
+target_link_libraries(navint_recognizer PUBLIC navint::common navint::kernels PRIVATE navint::dds)
 navint_strict(navint_recognizer)
 
 add_executable(navint-recognizer src/main.cpp)

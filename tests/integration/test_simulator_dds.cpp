@@ -420,10 +420,18 @@ TEST_F(SimulatorDds, RecognizerServiceRecognizesAnApproach) {
     EXPECT_EQ(stats.publications, stats.symbol_steps);
 }
 
-TEST(RecognizerBackend, CudaIsRefusedUntilItExists) {
-    EXPECT_THROW(recognizer::resolve_backend("cuda"), ConfigError);
-    EXPECT_EQ(recognizer::resolve_backend("auto"), "cpu");
+TEST(RecognizerBackend, NamesResolveAndCudaFallsBackWithoutADevice) {
+    EXPECT_EQ(recognizer::resolve_backend("cpu"), kernels::CoreKind::cpu);
+    EXPECT_EQ(recognizer::resolve_backend("serial"), kernels::CoreKind::serial);
+    EXPECT_EQ(recognizer::resolve_backend("cuda"), kernels::CoreKind::cuda);
+    EXPECT_EQ(recognizer::resolve_backend("auto"),
+              kernels::cuda_available() ? kernels::CoreKind::cuda : kernels::CoreKind::cpu);
     EXPECT_THROW(recognizer::resolve_backend("gpu"), ConfigError);
+    // Asked for CUDA where no device answers, the core is the CPU one.
+    const auto core =
+        kernels::make_core(kernels::CoreKind::cuda,
+                           load_model_set(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json"));
+    EXPECT_EQ(core->name(), kernels::cuda_available() ? "cuda" : "cpu");
 }
 
 }  // namespace navint

@@ -6,7 +6,6 @@ add_executable(navint_unit_tests
   test_behaviours.cpp
   test_generators.cpp
   test_complex_scenarios.cpp
-  test_hmm.cpp
   test_lowlevel.cpp)
 target_link_libraries(navint_unit_tests PRIVATE navint::kernels navint::controller navint::common navint::sim_engine navint::dds navint_tools GTest::gtest_main)
 target_compile_definitions(navint_unit_tests PRIVATE
@@ -16,3 +15,10 @@ target_include_directories(navint_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
 navint_strict(navint_unit_tests)
 # A watchdog per test binary: a hung test fails instead of stalling CI.
 gtest_discover_tests(navint_unit_tests PROPERTIES TIMEOUT 120 LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The recognition cores alone (navint::kernels and navint::common, no DDS): small enough to carry to
+# a GPU host with its few shared libraries, where the CUDA parity tests run.
+add_executable(navint_kernel_tests test_hmm.cpp test_cuda_core.cpp)
+target_link_libraries(navint_kernel_tests PRIVATE navint::kernels navint::common GTest::gtest_main)
+navint_strict(navint_kernel_tests)
+gtest_discover_tests(navint_kernel_tests PROPERTIES TIMEOUT 120 LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,4 +1,5 @@
 #include "navint/kernels/hmm.hpp"
+#include "navint/kernels/random_fleet.hpp"
 #include "navint/kernels/recognizer.hpp"
 #include "navint/kernels/symbolizer.hpp"
 
@@ -154,37 +155,61 @@ TEST(Symbolizer, ConstantDistanceWithinTheThreshold) {
     EXPECT_EQ(feature_value({Feature::target_aspect, 0.0}, a0, t0, a1, t1), 2);  // astern
 }
 
-TEST(Backends, BatchedAndSerialAgree) {
+TEST(Cores, BatchedAndSerialAgree) {
     for (const auto mode : {FilterConfig::Mode::window, FilterConfig::Mode::forgetting}) {
         FilterConfig filter;
         filter.mode = mode;
         filter.window_symbols = 12;
         filter.forgetting = 0.9;
-        const ModelSet set = random_set(0, filter, 77);
-        auto serial = make_backend(BackendKind::serial, set);
-        auto cpu = make_backend(BackendKind::cpu, set);
-        constexpr std::size_t kPairs = 37;  // not a multiple of anything
-        serial->resize(kPairs);
-        cpu->resize(kPairs);
-        const auto stream = sample(set.models[2], set.symbols(), 40 * kPairs, 5);
+        ModelSet set = random_set(0, filter, 77);
+        set.max_range_m = 3000.0;       // some pairs out of range: they forget
+        set.min_actor_speed_mps = 1.0;  // some actors too slow: not observed
+        auto serial = make_core(CoreKind::serial, set);
+        auto cpu = make_core(CoreKind::cpu, set);
+        constexpr std::size_t kAgents = 23;  // 506 pairs: not a multiple of anything
+        serial->resize(kAgents);
+        cpu->resize(kAgents);
+        RandomFleet fleet(kAgents, 4000.0, 5);
+        std::vector<std::uint8_t> mask(serial->pairs());
+        int recognized = 0;
         for (int t = 0; t < 40; ++t) {
-            std::vector<int> symbols(kPairs);
-            for (std::size_t p = 0; p < kPairs; ++p) {
-                symbols[p] =
-                    (p + static_cast<std::size_t>(t)) % 7 == 0 ? -1 : stream[static_cast<std::size_t>(t) * kPairs + p];
+            const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+            fleet.advance(2.0);
+            for (std::size_t p = 0; p < mask.size(); ++p) mask[p] = (p + static_cast<std::size_t>(t)) % 7 != 0;
+            const auto a = serial->step(before, fleet.ships(), mask);
+            const std::vector<PairIntent> a_copy(a.begin(), a.end());
+            const auto b = cpu->step(before, fleet.ships(), mask);
+            for (std::size_t p = 0; p < serial->pairs(); ++p) {
+                ASSERT_EQ(serial->symbol(p), cpu->symbol(p)) << "pair " << p << " step " << t;
+                ASSERT_EQ(serial->symbol_count(p), cpu->symbol_count(p));
+                const auto la = serial->log_likelihoods(p);
+                const auto lb = cpu->log_likelihoods(p);
+                ASSERT_EQ(la.size(), lb.size());
+                for (std::size_t m = 0; m < la.size(); ++m)
+                    ASSERT_NEAR(la[m], lb[m], 1e-5 * std::max(1.0, std::abs(la[m]))) << "pair " << p;
             }
-            if (t == 20) {
-                serial->reset_pair(3);
-                cpu->reset_pair(3);
+            ASSERT_EQ(a_copy.size(), b.size()) << "step " << t;
+            for (std::size_t i = 0; i < b.size(); ++i) {
+                EXPECT_EQ(a_copy[i].pair, b[i].pair);
+                EXPECT_EQ(a_copy[i].model, b[i].model);
+                EXPECT_NEAR(a_copy[i].confidence, b[i].confidence, 1e-4);
             }
-            serial->step(symbols);
-            cpu->step(symbols);
-            const auto a = serial->log_likelihoods();
-            const auto b = cpu->log_likelihoods();
-            ASSERT_EQ(a.size(), b.size());
-            for (std::size_t i = 0; i < a.size(); ++i)
-                ASSERT_NEAR(a[i], b[i], 1e-5 * std::max(1.0, std::abs(a[i]))) << i;
-            for (std::size_t p = 0; p < kPairs; ++p) ASSERT_EQ(serial->symbol_counts()[p], cpu->symbol_counts()[p]);
+            recognized += static_cast<int>(b.size());
+        }
+        EXPECT_GT(recognized, 0) << "nothing recognized: the comparison of selections would be empty";
+    }
+}
+
+TEST(Cores, PairIndexingRoundTrips) {
+    for (std::size_t n : {2U, 3U, 17U}) {
+        std::size_t expected = 0;
+        for (std::size_t a = 0; a < n; ++a) {
+            for (std::size_t t = 0; t < n; ++t) {
+                if (a == t) continue;
+                ASSERT_EQ(pair_index(n, a, t), expected);
+                ASSERT_EQ(pair_agents(n, expected), std::pair(a, t));
+                ++expected;
+            }
         }
     }
 }

@@ -223,6 +223,7 @@ void add_bench_commands(CLI::App& app) {
     sim->add_option("--seed", o->seed, "seed of the generated worlds")->capture_default_str();
     sim->add_flag("--json", o->json, "one JSON object per line");
     sim->callback([o] { command_result() = app::guarded_main("navint bench sim", [&] { return run_bench_sim(*o); }); });
+    add_bench_recognize_command(*bench);
 }
 
 }  // namespace navint::tools

@@ -61,15 +61,9 @@ void record_step(const kernels::FrameRecognizer& recognizer, std::span<const ker
     if (actor != agents.end() && target != agents.end()) {
         step.distance_m = distance(actor->kinematics.position, target->kinematics.position);
     }
-    const auto& recs = recognizer.recognitions();
-    for (std::size_t slot = 0; slot < recs.size(); ++slot) {
-        if (recs[slot].actor == label.actor && recs[slot].target == label.target) {
-            step.symbol = recognizer.last_symbols()[slot];
-            step.result = recs[slot].result;
-        }
-    }
-    const auto ll = recognizer.log_likelihoods(label.actor, label.target);
-    step.log_likelihoods.assign(ll.begin(), ll.end());
+    step.symbol = recognizer.last_symbol(label.actor, label.target);
+    step.result = recognizer.result(label.actor, label.target).value_or(kernels::PairResult{});
+    step.log_likelihoods = recognizer.log_likelihoods(label.actor, label.target);
     steps.push_back(std::move(step));
 }
 
@@ -77,7 +71,7 @@ void record_step(const kernels::FrameRecognizer& recognizer, std::span<const ker
 
 kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, double start_s,
                                double end_s, const ModelSet& like) {
-    kernels::FrameRecognizer sampler(sampling_set(like), kernels::BackendKind::cpu);
+    kernels::FrameRecognizer sampler(sampling_set(like), kernels::CoreKind::cpu);
     sim::Runner runner(scenario);
     std::vector<kernels::AgentSample> agents;
     kernels::Sequence symbols;
@@ -88,12 +82,8 @@ kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, st
         const double t = runner.world().sim_time_s();
         if (t < start_s || t > end_s) continue;
         if (sampler.observe(t, agents)) {
-            const auto& recs = sampler.recognitions();
-            for (std::size_t slot = 0; slot < recs.size(); ++slot) {
-                if (recs[slot].actor == actor && recs[slot].target == target && sampler.last_symbols()[slot] >= 0) {
-                    symbols.push_back(sampler.last_symbols()[slot]);
-                }
-            }
+            const int symbol = sampler.last_symbol(actor, target);
+            if (symbol >= 0) symbols.push_back(symbol);
         }
     }
     return symbols;
@@ -179,7 +169,7 @@ RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, con
     trace.scenario = scenario.name;
     trace.truth = label.intention;
     trace.duration_s = scenario.duration_s;
-    kernels::FrameRecognizer recognizer(models, kernels::BackendKind::cpu);
+    kernels::FrameRecognizer recognizer(models, kernels::CoreKind::cpu);
     sim::Runner runner(scenario);
     Random rng(noise.seed * 1000003 + scenario.seed);
     std::vector<kernels::AgentSample> agents;

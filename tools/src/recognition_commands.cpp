@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "generators.hpp"
 #include "lowlevel.hpp"
+#include "svg_plot.hpp"
 
 #include "navint/common/app.hpp"
 #include "navint/common/error.hpp"
@@ -153,40 +154,21 @@ int run_train(const TrainCli& c) {
     return 0;
 }
 
-std::string svg_plot(const std::map<Intention, IntentionScore>& scores) {
-    // Share of runs recognized correctly at each 1% of scenario time (thesis Figures 4.1/4.2).
-    const int w = 640, h = 400, left = 60, right = 150, top = 30, bottom = 50;
-    const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd"};
-    std::ostringstream s;
-    s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
-      << "' font-family='sans-serif' font-size='12'>\n"
-      << "<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << left
-      << "' y='18' font-size='14'>Share of runs with the right intention, by share of scenario time</text>\n";
-    const int pw = w - left - right, ph = h - top - bottom;
-    for (int g = 0; g <= 100; g += 20) {
-        const int y = top + ph - ph * g / 100;
-        const int x = left + pw * g / 100;
-        s << "<line x1='" << left << "' y1='" << y << "' x2='" << left + pw << "' y2='" << y << "' stroke='#ddd'/>"
-          << "<text x='" << left - 8 << "' y='" << y + 4 << "' text-anchor='end'>" << g << "%</text>\n"
-          << "<text x='" << x << "' y='" << top + ph + 18 << "' text-anchor='middle'>" << g << "%</text>\n";
-    }
-    s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph
-      << "' fill='none' stroke='#333'/>\n"
-      << "<text x='" << left + pw / 2 << "' y='" << h - 12 << "' text-anchor='middle'>scenario time</text>\n";
-    int k = 0;
+/// Share of runs recognized correctly at each 1% of scenario time (thesis Figures 4.1/4.2).
+LinePlot correct_over_time_plot(const std::map<Intention, IntentionScore>& scores) {
+    LinePlot plot;
+    plot.title = "Share of runs with the right intention, by share of scenario time";
+    plot.x_label = "scenario time";
+    plot.y_label = "runs right";
+    plot.tick_suffix = "%";
+    plot.x_lo = 0.0, plot.x_hi = 100.0, plot.y_lo = 0.0, plot.y_hi = 100.0;
     for (const auto& [intention, sc] : scores) {
-        s << "<polyline fill='none' stroke-width='2' stroke='" << colours[k % 5] << "' points='";
-        for (int p = 0; p <= 100; ++p) {
-            s << left + pw * p / 100 << ','
-              << top + ph - ph * sc.correct_at_percent[static_cast<std::size_t>(p)] / 100.0 << ' ';
-        }
-        s << "'/>\n<text x='" << left + pw + 12 << "' y='" << top + 20 + 18 * k << "' fill='" << colours[k % 5] << "'>"
-          << to_string(intention) << "</text>\n";
-        ++k;
+        PlotSeries series{std::string(to_string(intention)), {}};
+        for (int p = 0; p <= 100; ++p)
+            series.points.emplace_back(p, sc.correct_at_percent[static_cast<std::size_t>(p)]);
+        plot.series.push_back(std::move(series));
     }
-    s << "</svg>\n";
-    return s.str();
+    return plot;
 }
 
 int run_eval(const EvalCli& c) {
@@ -283,11 +265,7 @@ int run_eval(const EvalCli& c) {
             csv << '\n';
         }
     }
-    if (!c.plot.empty()) {
-        std::ofstream svg(c.plot);
-        if (!svg) throw FileError(c.plot, "", "cannot open for writing");
-        svg << svg_plot(scores);
-    }
+    if (!c.plot.empty()) write_svg(correct_over_time_plot(scores), c.plot);
     return 0;
 }
 

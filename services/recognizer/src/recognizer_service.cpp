@@ -14,13 +14,9 @@
 
 namespace navint::recognizer {
 
-std::string resolve_backend(const std::string& requested) {
-    if (requested == "cpu" || requested == "serial") return requested;
-    if (requested == "auto") return "cpu";  // the CUDA implementation (issue 5) is not built yet
-    if (requested == "cuda") {
-        throw ConfigError(
-            "--backend cuda: this build has no CUDA implementation of the recognizer yet; use cpu or auto");
-    }
+kernels::CoreKind resolve_backend(const std::string& requested) {
+    if (requested == "auto") return kernels::cuda_available() ? kernels::CoreKind::cuda : kernels::CoreKind::cpu;
+    if (const auto kind = kernels::core_kind_from_string(requested)) return *kind;
     throw ConfigError("--backend: unknown backend '" + requested + "' (expected cpu, serial, cuda or auto)");
 }
 
@@ -59,8 +55,8 @@ bool valid(const msg::WorldState& s) {
 struct RecognizerService::Impl {
     ModelSet models;
     RecognizerOptions options;
-    std::string backend;
     kernels::FrameRecognizer recognizer;
+    std::string backend;  // the implementation in use (cuda falls back to cpu without a device)
     dds::Participant& participant;
     dds::Writer<msg::LowLevelIntents> writer;
     std::optional<dds::Reader<msg::WorldState>> reader;
@@ -75,12 +71,13 @@ struct RecognizerService::Impl {
     std::thread worker;
     std::vector<kernels::AgentSample> agents;
     msg::LowLevelIntents out;
+    std::vector<kernels::Recognition> all;  // every pair, when pairs with no intention are published too
 
     Impl(dds::Participant& p, ModelSet m, RecognizerOptions o)
         : models(std::move(m)),
           options(std::move(o)),
-          backend(resolve_backend(options.backend)),
-          recognizer(models, backend == "serial" ? kernels::BackendKind::serial : kernels::BackendKind::cpu),
+          recognizer(models, resolve_backend(options.backend)),
+          backend(recognizer.core_name()),
           participant(p),
           writer(p.writer(dds::topics::intent_low)) {}
 
@@ -136,8 +133,8 @@ struct RecognizerService::Impl {
         out.sim_time_s(frame.sim_time_s());
         out.dropped_frames(stats.frames_dropped);
         out.pairs().clear();
-        for (const auto& r : recognizer.recognitions()) {
-            if (options.only_recognized && r.result.model < 0) continue;
+        const auto& pairs = options.only_recognized ? recognizer.recognitions() : (all = recognizer.all_pairs());
+        for (const auto& r : pairs) {
             msg::PairIntent p;
             p.actor(r.actor);
             p.target(r.target);

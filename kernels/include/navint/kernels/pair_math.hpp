@@ -11,6 +11,8 @@
 
 #if defined(__CUDACC__)
 #define NAVINT_HD __host__ __device__ __forceinline__
+#elif defined(__GNUC__)
+#define NAVINT_HD inline __attribute__((always_inline))
 #else
 #define NAVINT_HD inline
 #endif
@@ -19,10 +21,10 @@ namespace navint::kernels::pair_math {
 
 /// One ship at one symbol step, as the pair computations read it.
 struct Ship {
-    double x = 0.0;  // m east
-    double y = 0.0;  // m north
-    double hx = 0.0;  // unit heading vector: sin(heading)
-    double hy = 1.0;  //                      cos(heading)
+    double x = 0.0;      // m east
+    double y = 0.0;      // m north
+    double hx = 0.0;     // unit heading vector: sin(heading)
+    double hy = 1.0;     //                      cos(heading)
     double speed = 0.0;  // m/s
 };
 
@@ -59,39 +61,50 @@ NAVINT_HD int trend(double delta, double threshold) {
 
 NAVINT_HD double length(double x, double y) { return sqrt(x * x + y * y); }
 
-/// Whether the point (dx, dy) away lies within the cone of `cos_threshold` around heading (hx, hy).
-NAVINT_HD bool within_cone(double hx, double hy, double dx, double dy, double cos_threshold) {
-    return hx * dx + hy * dy >= cos_threshold * length(dx, dy);
+/// What the features of one pair share, computed once: the lines of sight before and now and their
+/// lengths.
+struct PairGeometry {
+    double r0x, r0y, r1x, r1y;  // target − actor, before and now
+    double d0, d1;              // their lengths
+};
+
+NAVINT_HD PairGeometry geometry(const Ship& a0, const Ship& t0, const Ship& a1, const Ship& t1) {
+    PairGeometry g;
+    g.r0x = t0.x - a0.x;
+    g.r0y = t0.y - a0.y;
+    g.r1x = t1.x - a1.x;
+    g.r1y = t1.y - a1.y;
+    g.d0 = length(g.r0x, g.r0y);
+    g.d1 = length(g.r1x, g.r1y);
+    return g;
 }
 
-NAVINT_HD int feature_value(const FeatureParams& f, const Ship& a0, const Ship& t0, const Ship& a1, const Ship& t1) {
+NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const Ship& a1, const Ship& t1) {
     switch (f.code) {
         case distance_trend:
-            return trend(length(t1.x - a1.x, t1.y - a1.y) - length(t0.x - a0.x, t0.y - a0.y), f.threshold);
+            return trend(g.d1 - g.d0, f.threshold);
         case bearing_trend: {
             // The bearing actor→target turns clockwise (increases) when the line of sight rotates
             // clockwise: s = -cross(r0, r1) > 0. |Δ| > threshold ⇔ |s| > tan(threshold)·c for c > 0;
             // for c ≤ 0 the turn is 90° or more, beyond any threshold.
-            const double r0x = t0.x - a0.x, r0y = t0.y - a0.y;
-            const double r1x = t1.x - a1.x, r1y = t1.y - a1.y;
-            const double s = -(r0x * r1y - r0y * r1x);
-            const double c = r0x * r1x + r0y * r1y;
+            const double s = -(g.r0x * g.r1y - g.r0y * g.r1x);
+            const double c = g.r0x * g.r1x + g.r0y * g.r1y;
             if (c <= 0.0) return s >= 0.0 ? 0 : 1;
             if (s > f.tan_threshold * c) return 0;
             if (s < -f.tan_threshold * c) return 1;
             return 2;
         }
-        case actor_faces_target:
-            return within_cone(a1.hx, a1.hy, t1.x - a1.x, t1.y - a1.y, f.cos_threshold) ? 1 : 0;
-        case target_faces_actor:
-            return within_cone(t1.hx, t1.hy, a1.x - t1.x, a1.y - t1.y, f.cos_threshold) ? 1 : 0;
+        case actor_faces_target:  // the target within the cone around the actor's heading
+            return a1.hx * g.r1x + a1.hy * g.r1y >= f.cos_threshold * g.d1 ? 1 : 0;
+        case target_faces_actor:  // the actor within the cone around the target's heading
+            return -(t1.hx * g.r1x + t1.hy * g.r1y) >= f.cos_threshold * g.d1 ? 1 : 0;
         case headings_alike:
             return a1.hx * t1.hx + a1.hy * t1.hy >= f.cos_threshold ? 1 : 0;
         case relative_speed:
             return trend(a1.speed - t1.speed, f.threshold);
         case target_aspect: {
             // The actor in the target's frame: ahead along its heading, to starboard across it.
-            const double dx = a1.x - t1.x, dy = a1.y - t1.y;
+            const double dx = -g.r1x, dy = -g.r1y;
             const double ahead = dx * t1.hx + dy * t1.hy;
             const double starboard = dx * t1.hy - dy * t1.hx;
             const double across = starboard < 0.0 ? -starboard : starboard;
@@ -101,7 +114,7 @@ NAVINT_HD int feature_value(const FeatureParams& f, const Ship& a0, const Ship& 
         }
         case closest_approach: {
             // Relative motion of the actor seen from the target; CPA = the distance at its closest point.
-            const double rx = a1.x - t1.x, ry = a1.y - t1.y;
+            const double rx = -g.r1x, ry = -g.r1y;
             const double vx = a1.hx * a1.speed - t1.hx * t1.speed;
             const double vy = a1.hy * a1.speed - t1.hy * t1.speed;
             const double vv = vx * vx + vy * vy;
@@ -117,11 +130,16 @@ NAVINT_HD int feature_value(const FeatureParams& f, const Ship& a0, const Ship& 
     }
 }
 
+NAVINT_HD int feature_value(const FeatureParams& f, const Ship& a0, const Ship& t0, const Ship& a1, const Ship& t1) {
+    return feature_value(f, geometry(a0, t0, a1, t1), a1, t1);
+}
+
 /// The symbol of the pair over one symbol step (mixed radix, first feature most significant).
 NAVINT_HD int symbol(const FeatureParams* features, int count, const Ship& a0, const Ship& t0, const Ship& a1,
                      const Ship& t1) {
+    const PairGeometry g = geometry(a0, t0, a1, t1);
     int s = 0;
-    for (int i = 0; i < count; ++i) s = s * features[i].radix + feature_value(features[i], a0, t0, a1, t1);
+    for (int i = 0; i < count; ++i) s = s * features[i].radix + feature_value(features[i], g, a1, t1);
     return s;
 }
 

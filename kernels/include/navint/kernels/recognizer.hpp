@@ -1,23 +1,33 @@
 #pragma once
-// The recognition core: for P ordered pairs and the model set's HMMs, one call per symbol step runs
-// the forward algorithm for every pair × model and keeps each pair's filter state between calls.
-// Implementations share this interface (the faiss pattern): a serial reference (one pair, one model
-// at a time, recomputing the whole window: the thesis's serial baseline), a batched CPU one over
-// structure-of-arrays, and (issue 5) a CUDA one.
+// The recognition core: one call per symbol step takes every ship's state (at the previous and the
+// current step) and returns the intentions of all N·(N−1) ordered pairs. Inside, for every pair: the
+// symbol from the two states (pair_math.hpp), gating (range, actor speed, an optional mask), one
+// forward step of every model with the pair's filter state kept between calls, and the selection.
+// Implementations share this interface (the faiss pattern):
+//  - serial: the thesis's baseline, one pair and one model at a time in float64, the whole window
+//    recomputed every step (window mode) or one filter step (forgetting mode);
+//  - cpu: the batched implementation, float32, every pair × model of a step in one pass over
+//    structure-of-arrays state, spread over the cores (OpenMP);
+//  - cuda: the same on the GPU, the filter state resident on the device between steps, only the
+//    compact list of pairs with an intention copied back.
 //
 // Filtering (model file "filter"):
-//  - window: the log-likelihood of the last W symbols under each model, the forward algorithm run
-//    from π over that window at every step. Old evidence leaves after W steps, so a ship that
-//    changes its mind is recognized anew within W symbols.
 //  - forgetting: α carried from step to step (normalised), the score decayed by λ per step and the
-//    new log scale factor added: score_t = λ·score_{t-1} + log c_t. Cheaper (no window); evidence
-//    fades with a time constant of 1/(1-λ) steps.
+//    new log scale factor added: score_t = λ·score_{t-1} + log c_t. Evidence fades with a time
+//    constant of 1/(1-λ) steps; the cost of a step does not depend on how long the memory is.
+//  - window: the log-likelihood of the last W symbols under each model, the forward algorithm run
+//    from π over that window at every step: W times the work of a forgetting step.
 
 #include "navint/common/model.hpp"
+#include "navint/kernels/pair_math.hpp"
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
+#include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace navint::kernels {
@@ -29,30 +39,81 @@ struct PairResult {
     float log_likelihood_per_symbol = 0.0F;
 };
 
-class RecognizerBackend {
-public:
-    virtual ~RecognizerBackend() = default;
-    virtual std::string_view name() const = 0;
-    /// Tracks `pairs` pairs, all reset.
-    virtual void resize(std::size_t pairs) = 0;
-    /// Forgets a pair's history (a new actor or target took its slot).
-    virtual void reset_pair(std::size_t pair) = 0;
-    /// One symbol step: `symbols[p]` is the pair's new symbol, or -1 for no observation this step
-    /// (the pair is then left as it was).
-    virtual void step(std::span<const int> symbols) = 0;
-    /// Log-likelihoods, pairs × models row-major, of each pair's window (or decayed score).
-    virtual std::span<const double> log_likelihoods() const = 0;
-    /// How many symbols each pair has seen since it was reset.
-    virtual std::span<const int> symbol_counts() const = 0;
+/// The result of one pair, by pair index (see pair_index).
+struct PairIntent {
+    std::uint32_t pair = 0;
+    std::int32_t model = -1;
+    float confidence = 0.0F;
+    float log_likelihood_per_symbol = 0.0F;
 };
 
-enum class BackendKind { serial, cpu };
+/// Ordered pairs of N agents are numbered actor-major: actor·(N−1) + (target, skipping the actor).
+constexpr std::size_t pair_index(std::size_t agents, std::size_t actor, std::size_t target) {
+    return actor * (agents - 1) + (target > actor ? target - 1 : target);
+}
+constexpr std::pair<std::size_t, std::size_t> pair_agents(std::size_t agents, std::size_t pair) {
+    const std::size_t actor = pair / (agents - 1);
+    const std::size_t t = pair % (agents - 1);
+    return {actor, t >= actor ? t + 1 : t};
+}
 
-std::unique_ptr<RecognizerBackend> make_backend(BackendKind kind, const ModelSet& models);
+class RecognitionCore {
+public:
+    virtual ~RecognitionCore() = default;
+    virtual std::string_view name() const = 0;
+    /// N agents: all N·(N−1) ordered pairs, every history reset.
+    virtual void resize(std::size_t agents) = 0;
+    virtual std::size_t agents() const = 0;
+    std::size_t pairs() const { return agents() < 2 ? 0 : agents() * (agents() - 1); }
+    /// One symbol step. `before` and `now` hold every agent's state at the previous and at this step,
+    /// in the same order. `observe`, when not empty, has one byte per pair: 0 means the pair is not
+    /// observed this step (no symbol; it keeps its history). A pair farther apart than the model
+    /// set's max_range_m forgets its history; an actor slower than min_actor_speed_mps is not
+    /// observed. Returns the pairs with an intention, in pair order (valid until the next call).
+    virtual std::span<const PairIntent> step(std::span<const pair_math::Ship> before,
+                                             std::span<const pair_math::Ship> now,
+                                             std::span<const std::uint8_t> observe = {}) = 0;
+    /// Every pair's result after the latest step (model -1 where none), in pair order. The CUDA
+    /// implementation copies it from the device: for inspection, not for every frame.
+    virtual std::vector<PairIntent> all_results() const = 0;
+    /// A pair's symbol at the latest step (-1: none).
+    virtual int symbol(std::size_t pair) const = 0;
+    /// Every pair's symbol at the latest step, in pair order (copied from the device for CUDA).
+    virtual std::vector<int> all_symbols() const = 0;
+    /// A pair's score per model: the log-likelihood of its window, or the decayed score.
+    virtual std::vector<double> log_likelihoods(std::size_t pair) const = 0;
+    /// Symbols the pair has seen since it was reset.
+    virtual int symbol_count(std::size_t pair) const = 0;
+    /// Device memory held (CUDA), bytes.
+    virtual std::size_t device_bytes() const { return 0; }
+};
+
+enum class CoreKind { serial, cpu, cuda };
+
+std::string_view to_string(CoreKind kind);
+/// "serial", "cpu", "cuda"; nullopt for anything else.
+std::optional<CoreKind> core_kind_from_string(std::string_view name);
+
+/// Whether this build has the CUDA implementation and a device answers; `why` says why not.
+bool cuda_available(std::string* why = nullptr);
+
+/// The device the CUDA implementation runs on.
+struct CudaDeviceInfo {
+    std::string name;
+    std::size_t memory_bytes = 0;
+    int multiprocessors = 0;
+    double copy_gb_per_s = 0.0;  // a 1 GiB device-to-device copy, bytes read plus written, median of 10
+};
+/// The device, its copy bandwidth measured; nullopt where cuda_available() is false.
+std::optional<CudaDeviceInfo> cuda_device_info();
+
+/// The implementation asked for. `cuda` where no device answers (or the build has no CUDA) falls
+/// back to `cpu` with one log line saying so.
+std::unique_ptr<RecognitionCore> make_core(CoreKind kind, const ModelSet& models);
 
 /// Selection: the most likely model for a pair, or none while it has fewer than min_symbols
 /// symbols, when the best mean log-likelihood per symbol is below the threshold, or when the
-/// background model is the most likely.
+/// background model is the most likely. The float64 reference of what every core does.
 PairResult select(const ModelSet& models, std::span<const double> log_likelihoods, int symbol_count);
 
 }  // namespace navint::kernels

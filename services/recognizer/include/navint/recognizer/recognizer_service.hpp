@@ -6,6 +6,7 @@
 // skipped frame never corrupts an HMM sequence.
 
 #include "navint/common/model.hpp"
+#include "navint/kernels/recognizer.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -33,8 +34,9 @@ struct RecognizerStats {
 };
 
 /// Resolves --backend: "auto" picks CUDA when built and a device answers, else the CPU; "cuda"
-/// without CUDA is an error (ConfigError).
-std::string resolve_backend(const std::string& requested);
+/// without a device falls back to the CPU when the recognizer starts, with a log line saying so;
+/// anything else is a ConfigError.
+kernels::CoreKind resolve_backend(const std::string& requested);
 
 class RecognizerService {
 public:

@@ -1,0 +1,22 @@
+#pragma once
+// The implementations behind make_core(). Private to kernels/.
+
+#include "navint/kernels/recognizer.hpp"
+
+#include <memory>
+#include <string>
+
+namespace navint::kernels {
+
+std::unique_ptr<RecognitionCore> make_serial_core(const ModelSet& models);
+std::unique_ptr<RecognitionCore> make_cpu_core(const ModelSet& models);
+
+#if defined(NAVINT_WITH_CUDA)
+/// Defined in cuda/cuda_core.cu.
+std::unique_ptr<RecognitionCore> make_cuda_core(const ModelSet& models);
+/// Whether a CUDA device answers; `why` says why not.
+bool cuda_device_present(std::string* why);
+CudaDeviceInfo measure_cuda_device();
+#endif
+
+}  // namespace navint::kernels

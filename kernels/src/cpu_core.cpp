@@ -1,0 +1,233 @@
+// The batched CPU implementation: float32; each pair's filter state of every model contiguous, the
+// states padded to a multiple of 4 (zeros) so that a forward step is whole SIMD vectors; every
+// pair × model of a step in one pass, the pairs split into one contiguous chunk per core (OpenMP).
+// The hot loop is compiled twice (AVX2+FMA and baseline x86-64) and chosen at run time.
+
+#include "cores.hpp"
+#include "packed_models.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace navint::kernels {
+
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define NAVINT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define NAVINT_CLONES
+#endif
+
+/// The model tables with the states padded to SP.
+struct PaddedModels {
+    int sp = 4;
+    std::vector<float> pi;  // models × SP
+    std::vector<float> a;   // models × SP × SP
+    std::vector<float> bt;  // models × symbols × SP
+};
+
+PaddedModels pad(const PackedModels& p) {
+    PaddedModels out;
+    out.sp = p.states <= 4 ? 4 : p.states <= 8 ? 8 : 16;
+    const auto S = static_cast<std::size_t>(p.states);
+    const auto SP = static_cast<std::size_t>(out.sp);
+    const auto nm = static_cast<std::size_t>(p.models);
+    const auto k = static_cast<std::size_t>(p.symbols);
+    out.pi.assign(nm * SP, 0.0F);
+    out.a.assign(nm * SP * SP, 0.0F);
+    out.bt.assign(nm * k * SP, 0.0F);
+    for (std::size_t m = 0; m < nm; ++m) {
+        for (std::size_t i = 0; i < S; ++i) {
+            out.pi[m * SP + i] = p.pi[m * S + i];
+            for (std::size_t j = 0; j < S; ++j) out.a[(m * SP + i) * SP + j] = p.a[(m * S + i) * S + j];
+        }
+        for (std::size_t s = 0; s < k; ++s) {
+            for (std::size_t j = 0; j < S; ++j) out.bt[(m * k + s) * SP + j] = p.bt[(m * k + s) * S + j];
+        }
+    }
+    return out;
+}
+
+/// What one chunk of pairs needs, read-only during a step.
+struct StepView {
+    const PackedModels* p;
+    const PaddedModels* padded;
+    std::size_t agents;
+    std::span<const pair_math::Ship> before, now;
+    std::span<const std::uint8_t> observe;
+    float* alpha;        // pairs × models × SP
+    float* score;        // pairs × models
+    int* count;          // pairs
+    std::uint16_t* ring;  // pairs × W
+    int* symbol;         // pairs
+    PairIntent* results;  // pairs
+};
+
+/// α ← normalise((α A or π) ∘ B[:, s]); returns the normaliser.
+template <int SP>
+inline float advance(const float* __restrict pi, const float* __restrict a, const float* __restrict b,
+                     float* __restrict alpha, bool first) {
+    float next[SP];
+    if (first) {
+        for (int j = 0; j < SP; ++j) next[j] = pi[j] * b[j];
+    } else {
+        for (int j = 0; j < SP; ++j) next[j] = 0.0F;
+        for (int i = 0; i < SP; ++i) {
+            const float ai = alpha[i];
+            for (int j = 0; j < SP; ++j) next[j] += ai * a[i * SP + j];
+        }
+        for (int j = 0; j < SP; ++j) next[j] *= b[j];
+    }
+    float c = 0.0F;
+    for (int j = 0; j < SP; ++j) c += next[j];
+    const float inv = 1.0F / c;
+    for (int j = 0; j < SP; ++j) alpha[j] = next[j] * inv;
+    return c;
+}
+
+template <int SP>
+NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t end, std::vector<PairIntent>& out) {
+    const PackedModels& p = *v.p;
+    const int models = p.models;
+    const auto nm = static_cast<std::size_t>(models);
+    const auto k = static_cast<std::size_t>(p.symbols);
+    const int window = p.window ? p.window_symbols : 0;
+    float c[32];
+    for (std::size_t pair = begin; pair < end; ++pair) {
+        const auto [ai, ti] = pair_agents(v.agents, pair);
+        const pair_math::Ship& a = v.now[ai];
+        const pair_math::Ship& t = v.now[ti];
+        float* score = v.score + pair * nm;
+        int& n = v.count[pair];
+        int symbol = -1;
+        if (!in_range(a, t, p.max_range_m)) {
+            if (n > 0) std::fill_n(score, nm, 0.0F);  // forget: the next step starts from π
+            n = 0;
+        } else if (a.speed >= p.min_actor_speed_mps && (v.observe.empty() || v.observe[pair] != 0)) {
+            symbol = pair_math::symbol(p.features.data(), static_cast<int>(p.features.size()), v.before[ai],
+                                       v.before[ti], a, t);
+            const auto s = static_cast<std::size_t>(symbol);
+            if (window > 0) {
+                std::uint16_t* ring = v.ring + pair * static_cast<std::size_t>(window);
+                ring[n % window] = static_cast<std::uint16_t>(symbol);
+                ++n;
+                const int length = std::min(n, window);
+                for (std::size_t m = 0; m < nm; ++m) {
+                    alignas(32) float alpha[SP];
+                    float ll = 0.0F;
+                    for (int i = 0; i < length; ++i) {
+                        const auto si = static_cast<std::size_t>(ring[(n - length + i) % window]);
+                        ll += std::log(advance<SP>(v.padded->pi.data() + m * SP, v.padded->a.data() + m * SP * SP,
+                                                   v.padded->bt.data() + (m * k + si) * SP, alpha, i == 0));
+                    }
+                    score[m] = ll;
+                }
+            } else {
+                const bool first = n == 0;
+                float* alpha = v.alpha + pair * nm * SP;
+                for (std::size_t m = 0; m < nm; ++m) {
+                    c[m] = advance<SP>(v.padded->pi.data() + m * SP, v.padded->a.data() + m * SP * SP,
+                                       v.padded->bt.data() + (m * k + s) * SP, alpha + m * SP, first);
+                }
+                for (std::size_t m = 0; m < nm; ++m) score[m] = (first ? 0.0F : p.forgetting * score[m]) + std::log(c[m]);
+                ++n;
+            }
+        }
+        v.symbol[pair] = symbol;
+        const double weight = score_weight(n, p.select, p.weights.data(), static_cast<int>(p.weights.size()));
+        const Selected r = select_scores(score, 1, n, weight, p.select);
+        v.results[pair] = {static_cast<std::uint32_t>(pair), r.model, r.confidence, r.log_likelihood_per_symbol};
+        if (r.model >= 0) out.push_back(v.results[pair]);
+    }
+}
+
+class CpuCore final : public RecognitionCore {
+public:
+    explicit CpuCore(const ModelSet& m) : p_(pack(m)), padded_(pad(p_)) {
+        if (p_.states > 16) throw std::invalid_argument("the CPU implementation takes models of at most 16 states");
+        if (p_.models > 32) throw std::invalid_argument("the CPU implementation takes at most 32 models");
+        if (p_.window && p_.symbols > 65535) throw std::invalid_argument("window mode takes at most 65535 symbols");
+    }
+    std::string_view name() const override { return "cpu"; }
+    void resize(std::size_t agents) override {
+        agents_ = agents;
+        const std::size_t n = pairs();
+        const auto nm = static_cast<std::size_t>(p_.models);
+        alpha_.assign(p_.window ? 0 : n * nm * static_cast<std::size_t>(padded_.sp), 0.0F);
+        score_.assign(n * nm, 0.0F);
+        count_.assign(n, 0);
+        ring_.assign(p_.window ? n * static_cast<std::size_t>(p_.window_symbols) : 0, 0);
+        symbol_.assign(n, -1);
+        results_.assign(n, {});
+        for (std::size_t i = 0; i < n; ++i) results_[i].pair = static_cast<std::uint32_t>(i);
+    }
+    std::size_t agents() const override { return agents_; }
+
+    std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
+                                     std::span<const std::uint8_t> observe) override {
+        const std::size_t n = pairs();
+        if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != n)) {
+            throw std::invalid_argument("recognition step: states or mask do not match the layout");
+        }
+        const StepView v{&p_,          &padded_,      agents_,        before,         now,
+                         observe,      alpha_.data(), score_.data(),  count_.data(),  ring_.data(),
+                         symbol_.data(), results_.data()};
+        const int threads = std::max(1, std::min(omp_get_max_threads(), static_cast<int>(n / 512) + 1));
+        per_thread_.resize(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+        {
+            const auto t = static_cast<std::size_t>(omp_get_thread_num());
+            const std::size_t begin = n * t / static_cast<std::size_t>(threads);
+            const std::size_t end = n * (t + 1) / static_cast<std::size_t>(threads);
+            auto& out = per_thread_[t];
+            out.clear();
+            switch (padded_.sp) {
+                case 4:
+                    step_range<4>(v, begin, end, out);
+                    break;
+                case 8:
+                    step_range<8>(v, begin, end, out);
+                    break;
+                default:
+                    step_range<16>(v, begin, end, out);
+                    break;
+            }
+        }
+        intents_.clear();
+        for (const auto& part : per_thread_) intents_.insert(intents_.end(), part.begin(), part.end());
+        return intents_;
+    }
+    std::vector<PairIntent> all_results() const override { return results_; }
+    int symbol(std::size_t pair) const override { return symbol_.at(pair); }
+    std::vector<int> all_symbols() const override { return symbol_; }
+    std::vector<double> log_likelihoods(std::size_t pair) const override {
+        const auto nm = static_cast<std::size_t>(p_.models);
+        return {score_.begin() + static_cast<std::ptrdiff_t>(pair * nm),
+                score_.begin() + static_cast<std::ptrdiff_t>((pair + 1) * nm)};
+    }
+    int symbol_count(std::size_t pair) const override { return count_.at(pair); }
+
+private:
+    PackedModels p_;
+    PaddedModels padded_;
+    std::size_t agents_ = 0;
+    std::vector<float> alpha_;
+    std::vector<float> score_;
+    std::vector<int> count_;
+    std::vector<std::uint16_t> ring_;
+    std::vector<int> symbol_;
+    std::vector<PairIntent> results_;
+    std::vector<std::vector<PairIntent>> per_thread_;
+    std::vector<PairIntent> intents_;
+};
+
+}  // namespace
+
+std::unique_ptr<RecognitionCore> make_cpu_core(const ModelSet& models) { return std::make_unique<CpuCore>(models); }
+
+}  // namespace navint::kernels

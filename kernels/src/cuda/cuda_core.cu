@@ -1,0 +1,445 @@
+// The CUDA implementation of the recognition core. One kernel per symbol step does, for every
+// ordered pair (one thread each): gating, the symbol from the two ships' states (pair_math.hpp, the
+// same float64 arithmetic as the CPU), one forward step of every model from the filter state that
+// stays on the device between steps, and the selection (packed_models.hpp). CUB's DeviceSelect then
+// compacts the pairs with an intention, in pair order, and only that list comes back to the host.
+//
+// Layout on the device, structure-of-arrays so that a warp's loads are coalesced:
+//   alpha[(m·S + j)·P + p]  filter state of pair p, model m, state j (forgetting mode)
+//   score[m·P + p]          score of pair p under model m
+//   count[p]                symbols seen since reset
+//   ring[k·P + p]           window mode: the pair's last W symbols (uint16)
+//   results[p]              PairIntent, read by the compaction
+// Model parameters (π, A, features) travel as the kernel's by-value argument (constant bank,
+// broadcast to a warp); the emission table B, 6 × 2592 × 6 floats, is read through the read-only
+// cache. Compiled with --fmad=false so that the float64 pair arithmetic rounds exactly as on the CPU;
+// the HMM arithmetic uses fused multiply-adds explicitly.
+
+#include "cores.hpp"
+#include "packed_models.hpp"
+
+#include <cub/device/device_select.cuh>
+#include <cuda_runtime.h>
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace navint::kernels {
+
+namespace {
+
+constexpr int kMaxModels = 8;
+constexpr int kMaxStates = 8;
+constexpr int kBlock = 256;
+
+void check(cudaError_t e, const char* what, const char* file, int line) {
+    if (e != cudaSuccess) {
+        throw std::runtime_error(std::string("CUDA error in ") + what + " at " + file + ":" + std::to_string(line) +
+                                 ": " + cudaGetErrorString(e));
+    }
+}
+#define NAVINT_CUDA(call) check((call), #call, __FILE__, __LINE__)
+#define NAVINT_CUDA_LAUNCHED(what) check(cudaGetLastError(), what, __FILE__, __LINE__)
+
+/// Everything a step kernel needs besides the arrays, passed by value.
+struct StepParams {
+    int models = 0;
+    int symbols = 0;
+    int features = 0;
+    int window = 0;  // window mode: W; forgetting: 0
+    float forgetting = 1.0F;
+    double max_range_m = 0.0;
+    double min_actor_speed_mps = 0.0;
+    std::uint32_t agents = 0;
+    std::uint32_t pairs = 0;
+    int weight_count = 0;
+    SelectParams select;
+    float pi[kMaxModels * kMaxStates];
+    float a[kMaxModels * kMaxStates * kMaxStates];
+    pair_math::FeatureParams feature[pair_math::kMaxFeatures];
+};
+static_assert(sizeof(StepParams) < 4096, "kernel parameters are limited to 4 KB");
+
+struct HasIntent {
+    __host__ __device__ bool operator()(const PairIntent& r) const { return r.model >= 0; }
+};
+
+/// α ← normalise((α A or π) ∘ B[:, s]) in registers; returns the normaliser.
+template <int S>
+__device__ __forceinline__ float advance(const StepParams& prm, int m, float (&alpha)[S], const float* __restrict__ b,
+                                         bool first) {
+    float next[S];
+    if (first) {
+#pragma unroll
+        for (int j = 0; j < S; ++j) next[j] = prm.pi[m * S + j] * __ldg(b + j);
+    } else {
+#pragma unroll
+        for (int j = 0; j < S; ++j) next[j] = 0.0F;
+#pragma unroll
+        for (int i = 0; i < S; ++i) {
+#pragma unroll
+            for (int j = 0; j < S; ++j) next[j] = __fmaf_rn(alpha[i], prm.a[(m * S + i) * S + j], next[j]);
+        }
+#pragma unroll
+        for (int j = 0; j < S; ++j) next[j] *= __ldg(b + j);
+    }
+    float c = 0.0F;
+#pragma unroll
+    for (int j = 0; j < S; ++j) c += next[j];
+    const float inv = 1.0F / c;
+#pragma unroll
+    for (int j = 0; j < S; ++j) alpha[j] = next[j] * inv;
+    return c;
+}
+
+template <int S>
+__global__ void __launch_bounds__(kBlock) step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
+                                                      const pair_math::Ship* __restrict__ now,
+                                                      const std::uint8_t* __restrict__ observe,
+                                                      const float* __restrict__ bt, float* __restrict__ alpha,
+                                                      float* __restrict__ score, int* __restrict__ count,
+                                                      std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out,
+                                                      PairIntent* __restrict__ results,
+                                                      const double* __restrict__ weights) {
+    const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+    if (p >= prm.pairs) return;
+    const std::size_t P = prm.pairs;
+    const std::uint32_t actor = p / (prm.agents - 1);
+    const std::uint32_t t = p - actor * (prm.agents - 1);
+    const std::uint32_t target = t >= actor ? t + 1 : t;
+    const pair_math::Ship a1 = now[actor];
+    const pair_math::Ship t1 = now[target];
+    int n = count[p];
+    int symbol = -1;
+    float sc[kMaxModels];
+    if (!in_range(a1, t1, prm.max_range_m)) {
+        if (n > 0) {  // forget: the next step starts from π
+            for (int m = 0; m < prm.models; ++m) score[m * P + p] = 0.0F;
+            count[p] = 0;
+        }
+        n = 0;
+    } else if (a1.speed >= prm.min_actor_speed_mps && (observe == nullptr || observe[p] != 0)) {
+        symbol = pair_math::symbol(prm.feature, prm.features, before[actor], before[target], a1, t1);
+        if (prm.window > 0) {
+            ring[static_cast<std::size_t>(n % prm.window) * P + p] = static_cast<std::uint16_t>(symbol);
+            ++n;
+            const int length = n < prm.window ? n : prm.window;
+            for (int m = 0; m < prm.models; ++m) {
+                float al[S];
+                float ll = 0.0F;
+                for (int k = 0; k < length; ++k) {
+                    const int s = ring[static_cast<std::size_t>((n - length + k) % prm.window) * P + p];
+                    const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + s) * S;
+                    ll += logf(advance<S>(prm, m, al, b, k == 0));
+                }
+                sc[m] = ll;
+                score[m * P + p] = ll;
+            }
+        } else {
+            const bool first = n == 0;
+            for (int m = 0; m < prm.models; ++m) {
+                float al[S];
+#pragma unroll
+                for (int j = 0; j < S; ++j) al[j] = first ? 0.0F : alpha[(static_cast<std::size_t>(m) * S + j) * P + p];
+                const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
+                const float l = logf(advance<S>(prm, m, al, b, first));
+#pragma unroll
+                for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
+                sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
+                score[m * P + p] = sc[m];
+            }
+            ++n;
+        }
+        count[p] = n;
+    }
+    if (symbol < 0) {
+        for (int m = 0; m < prm.models; ++m) sc[m] = n > 0 ? score[m * P + p] : 0.0F;
+    }
+    const Selected r = select_scores(sc, 1, n, score_weight(n, prm.select, weights, prm.weight_count), prm.select);
+    symbol_out[p] = symbol;
+    results[p] = PairIntent{p, r.model, r.confidence, r.log_likelihood_per_symbol};
+}
+
+/// A device buffer of T, freed on destruction.
+template <typename T>
+class DeviceArray {
+public:
+    DeviceArray() = default;
+    DeviceArray(const DeviceArray&) = delete;
+    DeviceArray& operator=(const DeviceArray&) = delete;
+    ~DeviceArray() { release(); }
+    void resize(std::size_t n) {
+        if (n == size_) return;
+        release();
+        if (n > 0) NAVINT_CUDA(cudaMalloc(&data_, n * sizeof(T)));
+        size_ = n;
+    }
+    T* data() const { return data_; }
+    std::size_t size() const { return size_; }
+    std::size_t bytes() const { return size_ * sizeof(T); }
+
+private:
+    void release() {
+        if (data_ != nullptr) cudaFree(data_);
+        data_ = nullptr;
+        size_ = 0;
+    }
+    T* data_ = nullptr;
+    std::size_t size_ = 0;
+};
+
+/// A page-locked host buffer of T (fast, asynchronous copies), grown on demand.
+template <typename T>
+class PinnedArray {
+public:
+    PinnedArray() = default;
+    PinnedArray(const PinnedArray&) = delete;
+    PinnedArray& operator=(const PinnedArray&) = delete;
+    ~PinnedArray() {
+        if (data_ != nullptr) cudaFreeHost(data_);
+    }
+    void reserve(std::size_t n) {
+        if (n <= capacity_) return;
+        if (data_ != nullptr) cudaFreeHost(data_);
+        data_ = nullptr;
+        capacity_ = std::max(n, capacity_ * 2);
+        NAVINT_CUDA(cudaMallocHost(&data_, capacity_ * sizeof(T)));
+    }
+    T* data() const { return data_; }
+
+private:
+    T* data_ = nullptr;
+    std::size_t capacity_ = 0;
+};
+
+class CudaCore final : public RecognitionCore {
+public:
+    explicit CudaCore(const ModelSet& m) : p_(pack(m)) {
+        if (p_.models > kMaxModels || p_.states > kMaxStates) {
+            throw std::invalid_argument("the CUDA implementation takes at most " + std::to_string(kMaxModels) +
+                                        " models of at most " + std::to_string(kMaxStates) + " states");
+        }
+        if (p_.window && p_.symbols > 65535) throw std::invalid_argument("window mode takes at most 65535 symbols");
+        prm_.models = p_.models;
+        prm_.symbols = p_.symbols;
+        prm_.features = static_cast<int>(p_.features.size());
+        prm_.window = p_.window ? p_.window_symbols : 0;
+        prm_.forgetting = p_.forgetting;
+        prm_.max_range_m = p_.max_range_m;
+        prm_.min_actor_speed_mps = p_.min_actor_speed_mps;
+        prm_.select = p_.select;
+        std::copy(p_.pi.begin(), p_.pi.end(), prm_.pi);
+        std::copy(p_.a.begin(), p_.a.end(), prm_.a);
+        std::copy(p_.features.begin(), p_.features.end(), prm_.feature);
+        NAVINT_CUDA(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+        prm_.weight_count = static_cast<int>(p_.weights.size());
+        weights_.resize(p_.weights.size());
+        NAVINT_CUDA(cudaMemcpy(weights_.data(), p_.weights.data(), weights_.bytes(), cudaMemcpyHostToDevice));
+        bt_.resize(p_.bt.size());
+        NAVINT_CUDA(cudaMemcpy(bt_.data(), p_.bt.data(), bt_.bytes(), cudaMemcpyHostToDevice));
+        NAVINT_CUDA(cudaMallocHost(&found_, sizeof(int)));
+    }
+    ~CudaCore() override {
+        if (found_ != nullptr) cudaFreeHost(found_);
+        if (stream_ != nullptr) cudaStreamDestroy(stream_);
+    }
+    std::string_view name() const override { return "cuda"; }
+
+    void resize(std::size_t agents) override {
+        if (agents > 65536) throw std::invalid_argument("the CUDA implementation takes at most 65536 agents");
+        agents_ = agents;
+        const std::size_t n = pairs();
+        const auto nm = static_cast<std::size_t>(p_.models);
+        const auto S = static_cast<std::size_t>(p_.states);
+        alpha_.resize(p_.window ? 0 : n * nm * S);
+        score_.resize(n * nm);
+        count_.resize(n);
+        ring_.resize(p_.window ? n * static_cast<std::size_t>(p_.window_symbols) : 0);
+        symbol_.resize(n);
+        results_.resize(n);
+        compact_.resize(n);
+        found_device_.resize(1);
+        ships_.resize(2 * agents);
+        staging_.reserve(2 * agents);
+        if (n > 0) {
+            NAVINT_CUDA(cudaMemsetAsync(count_.data(), 0, count_.bytes(), stream_));
+            NAVINT_CUDA(cudaMemsetAsync(symbol_.data(), 0xFF, symbol_.bytes(), stream_));
+            NAVINT_CUDA(cudaMemsetAsync(results_.data(), 0xFF, results_.bytes(), stream_));  // model -1
+            std::size_t temp = 0;
+            NAVINT_CUDA(cub::DeviceSelect::If(nullptr, temp, results_.data(), compact_.data(), found_device_.data(),
+                                              static_cast<std::int64_t>(n), HasIntent{}, stream_));
+            temp_.resize(temp);
+        }
+        NAVINT_CUDA(cudaStreamSynchronize(stream_));
+        intents_.clear();
+    }
+    std::size_t agents() const override { return agents_; }
+
+    std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
+                                     std::span<const std::uint8_t> observe) override {
+        const std::size_t n = pairs();
+        intents_.clear();
+        if (n == 0) return intents_;
+        if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != n)) {
+            throw std::invalid_argument("recognition step: states or mask do not match the layout");
+        }
+        std::memcpy(staging_.data(), before.data(), agents_ * sizeof(pair_math::Ship));
+        std::memcpy(staging_.data() + agents_, now.data(), agents_ * sizeof(pair_math::Ship));
+        NAVINT_CUDA(cudaMemcpyAsync(ships_.data(), staging_.data(), 2 * agents_ * sizeof(pair_math::Ship),
+                                    cudaMemcpyHostToDevice, stream_));
+        if (!observe.empty()) {
+            mask_.resize(n);
+            NAVINT_CUDA(cudaMemcpyAsync(mask_.data(), observe.data(), n, cudaMemcpyHostToDevice, stream_));
+        }
+        prm_.agents = static_cast<std::uint32_t>(agents_);
+        prm_.pairs = static_cast<std::uint32_t>(n);
+        const auto blocks = static_cast<unsigned>((n + kBlock - 1) / kBlock);
+        launch(blocks, observe.empty() ? nullptr : mask_.data());
+        std::size_t temp = temp_.size();
+        NAVINT_CUDA(cub::DeviceSelect::If(temp_.data(), temp, results_.data(), compact_.data(), found_device_.data(),
+                                          static_cast<std::int64_t>(n), HasIntent{}, stream_));
+        NAVINT_CUDA(cudaMemcpyAsync(found_, found_device_.data(), sizeof(int), cudaMemcpyDeviceToHost, stream_));
+        NAVINT_CUDA(cudaStreamSynchronize(stream_));
+        const auto found = static_cast<std::size_t>(*found_);
+        if (found > 0) {
+            out_.reserve(found);
+            NAVINT_CUDA(cudaMemcpyAsync(out_.data(), compact_.data(), found * sizeof(PairIntent),
+                                        cudaMemcpyDeviceToHost, stream_));
+            NAVINT_CUDA(cudaStreamSynchronize(stream_));
+            intents_.assign(out_.data(), out_.data() + found);
+        }
+        return intents_;
+    }
+
+    std::vector<PairIntent> all_results() const override {
+        std::vector<PairIntent> out(pairs());
+        if (!out.empty()) NAVINT_CUDA(cudaMemcpy(out.data(), results_.data(), results_.bytes(), cudaMemcpyDeviceToHost));
+        return out;
+    }
+    int symbol(std::size_t pair) const override { return read_one(symbol_.data() + pair); }
+    std::vector<int> all_symbols() const override {
+        std::vector<int> out(pairs());
+        if (!out.empty()) NAVINT_CUDA(cudaMemcpy(out.data(), symbol_.data(), symbol_.bytes(), cudaMemcpyDeviceToHost));
+        return out;
+    }
+    int symbol_count(std::size_t pair) const override { return read_one(count_.data() + pair); }
+    std::vector<double> log_likelihoods(std::size_t pair) const override {
+        std::vector<double> out;
+        for (int m = 0; m < p_.models; ++m) out.push_back(read_one(score_.data() + static_cast<std::size_t>(m) * pairs() + pair));
+        return out;
+    }
+    std::size_t device_bytes() const override {
+        return bt_.bytes() + weights_.bytes() + alpha_.bytes() + score_.bytes() + count_.bytes() + ring_.bytes() + symbol_.bytes() +
+               results_.bytes() + compact_.bytes() + found_device_.bytes() + ships_.bytes() + mask_.bytes() +
+               temp_.bytes();
+    }
+
+private:
+    template <typename T>
+    T read_one(const T* device) const {
+        T v{};
+        NAVINT_CUDA(cudaMemcpy(&v, device, sizeof(T), cudaMemcpyDeviceToHost));
+        return v;
+    }
+    void launch(unsigned blocks, const std::uint8_t* mask) {
+        const pair_math::Ship* before = ships_.data();
+        const pair_math::Ship* now = ships_.data() + agents_;
+#define NAVINT_STEP(S)                                                                                         \
+    case S:                                                                                                    \
+        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, bt_.data(), alpha_.data(),    \
+                                                       score_.data(), count_.data(), ring_.data(), symbol_.data(), \
+                                                       results_.data(), weights_.data());                      \
+        break;
+        switch (p_.states) {
+            NAVINT_STEP(1)
+            NAVINT_STEP(2)
+            NAVINT_STEP(3)
+            NAVINT_STEP(4)
+            NAVINT_STEP(5)
+            NAVINT_STEP(6)
+            NAVINT_STEP(7)
+            NAVINT_STEP(8)
+            default:
+                throw std::invalid_argument("unsupported state count");
+        }
+#undef NAVINT_STEP
+        NAVINT_CUDA_LAUNCHED("step_kernel");
+    }
+
+    PackedModels p_;
+    StepParams prm_{};
+    cudaStream_t stream_ = nullptr;
+    std::size_t agents_ = 0;
+    DeviceArray<float> bt_;
+    DeviceArray<double> weights_;
+    DeviceArray<float> alpha_;
+    DeviceArray<float> score_;
+    DeviceArray<int> count_;
+    DeviceArray<std::uint16_t> ring_;
+    DeviceArray<int> symbol_;
+    DeviceArray<PairIntent> results_;
+    DeviceArray<PairIntent> compact_;
+    DeviceArray<int> found_device_;
+    DeviceArray<pair_math::Ship> ships_;  // before, then now
+    DeviceArray<std::uint8_t> mask_;
+    DeviceArray<std::uint8_t> temp_;  // CUB's scratch
+    PinnedArray<pair_math::Ship> staging_;
+    PinnedArray<PairIntent> out_;
+    int* found_ = nullptr;
+    std::vector<PairIntent> intents_;
+};
+
+}  // namespace
+
+bool cuda_device_present(std::string* why) {
+    int devices = 0;
+    const cudaError_t e = cudaGetDeviceCount(&devices);
+    if (e != cudaSuccess || devices == 0) {
+        if (why != nullptr) *why = e != cudaSuccess ? cudaGetErrorString(e) : "no CUDA device";
+        cudaGetLastError();  // clear the sticky error of a failed runtime initialisation
+        return false;
+    }
+    return true;
+}
+
+CudaDeviceInfo measure_cuda_device() {
+    CudaDeviceInfo info;
+    int device = 0;
+    NAVINT_CUDA(cudaGetDevice(&device));
+    cudaDeviceProp prop{};
+    NAVINT_CUDA(cudaGetDeviceProperties(&prop, device));
+    info.name = prop.name;
+    info.memory_bytes = prop.totalGlobalMem;
+    info.multiprocessors = prop.multiProcessorCount;
+    constexpr std::size_t kBytes = std::size_t{1} << 30;
+    DeviceArray<std::uint8_t> from, to;
+    from.resize(kBytes);
+    to.resize(kBytes);
+    NAVINT_CUDA(cudaMemset(from.data(), 0x5A, kBytes));
+    cudaEvent_t start = nullptr, stop = nullptr;
+    NAVINT_CUDA(cudaEventCreate(&start));
+    NAVINT_CUDA(cudaEventCreate(&stop));
+    std::vector<float> ms;
+    for (int i = 0; i < 13; ++i) {
+        NAVINT_CUDA(cudaEventRecord(start));
+        NAVINT_CUDA(cudaMemcpy(to.data(), from.data(), kBytes, cudaMemcpyDeviceToDevice));
+        NAVINT_CUDA(cudaEventRecord(stop));
+        NAVINT_CUDA(cudaEventSynchronize(stop));
+        float t = 0.0F;
+        NAVINT_CUDA(cudaEventElapsedTime(&t, start, stop));
+        if (i >= 3) ms.push_back(t);  // three warm-ups
+    }
+    cudaEventDestroy(start);
+    cudaEventDestroy(stop);
+    std::sort(ms.begin(), ms.end());
+    const double median_s = 0.5 * (ms[4] + ms[5]) / 1000.0;
+    info.copy_gb_per_s = 2.0 * static_cast<double>(kBytes) / median_s / 1e9;
+    return info;
+}
+
+std::unique_ptr<RecognitionCore> make_cuda_core(const ModelSet& models) { return std::make_unique<CudaCore>(models); }
+
+}  // namespace navint::kernels

@@ -1,0 +1,102 @@
+// Parity of the CUDA implementation with the CPU one, on fresh random models and ship states at
+// several sizes (pair counts that are not multiples of the block size). Skips, saying why, where
+// no CUDA device answers (CI has none); runs on the GPU machines.
+
+#include "navint/kernels/hmm.hpp"
+#include "navint/kernels/random_fleet.hpp"
+#include "navint/kernels/recognizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+using namespace navint;
+using namespace navint::kernels;
+
+namespace {
+
+/// Six random models over the default evidence variables (2592 symbols), the last the background.
+ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed) {
+    ModelSet s;
+    s.features = {{Feature::distance_trend, 5.0},     {Feature::bearing_trend, 0.15}, {Feature::actor_faces_target, 1.0},
+                  {Feature::target_faces_actor, 30.0}, {Feature::headings_alike, 30.0}, {Feature::target_aspect, 0.0},
+                  {Feature::closest_approach, 60.0},  {Feature::relative_speed, 2.5}};
+    s.filter.mode = mode;
+    s.filter.window_symbols = 9;
+    s.filter.forgetting = 0.95;
+    s.min_symbols = 2;
+    s.threshold_per_symbol = -7.9;  // between random models' typical scores: both outcomes occur
+    s.max_range_m = 2500.0;
+    s.min_actor_speed_mps = 1.0;
+    const int states[] = {6, 5, 6, 3, 6, 4};
+    for (int i = 0; i < 6; ++i) {
+        s.models.push_back(random_model(static_cast<Intention>(i % 5), states[i], s.symbols(),
+                                        seed * 31 + static_cast<std::uint64_t>(i)));
+    }
+    s.models.back().background = true;
+    return s;
+}
+
+}  // namespace
+
+TEST(CudaCore, AgreesWithTheCpuCore) {
+    std::string why;
+    if (!cuda_available(&why)) GTEST_SKIP() << "no CUDA device here (" << why << "): the parity test runs on a GPU host";
+    std::uint64_t seed = 1;
+    for (const auto mode : {FilterConfig::Mode::forgetting, FilterConfig::Mode::window}) {
+        for (const std::size_t agents : {2U, 3U, 17U, 33U, 130U, 701U}) {
+            ++seed;
+            const ModelSet models = random_models(mode, seed);
+            auto cpu = make_core(CoreKind::cpu, models);
+            auto cuda = make_core(CoreKind::cuda, models);
+            ASSERT_EQ(cuda->name(), "cuda");
+            cpu->resize(agents);
+            cuda->resize(agents);
+            RandomFleet fleet(agents, 3000.0, seed);
+            std::vector<std::uint8_t> mask(cpu->pairs());
+            std::size_t recognized = 0;
+            std::size_t unrecognized = 0;
+            for (int step = 0; step < 14; ++step) {
+                const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+                fleet.advance(2.0, 0.3);
+                for (std::size_t p = 0; p < mask.size(); ++p) mask[p] = (p * 7 + static_cast<std::size_t>(step)) % 11 != 0;
+                const bool masked = step % 2 == 1;
+                const auto a = cpu->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
+                const std::vector<PairIntent> expected(a.begin(), a.end());
+                const auto b = cuda->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
+                const std::string where = "agents " + std::to_string(agents) + ", step " + std::to_string(step);
+                ASSERT_EQ(cpu->all_symbols(), cuda->all_symbols()) << where;
+                const auto all = cuda->all_results();
+                ASSERT_EQ(all.size(), cpu->pairs());
+                for (std::size_t p = 0; p < all.size(); ++p) ASSERT_EQ(all[p].pair, p) << "unwritten result, " << where;
+                ASSERT_EQ(expected.size(), b.size()) << where;
+                for (std::size_t i = 0; i < b.size(); ++i) {
+                    ASSERT_EQ(expected[i].pair, b[i].pair) << where;
+                    ASSERT_EQ(expected[i].model, b[i].model) << where << ", pair " << b[i].pair;
+                    ASSERT_NEAR(expected[i].confidence, b[i].confidence, 1e-4) << where;
+                }
+                for (std::size_t p = 0; p < cpu->pairs(); p += 1 + cpu->pairs() / 97) {
+                    ASSERT_EQ(cpu->symbol_count(p), cuda->symbol_count(p)) << where;
+                    const auto la = cpu->log_likelihoods(p);
+                    const auto lb = cuda->log_likelihoods(p);
+                    ASSERT_EQ(la.size(), lb.size());
+                    for (std::size_t m = 0; m < la.size(); ++m)
+                        ASSERT_NEAR(la[m], lb[m], 1e-4 * std::max(1.0, std::abs(la[m]))) << where << ", pair " << p;
+                }
+                recognized += b.size();
+                unrecognized += cpu->pairs() - b.size();
+            }
+            if (agents >= 17) {
+                EXPECT_GT(recognized, 0U) << "agents " << agents;
+                EXPECT_GT(unrecognized, 0U) << "agents " << agents;
+            }
+        }
+    }
+}
+
+TEST(CudaCore, WithoutADeviceFallsBackToTheCpu) {
+    if (cuda_available()) GTEST_SKIP() << "a CUDA device answers here";
+    const ModelSet models = random_models(FilterConfig::Mode::forgetting, 3);
+    EXPECT_EQ(make_core(CoreKind::cuda, models)->name(), "cpu");
+}

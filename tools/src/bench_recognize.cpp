@@ -1,0 +1,309 @@
+// `navint bench recognize`: one whole recognition frame (every ship's state in, the intentions of
+// all N·(N−1) ordered pairs out) per backend and fleet size, the thesis's Figure 4.3 and beyond.
+//
+// The fleet is the worst case: every ship within the model set's recognition range of every other
+// (a square of side (range − 600 m)/√2), so every pair is symbolized, filtered and selected every
+// frame. Ships move on straight lines with small random turns; 16 frames are generated up front and
+// replayed in a loop, so generating them is not timed. The serial baseline runs the thesis's
+// algorithm: every pair and model one at a time, the forward algorithm over the whole sliding
+// window recomputed each step (window of --serial-window symbols); cpu and cuda run the model
+// file's filter.
+
+#include "commands.hpp"
+#include "svg_plot.hpp"
+
+#include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
+#include "navint/common/logging.hpp"
+#include "navint/common/model.hpp"
+#include "navint/kernels/random_fleet.hpp"
+#include "navint/kernels/recognizer.hpp"
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+namespace navint::tools {
+
+namespace {
+
+struct BenchRecognizeOptions {
+    std::vector<std::string> backends{"serial", "cpu", "cuda"};
+    std::vector<std::size_t> agents{10, 32, 100, 316, 1000, 3162, 10000};
+    std::string models;
+    double seconds = 1.0;
+    double max_frame_s = 3.0;
+    int serial_window = 45;
+    std::uint64_t seed = 1;
+    bool json = false;
+    std::string plot;
+};
+
+constexpr int kFrames = 16;
+
+std::string filter_name(const ModelSet& m) {
+    std::ostringstream s;
+    if (m.filter.mode == FilterConfig::Mode::window) {
+        s << "window:" << m.filter.window_symbols;
+    } else {
+        s << "forgetting:" << m.filter.forgetting;
+    }
+    return s.str();
+}
+
+/// Bytes one frame must move through device memory per pair (the floor's numerator): each pair's
+/// filter state read and written, its count, symbol and result written, the result read once by the
+/// compaction. The emission table is read through the cache (it fits in L2) and not counted.
+double bytes_per_pair(const ModelSet& m) {
+    int states = 0;
+    for (const auto& h : m.models) states = std::max(states, h.states);
+    const double models = static_cast<double>(m.models.size());
+    const double common = 8.0 /* count */ + 4.0 /* symbol */ + 16.0 + 16.0 /* result, written and read */;
+    if (m.filter.mode == FilterConfig::Mode::window) {
+        return common + 2.0 * m.filter.window_symbols /* ring read */ + 2.0 + 4.0 * models /* score written */;
+    }
+    return common + 2.0 * 4.0 * models * states /* α */ + 2.0 * 4.0 * models /* score */;
+}
+
+/// Host bytes the CPU implementations hold per pair (to refuse sizes that do not fit in memory).
+double host_bytes_per_pair(const ModelSet& m, bool serial) {
+    int states = 0;
+    for (const auto& h : m.models) states = std::max(states, h.states);
+    const double models = static_cast<double>(m.models.size());
+    if (serial) return 160.0 + 8.0 * models * (states + 1) + 24.0 * models + 4.0 * m.filter.window_symbols;
+    return 40.0 + 4.0 * models * (states + 1) + 2.0 * m.filter.window_symbols;
+}
+
+double physical_memory_bytes() {
+    return static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+}
+
+struct Measurement {
+    double ms_per_frame = 0.0;  // median
+    int warm_steps = 0;         // symbol steps before timing (a window fills after W)
+    int frames = 0;
+    double recognized = 0.0;  // mean pairs with an intention per frame
+    std::size_t device_bytes = 0;
+};
+
+Measurement measure(kernels::RecognitionCore& core, std::size_t agents, double range_m, std::uint64_t seed,
+                    double seconds, int warm_steps) {
+    const double side = std::max(100.0, (range_m - 600.0) / std::sqrt(2.0));
+    kernels::RandomFleet fleet(agents, side, seed);
+    std::vector<std::vector<kernels::pair_math::Ship>> frames;
+    for (int f = 0; f < kFrames; ++f) {
+        frames.emplace_back(fleet.ships().begin(), fleet.ships().end());
+        fleet.advance(2.0);
+    }
+    core.resize(agents);
+    using clock = std::chrono::steady_clock;
+    int k = 0;
+    auto one = [&] {
+        const auto& before = frames[static_cast<std::size_t>(k % kFrames)];
+        const auto& now = frames[static_cast<std::size_t>((k + 1) % kFrames)];
+        ++k;
+        const auto t0 = clock::now();
+        const auto intents = core.step(before, now);
+        const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+        return std::pair{ms, intents.size()};
+    };
+    // Warm-up: allocations, caches, module load, and the histories filled (a sliding window costs
+    // W forward steps only once it holds W symbols), within a budget of 20 × --seconds.
+    Measurement m;
+    double warm_ms = 0.0;
+    while (m.warm_steps < std::max(3, warm_steps) && warm_ms < 20000.0 * seconds) {
+        warm_ms += one().first;
+        ++m.warm_steps;
+    }
+    std::vector<double> times;
+    double total_ms = 0.0;
+    double recognized = 0.0;
+    while (times.size() < 3 || total_ms < 1000.0 * seconds) {
+        const auto [ms, found] = one();
+        times.push_back(ms);
+        total_ms += ms;
+        recognized += static_cast<double>(found);
+        if (ms > 1000.0 * seconds && times.size() >= 1) break;  // one long frame is measurement enough
+    }
+    std::sort(times.begin(), times.end());
+    const std::size_t n = times.size();
+    m.ms_per_frame = n % 2 == 1 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+    m.frames = static_cast<int>(n);
+    m.recognized = recognized / static_cast<double>(n);
+    m.device_bytes = core.device_bytes();
+    return m;
+}
+
+double round_to(double v, int digits) {
+    const double scale = std::pow(10.0, digits);
+    return std::round(v * scale) / scale;
+}
+
+int run_bench_recognize(const BenchRecognizeOptions& o) {
+    logging::setup("warn");
+    const std::filesystem::path models_path =
+        o.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(o.models);
+    const ModelSet models = load_model_set(models_path);
+    ModelSet serial_models = models;
+    serial_models.filter.mode = FilterConfig::Mode::window;
+    serial_models.filter.window_symbols = o.serial_window;
+    const double range_m = models.max_range_m > 0.0 ? models.max_range_m : 6000.0;
+
+    std::optional<kernels::CudaDeviceInfo> device;
+    const bool want_cuda = std::find(o.backends.begin(), o.backends.end(), "cuda") != o.backends.end();
+    std::string no_cuda;
+    if (want_cuda && kernels::cuda_available(&no_cuda)) device = kernels::cuda_device_info();
+    {
+        nlohmann::json header = {{"models", models_path.string()},
+                                 {"symbols", models.symbols()},
+                                 {"hmms", models.models.size()},
+                                 {"threads", omp_get_max_threads()}};
+        if (device) {
+            header["device"] = device->name;
+            header["device_memory_gb"] = round_to(static_cast<double>(device->memory_bytes) / 1e9, 1);
+            header["multiprocessors"] = device->multiprocessors;
+            header["copy_gb_per_s"] = round_to(device->copy_gb_per_s, 1);
+        } else if (want_cuda) {
+            header["cuda"] = "unavailable: " + no_cuda;
+        }
+        if (o.json) {
+            std::printf("%s\n", header.dump().c_str());
+        } else {
+            std::printf("%zu HMMs over %d symbols, %d CPU threads%s\n", models.models.size(), models.symbols(),
+                        omp_get_max_threads(),
+                        device ? (", " + device->name + ", " + std::to_string(static_cast<int>(device->copy_gb_per_s)) +
+                                  " GB/s device copy")
+                                     .c_str()
+                               : "");
+            std::printf("%-7s %7s %11s %12s %12s %14s %11s %s\n", "backend", "agents", "pairs", "ms/frame",
+                        "frames/s", "pairs/s", "recognized", "note");
+        }
+    }
+    std::map<std::string, PlotSeries> series;
+    for (const std::string& backend : o.backends) {
+        const auto kind = kernels::core_kind_from_string(backend);
+        if (!kind) throw ConfigError("--backends: unknown backend '" + backend + "' (expected serial, cpu or cuda)");
+        if (*kind == kernels::CoreKind::cuda && !device) {
+            if (!o.json) std::printf("%-7s skipped: %s\n", backend.c_str(), no_cuda.c_str());
+            continue;
+        }
+        const ModelSet& m = *kind == kernels::CoreKind::serial ? serial_models : models;
+        auto core = kernels::make_core(*kind, m);
+        double last_ms = 0.0;
+        std::size_t last_pairs = 0;
+        series[backend].name = backend;
+        for (std::size_t agents : o.agents) {
+            const std::size_t pairs = agents < 2 ? 0 : agents * (agents - 1);
+            nlohmann::json row = {{"backend", backend}, {"agents", agents}, {"pairs", pairs}, {"filter", filter_name(m)}};
+            std::string skip;
+            const double predicted_s =
+                last_pairs > 0 ? last_ms / 1000.0 * static_cast<double>(pairs) / static_cast<double>(last_pairs) : 0.0;
+            if (predicted_s > o.max_frame_s) {
+                char why[96];
+                std::snprintf(why, sizeof why, "predicted %.1f s per frame > --max-frame-s", predicted_s);
+                skip = why;
+            } else if (*kind != kernels::CoreKind::cuda &&
+                       host_bytes_per_pair(m, *kind == kernels::CoreKind::serial) * static_cast<double>(pairs) >
+                           0.7 * physical_memory_bytes()) {
+                skip = "does not fit in this machine's memory";
+            } else if (*kind == kernels::CoreKind::cuda &&
+                       (bytes_per_pair(m) + 16.0) * static_cast<double>(pairs) >
+                           0.9 * static_cast<double>(device->memory_bytes)) {
+                skip = "does not fit in the device's memory";
+            }
+            if (!skip.empty()) {
+                row["skipped"] = skip;
+                if (o.json) {
+                    std::printf("%s\n", row.dump().c_str());
+                } else {
+                    std::printf("%-7s %7zu %11zu %12s %12s %14s %11s %s\n", backend.c_str(), agents, pairs, "-", "-",
+                                "-", "-", skip.c_str());
+                }
+                std::fflush(stdout);
+                continue;
+            }
+            const int window = m.filter.mode == FilterConfig::Mode::window ? m.filter.window_symbols : 0;
+            const Measurement r = measure(*core, agents, range_m, o.seed, o.seconds, window + 1);
+            last_ms = r.ms_per_frame;
+            last_pairs = pairs;
+            const double fps = 1000.0 / r.ms_per_frame;
+            row["ms_per_frame"] = round_to(r.ms_per_frame, 4);
+            row["frames_per_s"] = round_to(fps, 1);
+            row["pairs_per_s"] = std::round(static_cast<double>(pairs) * fps);
+            row["recognized"] = std::round(r.recognized);
+            row["frames"] = r.frames;
+            row["warm_steps"] = r.warm_steps;
+            if (*kind == kernels::CoreKind::cpu) row["threads"] = omp_get_max_threads();
+            std::string note;
+            if (window > 0 && r.warm_steps < window + 1) note = "window not yet full (warm-up budget)";
+            if (*kind == kernels::CoreKind::cuda) {
+                const double bytes = bytes_per_pair(m) * static_cast<double>(pairs) + 16.0 * r.recognized;
+                const double floor_ms = bytes / (device->copy_gb_per_s * 1e9) * 1000.0;
+                row["device_bytes"] = r.device_bytes;
+                row["bytes_per_frame"] = std::round(bytes);
+                row["floor_ms"] = round_to(floor_ms, 4);
+                row["of_floor"] = round_to(r.ms_per_frame / floor_ms, 2);
+                char buf[96];
+                std::snprintf(buf, sizeof buf, "%.2f× the floor, %.0f MB on the device", r.ms_per_frame / floor_ms,
+                              static_cast<double>(r.device_bytes) / 1e6);
+                note = buf;
+            }
+            if (o.json) {
+                std::printf("%s\n", row.dump().c_str());
+            } else {
+                std::printf("%-7s %7zu %11zu %12.4f %12.1f %14.4g %11.0f %s\n", backend.c_str(), agents, pairs,
+                            r.ms_per_frame, fps, static_cast<double>(pairs) * fps, r.recognized, note.c_str());
+            }
+            std::fflush(stdout);
+            series[backend].points.emplace_back(static_cast<double>(agents), fps);
+        }
+    }
+    if (!o.plot.empty()) {
+        LinePlot plot;
+        plot.title = "One recognition frame, every ordered pair (thesis Figure 4.3)";
+        plot.x_label = "ships";
+        plot.y_label = "frames per second";
+        plot.log_x = true;
+        plot.log_y = true;
+        for (const std::string& backend : o.backends) {
+            if (series.count(backend) && !series[backend].points.empty()) plot.series.push_back(series[backend]);
+        }
+        plot.y_marks = {{"30 frames/s", 30.0}};
+        write_svg(plot, o.plot);
+    }
+    return 0;
+}
+
+}  // namespace
+
+void add_bench_recognize_command(CLI::App& bench) {
+    auto o = std::make_shared<BenchRecognizeOptions>();
+    auto* cmd = bench.add_subcommand(
+        "recognize", "frames per second of one recognition frame (all ordered pairs) per backend and fleet size");
+    cmd->add_option("--backends", o->backends, "serial, cpu, cuda")->delimiter(',')->capture_default_str();
+    cmd->add_option("--agents", o->agents, "fleet sizes")->delimiter(',')->capture_default_str();
+    cmd->add_option("--models", o->models, "model file (default: scenarios/models/default.json)");
+    cmd->add_option("--seconds", o->seconds, "wall time per measurement")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--max-frame-s", o->max_frame_s, "skip sizes predicted to take longer per frame")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--serial-window", o->serial_window, "window of the serial baseline, in symbols")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--seed", o->seed, "seed of the generated fleets")->capture_default_str();
+    cmd->add_flag("--json", o->json, "one JSON object per line (the first describes the machine)");
+    cmd->add_option("--plot", o->plot, "write frames/s against ships as an SVG plot");
+    cmd->callback(
+        [o] { command_result() = app::guarded_main("navint bench recognize", [&] { return run_bench_recognize(*o); }); });
+}
+
+}  // namespace navint::tools
