@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# One call on a GPU host (see kernels/PERF.md): the CUDA parity tests, compute-sanitizer over
+# them, `navint bench recognize` for every backend and size with the Figure 4.3 plot, and the
+# PyTorch peer on the same card. Expects the binaries and their shared libraries in .devbin/
+# (made on the build machine: `kernels/device_run.sh --pack`), writes logs and results to $OUT.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+if [[ "${1:-}" == "--pack" ]]; then
+    rm -rf .devbin && mkdir -p .devbin/lib
+    for b in navint navint_kernel_tests; do strip -o ".devbin/$b" "build/bin/$b"; done
+    for l in $(ldd build/bin/navint build/bin/navint_kernel_tests | awk '/=>/{print $3}' | sort -u |
+               grep -v 'libc.so\|libm.so\|libgcc_s'); do cp -L "$l" .devbin/lib/; done
+    du -sh .devbin
+    exit 0
+fi
+OUT=${OUT:-/tmp/navint-device}
+mkdir -p "$OUT"
+export LD_LIBRARY_PATH="$PWD/.devbin/lib"
+AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}
+nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.mem --format=csv | tee "$OUT/gpu.txt"
+echo "== parity tests"
+.devbin/navint_kernel_tests 2>&1 | tee "$OUT/tests.log" | tail -5
+echo "== compute-sanitizer (memcheck) over the parity test"
+timeout 240 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
+    --gtest_filter='CudaCore.*' >"$OUT/sanitizer.log" 2>&1
+echo "compute-sanitizer exit $?"; tail -3 "$OUT/sanitizer.log"
+echo "== bench recognize"
+.devbin/navint bench recognize --backends serial,cpu,cuda --agents "$AGENTS" --seconds 1 --json \
+    --plot "$OUT/fig43.svg" | tee "$OUT/bench.jsonl"
+echo "== torch peer"
+PYTHONUNBUFFERED=1 python3 tools/torch_peer.py --agents "$AGENTS" | tee "$OUT/torch.jsonl"
