@@ -3,3 +3,4 @@
 add_subdirectory(simulator)
 add_subdirectory(controller)
 add_subdirectory(recognizer)
+add_subdirectory(visibility)

@@ -60,11 +60,11 @@ struct StepView {
     std::size_t agents;
     std::span<const pair_math::Ship> before, now;
     std::span<const std::uint8_t> observe;
-    float* alpha;        // pairs × models × SP
-    float* score;        // pairs × models
-    int* count;          // pairs
+    float* alpha;         // pairs × models × SP
+    float* score;         // pairs × models
+    int* count;           // pairs
     std::uint16_t* ring;  // pairs × W
-    int* symbol;         // pairs
+    int* symbol;          // pairs
     PairIntent* results;  // pairs
 };
 
@@ -134,7 +134,8 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
                     c[m] = advance<SP>(v.padded->pi.data() + m * SP, v.padded->a.data() + m * SP * SP,
                                        v.padded->bt.data() + (m * k + s) * SP, alpha + m * SP, first);
                 }
-                for (std::size_t m = 0; m < nm; ++m) score[m] = (first ? 0.0F : p.forgetting * score[m]) + std::log(c[m]);
+                for (std::size_t m = 0; m < nm; ++m)
+                    score[m] = (first ? 0.0F : p.forgetting * score[m]) + std::log(c[m]);
                 ++n;
             }
         }
@@ -174,9 +175,9 @@ public:
         if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != n)) {
             throw std::invalid_argument("recognition step: states or mask do not match the layout");
         }
-        const StepView v{&p_,          &padded_,      agents_,        before,         now,
-                         observe,      alpha_.data(), score_.data(),  count_.data(),  ring_.data(),
-                         symbol_.data(), results_.data()};
+        const StepView v{&p_,           &padded_,     agents_,        before,
+                         now,           observe,      alpha_.data(),  score_.data(),
+                         count_.data(), ring_.data(), symbol_.data(), results_.data()};
         const int threads = std::max(1, std::min(omp_get_max_threads(), static_cast<int>(n / 512) + 1));
         per_thread_.resize(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)

@@ -125,6 +125,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<RecognitionCore> make_serial_core(const ModelSet& models) { return std::make_unique<SerialCore>(models); }
+std::unique_ptr<RecognitionCore> make_serial_core(const ModelSet& models) {
+    return std::make_unique<SerialCore>(models);
+}
 
 }  // namespace navint::kernels

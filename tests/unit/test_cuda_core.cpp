@@ -19,8 +19,9 @@ namespace {
 /// Six random models over the default evidence variables (2592 symbols), the last the background.
 ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed) {
     ModelSet s;
-    s.features = {{Feature::distance_trend, 5.0},     {Feature::bearing_trend, 0.15}, {Feature::actor_faces_target, 1.0},
-                  {Feature::target_faces_actor, 30.0}, {Feature::headings_alike, 30.0}, {Feature::target_aspect, 0.0},
+    s.features = {{Feature::distance_trend, 5.0},     {Feature::bearing_trend, 0.15},
+                  {Feature::actor_faces_target, 1.0}, {Feature::target_faces_actor, 30.0},
+                  {Feature::headings_alike, 30.0},    {Feature::target_aspect, 0.0},
                   {Feature::closest_approach, 60.0},  {Feature::relative_speed, 2.5}};
     s.filter.mode = mode;
     s.filter.window_symbols = 9;
@@ -42,7 +43,8 @@ ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed) {
 
 TEST(CudaCore, AgreesWithTheCpuCore) {
     std::string why;
-    if (!cuda_available(&why)) GTEST_SKIP() << "no CUDA device here (" << why << "): the parity test runs on a GPU host";
+    if (!cuda_available(&why))
+        GTEST_SKIP() << "no CUDA device here (" << why << "): the parity test runs on a GPU host";
     std::uint64_t seed = 1;
     for (const auto mode : {FilterConfig::Mode::forgetting, FilterConfig::Mode::window}) {
         for (const std::size_t agents : {2U, 3U, 17U, 33U, 130U, 701U}) {
@@ -60,7 +62,8 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
             for (int step = 0; step < 14; ++step) {
                 const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
                 fleet.advance(2.0, 0.3);
-                for (std::size_t p = 0; p < mask.size(); ++p) mask[p] = (p * 7 + static_cast<std::size_t>(step)) % 11 != 0;
+                for (std::size_t p = 0; p < mask.size(); ++p)
+                    mask[p] = (p * 7 + static_cast<std::size_t>(step)) % 11 != 0;
                 const bool masked = step % 2 == 1;
                 const auto a = cpu->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
                 const std::vector<PairIntent> expected(a.begin(), a.end());

@@ -19,9 +19,9 @@
 #include "navint/kernels/random_fleet.hpp"
 #include "navint/kernels/recognizer.hpp"
 
-#include <nlohmann/json.hpp>
 #include <omp.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -182,8 +182,8 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
                                   " GB/s device copy")
                                      .c_str()
                                : "");
-            std::printf("%-7s %7s %11s %12s %12s %14s %11s %s\n", "backend", "agents", "pairs", "ms/frame",
-                        "frames/s", "pairs/s", "recognized", "note");
+            std::printf("%-7s %7s %11s %12s %12s %14s %11s %s\n", "backend", "agents", "pairs", "ms/frame", "frames/s",
+                        "pairs/s", "recognized", "note");
         }
     }
     std::map<std::string, PlotSeries> series;
@@ -201,7 +201,8 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
         series[backend].name = backend;
         for (std::size_t agents : o.agents) {
             const std::size_t pairs = agents < 2 ? 0 : agents * (agents - 1);
-            nlohmann::json row = {{"backend", backend}, {"agents", agents}, {"pairs", pairs}, {"filter", filter_name(m)}};
+            nlohmann::json row = {
+                {"backend", backend}, {"agents", agents}, {"pairs", pairs}, {"filter", filter_name(m)}};
             std::string skip;
             const double predicted_s =
                 last_pairs > 0 ? last_ms / 1000.0 * static_cast<double>(pairs) / static_cast<double>(last_pairs) : 0.0;
@@ -213,9 +214,8 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
                        host_bytes_per_pair(m, *kind == kernels::CoreKind::serial) * static_cast<double>(pairs) >
                            0.7 * physical_memory_bytes()) {
                 skip = "does not fit in this machine's memory";
-            } else if (*kind == kernels::CoreKind::cuda &&
-                       (bytes_per_pair(m) + 16.0) * static_cast<double>(pairs) >
-                           0.9 * static_cast<double>(device->memory_bytes)) {
+            } else if (*kind == kernels::CoreKind::cuda && (bytes_per_pair(m) + 16.0) * static_cast<double>(pairs) >
+                                                               0.9 * static_cast<double>(device->memory_bytes)) {
                 skip = "does not fit in the device's memory";
             }
             if (!skip.empty()) {
@@ -302,8 +302,9 @@ void add_bench_recognize_command(CLI::App& bench) {
     cmd->add_option("--seed", o->seed, "seed of the generated fleets")->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line (the first describes the machine)");
     cmd->add_option("--plot", o->plot, "write frames/s against ships as an SVG plot");
-    cmd->callback(
-        [o] { command_result() = app::guarded_main("navint bench recognize", [&] { return run_bench_recognize(*o); }); });
+    cmd->callback([o] {
+        command_result() = app::guarded_main("navint bench recognize", [&] { return run_bench_recognize(*o); });
+    });
 }
 
 }  // namespace navint::tools

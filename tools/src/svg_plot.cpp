@@ -91,8 +91,8 @@ std::string render_svg(const LinePlot& plot) {
     }
     for (double t : ticks(x_lo, x_hi, plot.log_x)) {
         s << "<line x1='" << fx(t) << "' y1='" << top << "' x2='" << fx(t) << "' y2='" << top + ph
-          << "' stroke='#eee'/><text x='" << fx(t) << "' y='" << top + ph + 18 << "' text-anchor='middle'>"
-          << number(t) << plot.tick_suffix << "</text>\n";
+          << "' stroke='#eee'/><text x='" << fx(t) << "' y='" << top + ph + 18 << "' text-anchor='middle'>" << number(t)
+          << plot.tick_suffix << "</text>\n";
     }
     for (const auto& [label, y] : plot.y_marks) {
         s << "<line x1='" << left << "' y1='" << fy(y) << "' x2='" << left + pw << "' y2='" << fy(y)
@@ -100,8 +100,8 @@ std::string render_svg(const LinePlot& plot) {
           << "' text-anchor='end' fill='#555'>" << label << "</text>\n";
     }
     s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph
-      << "' fill='none' stroke='#333'/>\n<text x='" << left + pw / 2 << "' y='" << h - 12
-      << "' text-anchor='middle'>" << plot.x_label << "</text>\n<text transform='translate(16," << top + ph / 2
+      << "' fill='none' stroke='#333'/>\n<text x='" << left + pw / 2 << "' y='" << h - 12 << "' text-anchor='middle'>"
+      << plot.x_label << "</text>\n<text transform='translate(16," << top + ph / 2
       << ") rotate(-90)' text-anchor='middle'>" << plot.y_label << "</text>\n";
     for (std::size_t k = 0; k < plot.series.size(); ++k) {
         const auto& series = plot.series[k];

@@ -18,8 +18,8 @@
 #include "cores.hpp"
 #include "packed_models.hpp"
 
-#include <cub/device/device_select.cuh>
 #include <cuda_runtime.h>
+#include <cub/device/device_select.cuh>
 
 #include <algorithm>
 #include <cstring>
@@ -96,14 +96,12 @@ __device__ __forceinline__ float advance(const StepParams& prm, int m, float (&a
 }
 
 template <int S>
-__global__ void __launch_bounds__(kBlock) step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
-                                                      const pair_math::Ship* __restrict__ now,
-                                                      const std::uint8_t* __restrict__ observe,
-                                                      const float* __restrict__ bt, float* __restrict__ alpha,
-                                                      float* __restrict__ score, int* __restrict__ count,
-                                                      std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out,
-                                                      PairIntent* __restrict__ results,
-                                                      const double* __restrict__ weights) {
+__global__ void __launch_bounds__(kBlock)
+    step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
+                const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
+                const float* __restrict__ bt, float* __restrict__ alpha, float* __restrict__ score,
+                int* __restrict__ count, std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out,
+                PairIntent* __restrict__ results, const double* __restrict__ weights) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= prm.pairs) return;
     const std::size_t P = prm.pairs;
@@ -316,7 +314,8 @@ public:
 
     std::vector<PairIntent> all_results() const override {
         std::vector<PairIntent> out(pairs());
-        if (!out.empty()) NAVINT_CUDA(cudaMemcpy(out.data(), results_.data(), results_.bytes(), cudaMemcpyDeviceToHost));
+        if (!out.empty())
+            NAVINT_CUDA(cudaMemcpy(out.data(), results_.data(), results_.bytes(), cudaMemcpyDeviceToHost));
         return out;
     }
     int symbol(std::size_t pair) const override { return read_one(symbol_.data() + pair); }
@@ -328,13 +327,14 @@ public:
     int symbol_count(std::size_t pair) const override { return read_one(count_.data() + pair); }
     std::vector<double> log_likelihoods(std::size_t pair) const override {
         std::vector<double> out;
-        for (int m = 0; m < p_.models; ++m) out.push_back(read_one(score_.data() + static_cast<std::size_t>(m) * pairs() + pair));
+        for (int m = 0; m < p_.models; ++m)
+            out.push_back(read_one(score_.data() + static_cast<std::size_t>(m) * pairs() + pair));
         return out;
     }
     std::size_t device_bytes() const override {
-        return bt_.bytes() + weights_.bytes() + alpha_.bytes() + score_.bytes() + count_.bytes() + ring_.bytes() + symbol_.bytes() +
-               results_.bytes() + compact_.bytes() + found_device_.bytes() + ships_.bytes() + mask_.bytes() +
-               temp_.bytes();
+        return bt_.bytes() + weights_.bytes() + alpha_.bytes() + score_.bytes() + count_.bytes() + ring_.bytes() +
+               symbol_.bytes() + results_.bytes() + compact_.bytes() + found_device_.bytes() + ships_.bytes() +
+               mask_.bytes() + temp_.bytes();
     }
 
 private:
@@ -347,11 +347,11 @@ private:
     void launch(unsigned blocks, const std::uint8_t* mask) {
         const pair_math::Ship* before = ships_.data();
         const pair_math::Ship* now = ships_.data() + agents_;
-#define NAVINT_STEP(S)                                                                                         \
-    case S:                                                                                                    \
-        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, bt_.data(), alpha_.data(),    \
+#define NAVINT_STEP(S)                                                                                             \
+    case S:                                                                                                        \
+        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, bt_.data(), alpha_.data(),         \
                                                        score_.data(), count_.data(), ring_.data(), symbol_.data(), \
-                                                       results_.data(), weights_.data());                      \
+                                                       results_.data(), weights_.data());                          \
         break;
         switch (p_.states) {
             NAVINT_STEP(1)

@@ -1,0 +1,211 @@
+#include "navint/visibility/visibility_service.hpp"
+
+#include "navint/dds/participant.hpp"
+#include "navint/visibility/visibility.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace navint::visibility {
+
+namespace {
+
+bool valid(const msg::WorldState& s) {
+    if (!std::isfinite(s.sim_time_s())) return false;
+    for (const auto& a : s.agents()) {
+        if (!std::isfinite(a.x_m()) || !std::isfinite(a.y_m()) || !std::isfinite(a.heading_rad()) ||
+            !std::isfinite(a.speed_mps())) {
+            return false;
+        }
+    }
+    return true;
+}
+
+std::vector<LandMass> land_of(const msg::WorldMap& m) {
+    std::vector<LandMass> out;
+    for (const auto& l : m.land()) {
+        LandMass land;
+        land.name = l.name();
+        for (const auto& p : l.outline()) land.outline.push_back({p.x_m(), p.y_m()});
+        out.push_back(std::move(land));
+    }
+    return out;
+}
+
+std::vector<AgentSpec> agents_of(const msg::AgentInfoList& list) {
+    std::vector<AgentSpec> out;
+    for (const auto& a : list.agents()) {
+        AgentSpec s;
+        s.id = a.id();
+        s.name = a.name();
+        s.agent_class = static_cast<AgentClass>(a.agent_class());
+        s.length_m = a.length_m();
+        s.beam_m = a.beam_m();
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+}  // namespace
+
+struct VisibilityService::Impl {
+    dds::Participant& participant;
+    dds::Writer<msg::Views> writer;
+    std::optional<dds::Reader<msg::WorldMap>> map_reader;
+    std::optional<dds::Reader<msg::AgentInfoList>> agents_reader;
+    std::optional<dds::Reader<msg::WorldState>> state_reader;
+
+    mutable std::mutex mutex;
+    std::condition_variable wake;
+    std::optional<msg::WorldMap> map;              // latest, not yet applied
+    std::optional<msg::AgentInfoList> agent_list;  // latest, not yet applied
+    bool have_map = false, have_agents = false;
+    std::optional<msg::WorldState> pending;
+    std::optional<std::uint64_t> last_frame_seen, last_frame_done;
+    VisibilityStats stats;
+    std::atomic<bool> stop{false};
+    std::thread worker;
+
+    // Worker-only state.
+    std::vector<LandMass> land;
+    std::vector<AgentSpec> agents;
+    std::unique_ptr<Visibility> engine;
+    std::vector<ShipState> ships;
+    msg::Views out;
+
+    explicit Impl(dds::Participant& p) : participant(p), writer(p.writer(dds::topics::visibility_views)) {}
+
+    void on_state(const msg::WorldState& s) {
+        std::lock_guard lock(mutex);
+        ++stats.frames_received;
+        if (!valid(s) || (last_frame_seen && s.frame() <= *last_frame_seen)) {
+            const auto bad = ++stats.bad_samples;
+            if ((bad & (bad - 1)) == 0) spdlog::warn("visibility: ignored world state #{}: non-finite or out of order", bad);
+            return;
+        }
+        last_frame_seen = s.frame();
+        pending = s;
+        wake.notify_one();
+    }
+
+    void run() {
+        msg::WorldState frame;
+        while (true) {
+            std::optional<msg::WorldMap> new_map;
+            std::optional<msg::AgentInfoList> new_agents;
+            {
+                std::unique_lock lock(mutex);
+                wake.wait(lock, [this] { return stop.load() || pending.has_value(); });
+                if (stop) return;
+                frame = std::move(*pending);
+                pending.reset();
+                if (last_frame_done && frame.frame() > *last_frame_done + 1) {
+                    stats.frames_dropped += frame.frame() - *last_frame_done - 1;
+                }
+                last_frame_done = frame.frame();
+                new_map.swap(map);
+                new_agents.swap(agent_list);
+                if (!have_map || !have_agents) {
+                    ++stats.frames_before_world;
+                    continue;
+                }
+            }
+            if (new_map) land = land_of(*new_map);
+            if (new_agents) agents = agents_of(*new_agents);
+            if (new_map || new_agents || !engine) engine = std::make_unique<Visibility>(land, agents);
+            process(frame);
+        }
+    }
+
+    void process(const msg::WorldState& frame) {
+        ships.resize(frame.agents().size());
+        for (std::size_t i = 0; i < ships.size(); ++i) {
+            const auto& a = frame.agents()[i];
+            ships[i] = {a.id(), {a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()};
+        }
+        engine->update(frame.sim_time_s(), ships);
+        out.frame(frame.frame());
+        out.sim_time_s(frame.sim_time_s());
+        out.views().resize(engine->views().size());
+        for (std::size_t i = 0; i < engine->views().size(); ++i) {
+            const ObserverView& v = engine->views()[i];
+            msg::ObserverView& m = out.views()[i];
+            m.observer(v.observer);
+            m.visible().resize(v.visible.size());
+            for (std::size_t k = 0; k < v.visible.size(); ++k) {
+                const Contact& c = v.visible[k];
+                auto& mc = m.visible()[k];
+                mc.id(c.id);
+                mc.x_m(c.position.x_m);
+                mc.y_m(c.position.y_m);
+                mc.heading_rad(c.heading_rad);
+                mc.speed_mps(c.speed_mps);
+                mc.range_m(c.range_m);
+            }
+            m.lost().resize(v.lost.size());
+            for (std::size_t k = 0; k < v.lost.size(); ++k) {
+                const LostContact& l = v.lost[k];
+                auto& ml = m.lost()[k];
+                ml.id(l.id);
+                ml.projected().x_m(l.projected.x_m);
+                ml.projected().y_m(l.projected.y_m);
+                ml.heading_rad(l.heading_rad);
+                ml.speed_mps(l.speed_mps);
+                ml.last_seen_sim_time_s(l.last_seen_s);
+                ml.projection_in_view(l.projection_in_view);
+            }
+        }
+        writer.write(out);
+        std::lock_guard lock(mutex);
+        ++stats.frames_processed;
+        ++stats.publications;
+    }
+};
+
+VisibilityService::VisibilityService(dds::Participant& participant) : impl_(std::make_unique<Impl>(participant)) {}
+
+VisibilityService::~VisibilityService() { stop(); }
+
+void VisibilityService::start() {
+    if (impl_->worker.joinable()) return;
+    impl_->worker = std::thread([this] { impl_->run(); });
+    impl_->map_reader.emplace(impl_->participant.reader(dds::topics::world_map, [this](const msg::WorldMap& m) {
+        std::lock_guard lock(impl_->mutex);
+        impl_->map = m;
+        impl_->have_map = true;
+    }));
+    impl_->agents_reader.emplace(
+        impl_->participant.reader(dds::topics::world_agents, [this](const msg::AgentInfoList& a) {
+            std::lock_guard lock(impl_->mutex);
+            impl_->agent_list = a;
+            impl_->have_agents = true;
+        }));
+    impl_->state_reader.emplace(
+        impl_->participant.reader(dds::topics::world_state, [this](const msg::WorldState& s) { impl_->on_state(s); }));
+    spdlog::info("visibility: line of sight against land and hulls, per-class heights and sensor ranges");
+}
+
+void VisibilityService::stop() {
+    impl_->state_reader.reset();
+    impl_->agents_reader.reset();
+    impl_->map_reader.reset();
+    {
+        std::lock_guard lock(impl_->mutex);
+        impl_->stop = true;
+    }
+    impl_->wake.notify_all();
+    if (impl_->worker.joinable()) impl_->worker.join();
+}
+
+VisibilityStats VisibilityService::stats() const {
+    std::lock_guard lock(impl_->mutex);
+    return impl_->stats;
+}
+
+}  // namespace navint::visibility
