@@ -21,11 +21,11 @@ nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.mem --f
 echo "== parity tests"
 .devbin/navint_kernel_tests 2>&1 | tee "$OUT/tests.log" | tail -5
 echo "== compute-sanitizer (memcheck) over the parity test"
-timeout 240 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
+timeout 150 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
     --gtest_filter='CudaCore.*' >"$OUT/sanitizer.log" 2>&1
 echo "compute-sanitizer exit $?"; tail -3 "$OUT/sanitizer.log"
 echo "== bench recognize"
-.devbin/navint bench recognize --backends serial,cpu,cuda --agents "$AGENTS" --seconds 1 --json \
+.devbin/navint bench recognize --backends serial,cpu,cuda --agents "$AGENTS" --seconds "${SECS:-0.5}" --json \
     --plot "$OUT/fig43.svg" | tee "$OUT/bench.jsonl"
 echo "== torch peer"
-PYTHONUNBUFFERED=1 python3 tools/torch_peer.py --agents "$AGENTS" | tee "$OUT/torch.jsonl"
+PYTHONUNBUFFERED=1 python3 tools/torch_peer.py --agents "$AGENTS" --seconds "${SECS:-0.5}" | tee "$OUT/torch.jsonl"

@@ -35,8 +35,9 @@ double segment_point_distance(Vec2 a, Vec2 b, Vec2 p) {
 
 }  // namespace
 
-/// A world of `agents` ships on looping routes that keep clear of the islands.
-Scenario make_benchmark_scenario(std::size_t agents, std::uint64_t seed) {
+/// A world of `agents` ships on looping routes that keep clear of the islands (`islands`: 0 means
+/// one per 20 ships, 4 to 100).
+Scenario make_benchmark_scenario(std::size_t agents, std::uint64_t seed, std::size_t islands_wanted) {
     std::mt19937_64 rng(seed);
     auto uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
     Scenario s;
@@ -45,7 +46,7 @@ Scenario make_benchmark_scenario(std::size_t agents, std::uint64_t seed) {
     const double side_m = std::max(4000.0, 1000.0 * std::sqrt(static_cast<double>(agents)));
     s.bounds_min = {0.0, 0.0};
     s.bounds_max = {side_m, side_m};
-    const std::size_t islands = std::clamp<std::size_t>(agents / 20, 4, 100);
+    const std::size_t islands = islands_wanted > 0 ? islands_wanted : std::clamp<std::size_t>(agents / 20, 4, 100);
     std::vector<Island> placed;
     for (std::size_t k = 0; k < islands; ++k) {
         const Island island{{uniform(0.1 * side_m, 0.9 * side_m), uniform(0.1 * side_m, 0.9 * side_m)},
@@ -129,7 +130,7 @@ msg::WorldState& fill(msg::WorldState& out, const sim::World& world) {
 }
 
 nlohmann::json bench_one(std::size_t agents, bool with_dds, const BenchSimOptions& o) {
-    sim::World world(make_benchmark_scenario(agents, o.seed));
+    sim::World world(make_benchmark_scenario(agents, o.seed, 0));
     std::unique_ptr<dds::Participant> participant;
     std::optional<dds::Writer<msg::WorldState>> writer;
     std::optional<dds::Reader<msg::WorldState>> reader;
@@ -224,6 +225,7 @@ void add_bench_commands(CLI::App& app) {
     sim->add_flag("--json", o->json, "one JSON object per line");
     sim->callback([o] { command_result() = app::guarded_main("navint bench sim", [&] { return run_bench_sim(*o); }); });
     add_bench_recognize_command(*bench);
+    add_bench_visibility_command(*bench);
 }
 
 }  // namespace navint::tools

@@ -3,7 +3,9 @@
 #include <btBulletCollisionCommon.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <unordered_map>
@@ -38,15 +40,10 @@ namespace {
 constexpr double kWallBottom_m = -10.0;
 constexpr double kWallTop_m = 1000.0;  // land is higher than any sightline
 
-/// The first thing a sightline hits, other than the two ships at its ends.
+constexpr double kHullCell_m = 500.0;
+
+/// The first land a sightline hits.
 struct FirstBlocker final : btCollisionWorld::RayResultCallback {
-    const btCollisionObject* skip_a = nullptr;
-    const btCollisionObject* skip_b = nullptr;
-    bool needsCollision(btBroadphaseProxy* proxy) const override {
-        const auto* o = static_cast<const btCollisionObject*>(proxy->m_clientObject);
-        if (o == skip_a || o == skip_b) return false;
-        return RayResultCallback::needsCollision(proxy);
-    }
     btScalar addSingleResult(btCollisionWorld::LocalRayResult& r, bool) override {
         m_collisionObject = r.m_collisionObject;
         m_closestHitFraction = 0.0;  // one blocker is enough: prune the rest
@@ -56,10 +53,42 @@ struct FirstBlocker final : btCollisionWorld::RayResultCallback {
 
 struct Hull {
     SightClass sight;
-    std::unique_ptr<btBoxShape> shape;
-    std::unique_ptr<btCollisionObject> object;
-    bool in_world = false;
+    double half_length_m = 10.0;
+    double half_beam_m = 2.5;
 };
+
+/// A ship's hull where it is this frame.
+struct Placed {
+    std::uint32_t id = 0;
+    double x = 0.0, y = 0.0;    // centre
+    double fx = 0.0, fy = 1.0;  // unit vector along the keel (the heading)
+    double half_length = 0.0, half_beam = 0.0, height = 0.0;
+};
+
+/// The stretch [u0, u1] of the segment p + u·d (u in [0, 1]) over the hull's footprint, if any
+/// (slab test in the hull's frame).
+bool footprint_stretch(const Placed& h, double px, double py, double dx, double dy, double& u0, double& u1) {
+    const double rx = px - h.x, ry = py - h.y;
+    // Along the keel (f) and across it (starboard: fy, -fx).
+    const double start[2] = {rx * h.fx + ry * h.fy, rx * h.fy - ry * h.fx};
+    const double dir[2] = {dx * h.fx + dy * h.fy, dx * h.fy - dy * h.fx};
+    const double half[2] = {h.half_length, h.half_beam};
+    u0 = 0.0;
+    u1 = 1.0;
+    for (int k = 0; k < 2; ++k) {
+        if (std::abs(dir[k]) < 1e-12) {
+            if (std::abs(start[k]) > half[k]) return false;
+            continue;
+        }
+        double a = (-half[k] - start[k]) / dir[k];
+        double b = (half[k] - start[k]) / dir[k];
+        if (a > b) std::swap(a, b);
+        u0 = std::max(u0, a);
+        u1 = std::min(u1, b);
+        if (u0 > u1) return false;
+    }
+    return true;
+}
 
 struct Track {
     Vec2 position;
@@ -78,12 +107,21 @@ struct Visibility::Impl {
     btCollisionDispatcher dispatcher{&config};
     btDbvtBroadphase broadphase;
     btCollisionWorld world{&dispatcher, &broadphase, &config};
-    std::unique_ptr<btTriangleMesh> walls;
-    std::unique_ptr<btBvhTriangleMeshShape> walls_shape;
-    std::unique_ptr<btCollisionObject> walls_object;
+    std::vector<std::unique_ptr<btTriangleMesh>> walls;  // per land mass: its coastline as walls
+    std::vector<std::unique_ptr<btBvhTriangleMeshShape>> walls_shapes;
+    std::vector<std::unique_ptr<btCollisionObject>> walls_objects;
     std::size_t land_polygons = 0;
     std::map<std::uint32_t, AgentSpec> specs;
     std::unordered_map<std::uint32_t, Hull> hulls;
+    std::vector<Placed> placed;  // this frame, by ship index
+    // The hull grid, dense over the ships' bounding box: cells of kHullCell_m, CSR (cell_start[c] ..
+    // cell_start[c + 1] index cell_items, which are indices into placed).
+    double grid_x0 = 0.0, grid_y0 = 0.0;
+    std::int64_t grid_nx = 0, grid_ny = 0;
+    std::vector<std::uint32_t> cell_start;
+    std::vector<std::uint32_t> cell_items;
+    std::vector<std::uint32_t> stamp;  // per placed: last sightline that tested it
+    std::uint32_t sightline = 0;
     std::map<std::uint32_t, std::map<std::uint32_t, Track>> tracks;  // observer → target → last seen
     std::vector<ObserverView> views;
     std::unordered_map<std::uint32_t, std::size_t> view_of;
@@ -92,32 +130,37 @@ struct Visibility::Impl {
 
     Impl(std::span<const LandMass> land, std::span<const AgentSpec> agents, VisibilityOptions o) : options(o) {
         for (const AgentSpec& a : agents) specs[a.id] = a;
-        walls = std::make_unique<btTriangleMesh>();
+        // One object per land mass, so that the broadphase skips the islands a sightline passes far from.
         for (const LandMass& l : land) {
             const auto& p = l.outline;
             if (p.size() < 2) continue;
             ++land_polygons;
+            auto mesh = std::make_unique<btTriangleMesh>();
             for (std::size_t i = 0; i < p.size(); ++i) {
                 const Vec2 a = p[i];
                 const Vec2 b = p[(i + 1) % p.size()];
                 const btVector3 a0(a.x_m, a.y_m, kWallBottom_m), a1(a.x_m, a.y_m, kWallTop_m);
                 const btVector3 b0(b.x_m, b.y_m, kWallBottom_m), b1(b.x_m, b.y_m, kWallTop_m);
-                walls->addTriangle(a0, b0, b1);
-                walls->addTriangle(a0, b1, a1);
+                mesh->addTriangle(a0, b0, b1);
+                mesh->addTriangle(a0, b1, a1);
             }
-        }
-        if (walls->getNumTriangles() > 0) {
-            walls_shape = std::make_unique<btBvhTriangleMeshShape>(walls.get(), true);
-            walls_object = std::make_unique<btCollisionObject>();
-            walls_object->setCollisionShape(walls_shape.get());
-            world.addCollisionObject(walls_object.get());
+            auto shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true);
+            auto object = std::make_unique<btCollisionObject>();
+            object->setCollisionShape(shape.get());
+            world.addCollisionObject(object.get());
+            walls.push_back(std::move(mesh));
+            walls_shapes.push_back(std::move(shape));
+            walls_objects.push_back(std::move(object));
         }
     }
     ~Impl() {
-        for (auto& [id, h] : hulls) {
-            if (h.in_world) world.removeCollisionObject(h.object.get());
-        }
-        if (walls_object) world.removeCollisionObject(walls_object.get());
+        for (auto& o : walls_objects) world.removeCollisionObject(o.get());
+    }
+
+    /// The index of a ship in this frame, -1 if absent.
+    std::ptrdiff_t index_now(std::uint32_t id) const {
+        const auto it = view_of.find(id);
+        return it == view_of.end() ? -1 : static_cast<std::ptrdiff_t>(it->second);
     }
 
     Hull& hull(std::uint32_t id) {
@@ -129,57 +172,126 @@ struct Visibility::Impl {
         const double beam = spec != specs.end() && spec->second.beam_m > 0 ? spec->second.beam_m : 5.0;
         Hull h;
         h.sight = default_sight(c);
-        h.shape = std::make_unique<btBoxShape>(btVector3(length / 2.0, beam / 2.0, h.sight.height_m / 2.0));
-        h.object = std::make_unique<btCollisionObject>();
-        h.object->setCollisionShape(h.shape.get());
-        return hulls.emplace(id, std::move(h)).first->second;
+        h.half_length_m = length / 2.0;
+        h.half_beam_m = beam / 2.0;
+        return hulls.emplace(id, h).first->second;
     }
 
-    static void place(btCollisionObject& object, const ShipState& s, double height_m) {
-        btTransform t;
-        t.setIdentity();
-        t.setOrigin(btVector3(s.position.x_m, s.position.y_m, height_m / 2.0));
-        t.setRotation(btQuaternion(btVector3(0, 0, 1), std::numbers::pi / 2.0 - s.heading_rad));
-        object.setWorldTransform(t);
-    }
-
-    /// Whether nothing but the two given objects stands between the two points.
-    bool clear(const btVector3& from, const btVector3& to, const btCollisionObject* a, const btCollisionObject* b) {
+    /// Whether the sightline from (a, ha) to (b, hb) passes clear of every hull but those of ships
+    /// `skip_a` and `skip_b` (indices into placed, or -1) and of all land.
+    bool clear(Vec2 a, double ha, Vec2 b, double hb, std::ptrdiff_t skip_a, std::ptrdiff_t skip_b) {
+        if (++sightline == 0) {
+            std::fill(stamp.begin(), stamp.end(), 0);
+            sightline = 1;
+        }
+        const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
+        // Walk the hull grid's cells along the segment (Amanatides–Woo), clipped to the grid.
+        auto cell_x = [&](double v) { return static_cast<std::int64_t>(std::floor((v - grid_x0) / kHullCell_m)); };
+        auto cell_y = [&](double v) { return static_cast<std::int64_t>(std::floor((v - grid_y0) / kHullCell_m)); };
+        std::int64_t cx = cell_x(a.x_m), cy = cell_y(a.y_m);
+        const std::int64_t ex = cell_x(b.x_m), ey = cell_y(b.y_m);
+        const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+        const double inf = std::numeric_limits<double>::infinity();
+        double tx = dx != 0.0 ? (grid_x0 + static_cast<double>(cx + (sx > 0 ? 1 : 0)) * kHullCell_m - a.x_m) / dx : inf;
+        double ty = dy != 0.0 ? (grid_y0 + static_cast<double>(cy + (sy > 0 ? 1 : 0)) * kHullCell_m - a.y_m) / dy : inf;
+        const double step_x = dx != 0.0 ? kHullCell_m / std::abs(dx) : inf;
+        const double step_y = dy != 0.0 ? kHullCell_m / std::abs(dy) : inf;
+        while (true) {
+            if (cx >= 0 && cy >= 0 && cx < grid_nx && cy < grid_ny) {
+                const auto c = static_cast<std::size_t>(cy * grid_nx + cx);
+                for (std::uint32_t n = cell_start[c]; n < cell_start[c + 1]; ++n) {
+                    const std::uint32_t k = cell_items[n];
+                    if (stamp[k] == sightline || static_cast<std::ptrdiff_t>(k) == skip_a ||
+                        static_cast<std::ptrdiff_t>(k) == skip_b) {
+                        continue;
+                    }
+                    stamp[k] = sightline;
+                    double u0 = 0.0, u1 = 0.0;
+                    if (!footprint_stretch(placed[k], a.x_m, a.y_m, dx, dy, u0, u1)) continue;
+                    // The sightline is straight: its lowest point over the stretch is at an end.
+                    const double low = std::min(ha + u0 * (hb - ha), ha + u1 * (hb - ha));
+                    if (low < placed[k].height) return false;
+                }
+            }
+            if (cx == ex && cy == ey) break;
+            if (tx < ty) {
+                if (tx > 1.0) break;
+                tx += step_x;
+                cx += sx;
+            } else {
+                if (ty > 1.0) break;
+                ty += step_y;
+                cy += sy;
+            }
+        }
+        if (walls_objects.empty()) return true;
         FirstBlocker cb;
-        cb.skip_a = a;
-        cb.skip_b = b;
-        world.rayTest(from, to, cb);
+        world.rayTest(btVector3(a.x_m, a.y_m, ha), btVector3(b.x_m, b.y_m, hb), cb);
         return !cb.hasHit();
     }
 
     void update(double t, std::span<const ShipState> ships) {
-        // Hulls of the ships present, in the world at their poses; the others out of it.
-        std::unordered_map<std::uint32_t, bool> present;
-        for (const ShipState& s : ships) present[s.id] = true;
-        for (auto& [id, h] : hulls) {
-            if (h.in_world && !present.count(id)) {
-                world.removeCollisionObject(h.object.get());
-                h.in_world = false;
-            }
-        }
+        // The hulls where they are, in the cells their footprints' bounding boxes touch.
         std::vector<Hull*> hull_of(ships.size());
+        placed.resize(ships.size());
+        stamp.assign(ships.size(), 0);
+        sightline = 0;
+        std::vector<std::array<std::int64_t, 4>> spans(ships.size());  // per hull: cells x0, x1, y0, y1
+        double min_x = std::numeric_limits<double>::max(), min_y = min_x, max_x = -min_x, max_y = -min_x;
         for (std::size_t i = 0; i < ships.size(); ++i) {
             Hull& h = hull(ships[i].id);
-            place(*h.object, ships[i], h.sight.height_m);
-            if (!h.in_world) {
-                world.addCollisionObject(h.object.get());
-                h.in_world = true;
-            }
             hull_of[i] = &h;
+            const Vec2 f = heading_vector(ships[i].heading_rad);
+            Placed& p = placed[i];
+            p = {ships[i].id, ships[i].position.x_m, ships[i].position.y_m, f.x_m,
+                 f.y_m,       h.half_length_m,       h.half_beam_m,         h.sight.height_m};
+            min_x = std::min(min_x, p.x - p.half_length), max_x = std::max(max_x, p.x + p.half_length);
+            min_y = std::min(min_y, p.y - p.half_length), max_y = std::max(max_y, p.y + p.half_length);
         }
-        world.updateAabbs();
+        grid_x0 = ships.empty() ? 0.0 : min_x;
+        grid_y0 = ships.empty() ? 0.0 : min_y;
+        grid_nx = ships.empty() ? 0 : static_cast<std::int64_t>((max_x - min_x) / kHullCell_m) + 1;
+        grid_ny = ships.empty() ? 0 : static_cast<std::int64_t>((max_y - min_y) / kHullCell_m) + 1;
+        cell_start.assign(static_cast<std::size_t>(grid_nx * grid_ny) + 1, 0);
+        for (std::size_t i = 0; i < ships.size(); ++i) {
+            const Placed& p = placed[i];
+            const double ext_x = std::abs(p.fx) * p.half_length + std::abs(p.fy) * p.half_beam;
+            const double ext_y = std::abs(p.fy) * p.half_length + std::abs(p.fx) * p.half_beam;
+            auto clamp_x = [&](double v) {
+                return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((v - grid_x0) / kHullCell_m)), 0,
+                                                grid_nx - 1);
+            };
+            auto clamp_y = [&](double v) {
+                return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((v - grid_y0) / kHullCell_m)), 0,
+                                                grid_ny - 1);
+            };
+            spans[i] = {clamp_x(p.x - ext_x), clamp_x(p.x + ext_x), clamp_y(p.y - ext_y), clamp_y(p.y + ext_y)};
+            for (auto gy = spans[i][2]; gy <= spans[i][3]; ++gy) {
+                for (auto gx = spans[i][0]; gx <= spans[i][1]; ++gx)
+                    ++cell_start[static_cast<std::size_t>(gy * grid_nx + gx) + 1];
+            }
+        }
+        for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
+        cell_items.assign(cell_start.back(), 0);
+        std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+        for (std::size_t i = 0; i < ships.size(); ++i) {
+            for (auto gy = spans[i][2]; gy <= spans[i][3]; ++gy) {
+                for (auto gx = spans[i][0]; gx <= spans[i][1]; ++gx) {
+                    cell_items[fill[static_cast<std::size_t>(gy * grid_nx + gx)]++] = static_cast<std::uint32_t>(i);
+                }
+            }
+        }
 
         // Pairs within range, through a grid of cells as large as the longest sensor range.
         double cell = 1.0;
         for (const Hull* h : hull_of) cell = std::max(cell, h->sight.range_m);
         std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
-        const auto cx = [&](const ShipState& s) { return static_cast<std::int64_t>(std::floor(s.position.x_m / cell)); };
-        const auto cy = [&](const ShipState& s) { return static_cast<std::int64_t>(std::floor(s.position.y_m / cell)); };
+        const auto cx = [&](const ShipState& s) {
+            return static_cast<std::int64_t>(std::floor(s.position.x_m / cell));
+        };
+        const auto cy = [&](const ShipState& s) {
+            return static_cast<std::int64_t>(std::floor(s.position.y_m / cell));
+        };
         for (std::size_t i = 0; i < ships.size(); ++i) grid[cell_key(cx(ships[i]), cy(ships[i]))].push_back(i);
         seen.assign(ships.size(), std::vector<std::uint8_t>(ships.size(), 0));
         pairs_tested = 0;
@@ -197,9 +309,9 @@ struct Visibility::Impl {
                         const bool b_in = d <= hull_of[j]->sight.range_m;
                         if (!a_in && !b_in) continue;
                         ++pairs_tested;
-                        const bool los = clear(btVector3(a.position.x_m, a.position.y_m, hull_of[i]->sight.height_m),
-                                               btVector3(b.position.x_m, b.position.y_m, hull_of[j]->sight.height_m),
-                                               hull_of[i]->object.get(), hull_of[j]->object.get());
+                        const bool los =
+                            clear(a.position, hull_of[i]->sight.height_m, b.position, hull_of[j]->sight.height_m,
+                                  static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j));
                         seen[i][j] = los && a_in;
                         seen[j][i] = los && b_in;
                     }
@@ -210,6 +322,7 @@ struct Visibility::Impl {
         // Views and tracks.
         views.assign(ships.size(), {});
         view_of.clear();
+        for (std::size_t i = 0; i < ships.size(); ++i) view_of[ships[i].id] = i;
         std::vector<std::size_t> order(ships.size());
         for (std::size_t i = 0; i < ships.size(); ++i) order[i] = i;
         std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return ships[x].id < ships[y].id; });
@@ -244,9 +357,8 @@ struct Visibility::Impl {
                 const Hull& target = hull(it->first);
                 lost.projection_in_view =
                     distance(o.position, lost.projected) <= hull_of[i]->sight.range_m &&
-                    clear(btVector3(o.position.x_m, o.position.y_m, hull_of[i]->sight.height_m),
-                          btVector3(lost.projected.x_m, lost.projected.y_m, target.sight.height_m),
-                          hull_of[i]->object.get(), target.object.get());
+                    clear(o.position, hull_of[i]->sight.height_m, lost.projected, target.sight.height_m,
+                          static_cast<std::ptrdiff_t>(i), index_now(it->first));
                 v.lost.push_back(lost);
                 ++it;
             }

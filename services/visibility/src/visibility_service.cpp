@@ -86,7 +86,8 @@ struct VisibilityService::Impl {
         ++stats.frames_received;
         if (!valid(s) || (last_frame_seen && s.frame() <= *last_frame_seen)) {
             const auto bad = ++stats.bad_samples;
-            if ((bad & (bad - 1)) == 0) spdlog::warn("visibility: ignored world state #{}: non-finite or out of order", bad);
+            if ((bad & (bad - 1)) == 0)
+                spdlog::warn("visibility: ignored world state #{}: non-finite or out of order", bad);
             return;
         }
         last_frame_seen = s.frame();

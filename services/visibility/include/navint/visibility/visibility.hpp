@@ -3,13 +3,17 @@
 // they would be had they kept their last speed and heading, and whether that point is itself in view
 // (the thesis's hiding test: the projected position is visible, the ship is not).
 //
-// Line of sight runs from the observer's eye (its class's height) to the top of the other ship, in
-// Bullet's collision world: land masses are walls along their coastlines, higher than any sightline;
-// other ships are boxes of length × beam × their class's height, so a small boat hides behind a
-// container ship but not the other way round. The eye and the top are the same height per class, so
-// the sightline between two ships is the same both ways and is tested once per unordered pair. A
-// uniform grid over the ships prunes pairs by sensor range first: the cost grows with the pairs in
-// range, not with all pairs.
+// Line of sight runs from the observer's eye (its class's height) to the top of the other ship.
+// Land masses are walls along their coastlines, higher than any sightline, in a Bullet collision
+// world (one static object per land mass, so its broadphase skips the islands a sightline passes far
+// from). Other ships are boxes of length × beam × their class's height, found through a uniform grid
+// of hulls along the sightline (Amanatides–Woo traversal) and tested exactly in 2.5D: the sightline
+// crosses the hull's footprint over some stretch, and is blocked when it is lower than the hull
+// anywhere on it — what a ray test against the 3D box gives, without its iterative convex cast. So a
+// small boat hides behind a container ship but not the other way round. Eye and top are the same
+// height per class, so a sightline is the same both ways and is tested once per unordered pair; a
+// grid of cells as large as the longest sensor range prunes pairs by range first: the cost grows
+// with the pairs in range, not with all pairs.
 
 #include "navint/common/geometry.hpp"
 #include "navint/common/scenario.hpp"
@@ -62,7 +66,7 @@ struct LostContact {
 
 struct ObserverView {
     std::uint32_t observer = 0;
-    std::vector<Contact> visible;  // by id
+    std::vector<Contact> visible;   // by id
     std::vector<LostContact> lost;  // by id
 };
 
