@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <span>
 #include <unordered_map>
 
 namespace navint::visibility {
@@ -97,30 +98,93 @@ struct Track {
     double seen_s = 0.0;
 };
 
+/// A dense uniform grid of items over a box, CSR: the items of cell c are items[start[c] .. start[c+1]).
+struct Grid {
+    double x0 = 0.0, y0 = 0.0, cell = 500.0;
+    std::int64_t nx = 0, ny = 0;
+    std::vector<std::uint32_t> start{0};
+    std::vector<std::uint32_t> items;
+
+    std::int64_t cx(double x) const { return static_cast<std::int64_t>(std::floor((x - x0) / cell)); }
+    std::int64_t cy(double y) const { return static_cast<std::int64_t>(std::floor((y - y0) / cell)); }
+
+    /// Lays the grid over [lo, hi] and files each item under the cells its box [lo_i, hi_i] touches.
+    void build(Vec2 lo, Vec2 hi, std::span<const std::pair<Vec2, Vec2>> boxes) {
+        x0 = lo.x_m;
+        y0 = lo.y_m;
+        nx = boxes.empty() ? 0 : static_cast<std::int64_t>((hi.x_m - lo.x_m) / cell) + 1;
+        ny = boxes.empty() ? 0 : static_cast<std::int64_t>((hi.y_m - lo.y_m) / cell) + 1;
+        start.assign(static_cast<std::size_t>(nx * ny) + 1, 0);
+        auto each_cell = [&](const std::pair<Vec2, Vec2>& box, auto&& f) {
+            const auto gx0 = std::clamp<std::int64_t>(cx(box.first.x_m), 0, nx - 1);
+            const auto gx1 = std::clamp<std::int64_t>(cx(box.second.x_m), 0, nx - 1);
+            const auto gy0 = std::clamp<std::int64_t>(cy(box.first.y_m), 0, ny - 1);
+            const auto gy1 = std::clamp<std::int64_t>(cy(box.second.y_m), 0, ny - 1);
+            for (auto gy = gy0; gy <= gy1; ++gy) {
+                for (auto gx = gx0; gx <= gx1; ++gx) f(static_cast<std::size_t>(gy * nx + gx));
+            }
+        };
+        for (const auto& box : boxes) each_cell(box, [&](std::size_t c) { ++start[c + 1]; });
+        for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+        items.assign(start.back(), 0);
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+            each_cell(boxes[i], [&](std::size_t c) { items[fill[c]++] = static_cast<std::uint32_t>(i); });
+        }
+    }
+
+    /// Calls visit(item) for the items of every cell the segment a→b passes through (Amanatides–Woo;
+    /// an item may come more than once), until visit returns true; returns whether it did.
+    template <class Visit>
+    bool walk(Vec2 a, Vec2 b, Visit&& visit) const {
+        if (nx == 0) return false;
+        const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
+        std::int64_t x = cx(a.x_m), y = cy(a.y_m);
+        const std::int64_t ex = cx(b.x_m), ey = cy(b.y_m);
+        const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+        const double inf = std::numeric_limits<double>::infinity();
+        double tx = dx != 0.0 ? (x0 + static_cast<double>(x + (sx > 0 ? 1 : 0)) * cell - a.x_m) / dx : inf;
+        double ty = dy != 0.0 ? (y0 + static_cast<double>(y + (sy > 0 ? 1 : 0)) * cell - a.y_m) / dy : inf;
+        const double step_x = dx != 0.0 ? cell / std::abs(dx) : inf;
+        const double step_y = dy != 0.0 ? cell / std::abs(dy) : inf;
+        while (true) {
+            if (x >= 0 && y >= 0 && x < nx && y < ny) {
+                const auto c = static_cast<std::size_t>(y * nx + x);
+                for (std::uint32_t n = start[c]; n < start[c + 1]; ++n) {
+                    if (visit(items[n])) return true;
+                }
+            }
+            if (x == ex && y == ey) return false;
+            if (tx < ty) {
+                if (tx > 1.0) return false;
+                tx += step_x;
+                x += sx;
+            } else {
+                if (ty > 1.0) return false;
+                ty += step_y;
+                y += sy;
+            }
+        }
+    }
+};
+
 std::int64_t cell_key(std::int64_t cx, std::int64_t cy) { return cx * 2654435761LL ^ cy; }
 
 }  // namespace
 
 struct Visibility::Impl {
     VisibilityOptions options;
-    btDefaultCollisionConfiguration config;
-    btCollisionDispatcher dispatcher{&config};
-    btDbvtBroadphase broadphase;
-    btCollisionWorld world{&dispatcher, &broadphase, &config};
     std::vector<std::unique_ptr<btTriangleMesh>> walls;  // per land mass: its coastline as walls
     std::vector<std::unique_ptr<btBvhTriangleMeshShape>> walls_shapes;
     std::vector<std::unique_ptr<btCollisionObject>> walls_objects;
     std::size_t land_polygons = 0;
     std::map<std::uint32_t, AgentSpec> specs;
     std::unordered_map<std::uint32_t, Hull> hulls;
-    std::vector<Placed> placed;  // this frame, by ship index
-    // The hull grid, dense over the ships' bounding box: cells of kHullCell_m, CSR (cell_start[c] ..
-    // cell_start[c + 1] index cell_items, which are indices into placed).
-    double grid_x0 = 0.0, grid_y0 = 0.0;
-    std::int64_t grid_nx = 0, grid_ny = 0;
-    std::vector<std::uint32_t> cell_start;
-    std::vector<std::uint32_t> cell_items;
-    std::vector<std::uint32_t> stamp;  // per placed: last sightline that tested it
+    std::vector<Placed> placed;             // this frame, by ship index
+    Grid hull_grid;                         // items: indices into placed, rebuilt every frame
+    Grid land_grid;                         // items: indices into walls_objects, built once
+    std::vector<std::uint32_t> land_stamp;  // per land mass: last sightline that tested it
+    std::vector<std::uint32_t> stamp;       // per placed: last sightline that tested it
     std::uint32_t sightline = 0;
     std::map<std::uint32_t, std::map<std::uint32_t, Track>> tracks;  // observer → target → last seen
     std::vector<ObserverView> views;
@@ -130,7 +194,8 @@ struct Visibility::Impl {
 
     Impl(std::span<const LandMass> land, std::span<const AgentSpec> agents, VisibilityOptions o) : options(o) {
         for (const AgentSpec& a : agents) specs[a.id] = a;
-        // One object per land mass, so that the broadphase skips the islands a sightline passes far from.
+        // One Bullet object per land mass (its coastline as walls, in Bullet's triangle BVH), found
+        // through the land grid, so a sightline is tested only against the land it passes near.
         for (const LandMass& l : land) {
             const auto& p = l.outline;
             if (p.size() < 2) continue;
@@ -147,14 +212,28 @@ struct Visibility::Impl {
             auto shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true);
             auto object = std::make_unique<btCollisionObject>();
             object->setCollisionShape(shape.get());
-            world.addCollisionObject(object.get());
             walls.push_back(std::move(mesh));
             walls_shapes.push_back(std::move(shape));
             walls_objects.push_back(std::move(object));
         }
-    }
-    ~Impl() {
-        for (auto& o : walls_objects) world.removeCollisionObject(o.get());
+        std::vector<std::pair<Vec2, Vec2>> boxes;
+        Vec2 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+        Vec2 hi{-lo.x_m, -lo.y_m};
+        for (const LandMass& l : land) {
+            if (l.outline.size() < 2) continue;
+            Vec2 a = l.outline[0], b = l.outline[0];
+            for (const Vec2& p : l.outline) {
+                a = {std::min(a.x_m, p.x_m), std::min(a.y_m, p.y_m)};
+                b = {std::max(b.x_m, p.x_m), std::max(b.y_m, p.y_m)};
+            }
+            boxes.emplace_back(a, b);
+            lo = {std::min(lo.x_m, a.x_m), std::min(lo.y_m, a.y_m)};
+            hi = {std::max(hi.x_m, b.x_m), std::max(hi.y_m, b.y_m)};
+        }
+        // Cells of ~1/64 of the land's extent, at least 250 m.
+        land_grid.cell = std::max(250.0, std::max(hi.x_m - lo.x_m, hi.y_m - lo.y_m) / 64.0);
+        land_grid.build(lo, hi, boxes);
+        land_stamp.assign(boxes.size(), 0);
     }
 
     /// The index of a ship in this frame, -1 if absent.
@@ -182,52 +261,36 @@ struct Visibility::Impl {
     bool clear(Vec2 a, double ha, Vec2 b, double hb, std::ptrdiff_t skip_a, std::ptrdiff_t skip_b) {
         if (++sightline == 0) {
             std::fill(stamp.begin(), stamp.end(), 0);
+            std::fill(land_stamp.begin(), land_stamp.end(), 0);
             sightline = 1;
         }
         const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
-        // Walk the hull grid's cells along the segment (Amanatides–Woo), clipped to the grid.
-        auto cell_x = [&](double v) { return static_cast<std::int64_t>(std::floor((v - grid_x0) / kHullCell_m)); };
-        auto cell_y = [&](double v) { return static_cast<std::int64_t>(std::floor((v - grid_y0) / kHullCell_m)); };
-        std::int64_t cx = cell_x(a.x_m), cy = cell_y(a.y_m);
-        const std::int64_t ex = cell_x(b.x_m), ey = cell_y(b.y_m);
-        const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
-        const double inf = std::numeric_limits<double>::infinity();
-        double tx = dx != 0.0 ? (grid_x0 + static_cast<double>(cx + (sx > 0 ? 1 : 0)) * kHullCell_m - a.x_m) / dx : inf;
-        double ty = dy != 0.0 ? (grid_y0 + static_cast<double>(cy + (sy > 0 ? 1 : 0)) * kHullCell_m - a.y_m) / dy : inf;
-        const double step_x = dx != 0.0 ? kHullCell_m / std::abs(dx) : inf;
-        const double step_y = dy != 0.0 ? kHullCell_m / std::abs(dy) : inf;
-        while (true) {
-            if (cx >= 0 && cy >= 0 && cx < grid_nx && cy < grid_ny) {
-                const auto c = static_cast<std::size_t>(cy * grid_nx + cx);
-                for (std::uint32_t n = cell_start[c]; n < cell_start[c + 1]; ++n) {
-                    const std::uint32_t k = cell_items[n];
-                    if (stamp[k] == sightline || static_cast<std::ptrdiff_t>(k) == skip_a ||
-                        static_cast<std::ptrdiff_t>(k) == skip_b) {
-                        continue;
-                    }
-                    stamp[k] = sightline;
-                    double u0 = 0.0, u1 = 0.0;
-                    if (!footprint_stretch(placed[k], a.x_m, a.y_m, dx, dy, u0, u1)) continue;
-                    // The sightline is straight: its lowest point over the stretch is at an end.
-                    const double low = std::min(ha + u0 * (hb - ha), ha + u1 * (hb - ha));
-                    if (low < placed[k].height) return false;
-                }
+        const bool hull_blocks = hull_grid.walk(a, b, [&](std::uint32_t k) {
+            if (stamp[k] == sightline || static_cast<std::ptrdiff_t>(k) == skip_a ||
+                static_cast<std::ptrdiff_t>(k) == skip_b) {
+                return false;
             }
-            if (cx == ex && cy == ey) break;
-            if (tx < ty) {
-                if (tx > 1.0) break;
-                tx += step_x;
-                cx += sx;
-            } else {
-                if (ty > 1.0) break;
-                ty += step_y;
-                cy += sy;
-            }
-        }
-        if (walls_objects.empty()) return true;
-        FirstBlocker cb;
-        world.rayTest(btVector3(a.x_m, a.y_m, ha), btVector3(b.x_m, b.y_m, hb), cb);
-        return !cb.hasHit();
+            stamp[k] = sightline;
+            double u0 = 0.0, u1 = 0.0;
+            if (!footprint_stretch(placed[k], a.x_m, a.y_m, dx, dy, u0, u1)) return false;
+            // The sightline is straight: its lowest point over the stretch is at an end.
+            return std::min(ha + u0 * (hb - ha), ha + u1 * (hb - ha)) < placed[k].height;
+        });
+        if (hull_blocks) return false;
+        // Land: Bullet's ray test against the walls of each land mass whose cells the line crosses.
+        btTransform from, to;
+        from.setIdentity();
+        to.setIdentity();
+        from.setOrigin(btVector3(a.x_m, a.y_m, ha));
+        to.setOrigin(btVector3(b.x_m, b.y_m, hb));
+        return !land_grid.walk(a, b, [&](std::uint32_t k) {
+            if (land_stamp[k] == sightline) return false;
+            land_stamp[k] = sightline;
+            FirstBlocker cb;
+            btCollisionObject* o = walls_objects[k].get();
+            btCollisionWorld::rayTestSingle(from, to, o, o->getCollisionShape(), o->getWorldTransform(), cb);
+            return cb.hasHit();
+        });
     }
 
     void update(double t, std::span<const ShipState> ships) {
@@ -236,8 +299,9 @@ struct Visibility::Impl {
         placed.resize(ships.size());
         stamp.assign(ships.size(), 0);
         sightline = 0;
-        std::vector<std::array<std::int64_t, 4>> spans(ships.size());  // per hull: cells x0, x1, y0, y1
-        double min_x = std::numeric_limits<double>::max(), min_y = min_x, max_x = -min_x, max_y = -min_x;
+        std::vector<std::pair<Vec2, Vec2>> boxes(ships.size());
+        Vec2 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+        Vec2 hi{-lo.x_m, -lo.y_m};
         for (std::size_t i = 0; i < ships.size(); ++i) {
             Hull& h = hull(ships[i].id);
             hull_of[i] = &h;
@@ -245,42 +309,14 @@ struct Visibility::Impl {
             Placed& p = placed[i];
             p = {ships[i].id, ships[i].position.x_m, ships[i].position.y_m, f.x_m,
                  f.y_m,       h.half_length_m,       h.half_beam_m,         h.sight.height_m};
-            min_x = std::min(min_x, p.x - p.half_length), max_x = std::max(max_x, p.x + p.half_length);
-            min_y = std::min(min_y, p.y - p.half_length), max_y = std::max(max_y, p.y + p.half_length);
-        }
-        grid_x0 = ships.empty() ? 0.0 : min_x;
-        grid_y0 = ships.empty() ? 0.0 : min_y;
-        grid_nx = ships.empty() ? 0 : static_cast<std::int64_t>((max_x - min_x) / kHullCell_m) + 1;
-        grid_ny = ships.empty() ? 0 : static_cast<std::int64_t>((max_y - min_y) / kHullCell_m) + 1;
-        cell_start.assign(static_cast<std::size_t>(grid_nx * grid_ny) + 1, 0);
-        for (std::size_t i = 0; i < ships.size(); ++i) {
-            const Placed& p = placed[i];
             const double ext_x = std::abs(p.fx) * p.half_length + std::abs(p.fy) * p.half_beam;
             const double ext_y = std::abs(p.fy) * p.half_length + std::abs(p.fx) * p.half_beam;
-            auto clamp_x = [&](double v) {
-                return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((v - grid_x0) / kHullCell_m)), 0,
-                                                grid_nx - 1);
-            };
-            auto clamp_y = [&](double v) {
-                return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((v - grid_y0) / kHullCell_m)), 0,
-                                                grid_ny - 1);
-            };
-            spans[i] = {clamp_x(p.x - ext_x), clamp_x(p.x + ext_x), clamp_y(p.y - ext_y), clamp_y(p.y + ext_y)};
-            for (auto gy = spans[i][2]; gy <= spans[i][3]; ++gy) {
-                for (auto gx = spans[i][0]; gx <= spans[i][1]; ++gx)
-                    ++cell_start[static_cast<std::size_t>(gy * grid_nx + gx) + 1];
-            }
+            boxes[i] = {{p.x - ext_x, p.y - ext_y}, {p.x + ext_x, p.y + ext_y}};
+            lo = {std::min(lo.x_m, boxes[i].first.x_m), std::min(lo.y_m, boxes[i].first.y_m)};
+            hi = {std::max(hi.x_m, boxes[i].second.x_m), std::max(hi.y_m, boxes[i].second.y_m)};
         }
-        for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
-        cell_items.assign(cell_start.back(), 0);
-        std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-        for (std::size_t i = 0; i < ships.size(); ++i) {
-            for (auto gy = spans[i][2]; gy <= spans[i][3]; ++gy) {
-                for (auto gx = spans[i][0]; gx <= spans[i][1]; ++gx) {
-                    cell_items[fill[static_cast<std::size_t>(gy * grid_nx + gx)]++] = static_cast<std::uint32_t>(i);
-                }
-            }
-        }
+        hull_grid.cell = kHullCell_m;
+        hull_grid.build(lo, hi, boxes);
 
         // Pairs within range, through a grid of cells as large as the longest sensor range.
         double cell = 1.0;
