@@ -9,6 +9,8 @@
 #include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/runner.hpp"
 #include "navint/simulator/simulator_service.hpp"
+#include "navint/visibility/visibility.hpp"
+#include "navint/visibility/visibility_service.hpp"
 #include "test_ships.hpp"
 
 #include <gtest/gtest.h>
@@ -17,6 +19,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -418,6 +421,74 @@ TEST_F(SimulatorDds, RecognizerServiceRecognizesAnApproach) {
     EXPECT_EQ(stats.bad_samples, 0U);
     EXPECT_GT(stats.symbol_steps, 10U);
     EXPECT_EQ(stats.publications, stats.symbol_steps);
+}
+
+TEST_F(SimulatorDds, VisibilityServicePublishesTheViewsComputedInProcess) {
+    const Scenario scenario = load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "hide.json");
+    dds::Participant participant(participant_options("visibility test"));
+    visibility::VisibilityService service(participant);
+    service.start();
+    std::mutex mutex;
+    std::map<std::uint64_t, msg::WorldState> states;
+    std::vector<msg::Views> views;
+    dds::EndpointTweaks deep;
+    deep.depth = 2000;
+    auto state_reader = participant.reader(
+        dds::topics::world_state,
+        [&](const msg::WorldState& s) {
+            std::lock_guard lock(mutex);
+            states[s.frame()] = s;
+        },
+        deep);
+    auto views_reader = participant.reader(
+        dds::topics::visibility_views,
+        [&](const msg::Views& v) {
+            std::lock_guard lock(mutex);
+            views.push_back(v);
+        },
+        deep);
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::fast;
+    o.max_frames = 900;
+    o.wait_for_state_readers = 2;  // the service and this test
+    sim::SimulatorService simulator(participant, scenario, o);
+    simulator.start();
+    ASSERT_TRUE(eventually([&] { return simulator.finished(); }));
+    ASSERT_TRUE(eventually([&] {
+        std::lock_guard lock(mutex);
+        return !views.empty() && views.back().frame() >= 899;
+    })) << "the service never caught up with the last frame";
+    service.stop();
+
+    // Each published frame's visible contacts are what the engine computes from that frame's state.
+    visibility::Visibility reference(scenario.land, scenario.agents);
+    std::lock_guard lock(mutex);
+    std::size_t compared = 0, contacts = 0;
+    for (const msg::Views& v : views) {
+        const auto it = states.find(v.frame());
+        ASSERT_NE(it, states.end()) << "views of frame " << v.frame() << " but no such state";
+        std::vector<visibility::ShipState> ships;
+        for (const auto& a : it->second.agents())
+            ships.push_back({a.id(), {a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()});
+        reference.update(it->second.sim_time_s(), ships);
+        ASSERT_EQ(v.views().size(), reference.views().size());
+        for (std::size_t i = 0; i < v.views().size(); ++i) {
+            const auto& got = v.views()[i];
+            const auto& want = reference.views()[i];
+            ASSERT_EQ(got.observer(), want.observer);
+            ASSERT_EQ(got.visible().size(), want.visible.size())
+                << "observer " << want.observer << ", frame " << v.frame();
+            for (std::size_t k = 0; k < want.visible.size(); ++k) {
+                EXPECT_EQ(got.visible()[k].id(), want.visible[k].id);
+                EXPECT_DOUBLE_EQ(got.visible()[k].range_m(), want.visible[k].range_m);
+            }
+            contacts += want.visible.size();
+        }
+        ++compared;
+    }
+    EXPECT_GT(compared, 10U);
+    EXPECT_GT(contacts, 0U);
+    EXPECT_EQ(service.stats().bad_samples, 0U);
 }
 
 TEST(RecognizerBackend, NamesResolveAndCudaFallsBackWithoutADevice) {

@@ -10,6 +10,7 @@
 #include "navint/dds/participant.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/simulator_service.hpp"
+#include "navint/visibility/visibility_service.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -35,6 +36,7 @@ struct RunOptions {
     std::string models;
     std::string backend = "auto";
     bool no_recognizer = false;
+    bool no_visibility = false;
     std::string log_level;
     bool quiet_alerts = false;
 };
@@ -241,8 +243,13 @@ int run_system(const RunOptions& o) {
         recognizer.emplace(participant, load_model_set(models), recognizer_options);
         recognizer->start();
     }
+    std::optional<visibility::VisibilityService> visibility;
+    if (!o.no_visibility) {
+        visibility.emplace(participant);
+        visibility->start();
+    }
     controller.start();
-    sim_options.wait_for_state_readers = o.no_recognizer ? 2 : 3;
+    sim_options.wait_for_state_readers = 2 + (o.no_recognizer ? 0 : 1) + (o.no_visibility ? 0 : 1);
     sim_options.wait_for_command_writers = 1;
     sim::SimulatorService simulator(participant, std::move(scenario), sim_options);
     if (!controller.wait_for_simulator(std::chrono::seconds(10))) {
@@ -282,6 +289,11 @@ int run_system(const RunOptions& o) {
     }
     simulator.stop();
     controller.stop();
+    std::optional<visibility::VisibilityStats> visibility_stats;
+    if (visibility) {
+        visibility->stop();
+        visibility_stats = visibility->stats();
+    }
     std::optional<recognizer::RecognizerStats> recognizer_stats;
     if (recognizer) {
         recognizer->stop();
@@ -300,10 +312,18 @@ int run_system(const RunOptions& o) {
                  static_cast<unsigned long long>(stats.commands_applied),
                  static_cast<unsigned long long>(stats.commands_rejected));
     if (recognizer_stats) {
-        std::fprintf(stderr, "  recognizer: %llu frames processed, %llu skipped (newest first), %llu symbol steps\n",
+        std::fprintf(stderr,
+                     "  recognizer: %llu frames processed, %llu skipped (newest first), %llu symbol steps (%llu "
+                     "from local views)\n",
                      static_cast<unsigned long long>(recognizer_stats->frames_processed),
                      static_cast<unsigned long long>(recognizer_stats->frames_dropped),
-                     static_cast<unsigned long long>(recognizer_stats->symbol_steps));
+                     static_cast<unsigned long long>(recognizer_stats->symbol_steps),
+                     static_cast<unsigned long long>(recognizer_stats->steps_with_views));
+    }
+    if (visibility_stats) {
+        std::fprintf(stderr, "  visibility: %llu frames processed, %llu skipped (newest first)\n",
+                     static_cast<unsigned long long>(visibility_stats->frames_processed),
+                     static_cast<unsigned long long>(visibility_stats->frames_dropped));
     }
     for (const auto& [kind, count] : monitor.alerts_by_kind()) {
         std::fprintf(stderr, "  %-26s %llu\n", kind.c_str(), static_cast<unsigned long long>(count));
@@ -327,6 +347,8 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
         ->check(CLI::IsMember({"cpu", "serial", "cuda", "auto"}))
         ->capture_default_str();
     cmd.add_flag("--no-recognizer", o.no_recognizer, "run without the low-level recognizer");
+    cmd.add_flag("--no-visibility", o.no_visibility,
+                 "run without the visibility service (recognition from global knowledge)");
     cmd.add_flag("--quiet-alerts", o.quiet_alerts, "count alerts without printing each one");
     cmd.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off");
 }

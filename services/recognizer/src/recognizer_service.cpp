@@ -6,11 +6,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
+#include <unordered_map>
 
 namespace navint::recognizer {
 
@@ -60,10 +62,15 @@ struct RecognizerService::Impl {
     dds::Participant& participant;
     dds::Writer<msg::LowLevelIntents> writer;
     std::optional<dds::Reader<msg::WorldState>> reader;
+    std::optional<dds::Reader<msg::Views>> views_reader;
 
     std::mutex mutex;
     std::condition_variable wake;
-    std::optional<msg::WorldState> pending;  // the newest frame not yet processed
+    std::optional<msg::WorldState> pending;   // the newest frame not yet processed
+    std::optional<msg::Views> pending_views;  // the newest views not yet taken by the worker
+    // Worker-only: who sees whom in the latest views (observer → sorted visible ids) and when.
+    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> seen_by;
+    std::optional<double> views_time_s;
     std::optional<std::uint64_t> last_frame_seen;
     std::optional<std::uint64_t> last_frame_done;
     RecognizerStats stats;
@@ -122,11 +129,34 @@ struct RecognizerService::Impl {
             const auto& a = frame.agents()[i];
             agents[i] = {a.id(), {{a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()}};
         }
-        const bool stepped = recognizer.observe(frame.sim_time_s(), agents);
+        std::optional<msg::Views> views;
+        {
+            std::lock_guard lock(mutex);
+            views.swap(pending_views);
+        }
+        if (views) {
+            seen_by.clear();
+            for (const auto& v : views->views()) {
+                auto& ids = seen_by[v.observer()];
+                for (const auto& c : v.visible()) ids.push_back(c.id());
+                std::sort(ids.begin(), ids.end());
+            }
+            views_time_s = views->sim_time_s();
+        }
+        // Local views when the visibility service is running (views no older than two symbol
+        // periods): a pair is recognized only while the target sees the actor. Otherwise every pair.
+        const bool local = views_time_s && frame.sim_time_s() - *views_time_s <= 2.0 * models.symbol_period_s;
+        const auto target_sees_actor = [this](std::uint32_t actor, std::uint32_t target) {
+            const auto it = seen_by.find(target);
+            return it != seen_by.end() && std::binary_search(it->second.begin(), it->second.end(), actor);
+        };
+        const bool stepped = local ? recognizer.observe(frame.sim_time_s(), agents, target_sees_actor)
+                                   : recognizer.observe(frame.sim_time_s(), agents);
         std::lock_guard lock(mutex);
         ++stats.frames_processed;
         if (!stepped) return;
         ++stats.symbol_steps;
+        if (local) ++stats.steps_with_views;
         out.shard(0);
         out.shard_count(1);
         out.frame(frame.frame());
@@ -166,6 +196,10 @@ RecognizerService::~RecognizerService() { stop(); }
 void RecognizerService::start() {
     if (impl_->worker.joinable()) return;
     impl_->worker = std::thread([this] { impl_->run(); });
+    impl_->views_reader.emplace(impl_->participant.reader(dds::topics::visibility_views, [this](const msg::Views& v) {
+        std::lock_guard lock(impl_->mutex);
+        impl_->pending_views = v;
+    }));
     impl_->reader.emplace(
         impl_->participant.reader(dds::topics::world_state, [this](const msg::WorldState& s) { impl_->on_state(s); }));
     spdlog::info("recognizer: {} models over {} symbols, {} backend, symbol period {:.1f} s",
@@ -174,6 +208,7 @@ void RecognizerService::start() {
 
 void RecognizerService::stop() {
     impl_->reader.reset();
+    impl_->views_reader.reset();
     {
         std::lock_guard lock(impl_->mutex);
         impl_->stop = true;

@@ -1,6 +1,8 @@
 #pragma once
 // navint-recognizer as a component: low-level intent recognition of every ordered pair of ships
-// from navint/world/state, published on navint/intent/low at every symbol step. Frames are taken on
+// from navint/world/state, published on navint/intent/low at every symbol step. While
+// navint/visibility/views arrive, a pair is recognized only while its target sees its actor (the
+// target's local view); without them, every pair (global knowledge). Frames are taken on
 // Fast DDS's thread and processed on the service's own thread, newest first: a slow recognizer skips
 // frames (counted) and never slows the simulator; symbols are sampled by simulation time, so a
 // skipped frame never corrupts an HMM sequence.
@@ -30,6 +32,7 @@ struct RecognizerStats {
     std::uint64_t frames_dropped = 0;  // frames never processed (skipped to a newer one, or lost)
     std::uint64_t bad_samples = 0;     // non-finite poses, frames going backwards (ignored)
     std::uint64_t symbol_steps = 0;
+    std::uint64_t steps_with_views = 0;  // symbol steps that used navint/visibility/views (local views)
     std::uint64_t publications = 0;
 };
 
