@@ -21,7 +21,7 @@ nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.mem --f
 echo "== parity tests"
 .devbin/navint_kernel_tests 2>&1 | tee "$OUT/tests.log" | tail -5
 echo "== compute-sanitizer (memcheck) over the parity test"
-timeout 150 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
+timeout 90 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
     --gtest_filter='CudaCore.*' >"$OUT/sanitizer.log" 2>&1
 echo "compute-sanitizer exit $?"; tail -3 "$OUT/sanitizer.log"
 echo "== bench recognize"
