@@ -16,6 +16,13 @@ add_test(NAME cli.run_missing_file COMMAND ${_expect} 1 "navint run: error: /non
 add_test(NAME cli.bad_domain COMMAND ${_expect} 2 "NAVINT_DOMAIN='x' is not a DDS domain id"
          -- env NAVINT_DOMAIN=x $<TARGET_FILE:navint> run --mode fast --duration 1 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
 add_test(NAME cli.simulator_help COMMAND ${_expect} 0 "--mode" -- $<TARGET_FILE:navint-simulator> --help)
+add_test(NAME cli.visibility_help COMMAND ${_expect} 0 "line of sight" -- $<TARGET_FILE:navint-visibility> --help)
+add_test(NAME cli.bench_recognize_small COMMAND ${_expect} 0 "\"backend\":\"cpu\",.*\"pairs\":90"
+         -- $<TARGET_FILE:navint> bench recognize --backends cpu --agents 10 --seconds 0.05 --json)
+add_test(NAME cli.bench_recognize_bad_backend COMMAND ${_expect} 2 "--backends: unknown backend 'gpu'"
+         -- $<TARGET_FILE:navint> bench recognize --backends gpu --agents 10 --seconds 0.05)
+add_test(NAME cli.bench_visibility_small COMMAND ${_expect} 0 "\"agents\":20,\"frames\":[0-9]+,\"land_polygons\":5"
+         -- $<TARGET_FILE:navint> bench visibility --agents 20 --seconds 0.05 --json)
 add_test(NAME cli.navint_help_lists_subcommands COMMAND ${_expect} 0 "run.*demo|demo.*run" -- $<TARGET_FILE:navint> --help)
 add_test(NAME cli.scenarios_generate COMMAND ${_expect} 0 "wrote 3 scenarios to"
          -- $<TARGET_FILE:navint> scenarios generate --intention intercept --count 3 --seed 5

@@ -150,6 +150,11 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
     logging::setup("warn");
     const std::filesystem::path models_path =
         o.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(o.models);
+    for (const std::string& backend : o.backends) {
+        if (!kernels::core_kind_from_string(backend)) {
+            throw ConfigError("--backends: unknown backend '" + backend + "' (expected serial, cpu or cuda)");
+        }
+    }
     const ModelSet models = load_model_set(models_path);
     ModelSet serial_models = models;
     serial_models.filter.mode = FilterConfig::Mode::window;
@@ -189,7 +194,6 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
     std::map<std::string, PlotSeries> series;
     for (const std::string& backend : o.backends) {
         const auto kind = kernels::core_kind_from_string(backend);
-        if (!kind) throw ConfigError("--backends: unknown backend '" + backend + "' (expected serial, cpu or cuda)");
         if (*kind == kernels::CoreKind::cuda && !device) {
             if (!o.json) std::printf("%-7s skipped: %s\n", backend.c_str(), no_cuda.c_str());
             continue;
