@@ -43,7 +43,7 @@ TEST(Activation, SpreadsAsComputedByHand) {
     ActivationNetwork net(spec);
     const std::vector<double> input{1.0, 0.0};
     net.step(input);
-    EXPECT_DOUBLE_EQ(net.activation(0), 0.9);           // (0 + 1) · 0.9, fires (> 0.5)
+    EXPECT_DOUBLE_EQ(net.activation(0), 0.9);  // (0 + 1) · 0.9, fires (> 0.5)
     EXPECT_TRUE(net.fired(0));
     EXPECT_DOUBLE_EQ(net.activation(1), 0.9 * 0.5 * 0.9);  // (0 + 0.9 · 0.5) · 0.9
     net.step(input);
@@ -134,8 +134,7 @@ TEST(Activation, ShippedBlockadeIsDetectedOnlyWithThreeInterceptors) {
 TEST(Activation, BadNetworksNameTheField) {
     expect_error([](nlohmann::json& d) { d["nodes"][0]["input"]["evidence"] = "waving"; }, "/nodes/0/input/evidence",
                  "unknown evidence 'waving'");
-    expect_error([](nlohmann::json& d) { d["links"].push_back({{"from", "b"}, {"to", "a"}}); }, "/links",
-                 "cycle");
+    expect_error([](nlohmann::json& d) { d["links"].push_back({{"from", "b"}, {"to", "a"}}); }, "/links", "cycle");
     expect_error([](nlohmann::json& d) { d["links"][0]["to"] = "c"; }, "/links/0/to", "no node 'c'");
     expect_error([](nlohmann::json& d) { d["links"][0]["weight"] = "heavy"; }, "/links/0/weight", "");
     expect_error([](nlohmann::json& d) { d["nodes"][1]["id"] = "a"; }, "/nodes/1/id", "duplicate node id 'a'");

@@ -14,7 +14,7 @@ namespace navint::planner {
 namespace {
 
 constexpr std::array<std::string_view, 5> kAbnormal{"hiding", "group_formed", "group_broken", "restricted_zone",
-                                                     "wake_zone"};
+                                                    "wake_zone"};
 
 bool known_evidence(std::string_view e) {
     if (const auto i = intention_from_string(e); i && is_low_level(*i)) return true;
@@ -26,7 +26,8 @@ std::string evidence_names() {
     for (int i = 0; i < kLowLevelIntentionCount; ++i) {
         out += std::string(to_string(static_cast<Intention>(i))) + ", ";
     }
-    for (std::size_t k = 0; k < kAbnormal.size(); ++k) out += std::string(kAbnormal[k]) + (k + 1 < kAbnormal.size() ? ", " : "");
+    for (std::size_t k = 0; k < kAbnormal.size(); ++k)
+        out += std::string(kAbnormal[k]) + (k + 1 < kAbnormal.size() ? ", " : "");
     return out;
 }
 
@@ -83,7 +84,8 @@ NetworkSpec network_from_json(const nlohmann::json& document, const std::string&
         for (std::size_t k = 0; k < list.size(); ++k) {
             JsonObject o(list[k], root.pointer("hostile") + "/" + std::to_string(k), source);
             const std::string e = o.string("evidence");
-            if (!known_evidence(e)) o.fail("evidence", "unknown evidence '" + e + "' (expected one of " + evidence_names() + ")");
+            if (!known_evidence(e))
+                o.fail("evidence", "unknown evidence '" + e + "' (expected one of " + evidence_names() + ")");
             hostile.emplace_back(e, o.number_or("weight", 1.0));
             o.finish();
         }
@@ -116,7 +118,8 @@ NetworkSpec network_from_json(const nlohmann::json& document, const std::string&
             OriginInput input;
             input.evidence = in.string("evidence");
             if (!known_evidence(input.evidence)) {
-                in.fail("evidence", "unknown evidence '" + input.evidence + "' (expected one of " + evidence_names() + ")");
+                in.fail("evidence",
+                        "unknown evidence '" + input.evidence + "' (expected one of " + evidence_names() + ")");
             }
             input.min_actors = static_cast<int>(in.unsigned_integer_or("min_actors", 1, 1000));
             if (input.min_actors < 1) in.fail("min_actors", "must be at least 1");
@@ -174,7 +177,9 @@ NetworkSpec network_from_json(const nlohmann::json& document, const std::string&
     return spec;
 }
 
-NetworkSpec load_network(const std::filesystem::path& path) { return network_from_json(read_json_file(path), path.string()); }
+NetworkSpec load_network(const std::filesystem::path& path) {
+    return network_from_json(read_json_file(path), path.string());
+}
 
 NetworkSpec threat_network(std::span<const std::pair<std::string, double>> hostile, double decay) {
     NetworkSpec spec;

@@ -39,7 +39,7 @@ struct OriginInput {
     std::string evidence;  // a low-level intention ("intercept"), or an abnormal behaviour ("hiding", ...)
     int min_actors = 1;    // the input is on while at least this many distinct actors show it
     Aspect aspect = Aspect::any;
-    double gain = 1.0;     // activation added per frame while on (× the number of actors when per_actor)
+    double gain = 1.0;  // activation added per frame while on (× the number of actors when per_actor)
     bool per_actor = false;
 };
 
@@ -64,7 +64,7 @@ struct NetworkSpec {
     std::string description;
     double decay = 0.9;
     std::vector<NodeSpec> nodes;
-    std::vector<LinkSpec> links;  // in file order (an ordered node's inputs in that order)
+    std::vector<LinkSpec> links;     // in file order (an ordered node's inputs in that order)
     std::vector<std::size_t> order;  // topological order of the nodes
 
     std::optional<std::size_t> node(std::string_view id) const;
