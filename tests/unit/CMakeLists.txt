@@ -16,12 +16,18 @@ target_compile_definitions(navint_unit_tests PRIVATE
   NAVINT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_include_directories(navint_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 navint_strict(navint_unit_tests)
-# A watchdog per test binary: a hung test fails instead of stalling CI.
-gtest_discover_tests(navint_unit_tests PROPERTIES TIMEOUT 120 LABELS unit DISCOVERY_TIMEOUT 60)
+# A watchdog per test: a hung test fails instead of stalling CI. Sanitized Debug builds run the
+# training and evaluation tests some ten times slower.
+if(NAVINT_SANITIZE)
+  set(NAVINT_UNIT_TIMEOUT 900)
+else()
+  set(NAVINT_UNIT_TIMEOUT 120)
+endif()
+gtest_discover_tests(navint_unit_tests PROPERTIES TIMEOUT ${NAVINT_UNIT_TIMEOUT} LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The recognition cores alone (navint::kernels and navint::common, no DDS): small enough to carry to
 # a GPU host with its few shared libraries, where the CUDA parity tests run.
 add_executable(navint_kernel_tests test_hmm.cpp test_cuda_core.cpp)
 target_link_libraries(navint_kernel_tests PRIVATE navint::kernels navint::common GTest::gtest_main)
 navint_strict(navint_kernel_tests)
-gtest_discover_tests(navint_kernel_tests PROPERTIES TIMEOUT 120 LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(navint_kernel_tests PROPERTIES TIMEOUT ${NAVINT_UNIT_TIMEOUT} LABELS unit DISCOVERY_TIMEOUT 60)

@@ -100,9 +100,8 @@ std::vector<GroupEvent> GroupTracker::update(std::span<const std::pair<std::uint
             const auto it = now_of.find(s);
             parts[it == now_of.end() ? SIZE_MAX - s : it->second].push_back(s);
         }
-        const auto biggest = std::max_element(parts.begin(), parts.end(), [](const auto& a, const auto& b) {
-            return a.second.size() < b.second.size();
-        });
+        const auto biggest = std::max_element(
+            parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.second.size() < b.second.size(); });
         std::vector<std::uint32_t> leavers;
         for (const auto& [key, members] : parts) {
             if (key != biggest->first) leavers.insert(leavers.end(), members.begin(), members.end());
@@ -124,7 +123,8 @@ std::vector<GroupEvent> GroupTracker::update(std::span<const std::pair<std::uint
             return a.second.size() < b.second.size() || (a.second.size() == b.second.size() && a.first > b.first);
         });
         for (const auto& [key, members] : parts) {
-            if (key != biggest->first || biggest->second.size() == 1) joiners.insert(joiners.end(), members.begin(), members.end());
+            if (key != biggest->first || biggest->second.size() == 1)
+                joiners.insert(joiners.end(), members.begin(), members.end());
         }
         std::sort(joiners.begin(), joiners.end());
         events.push_back({GroupEvent::Kind::formed, g, joiners});
