@@ -17,6 +17,7 @@ navint_strict(navint_common)
 # The only part of common/ whose headers expose Fast DDS types.
 add_library(navint_dds STATIC
   src/dds/check.cpp
+  src/dds/frame_worker.cpp
   src/dds/participant.cpp
   src/dds/qos.cpp)
 add_library(navint::dds ALIAS navint_dds)

@@ -1,17 +1,15 @@
 #include "navint/recognizer/recognizer_service.hpp"
 
 #include "navint/common/error.hpp"
+#include "navint/dds/frame_worker.hpp"
 #include "navint/dds/participant.hpp"
 #include "navint/kernels/frame_recognizer.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <condition_variable>
 #include <mutex>
-#include <thread>
 #include <unordered_map>
 
 namespace navint::recognizer {
@@ -41,17 +39,6 @@ msg::Intention to_msg(Intention i) {
     }
 }
 
-bool valid(const msg::WorldState& s) {
-    if (!std::isfinite(s.sim_time_s()) || s.sim_time_s() < 0.0) return false;
-    for (const auto& a : s.agents()) {
-        if (!std::isfinite(a.x_m()) || !std::isfinite(a.y_m()) || !std::isfinite(a.heading_rad()) ||
-            !std::isfinite(a.speed_mps())) {
-            return false;
-        }
-    }
-    return true;
-}
-
 }  // namespace
 
 struct RecognizerService::Impl {
@@ -63,19 +50,14 @@ struct RecognizerService::Impl {
     dds::Writer<msg::LowLevelIntents> writer;
     std::optional<dds::Reader<msg::WorldState>> reader;
     std::optional<dds::Reader<msg::Views>> views_reader;
+    dds::FrameWorker frames{"recognizer", [this](const msg::WorldState& f) { process(f); }};
 
-    std::mutex mutex;
-    std::condition_variable wake;
-    std::optional<msg::WorldState> pending;   // the newest frame not yet processed
+    mutable std::mutex mutex;
     std::optional<msg::Views> pending_views;  // the newest views not yet taken by the worker
     // Worker-only: who sees whom in the latest views (observer → sorted visible ids) and when.
     std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> seen_by;
     std::optional<double> views_time_s;
-    std::optional<std::uint64_t> last_frame_seen;
-    std::optional<std::uint64_t> last_frame_done;
-    RecognizerStats stats;
-    std::atomic<bool> stop{false};
-    std::thread worker;
+    RecognizerStats stats;  // the service's own counts (the frame counts are the worker's)
     std::vector<kernels::AgentSample> agents;
     msg::LowLevelIntents out;
     std::vector<kernels::Recognition> all;  // every pair, when pairs with no intention are published too
@@ -87,41 +69,6 @@ struct RecognizerService::Impl {
           backend(recognizer.core_name()),
           participant(p),
           writer(p.writer(dds::topics::intent_low)) {}
-
-    void on_state(const msg::WorldState& s) {
-        std::lock_guard lock(mutex);
-        ++stats.frames_received;
-        if (!valid(s) || (last_frame_seen && s.frame() <= *last_frame_seen)) {
-            const auto bad = ++stats.bad_samples;
-            if ((bad & (bad - 1)) == 0)
-                spdlog::warn("recognizer: ignored world state #{} (frame {}): non-finite or out of order", bad,
-                             s.frame());
-            return;
-        }
-        last_frame_seen = s.frame();
-        pending = s;  // replaces an unprocessed older frame: the worker takes the newest
-        wake.notify_one();
-    }
-
-    void run() {
-        msg::WorldState frame;
-        while (true) {
-            {
-                std::unique_lock lock(mutex);
-                wake.wait(lock, [this] { return stop.load() || pending.has_value(); });
-                if (stop) return;
-                frame = std::move(*pending);
-                pending.reset();
-                if (last_frame_done && frame.frame() > *last_frame_done + 1) {
-                    // Frames never processed: replaced by a newer one before the worker got to them,
-                    // or never received at all.
-                    stats.frames_dropped += frame.frame() - *last_frame_done - 1;
-                }
-                last_frame_done = frame.frame();
-            }
-            process(frame);
-        }
-    }
 
     void process(const msg::WorldState& frame) {
         agents.resize(frame.agents().size());
@@ -161,7 +108,7 @@ struct RecognizerService::Impl {
         out.shard_count(1);
         out.frame(frame.frame());
         out.sim_time_s(frame.sim_time_s());
-        out.dropped_frames(stats.frames_dropped);
+        out.dropped_frames(frames.counts().dropped);
         out.pairs().clear();
         const auto& pairs = options.only_recognized ? recognizer.recognitions() : (all = recognizer.all_pairs());
         for (const auto& r : pairs) {
@@ -194,14 +141,14 @@ RecognizerService::RecognizerService(dds::Participant& participant, ModelSet mod
 RecognizerService::~RecognizerService() { stop(); }
 
 void RecognizerService::start() {
-    if (impl_->worker.joinable()) return;
-    impl_->worker = std::thread([this] { impl_->run(); });
+    if (impl_->reader) return;
+    impl_->frames.start();
     impl_->views_reader.emplace(impl_->participant.reader(dds::topics::visibility_views, [this](const msg::Views& v) {
         std::lock_guard lock(impl_->mutex);
         impl_->pending_views = v;
     }));
-    impl_->reader.emplace(
-        impl_->participant.reader(dds::topics::world_state, [this](const msg::WorldState& s) { impl_->on_state(s); }));
+    impl_->reader.emplace(impl_->participant.reader(dds::topics::world_state,
+                                                    [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
     spdlog::info("recognizer: {} models over {} symbols, {} backend, symbol period {:.1f} s",
                  impl_->models.models.size(), impl_->models.symbols(), impl_->backend, impl_->models.symbol_period_s);
 }
@@ -209,17 +156,17 @@ void RecognizerService::start() {
 void RecognizerService::stop() {
     impl_->reader.reset();
     impl_->views_reader.reset();
-    {
-        std::lock_guard lock(impl_->mutex);
-        impl_->stop = true;
-    }
-    impl_->wake.notify_all();
-    if (impl_->worker.joinable()) impl_->worker.join();
+    impl_->frames.stop();
 }
 
 RecognizerStats RecognizerService::stats() const {
     std::lock_guard lock(impl_->mutex);
-    return impl_->stats;
+    RecognizerStats s = impl_->stats;
+    const auto f = impl_->frames.counts();
+    s.frames_received = f.received;
+    s.frames_dropped = f.dropped;
+    s.bad_samples = f.bad;
+    return s;
 }
 
 const std::string& RecognizerService::backend() const { return impl_->backend; }

@@ -1,31 +1,17 @@
 #include "navint/visibility/visibility_service.hpp"
 
+#include "navint/dds/frame_worker.hpp"
 #include "navint/dds/participant.hpp"
 #include "navint/visibility/visibility.hpp"
 
 #include <spdlog/spdlog.h>
 
-#include <atomic>
-#include <cmath>
-#include <condition_variable>
 #include <mutex>
 #include <optional>
-#include <thread>
 
 namespace navint::visibility {
 
 namespace {
-
-bool valid(const msg::WorldState& s) {
-    if (!std::isfinite(s.sim_time_s())) return false;
-    for (const auto& a : s.agents()) {
-        if (!std::isfinite(a.x_m()) || !std::isfinite(a.y_m()) || !std::isfinite(a.heading_rad()) ||
-            !std::isfinite(a.speed_mps())) {
-            return false;
-        }
-    }
-    return true;
-}
 
 std::vector<LandMass> land_of(const msg::WorldMap& m) {
     std::vector<LandMass> out;
@@ -60,17 +46,13 @@ struct VisibilityService::Impl {
     std::optional<dds::Reader<msg::WorldMap>> map_reader;
     std::optional<dds::Reader<msg::AgentInfoList>> agents_reader;
     std::optional<dds::Reader<msg::WorldState>> state_reader;
+    dds::FrameWorker frames{"visibility", [this](const msg::WorldState& f) { on_frame(f); }};
 
     mutable std::mutex mutex;
-    std::condition_variable wake;
     std::optional<msg::WorldMap> map;              // latest, not yet applied
     std::optional<msg::AgentInfoList> agent_list;  // latest, not yet applied
     bool have_map = false, have_agents = false;
-    std::optional<msg::WorldState> pending;
-    std::optional<std::uint64_t> last_frame_seen, last_frame_done;
-    VisibilityStats stats;
-    std::atomic<bool> stop{false};
-    std::thread worker;
+    VisibilityStats stats;  // the service's own counts (the frame counts are the worker's)
 
     // Worker-only state.
     std::vector<LandMass> land;
@@ -81,47 +63,22 @@ struct VisibilityService::Impl {
 
     explicit Impl(dds::Participant& p) : participant(p), writer(p.writer(dds::topics::visibility_views)) {}
 
-    void on_state(const msg::WorldState& s) {
-        std::lock_guard lock(mutex);
-        ++stats.frames_received;
-        if (!valid(s) || (last_frame_seen && s.frame() <= *last_frame_seen)) {
-            const auto bad = ++stats.bad_samples;
-            if ((bad & (bad - 1)) == 0)
-                spdlog::warn("visibility: ignored world state #{}: non-finite or out of order", bad);
-            return;
-        }
-        last_frame_seen = s.frame();
-        pending = s;
-        wake.notify_one();
-    }
-
-    void run() {
-        msg::WorldState frame;
-        while (true) {
-            std::optional<msg::WorldMap> new_map;
-            std::optional<msg::AgentInfoList> new_agents;
-            {
-                std::unique_lock lock(mutex);
-                wake.wait(lock, [this] { return stop.load() || pending.has_value(); });
-                if (stop) return;
-                frame = std::move(*pending);
-                pending.reset();
-                if (last_frame_done && frame.frame() > *last_frame_done + 1) {
-                    stats.frames_dropped += frame.frame() - *last_frame_done - 1;
-                }
-                last_frame_done = frame.frame();
-                new_map.swap(map);
-                new_agents.swap(agent_list);
-                if (!have_map || !have_agents) {
-                    ++stats.frames_before_world;
-                    continue;
-                }
+    void on_frame(const msg::WorldState& frame) {
+        std::optional<msg::WorldMap> new_map;
+        std::optional<msg::AgentInfoList> new_agents;
+        {
+            std::lock_guard lock(mutex);
+            if (!have_map || !have_agents) {
+                ++stats.frames_before_world;
+                return;
             }
-            if (new_map) land = land_of(*new_map);
-            if (new_agents) agents = agents_of(*new_agents);
-            if (new_map || new_agents || !engine) engine = std::make_unique<Visibility>(land, agents);
-            process(frame);
+            new_map.swap(map);
+            new_agents.swap(agent_list);
         }
+        if (new_map) land = land_of(*new_map);
+        if (new_agents) agents = agents_of(*new_agents);
+        if (new_map || new_agents || !engine) engine = std::make_unique<Visibility>(land, agents);
+        process(frame);
     }
 
     void process(const msg::WorldState& frame) {
@@ -174,8 +131,8 @@ VisibilityService::VisibilityService(dds::Participant& participant) : impl_(std:
 VisibilityService::~VisibilityService() { stop(); }
 
 void VisibilityService::start() {
-    if (impl_->worker.joinable()) return;
-    impl_->worker = std::thread([this] { impl_->run(); });
+    if (impl_->state_reader) return;
+    impl_->frames.start();
     impl_->map_reader.emplace(impl_->participant.reader(dds::topics::world_map, [this](const msg::WorldMap& m) {
         std::lock_guard lock(impl_->mutex);
         impl_->map = m;
@@ -187,8 +144,8 @@ void VisibilityService::start() {
             impl_->agent_list = a;
             impl_->have_agents = true;
         }));
-    impl_->state_reader.emplace(
-        impl_->participant.reader(dds::topics::world_state, [this](const msg::WorldState& s) { impl_->on_state(s); }));
+    impl_->state_reader.emplace(impl_->participant.reader(
+        dds::topics::world_state, [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
     spdlog::info("visibility: line of sight against land and hulls, per-class heights and sensor ranges");
 }
 
@@ -196,17 +153,17 @@ void VisibilityService::stop() {
     impl_->state_reader.reset();
     impl_->agents_reader.reset();
     impl_->map_reader.reset();
-    {
-        std::lock_guard lock(impl_->mutex);
-        impl_->stop = true;
-    }
-    impl_->wake.notify_all();
-    if (impl_->worker.joinable()) impl_->worker.join();
+    impl_->frames.stop();
 }
 
 VisibilityStats VisibilityService::stats() const {
     std::lock_guard lock(impl_->mutex);
-    return impl_->stats;
+    VisibilityStats s = impl_->stats;
+    const auto f = impl_->frames.counts();
+    s.frames_received = f.received;
+    s.frames_dropped = f.dropped;
+    s.bad_samples = f.bad;
+    return s;
 }
 
 }  // namespace navint::visibility

@@ -1,0 +1,78 @@
+#include "navint/dds/frame_worker.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace navint::dds {
+
+bool valid_frame(const msg::WorldState& s) {
+    if (!std::isfinite(s.sim_time_s()) || s.sim_time_s() < 0.0) return false;
+    for (const auto& a : s.agents()) {
+        if (!std::isfinite(a.x_m()) || !std::isfinite(a.y_m()) || !std::isfinite(a.heading_rad()) ||
+            !std::isfinite(a.speed_mps())) {
+            return false;
+        }
+    }
+    return true;
+}
+
+FrameWorker::FrameWorker(std::string name, Process process) : name_(std::move(name)), process_(std::move(process)) {}
+
+FrameWorker::~FrameWorker() { stop(); }
+
+void FrameWorker::start() {
+    std::lock_guard lock(mutex_);
+    if (thread_.joinable()) return;
+    stop_ = false;
+    thread_ = std::thread([this] { run(); });
+}
+
+void FrameWorker::stop() {
+    {
+        std::lock_guard lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+}
+
+void FrameWorker::offer(const msg::WorldState& s) {
+    std::lock_guard lock(mutex_);
+    ++counts_.received;
+    if (!valid_frame(s) || (last_seen_ && s.frame() <= *last_seen_)) {
+        const auto bad = ++counts_.bad;
+        if ((bad & (bad - 1)) == 0) {
+            spdlog::warn("{}: ignored world state #{} (frame {}): non-finite or out of order", name_, bad, s.frame());
+        }
+        return;
+    }
+    last_seen_ = s.frame();
+    pending_ = s;  // replaces an unprocessed older frame: the worker takes the newest
+    wake_.notify_one();
+}
+
+FrameCounts FrameWorker::counts() const {
+    std::lock_guard lock(mutex_);
+    return counts_;
+}
+
+void FrameWorker::run() {
+    msg::WorldState frame;
+    while (true) {
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
+            if (stop_) return;
+            frame = std::move(*pending_);
+            pending_.reset();
+            // Frames never processed: replaced by a newer one before the worker got to them, or
+            // never received at all.
+            if (last_done_ && frame.frame() > *last_done_ + 1) counts_.dropped += frame.frame() - *last_done_ - 1;
+            last_done_ = frame.frame();
+        }
+        process_(frame);
+    }
+}
+
+}  // namespace navint::dds
