@@ -126,8 +126,9 @@ Scenario generate_scenario(Intention intention, std::uint64_t seed) {
         }
         case Intention::intercept: {
             const double range = rng.uniform(2500.0, 4500.0);
-            // From ahead or abeam: an intercept from astern would be indistinguishable from a chase.
-            const double rel_bearing = rng.sign() * deg_to_rad(rng.uniform(30.0, 150.0));
+            // From ahead (but not dead ahead, where it is a head-on approach) or abeam: an intercept
+            // from astern would be indistinguishable from a chase.
+            const double rel_bearing = rng.sign() * deg_to_rad(rng.uniform(10.0, 150.0));
             at = heading_vector(th + rel_bearing) * range;
             heading_deg = rad_to_deg(wrap_two_pi(bearing_rad(at, {0, 0}) + deg_to_rad(rng.uniform(-45.0, 45.0))));
             speed = rng.nice(5.0, 9.0);
