@@ -3,6 +3,7 @@
 
 #include "navint/common/error.hpp"
 #include "navint/planner/activation.hpp"
+#include "navint/planner/evidence.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -151,4 +152,43 @@ TEST(Activation, NonFiniteWeightIsRefusedWithItsLine) {
                           "\"b\", \"weight\": NaN}]}\n";
     EXPECT_THROW(load_network(tmp), FileError);
     std::filesystem::remove(tmp);
+}
+
+TEST(Evidence, BlockadeNeedsThreeDistinctInterceptorsOfTheSameVessel) {
+    const NetworkSpec spec = load_network(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks" / "blockade.json");
+    const std::size_t intercepts = *spec.node("intercepts");
+    std::map<std::uint32_t, Pose> poses;
+    std::vector<Recognized> r{{10, 1, Intention::intercept},
+                              {11, 1, Intention::intercept},
+                              {12, 2, Intention::intercept},   // another vessel
+                              {10, 1, Intention::intercept}};  // the same ship twice
+    EXPECT_EQ(origin_inputs(spec, 1, r, {}, poses)[intercepts], 0.0) << "two distinct ships are not a blockade";
+    r.push_back({13, 1, Intention::intercept});
+    EXPECT_EQ(origin_inputs(spec, 1, r, {}, poses)[intercepts], 1.0);
+    EXPECT_EQ(origin_inputs(spec, 2, r, {}, poses)[intercepts], 0.0);
+}
+
+TEST(Evidence, AspectAndPerActorInputs) {
+    const auto dir = std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks";
+    const NetworkSpec hammer = load_network(dir / "hammer_and_anvil.json");
+    const std::size_t astern = *hammer.node("approach_astern");
+    std::map<std::uint32_t, Pose> poses{{1, {{0, 0}, 0.0}},          // the vessel, heading north
+                                        {20, {{0, -2000}, 0.0}},     // astern of it
+                                        {21, {{0, 2000}, 3.14159}},  // ahead of it
+                                        {22, {{2000, 0}, 0.0}}};     // abeam
+    EXPECT_EQ(aspect_of(poses[1], poses[20]), Aspect::astern);
+    EXPECT_EQ(aspect_of(poses[1], poses[21]), Aspect::ahead);
+    EXPECT_EQ(aspect_of(poses[1], poses[22]), Aspect::abeam);
+    std::vector<Recognized> ahead_only{{21, 1, Intention::approach}, {22, 1, Intention::approach}};
+    EXPECT_EQ(origin_inputs(hammer, 1, ahead_only, {}, poses)[astern], 0.0);
+    ahead_only.push_back({20, 1, Intention::approach});
+    EXPECT_EQ(origin_inputs(hammer, 1, ahead_only, {}, poses)[astern], 1.0);
+
+    const NetworkSpec threat = load_network(dir / "threat.json");
+    const std::vector<Abnormal> hiding{{"hiding", 20, 1}, {"hiding", 21, 1}, {"restricted_zone", 22, 1}};
+    const auto in = origin_inputs(threat, 1, ahead_only, hiding, poses);
+    EXPECT_EQ(in[*threat.node("hiding")], 2.0) << "per ship: two ships hiding";
+    EXPECT_EQ(in[*threat.node("approach")], 3.0);
+    EXPECT_EQ(in[*threat.node("restricted_zone")], 1.0);
+    EXPECT_EQ(in[*threat.node("intercept")], 0.0);
 }

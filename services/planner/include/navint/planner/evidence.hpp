@@ -1,0 +1,46 @@
+#pragma once
+// What feeds a network instance's origin nodes each frame: for one target vessel, the distinct ships
+// showing each kind of evidence toward it — a low-level intention recognized this frame (optionally
+// only from where the network asks: ahead, abeam or astern of the vessel), or an abnormal behaviour
+// (hiding from it, a group forming or breaking up near it, a law violation against it).
+
+#include "navint/common/geometry.hpp"
+#include "navint/common/intention.hpp"
+#include "navint/planner/activation.hpp"
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace navint::planner {
+
+/// A low-level intention recognized this frame.
+struct Recognized {
+    std::uint32_t actor = 0;
+    std::uint32_t target = 0;
+    Intention intention = Intention::approach;
+};
+
+/// An abnormal behaviour this frame (`kind` one of abnormal_behaviours()).
+struct Abnormal {
+    std::string kind;
+    std::uint32_t actor = 0;
+    std::uint32_t target = 0;  // the vessel it concerns
+};
+
+struct Pose {
+    Vec2 position;
+    double heading_rad = 0.0;
+};
+
+/// Where `actor` is seen from `target`: ahead or astern within 45° of the bow or the stern, else abeam.
+Aspect aspect_of(const Pose& target, const Pose& actor);
+
+/// The origin inputs (one per node, 0 for nodes without an input) of `spec` instantiated for `target`.
+/// Ships without a pose count for Aspect::any only.
+std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target, std::span<const Recognized> recognized,
+                                  std::span<const Abnormal> abnormal, const std::map<std::uint32_t, Pose>& poses);
+
+}  // namespace navint::planner

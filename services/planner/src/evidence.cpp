@@ -1,0 +1,51 @@
+#include "navint/planner/evidence.hpp"
+
+#include <cmath>
+#include <set>
+
+namespace navint::planner {
+
+Aspect aspect_of(const Pose& target, const Pose& actor) {
+    const Vec2 d = actor.position - target.position;
+    const Vec2 h = heading_vector(target.heading_rad);
+    const double ahead = dot(d, h);
+    const double across = std::abs(d.x_m * h.y_m - d.y_m * h.x_m);
+    if (ahead > across) return Aspect::ahead;
+    if (-ahead > across) return Aspect::astern;
+    return Aspect::abeam;
+}
+
+std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target, std::span<const Recognized> recognized,
+                                  std::span<const Abnormal> abnormal, const std::map<std::uint32_t, Pose>& poses) {
+    std::vector<double> out(spec.nodes.size(), 0.0);
+    const auto target_pose = poses.find(target);
+    for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
+        const auto& input = spec.nodes[n].input;
+        if (!input) continue;
+        const auto intention = intention_from_string(input->evidence);
+        const bool low_level = intention && is_low_level(*intention);
+        auto from_where_asked = [&](std::uint32_t actor) {
+            if (input->aspect == Aspect::any) return true;
+            const auto a = poses.find(actor);
+            if (a == poses.end() || target_pose == poses.end()) return false;
+            return aspect_of(target_pose->second, a->second) == input->aspect;
+        };
+        std::set<std::uint32_t> actors;
+        if (low_level) {
+            for (const Recognized& r : recognized) {
+                if (r.target == target && r.intention == *intention && r.actor != target && from_where_asked(r.actor)) {
+                    actors.insert(r.actor);
+                }
+            }
+        } else {
+            for (const Abnormal& a : abnormal) {
+                if (a.target == target && a.kind == input->evidence && from_where_asked(a.actor)) actors.insert(a.actor);
+            }
+        }
+        const auto count = static_cast<int>(actors.size());
+        if (count >= input->min_actors) out[n] = input->per_actor ? input->gain * count : input->gain;
+    }
+    return out;
+}
+
+}  // namespace navint::planner
