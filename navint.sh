@@ -43,7 +43,8 @@ build() {
 cxx_files() {
   local files
   if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-    files=$(git ls-files '*.cpp' '*.hpp' '*.h' '*.cu' '*.cuh')
+    # Tracked files and new ones not yet added (but not ignored ones).
+    files=$(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp' '*.h' '*.cu' '*.cuh')
   else
     files=$(find common kernels services tools tests -name '*.cpp' -o -name '*.hpp' -o -name '*.cu' -o -name '*.cuh')
   fi

@@ -39,7 +39,8 @@ std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target,
             }
         } else {
             for (const Abnormal& a : abnormal) {
-                if (a.target == target && a.kind == input->evidence && from_where_asked(a.actor)) actors.insert(a.actor);
+                if (a.target == target && a.kind == input->evidence && from_where_asked(a.actor))
+                    actors.insert(a.actor);
             }
         }
         const auto count = static_cast<int>(actors.size());
