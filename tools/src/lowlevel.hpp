@@ -2,6 +2,7 @@
 // Training and evaluation of the low-level recognizer, in-process (no DDS): scenarios run through
 // the Runner (World + behaviours), frames through the same FrameRecognizer the service uses.
 
+#include "generators.hpp"
 #include "navint/common/model.hpp"
 #include "navint/common/scenario.hpp"
 #include "navint/kernels/hmm.hpp"
@@ -43,7 +44,7 @@ struct TrainOptions {
     kernels::BaumWelchOptions baum_welch;
     double threshold_per_symbol = -6.0;
     int min_symbols = 3;
-    std::uint64_t background_runs = 20;  // background pairs for the "none" model (0: no background model)
+    std::uint64_t background_runs = kBackgroundSeeds.count;  // pairs for the "none" model (0: no background model)
 };
 
 struct TrainReport {

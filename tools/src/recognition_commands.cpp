@@ -43,7 +43,7 @@ struct TrainCli {
     int restarts = 3;
     std::uint64_t seed = 1;
     double threshold = -6.0;
-    std::uint64_t background = 20;
+    std::uint64_t background = kBackgroundSeeds.count;
 };
 
 struct EvalCli {
