@@ -23,40 +23,16 @@ namespace {
 #define NAVINT_CLONES
 #endif
 
-/// The model tables with the states padded to SP.
-struct PaddedModels {
-    int sp = 4;
-    std::vector<float> pi;  // models × SP
-    std::vector<float> a;   // models × SP × SP
-    std::vector<float> bt;  // models × symbols × SP
-};
-
-PaddedModels pad(const PackedModels& p) {
-    PaddedModels out;
-    out.sp = p.states <= 4 ? 4 : p.states <= 8 ? 8 : 16;
-    const auto S = static_cast<std::size_t>(p.states);
-    const auto SP = static_cast<std::size_t>(out.sp);
-    const auto nm = static_cast<std::size_t>(p.models);
-    const auto k = static_cast<std::size_t>(p.symbols);
-    out.pi.assign(nm * SP, 0.0F);
-    out.a.assign(nm * SP * SP, 0.0F);
-    out.bt.assign(nm * k * SP, 0.0F);
-    for (std::size_t m = 0; m < nm; ++m) {
-        for (std::size_t i = 0; i < S; ++i) {
-            out.pi[m * SP + i] = p.pi[m * S + i];
-            for (std::size_t j = 0; j < S; ++j) out.a[(m * SP + i) * SP + j] = p.a[(m * S + i) * S + j];
-        }
-        for (std::size_t s = 0; s < k; ++s) {
-            for (std::size_t j = 0; j < S; ++j) out.bt[(m * k + s) * SP + j] = p.bt[(m * k + s) * S + j];
-        }
-    }
-    return out;
+/// The state stride of the hot loop: 4, 8 or 16 (one, two or four SIMD rows).
+int padded_states(const ModelSet& m) {
+    int states = 0;
+    for (const auto& h : m.models) states = std::max(states, h.states);
+    return states <= 4 ? 4 : states <= 8 ? 8 : 16;
 }
 
 /// What one chunk of pairs needs, read-only during a step.
 struct StepView {
-    const PackedModels* p;
-    const PaddedModels* padded;
+    const PackedModels* p;  // states padded to the template's SP
     std::size_t agents;
     std::span<const pair_math::Ship> before, now;
     std::span<const std::uint8_t> observe;
@@ -122,8 +98,8 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
                     float ll = 0.0F;
                     for (int i = 0; i < length; ++i) {
                         const auto si = static_cast<std::size_t>(ring[(n - length + i) % window]);
-                        ll += std::log(advance<SP>(v.padded->pi.data() + m * SP, v.padded->a.data() + m * SP * SP,
-                                                   v.padded->bt.data() + (m * k + si) * SP, alpha, i == 0));
+                        ll += std::log(advance<SP>(p.pi.data() + m * SP, p.a.data() + m * SP * SP,
+                                                   p.bt.data() + (m * k + si) * SP, alpha, i == 0));
                     }
                     score[m] = ll;
                 }
@@ -131,8 +107,8 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
                 const bool first = n == 0;
                 float* alpha = v.alpha + pair * nm * SP;
                 for (std::size_t m = 0; m < nm; ++m) {
-                    c[m] = advance<SP>(v.padded->pi.data() + m * SP, v.padded->a.data() + m * SP * SP,
-                                       v.padded->bt.data() + (m * k + s) * SP, alpha + m * SP, first);
+                    c[m] = advance<SP>(p.pi.data() + m * SP, p.a.data() + m * SP * SP, p.bt.data() + (m * k + s) * SP,
+                                       alpha + m * SP, first);
                 }
                 for (std::size_t m = 0; m < nm; ++m)
                     score[m] = (first ? 0.0F : p.forgetting * score[m]) + std::log(c[m]);
@@ -149,7 +125,7 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
 
 class CpuCore final : public RecognitionCore {
 public:
-    explicit CpuCore(const ModelSet& m) : p_(pack(m)), padded_(pad(p_)) {
+    explicit CpuCore(const ModelSet& m) : p_(pack(m, padded_states(m))) {
         if (p_.states > 16) throw std::invalid_argument("the CPU implementation takes models of at most 16 states");
         if (p_.models > 32) throw std::invalid_argument("the CPU implementation takes at most 32 models");
         if (p_.window && p_.symbols > 65535) throw std::invalid_argument("window mode takes at most 65535 symbols");
@@ -159,7 +135,7 @@ public:
         agents_ = agents;
         const std::size_t n = pairs();
         const auto nm = static_cast<std::size_t>(p_.models);
-        alpha_.assign(p_.window ? 0 : n * nm * static_cast<std::size_t>(padded_.sp), 0.0F);
+        alpha_.assign(p_.window ? 0 : n * nm * static_cast<std::size_t>(p_.states), 0.0F);
         score_.assign(n * nm, 0.0F);
         count_.assign(n, 0);
         ring_.assign(p_.window ? n * static_cast<std::size_t>(p_.window_symbols) : 0, 0);
@@ -175,9 +151,9 @@ public:
         if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != n)) {
             throw std::invalid_argument("recognition step: states or mask do not match the layout");
         }
-        const StepView v{&p_,           &padded_,     agents_,        before,
-                         now,           observe,      alpha_.data(),  score_.data(),
-                         count_.data(), ring_.data(), symbol_.data(), results_.data()};
+        const StepView v{&p_,          agents_,        before,         now,
+                         observe,      alpha_.data(),  score_.data(),  count_.data(),
+                         ring_.data(), symbol_.data(), results_.data()};
         const int threads = std::max(1, std::min(omp_get_max_threads(), static_cast<int>(n / 512) + 1));
         per_thread_.resize(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
@@ -187,7 +163,7 @@ public:
             const std::size_t end = n * (t + 1) / static_cast<std::size_t>(threads);
             auto& out = per_thread_[t];
             out.clear();
-            switch (padded_.sp) {
+            switch (p_.states) {
                 case 4:
                     step_range<4>(v, begin, end, out);
                     break;
@@ -215,7 +191,6 @@ public:
 
 private:
     PackedModels p_;
-    PaddedModels padded_;
     std::size_t agents_ = 0;
     std::vector<float> alpha_;
     std::vector<float> score_;

@@ -74,7 +74,7 @@ NAVINT_HD bool in_range(const pair_math::Ship& actor, const pair_math::Ship& tar
 
 struct PackedModels {
     int models = 0;
-    int states = 0;   // padded
+    int states = 0;   // the largest state count, or the requested padding
     int symbols = 0;  // alphabet size
     bool window = false;
     int window_symbols = 1;
@@ -91,6 +91,8 @@ struct PackedModels {
     std::vector<double> weights;
 };
 
-PackedModels pack(const ModelSet& models);
+/// Packs the model set; `padded_states`, when larger than every model's state count, is the state
+/// stride instead (the extra states zero), for SIMD-width rows.
+PackedModels pack(const ModelSet& models, int padded_states = 0);
 
 }  // namespace navint::kernels

@@ -71,10 +71,11 @@ std::unique_ptr<RecognitionCore> make_core(CoreKind kind, const ModelSet& models
     throw std::invalid_argument("unknown recognition core");
 }
 
-PackedModels pack(const ModelSet& m) {
+PackedModels pack(const ModelSet& m, int padded_states) {
     PackedModels p;
     p.models = static_cast<int>(m.models.size());
     p.symbols = m.symbols();
+    p.states = padded_states;
     for (const auto& h : m.models) p.states = std::max(p.states, h.states);
     p.window = m.filter.mode == FilterConfig::Mode::window;
     p.window_symbols = std::max(1, m.filter.window_symbols);

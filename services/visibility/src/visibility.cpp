@@ -133,6 +133,18 @@ struct Grid {
         }
     }
 
+    /// Calls visit(item) for the items of the 3 × 3 cells around the point's cell.
+    template <class Visit>
+    void around(Vec2 p, Visit&& visit) const {
+        const std::int64_t px = cx(p.x_m), py = cy(p.y_m);
+        for (std::int64_t y = std::max<std::int64_t>(py - 1, 0); y <= std::min(py + 1, ny - 1); ++y) {
+            for (std::int64_t x = std::max<std::int64_t>(px - 1, 0); x <= std::min(px + 1, nx - 1); ++x) {
+                const auto c = static_cast<std::size_t>(y * nx + x);
+                for (std::uint32_t n = start[c]; n < start[c + 1]; ++n) visit(items[n]);
+            }
+        }
+    }
+
     /// Calls visit(item) for the items of every cell the segment a→b passes through (Amanatides–Woo;
     /// an item may come more than once), until visit returns true; returns whether it did.
     template <class Visit>
@@ -168,8 +180,6 @@ struct Grid {
     }
 };
 
-std::int64_t cell_key(std::int64_t cx, std::int64_t cy) { return cx * 2654435761LL ^ cy; }
-
 }  // namespace
 
 struct Visibility::Impl {
@@ -189,7 +199,8 @@ struct Visibility::Impl {
     std::map<std::uint32_t, std::map<std::uint32_t, Track>> tracks;  // observer → target → last seen
     std::vector<ObserverView> views;
     std::unordered_map<std::uint32_t, std::size_t> view_of;
-    std::vector<std::vector<std::uint8_t>> seen;  // per ship index: sees ship index j (this frame)
+    Grid range_grid;                               // items: ship indices, cells as large as the longest range
+    std::vector<std::vector<std::uint32_t>> seen;  // per ship index: the ship indices it sees (this frame)
     std::size_t pairs_tested = 0;
 
     Impl(std::span<const LandMass> land, std::span<const AgentSpec> agents, VisibilityOptions o) : options(o) {
@@ -319,57 +330,44 @@ struct Visibility::Impl {
         hull_grid.build(lo, hi, boxes);
 
         // Pairs within range, through a grid of cells as large as the longest sensor range.
-        double cell = 1.0;
-        for (const Hull* h : hull_of) cell = std::max(cell, h->sight.range_m);
-        std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
-        const auto cx = [&](const ShipState& s) {
-            return static_cast<std::int64_t>(std::floor(s.position.x_m / cell));
-        };
-        const auto cy = [&](const ShipState& s) {
-            return static_cast<std::int64_t>(std::floor(s.position.y_m / cell));
-        };
-        for (std::size_t i = 0; i < ships.size(); ++i) grid[cell_key(cx(ships[i]), cy(ships[i]))].push_back(i);
-        seen.assign(ships.size(), std::vector<std::uint8_t>(ships.size(), 0));
+        range_grid.cell = 1.0;
+        for (const Hull* h : hull_of) range_grid.cell = std::max(range_grid.cell, h->sight.range_m);
+        std::vector<std::pair<Vec2, Vec2>> points(ships.size());
+        for (std::size_t i = 0; i < ships.size(); ++i) points[i] = {ships[i].position, ships[i].position};
+        range_grid.build(lo, hi, points);
+        seen.resize(ships.size());
+        for (auto& s : seen) s.clear();
         pairs_tested = 0;
         for (std::size_t i = 0; i < ships.size(); ++i) {
             const ShipState& a = ships[i];
-            for (std::int64_t dx = -1; dx <= 1; ++dx) {
-                for (std::int64_t dy = -1; dy <= 1; ++dy) {
-                    const auto it = grid.find(cell_key(cx(a) + dx, cy(a) + dy));
-                    if (it == grid.end()) continue;
-                    for (std::size_t j : it->second) {
-                        if (j <= i) continue;
-                        const ShipState& b = ships[j];
-                        const double d = distance(a.position, b.position);
-                        const bool a_in = d <= hull_of[i]->sight.range_m;
-                        const bool b_in = d <= hull_of[j]->sight.range_m;
-                        if (!a_in && !b_in) continue;
-                        ++pairs_tested;
-                        const bool los =
-                            clear(a.position, hull_of[i]->sight.height_m, b.position, hull_of[j]->sight.height_m,
-                                  static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j));
-                        seen[i][j] = los && a_in;
-                        seen[j][i] = los && b_in;
-                    }
+            range_grid.around(a.position, [&](std::uint32_t j) {
+                if (j <= i) return;
+                const ShipState& b = ships[j];
+                const double d = distance(a.position, b.position);
+                const bool a_in = d <= hull_of[i]->sight.range_m;
+                const bool b_in = d <= hull_of[j]->sight.range_m;
+                if (!a_in && !b_in) return;
+                ++pairs_tested;
+                if (!clear(a.position, hull_of[i]->sight.height_m, b.position, hull_of[j]->sight.height_m,
+                           static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j))) {
+                    return;
                 }
-            }
+                if (a_in) seen[i].push_back(j);
+                if (b_in) seen[j].push_back(static_cast<std::uint32_t>(i));
+            });
         }
 
         // Views and tracks.
         views.assign(ships.size(), {});
         view_of.clear();
         for (std::size_t i = 0; i < ships.size(); ++i) view_of[ships[i].id] = i;
-        std::vector<std::size_t> order(ships.size());
-        for (std::size_t i = 0; i < ships.size(); ++i) order[i] = i;
-        std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return ships[x].id < ships[y].id; });
         for (std::size_t i = 0; i < ships.size(); ++i) {
             const ShipState& o = ships[i];
             ObserverView& v = views[i];
             v.observer = o.id;
-            view_of[o.id] = i;
             auto& known = tracks[o.id];
-            for (std::size_t j : order) {
-                if (!seen[i][j]) continue;
+            std::sort(seen[i].begin(), seen[i].end(), [&](auto x, auto y) { return ships[x].id < ships[y].id; });
+            for (const std::uint32_t j : seen[i]) {
                 const ShipState& s = ships[j];
                 v.visible.push_back({s.id, s.position, s.heading_rad, s.speed_mps, distance(o.position, s.position)});
                 known[s.id] = {s.position, s.heading_rad, s.speed_mps, t};
