@@ -4,7 +4,9 @@ add_library(navint_tools STATIC
   src/bench_sim.cpp
   src/bench_visibility.cpp
   src/generators.cpp
+  src/highlevel.cpp
   src/lowlevel.cpp
+  src/plan_commands.cpp
   src/recognition_commands.cpp
   src/run_command.cpp
   src/scenarios_command.cpp
@@ -12,7 +14,7 @@ add_library(navint_tools STATIC
 target_include_directories(navint_tools PUBLIC src)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(navint_tools PRIVATE OpenMP::OpenMP_CXX)
-target_link_libraries(navint_tools PUBLIC navint::visibility navint::kernels navint::recognizer navint::controller navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
+target_link_libraries(navint_tools PUBLIC navint::visibility navint::planner navint::kernels navint::recognizer navint::controller navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
 target_compile_definitions(navint_tools PRIVATE NAVINT_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 navint_strict(navint_tools)
 

@@ -12,7 +12,8 @@ void add_bench_commands(CLI::App& app);  // bench sim, bench recognize
 void add_bench_recognize_command(CLI::App& bench);
 void add_bench_visibility_command(CLI::App& bench);
 void add_scenario_commands(CLI::App& app);     // scenarios check
-void add_recognition_commands(CLI::App& app);  // train, eval lowlevel
+void add_recognition_commands(CLI::App& app);  // train, eval lowlevel|trace
+void add_plan_eval_commands(CLI::App& eval);   // eval complex|highlevel
 
 /// The exit code of the subcommand that ran (set by its callback).
 int& command_result();

@@ -209,6 +209,22 @@ RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, con
     return trace;
 }
 
+Judged judge(const std::vector<double>& time_s, const std::vector<bool>& right, double duration_s) {
+    Judged j;
+    const std::size_t n = right.size();
+    if (n == 0) return j;
+    const double T = duration_s > 0.0 ? duration_s : time_s.back();
+    j.final_right = right.back();
+    if (j.final_right) {
+        std::size_t i = n - 1;
+        while (i > 0 && right[i - 1]) --i;
+        j.early_detection = 100.0 * time_s[i] / T;
+    }
+    const auto correct = std::count(right.begin(), right.end(), true);
+    j.correct_duration = 100.0 * static_cast<double>(correct) / static_cast<double>(n);
+    return j;
+}
+
 IntentionScore score(const std::vector<RunTrace>& traces) {
     IntentionScore s;
     s.runs = static_cast<int>(traces.size());
@@ -220,22 +236,13 @@ IntentionScore score(const std::vector<RunTrace>& traces) {
     for (const RunTrace& t : traces) {
         const std::size_t n = t.recognized.size();
         if (n == 0) continue;
-        const double T = t.duration_s > 0.0 ? t.duration_s : t.time_s.back();
         auto right = [&](std::size_t i) { return t.recognized[i] == t.truth; };
-        const bool final_right = right(n - 1);
-        accuracy += final_right ? 1.0 : 0.0;
-        // t*: the earliest time from which the right intention holds without a break to the end.
-        double t_star = T;
-        if (final_right) {
-            std::size_t i = n - 1;
-            while (i > 0 && right(i - 1)) --i;
-            t_star = t.time_s[i];
-        }
-        early += t_star / T;
-        // C: the total time the right intention is recognized (each frame stands for one step).
-        std::size_t correct_frames = 0;
-        for (std::size_t i = 0; i < n; ++i) correct_frames += right(i) ? 1 : 0;
-        duration += static_cast<double>(correct_frames) / static_cast<double>(n);
+        std::vector<bool> flags(n);
+        for (std::size_t i = 0; i < n; ++i) flags[i] = right(i);
+        const Judged j = judge(t.time_s, flags, t.duration_s);
+        accuracy += j.final_right ? 1.0 : 0.0;
+        early += j.early_detection / 100.0;
+        duration += j.correct_duration / 100.0;
         for (int p = 0; p <= 100; ++p) {
             const auto i =
                 std::min(n - 1, static_cast<std::size_t>(std::llround(p / 100.0 * static_cast<double>(n - 1))));

@@ -89,4 +89,13 @@ struct IntentionScore {
 
 IntentionScore score(const std::vector<RunTrace>& traces);
 
+/// The thesis's measures of one run (DESIGN.md), from right or wrong at each judged step at
+/// `time_s` (from the start of the judged interval, which lasts `duration_s`).
+struct Judged {
+    bool final_right = false;
+    double early_detection = 100.0;  // t*/T, %: t* the earliest time from which it is right to the end
+    double correct_duration = 0.0;   // C/T, %
+};
+Judged judge(const std::vector<double>& time_s, const std::vector<bool>& right, double duration_s);
+
 }  // namespace navint::tools

@@ -36,7 +36,7 @@ struct TrainCli {
     double symbol_period_s = 2.0;
     std::string filter = "forgetting";
     int window = 45;
-    double forgetting = 0.98;
+    double forgetting = 0.95;
     int min_symbols = 1;
     std::vector<int> states{2, 3, 4, 5, 6};
     int folds = 4;
@@ -272,6 +272,7 @@ int run_eval(const EvalCli& c) {
 struct TraceCli {
     std::string scenario;
     std::string models;
+    std::string pair;  // ACTOR:TARGET, one of the scenario's truth labels
 };
 
 /// One line per symbol step of a scenario's labelled pair: distance, each evidence variable, the
@@ -282,7 +283,19 @@ int run_trace(const TraceCli& c) {
     const std::filesystem::path models_path =
         c.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.models);
     const ModelSet models = load_model_set(models_path);
-    const Scenario scenario = load_scenario(c.scenario);
+    Scenario scenario = load_scenario(c.scenario);
+    if (!c.pair.empty()) {
+        // The label of that pair goes first: it is the one traced.
+        unsigned actor = 0, target = 0;
+        if (std::sscanf(c.pair.c_str(), "%u:%u", &actor, &target) != 2)
+            throw ConfigError("--pair: expected ACTOR:TARGET, e.g. 12:1, got '" + c.pair + "'");
+        const auto it = std::find_if(scenario.truth.begin(), scenario.truth.end(), [&](const TruthLabel& l) {
+            return l.actor == actor && l.target == target && is_low_level(l.intention);
+        });
+        if (it == scenario.truth.end())
+            throw ConfigError("--pair " + c.pair + ": the scenario has no low-level truth label for that pair");
+        std::rotate(scenario.truth.begin(), it, std::next(it));
+    }
     std::vector<SymbolStep> steps;
     const RunTrace run = evaluate_scenario(scenario, models, Noise{}, &steps);
     std::printf("%s: truth %s over %.0f s; models %s\n", scenario.name.c_str(),
@@ -364,6 +377,7 @@ void add_recognition_commands(CLI::App& app) {
     auto e = std::make_shared<EvalCli>();
     auto* eval = app.add_subcommand("eval", "evaluate the recognizers in-process");
     eval->require_subcommand(1);
+    add_plan_eval_commands(*eval);
     auto* low =
         eval->add_subcommand("lowlevel", "Table 4.1: accuracy, early detection and correct duration per intention");
     low->add_option("--models", e->models, "model file (default: scenarios/models/default.json)");
@@ -386,6 +400,7 @@ void add_recognition_commands(CLI::App& app) {
         "trace", "one scenario's labelled pair symbol by symbol: evidence, log-likelihood per model, selection");
     trace->add_option("scenario", tr->scenario, "scenario file with a low-level truth label")->required();
     trace->add_option("--models", tr->models, "model file (default: scenarios/models/default.json)");
+    trace->add_option("--pair", tr->pair, "ACTOR:TARGET of the truth label to trace (default: the first)");
     trace->callback(
         [tr] { command_result() = app::guarded_main("navint eval trace", [&] { return run_trace(*tr); }); });
     low->callback([e] { command_result() = app::guarded_main("navint eval lowlevel", [&] { return run_eval(*e); }); });

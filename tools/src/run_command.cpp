@@ -8,6 +8,7 @@
 #include "navint/common/scenario.hpp"
 #include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/planner/planner_service.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/simulator_service.hpp"
 #include "navint/visibility/visibility_service.hpp"
@@ -37,6 +38,8 @@ struct RunOptions {
     std::string backend = "auto";
     bool no_recognizer = false;
     bool no_visibility = false;
+    bool no_planner = false;
+    std::string networks;
     std::string log_level;
     bool quiet_alerts = false;
 };
@@ -71,7 +74,8 @@ public:
           alert_reader_(p.reader(dds::topics::alerts, [this](const msg::Alert& a) { on_alert(a); })),
           agents_reader_(p.reader(dds::topics::world_agents, [this](const msg::AgentInfoList& l) { on_agents(l); })),
           truth_reader_(p.reader(dds::topics::truth_labels, [this](const msg::GroundTruth& t) { on_truth(t); })),
-          intent_reader_(p.reader(dds::topics::intent_low, [this](const msg::LowLevelIntents& i) { on_intents(i); })) {}
+          intent_reader_(p.reader(dds::topics::intent_low, [this](const msg::LowLevelIntents& i) { on_intents(i); })),
+          high_reader_(p.reader(dds::topics::intent_high, [this](const msg::HighLevelIntents& h) { on_high(h); })) {}
 
     struct Snapshot {
         std::uint64_t frame = 0;
@@ -82,6 +86,8 @@ public:
         std::uint64_t frames_received = 0;
         std::uint64_t alerts_active = 0;
         std::size_t pairs_recognized = 0;
+        std::optional<double> max_threat;  // over the naval vessels, from navint/intent/high
+        std::size_t plans_detected = 0;
     };
 
     Snapshot snapshot() {
@@ -120,6 +126,14 @@ private:
         ++by_kind_[alert_kind_name(a.kind())];
         alert_lines_.push_back(
             fmt::format("  ALERT t={:7.1f}s  {:<24} {}", a.sim_time_s(), alert_kind_name(a.kind()), a.text()));
+    }
+
+    void on_high(const msg::HighLevelIntents& h) {
+        double threat = 0.0;
+        for (const auto& t : h.threats()) threat = std::max(threat, static_cast<double>(t.level()));
+        std::lock_guard lock(mutex_);
+        latest_.max_threat = threat;
+        latest_.plans_detected = h.plans().size();
     }
 
     void on_agents(const msg::AgentInfoList& list) {
@@ -209,6 +223,7 @@ private:
     dds::Reader<msg::AgentInfoList> agents_reader_;
     dds::Reader<msg::GroundTruth> truth_reader_;
     dds::Reader<msg::LowLevelIntents> intent_reader_;
+    dds::Reader<msg::HighLevelIntents> high_reader_;
 };
 
 int run_system(const RunOptions& o) {
@@ -248,6 +263,13 @@ int run_system(const RunOptions& o) {
         visibility.emplace(participant);
         visibility->start();
     }
+    std::optional<planner::PlannerService> planner;
+    if (!o.no_planner && recognizer) {
+        const std::filesystem::path networks =
+            o.networks.empty() ? scenarios_dir() / "networks" : std::filesystem::path(o.networks);
+        planner.emplace(participant, planner::load_networks(networks));
+        planner->start();
+    }
     controller.start();
     sim_options.wait_for_state_readers = 2 + (o.no_recognizer ? 0 : 1) + (o.no_visibility ? 0 : 1);
     sim_options.wait_for_command_writers = 1;
@@ -278,9 +300,10 @@ int run_system(const RunOptions& o) {
             last_frames = snap.frames_received;
             last_wall = now;
         }
-        const std::string text =
+        std::string text =
             fmt::format("t={:7.1f}s  frame {:>7}  {:6.1f} fps  agents {:>4} ({} moving, {} aground)  alerts {}",
                         snap.sim_time_s, snap.frame, fps, snap.agents, snap.moving, snap.aground, snap.alerts_active);
+        if (snap.max_threat) text += fmt::format("  threat {:.1f}  plans {}", *snap.max_threat, snap.plans_detected);
         status.update(text, duration ? std::optional(snap.sim_time_s / *duration) : std::nullopt);
     };
     while (!app::shutdown_requested() && !simulator.finished()) {
@@ -289,6 +312,11 @@ int run_system(const RunOptions& o) {
     }
     simulator.stop();
     controller.stop();
+    std::optional<planner::PlannerStats> planner_stats;
+    if (planner) {
+        planner->stop();
+        planner_stats = planner->stats();
+    }
     std::optional<visibility::VisibilityStats> visibility_stats;
     if (visibility) {
         visibility->stop();
@@ -320,6 +348,16 @@ int run_system(const RunOptions& o) {
                      static_cast<unsigned long long>(recognizer_stats->symbol_steps),
                      static_cast<unsigned long long>(recognizer_stats->steps_with_views));
     }
+    if (planner_stats) {
+        std::fprintf(stderr,
+                     "  planner: %llu recognition frames through the networks (%llu incomplete, %llu skipped), "
+                     "%llu bad samples dropped, %llu alerts\n",
+                     static_cast<unsigned long long>(planner_stats->frames_processed),
+                     static_cast<unsigned long long>(planner_stats->frames_incomplete),
+                     static_cast<unsigned long long>(planner_stats->frames_dropped),
+                     static_cast<unsigned long long>(planner_stats->bad_samples),
+                     static_cast<unsigned long long>(planner_stats->alerts));
+    }
     if (visibility_stats) {
         std::fprintf(stderr, "  visibility: %llu frames processed, %llu skipped (newest first)\n",
                      static_cast<unsigned long long>(visibility_stats->frames_processed),
@@ -349,6 +387,8 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
     cmd.add_flag("--no-recognizer", o.no_recognizer, "run without the low-level recognizer");
     cmd.add_flag("--no-visibility", o.no_visibility,
                  "run without the visibility service (recognition from global knowledge)");
+    cmd.add_flag("--no-planner", o.no_planner, "run without the plan recognizer (plans, threat levels)");
+    cmd.add_option("--networks", o.networks, "planner's activation networks (default: scenarios/networks)");
     cmd.add_flag("--quiet-alerts", o.quiet_alerts, "count alerts without printing each one");
     cmd.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off");
 }

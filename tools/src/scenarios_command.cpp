@@ -1,4 +1,5 @@
-// `navint scenarios check FILE...`: validates scenario files and prints a one-line summary each.
+// `navint scenarios generate|check|labels`: randomized training and test scenarios, validation of
+// scenario files, and the ground truth a scenario's behaviours act out (for authoring "truth").
 
 #include "commands.hpp"
 
@@ -6,6 +7,9 @@
 #include "navint/common/app.hpp"
 #include "navint/common/error.hpp"
 #include "navint/common/scenario.hpp"
+#include "navint/simulator/runner.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -93,6 +97,31 @@ void add_scenario_commands(CLI::App& app) {
                     s.name.c_str(), s.agents.size(), mix.c_str(), s.land.size(), s.plans.size(), s.physics_hz,
                     s.duration_s > 0.0 ? (", " + std::to_string(static_cast<int>(s.duration_s)) + " s").c_str() : "");
             }
+            return 0;
+        });
+    });
+
+    auto labelled = std::make_shared<std::string>();
+    auto* labels = scenarios->add_subcommand(
+        "labels",
+        "run a scenario in-process and print the truth labels its behaviours act out (JSON, as in \"truth\")");
+    labels->add_option("file", *labelled, "scenario file")->required();
+    labels->callback([labelled] {
+        command_result() = app::guarded_main("navint scenarios labels", [&] {
+            const Scenario s = load_scenario(*labelled);
+            if (!(s.duration_s > 0.0)) throw ConfigError(*labelled + ": needs a duration_s to run to");
+            sim::Runner runner(s);
+            runner.run_for(s.duration_s);
+            nlohmann::json out = nlohmann::json::array();
+            for (const TruthLabel& l : runner.director().labels()) {
+                nlohmann::json j = {{"actor", l.actor},
+                                    {"target", l.target},
+                                    {"intention", std::string(to_string(l.intention))},
+                                    {"start_s", l.start_s}};
+                if (l.end_s) j["end_s"] = std::round(*l.end_s * 10.0) / 10.0;
+                out.push_back(std::move(j));
+            }
+            for (const auto& j : out) std::printf("%s\n", j.dump().c_str());
             return 0;
         });
     });

@@ -16,8 +16,10 @@ Aspect aspect_of(const Pose& target, const Pose& actor) {
 }
 
 std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target, std::span<const Recognized> recognized,
-                                  std::span<const Abnormal> abnormal, const std::map<std::uint32_t, Pose>& poses) {
+                                  std::span<const Abnormal> abnormal, const std::map<std::uint32_t, Pose>& poses,
+                                  std::vector<std::vector<std::uint32_t>>* actors_out) {
     std::vector<double> out(spec.nodes.size(), 0.0);
+    if (actors_out != nullptr) actors_out->assign(spec.nodes.size(), {});
     const auto target_pose = poses.find(target);
     for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
         const auto& input = spec.nodes[n].input;
@@ -45,6 +47,7 @@ std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target,
         }
         const auto count = static_cast<int>(actors.size());
         if (count >= input->min_actors) out[n] = input->per_actor ? input->gain * count : input->gain;
+        if (actors_out != nullptr) (*actors_out)[n].assign(actors.begin(), actors.end());
     }
     return out;
 }

@@ -77,7 +77,7 @@ struct ModelSet {
     double threshold_per_symbol = -6.0;  // mean log-likelihood per symbol below which: no intention
     int min_symbols = 3;                 // no intention before this many symbols of a pair
     double min_actor_speed_mps = 0.5;    // a ship slower than this intends nothing toward anyone (no symbol)
-    double max_range_m = 6000.0;         // pairs farther apart are not recognized (their history resets); 0: no limit
+    double max_range_m = 12000.0;        // pairs farther apart are not recognized (their history resets); 0: no limit
     std::vector<HmmModel> models;        // at most one per low-level intention, and at most one background
     std::string training_info;           // JSON text: how the models were trained (kept verbatim)
 

@@ -39,8 +39,10 @@ struct Pose {
 Aspect aspect_of(const Pose& target, const Pose& actor);
 
 /// The origin inputs (one per node, 0 for nodes without an input) of `spec` instantiated for `target`.
-/// Ships without a pose count for Aspect::any only.
+/// Ships without a pose count for Aspect::any only. `actors`, when given, receives per node the ships
+/// that showed its evidence (sorted; also where fewer than min_actors did).
 std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target, std::span<const Recognized> recognized,
-                                  std::span<const Abnormal> abnormal, const std::map<std::uint32_t, Pose>& poses);
+                                  std::span<const Abnormal> abnormal, const std::map<std::uint32_t, Pose>& poses,
+                                  std::vector<std::vector<std::uint32_t>>* actors = nullptr);
 
 }  // namespace navint::planner

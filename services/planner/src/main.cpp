@@ -1,0 +1,61 @@
+// navint-planner: coordinated plans (blockade, hammer and anvil), abnormal behaviours and the threat
+// level of each naval vessel, from navint/intent/low (every shard), navint/world/*, navint/visibility/
+// views and navint/alerts to navint/intent/high and navint/alerts. Domain from NAVINT_DOMAIN.
+
+#include "navint/common/app.hpp"
+#include "navint/common/logging.hpp"
+#include "navint/dds/participant.hpp"
+#include "navint/planner/planner_service.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+
+int main(int argc, char** argv) {
+    CLI::App cli{"navint-planner: plans, abnormal behaviours and threat levels from the recognized intentions"};
+    std::string networks;
+    std::string profiles;
+    std::string log_level;
+    navint::planner::PlannerOptions options;
+    cli.add_option("--networks", networks,
+                   "directory of activation networks (default: $NAVINT_SCENARIOS/networks, else the source tree's)");
+    cli.add_option("--group-radius", options.group_radius_m,
+                   "metres: group events count as evidence for naval vessels this close to a member")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
+        ->check(CLI::ExistingFile);
+    cli.add_option("--log-level", log_level,
+                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    CLI11_PARSE(cli, argc, argv);
+
+    return navint::app::guarded_main("navint-planner", [&] {
+        navint::logging::setup(log_level);
+        navint::app::install_signal_handlers();
+        std::filesystem::path dir = networks;
+        if (dir.empty()) {
+            const char* env = std::getenv("NAVINT_SCENARIOS");
+            dir =
+                std::filesystem::path(env != nullptr && *env != '\0' ? env : NAVINT_SOURCE_SCENARIOS_DIR) / "networks";
+        }
+        auto set = navint::planner::load_networks(dir);
+        navint::dds::ParticipantOptions participant_options;
+        participant_options.name = "navint-planner";
+        participant_options.profiles_file = profiles;
+        navint::dds::Participant participant(participant_options);
+        navint::planner::PlannerService service(participant, std::move(set), options);
+        service.start();
+        spdlog::info("navint-planner: networks from {}, on DDS domain {}; Ctrl-C stops", dir.string(),
+                     participant.domain_id());
+        while (!navint::app::wait_for_shutdown(std::chrono::seconds(1))) {
+        }
+        service.stop();
+        const auto s = service.stats();
+        spdlog::info(
+            "navint-planner: {} intent samples, {} frames processed ({} incomplete, {} dropped), {} bad, "
+            "{} alerts",
+            s.intent_samples, s.frames_processed, s.frames_incomplete, s.frames_dropped, s.bad_samples, s.alerts);
+        return 0;
+    });
+}

@@ -1,0 +1,275 @@
+#include "navint/planner/planner.hpp"
+
+#include "navint/common/error.hpp"
+#include "navint/common/json_reader.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <sstream>
+
+namespace navint::planner {
+
+const char* to_string(PlannerAlert::Kind kind) {
+    switch (kind) {
+        case PlannerAlert::Kind::group_formed:
+            return "group_formed";
+        case PlannerAlert::Kind::group_broken:
+            return "group_broken";
+        case PlannerAlert::Kind::hiding:
+            return "hiding";
+        case PlannerAlert::Kind::plan_detected:
+            return "plan_detected";
+    }
+    return "alert";
+}
+
+NetworkSet load_networks(const std::filesystem::path& dir) {
+    if (!std::filesystem::is_directory(dir)) throw FileError(dir.string(), "", "not a directory of network files");
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        if (e.path().extension() == ".json") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    NetworkSet set;
+    for (const auto& f : files) {
+        const nlohmann::json document = read_json_file(f);
+        NetworkSpec spec = network_from_json(document, f.string());
+        if (document.is_object() && document.contains("hostile")) {
+            if (set.threat) throw FileError(f.string(), "/hostile", "a second threat network (one per directory)");
+            set.threat = std::move(spec);
+        } else {
+            set.plans.push_back(std::move(spec));
+        }
+    }
+    if (set.plans.empty() && !set.threat) throw FileError(dir.string(), "", "no network files (*.json) here");
+    return set;
+}
+
+namespace {
+
+/// Per node of a network: the origin nodes it draws on (itself included), for the members of a plan.
+std::vector<std::vector<std::size_t>> origin_ancestors(const NetworkSpec& spec) {
+    std::vector<std::vector<std::size_t>> out(spec.nodes.size());
+    for (const std::size_t n : spec.order) {  // predecessors come first
+        if (spec.nodes[n].input) out[n].push_back(n);
+        for (const LinkSpec& l : spec.links) {
+            if (l.to == n) out[n].insert(out[n].end(), out[l.from].begin(), out[l.from].end());
+        }
+        std::sort(out[n].begin(), out[n].end());
+        out[n].erase(std::unique(out[n].begin(), out[n].end()), out[n].end());
+    }
+    return out;
+}
+
+std::string plan_name(const NetworkSpec& spec, const NodeSpec& node) {
+    return node.id == spec.name ? node.id : spec.name + "/" + node.id;
+}
+
+std::string join(const std::vector<std::uint32_t>& ids) {
+    std::ostringstream s;
+    for (std::size_t i = 0; i < ids.size(); ++i) s << (i ? ", " : "") << ids[i];
+    return s.str();
+}
+
+}  // namespace
+
+struct Planner::Impl {
+    struct Template {
+        const NetworkSpec* spec = nullptr;
+        bool threat = false;
+        std::vector<std::vector<std::size_t>> ancestors;
+        std::vector<std::string> node_names;  // "network/node"
+        std::vector<std::string> plan_names;  // per node, for detect nodes
+        std::optional<std::size_t> threat_node;
+    };
+    struct Instance {
+        const Template* tmpl;
+        ActivationNetwork network;
+        std::vector<std::map<std::uint32_t, double>> evidence;  // per node: ship → last time it fed it
+        std::vector<std::uint8_t> detected;
+        explicit Instance(const Template& t)
+            : tmpl(&t), network(*t.spec), evidence(t.spec->nodes.size()), detected(t.spec->nodes.size(), 0) {}
+    };
+
+    NetworkSet networks;
+    PlannerOptions options;
+    std::vector<Template> templates;
+    std::map<std::uint32_t, std::string> names;
+    std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
+    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;  // (vessel, ship)
+    GroupTracker groups;
+    PlannerOutput out;
+
+    Impl(NetworkSet n, PlannerOptions o) : networks(std::move(n)), options(o) {
+        auto add = [this](const NetworkSpec& spec, bool threat) {
+            Template t;
+            t.spec = &spec;
+            t.threat = threat;
+            t.ancestors = origin_ancestors(spec);
+            for (const NodeSpec& node : spec.nodes) {
+                t.node_names.push_back(spec.name + "/" + node.id);
+                t.plan_names.push_back(plan_name(spec, node));
+            }
+            if (threat) t.threat_node = spec.node("threat");
+            templates.push_back(std::move(t));
+        };
+        for (const NetworkSpec& spec : networks.plans) add(spec, false);
+        if (networks.threat) add(*networks.threat, true);
+    }
+
+    std::string name(std::uint32_t id) const {
+        const auto it = names.find(id);
+        return it == names.end() ? "ship " + std::to_string(id) : it->second + " (" + std::to_string(id) + ")";
+    }
+
+    void alert(PlannerAlert::Kind kind, bool active, std::uint32_t subject, std::uint32_t other,
+               std::vector<std::uint32_t> members, std::string text) {
+        out.alerts.push_back({kind, active, subject, other, std::move(members), std::move(text)});
+    }
+
+    void update_hiding(const PlannerFrame& f) {
+        if (!f.views) return;
+        for (const VesselView& v : *f.views) {
+            if (!instances.count(v.observer)) continue;
+            for (const std::uint32_t ship : v.lost_in_view) {
+                if (hiding.insert({v.observer, ship}).second) {
+                    alert(PlannerAlert::Kind::hiding, true, ship, v.observer, {ship},
+                          name(ship) + " hides from " + name(v.observer) +
+                              ": its projected position is in view, the ship is not");
+                }
+            }
+        }
+        for (auto it = hiding.begin(); it != hiding.end();) {
+            const auto [vessel, ship] = *it;
+            const auto view = std::find_if(f.views->begin(), f.views->end(),
+                                           [vessel = vessel](const VesselView& v) { return v.observer == vessel; });
+            const bool seen_again = view != f.views->end() &&
+                                    std::find(view->visible.begin(), view->visible.end(), ship) != view->visible.end();
+            const bool gone = !f.poses.count(ship) || !instances.count(vessel);
+            if (seen_again || gone) {
+                alert(PlannerAlert::Kind::hiding, false, ship, vessel, {ship},
+                      name(ship) + (gone ? " is gone" : " is in view of " + name(vessel) + " again"));
+                it = hiding.erase(it);
+            } else {
+                ++it;
+            }
+        }
+    }
+
+    void update_groups(const PlannerFrame& f, std::vector<Abnormal>& abnormal) {
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> follows;
+        for (const Recognized& r : f.recognized) {
+            if (r.intention == Intention::follow) follows.emplace_back(r.actor, r.target);
+        }
+        for (const GroupEvent& e : groups.update(follows)) {
+            const bool formed = e.kind == GroupEvent::Kind::formed;
+            alert(formed ? PlannerAlert::Kind::group_formed : PlannerAlert::Kind::group_broken, formed,
+                  e.ships.empty() ? 0 : e.ships.front(), 0, e.members,
+                  (formed ? "group formed: " : "group broke up: ") + join(e.members) +
+                      (formed ? " (joined: " : " (left: ") + join(e.ships) + ")");
+            for (const auto& [vessel, unused] : instances) {
+                const auto vp = f.poses.find(vessel);
+                if (vp == f.poses.end()) continue;
+                const bool near = std::any_of(e.members.begin(), e.members.end(), [&](std::uint32_t m) {
+                    const auto p = f.poses.find(m);
+                    return p != f.poses.end() &&
+                           distance(p->second.position, vp->second.position) <= options.group_radius_m;
+                });
+                if (!near) continue;
+                for (const std::uint32_t ship : e.ships) {
+                    abnormal.push_back({formed ? "group_formed" : "group_broken", ship, vessel});
+                }
+            }
+        }
+    }
+
+    void step_instances(const PlannerFrame& f, const std::vector<Abnormal>& abnormal) {
+        std::vector<std::vector<std::uint32_t>> actors;
+        for (auto& [vessel, list] : instances) {
+            for (Instance& inst : list) {
+                const Template& t = *inst.tmpl;
+                const NetworkSpec& spec = *t.spec;
+                const auto inputs = origin_inputs(spec, vessel, f.recognized, abnormal, f.poses, &actors);
+                inst.network.step(inputs);
+                for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
+                    if (inputs[n] > 0.0) {
+                        for (const std::uint32_t a : actors[n]) inst.evidence[n][a] = f.sim_time_s;
+                    }
+                    for (auto it = inst.evidence[n].begin(); it != inst.evidence[n].end();) {
+                        it = f.sim_time_s - it->second > options.member_memory_s ? inst.evidence[n].erase(it)
+                                                                                 : std::next(it);
+                    }
+                    out.nodes.push_back({t.node_names[n], vessel, inst.network.activation(n)});
+                }
+                if (t.threat_node) out.threats.push_back({vessel, inst.network.activation(*t.threat_node)});
+                for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
+                    if (!spec.nodes[n].detect_threshold) continue;
+                    const bool now = inst.network.detected(n);
+                    std::set<std::uint32_t> members;
+                    for (const std::size_t o : t.ancestors[n]) {
+                        for (const auto& [ship, when] : inst.evidence[o]) members.insert(ship);
+                    }
+                    std::vector<std::uint32_t> m(members.begin(), members.end());
+                    if (now) out.plans.push_back({t.plan_names[n], vessel, m, inst.network.activation(n)});
+                    if (now != (inst.detected[n] != 0)) {
+                        alert(PlannerAlert::Kind::plan_detected, now, m.empty() ? 0 : m.front(), vessel, m,
+                              t.plan_names[n] + (now ? " against " : " no longer against ") + name(vessel) +
+                                  (m.empty() ? std::string() : " by " + join(m)));
+                        inst.detected[n] = now ? 1 : 0;
+                    }
+                }
+            }
+        }
+    }
+};
+
+Planner::Planner(NetworkSet networks, PlannerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(networks), options)) {}
+
+Planner::~Planner() = default;
+
+void Planner::set_agents(std::span<const AgentSpec> agents) {
+    auto& d = *impl_;
+    d.names.clear();
+    std::set<std::uint32_t> vessels;
+    for (const AgentSpec& a : agents) {
+        d.names[a.id] = a.name;
+        if (a.agent_class == AgentClass::navy) vessels.insert(a.id);
+    }
+    for (auto it = d.instances.begin(); it != d.instances.end();) {
+        it = vessels.count(it->first) ? std::next(it) : d.instances.erase(it);
+    }
+    for (const std::uint32_t v : vessels) {
+        if (d.instances.count(v)) continue;
+        auto& list = d.instances[v];
+        list.reserve(d.templates.size());
+        for (const auto& t : d.templates) list.emplace_back(t);
+    }
+}
+
+const PlannerOutput& Planner::step(const PlannerFrame& f) {
+    auto& d = *impl_;
+    d.out = PlannerOutput{};
+    d.out.frame = f.frame;
+    d.out.sim_time_s = f.sim_time_s;
+    d.update_hiding(f);
+    std::vector<Abnormal> abnormal;
+    d.update_groups(f, abnormal);
+    for (const auto& [vessel, ship] : d.hiding) abnormal.push_back({"hiding", ship, vessel});
+    for (const LawViolation& v : f.violations) abnormal.push_back({v.kind, v.subject, v.vessel});
+    d.step_instances(f, abnormal);
+    return d.out;
+}
+
+const NetworkSet& Planner::networks() const { return impl_->networks; }
+
+std::vector<std::uint32_t> Planner::vessels() const {
+    std::vector<std::uint32_t> out;
+    for (const auto& [v, unused] : impl_->instances) out.push_back(v);
+    return out;
+}
+
+const PlannerOutput& Planner::latest() const { return impl_->out; }
+
+}  // namespace navint::planner

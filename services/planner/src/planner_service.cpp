@@ -1,0 +1,323 @@
+#include "navint/planner/planner_service.hpp"
+
+#include "navint/dds/frame_worker.hpp"
+#include "navint/dds/participant.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace navint::planner {
+
+namespace {
+
+std::optional<Intention> intention_of(msg::Intention i) {
+    switch (i) {
+        case msg::INTENT_APPROACH:
+            return Intention::approach;
+        case msg::INTENT_PASS:
+            return Intention::pass;
+        case msg::INTENT_OVERTAKE:
+            return Intention::overtake;
+        case msg::INTENT_FOLLOW:
+            return Intention::follow;
+        case msg::INTENT_INTERCEPT:
+            return Intention::intercept;
+        default:
+            return std::nullopt;
+    }
+}
+
+msg::AlertKind alert_kind(PlannerAlert::Kind k) {
+    switch (k) {
+        case PlannerAlert::Kind::group_formed:
+            return msg::ALERT_GROUP_FORMED;
+        case PlannerAlert::Kind::group_broken:
+            return msg::ALERT_GROUP_BROKEN;
+        case PlannerAlert::Kind::hiding:
+            return msg::ALERT_HIDING;
+        case PlannerAlert::Kind::plan_detected:
+            return msg::ALERT_PLAN_DETECTED;
+    }
+    return msg::ALERT_PLAN_DETECTED;
+}
+
+/// One recognition frame being gathered from the shards.
+struct Gathering {
+    std::uint64_t frame = 0;
+    double sim_time_s = 0.0;
+    std::uint16_t shard_count = 1;
+    std::map<std::uint16_t, msg::LowLevelIntents> shards;
+    bool complete() const { return shards.size() >= shard_count; }
+};
+
+}  // namespace
+
+struct PlannerService::Impl {
+    dds::Participant& participant;
+    Planner planner;
+    dds::Writer<msg::HighLevelIntents> high_writer;
+    dds::Writer<msg::Alert> alert_writer;
+    std::optional<dds::Reader<msg::AgentInfoList>> agents_reader;
+    std::optional<dds::Reader<msg::WorldState>> state_reader;
+    std::optional<dds::Reader<msg::Views>> views_reader;
+    std::optional<dds::Reader<msg::Alert>> alerts_reader;
+    std::optional<dds::Reader<msg::LowLevelIntents>> intents_reader;
+
+    mutable std::mutex mutex;
+    std::condition_variable wake;
+    bool stopping = false;
+    std::thread worker;
+    PlannerStats stats;
+    // Latest inputs, from Fast DDS's threads.
+    std::optional<msg::AgentInfoList> new_agents;
+    bool have_agents = false;
+    std::map<std::uint32_t, Pose> poses;
+    std::optional<std::vector<VesselView>> views;
+    std::map<std::tuple<int, std::uint32_t, std::uint32_t>, LawViolation> violations;
+    std::optional<Gathering> gathering;  // the newest frame, still gathering shards
+    std::optional<Gathering> ready;      // a frame to process
+    std::optional<std::uint64_t> last_frame;
+
+    // Worker-only.
+    std::vector<std::uint32_t> known;  // sorted agent ids
+    msg::HighLevelIntents out;
+    msg::Alert alert_msg;
+    std::uint64_t alert_sequence = 0;
+
+    Impl(dds::Participant& p, NetworkSet n, PlannerOptions o)
+        : participant(p),
+          planner(std::move(n), o),
+          high_writer(p.writer(dds::topics::intent_high)),
+          alert_writer(p.writer(dds::topics::alerts)) {}
+
+    void on_intents(const msg::LowLevelIntents& s) {
+        std::lock_guard lock(mutex);
+        ++stats.intent_samples;
+        const bool sane = std::isfinite(s.sim_time_s()) && s.shard_count() >= 1 && s.shard() < s.shard_count();
+        if (!sane || (last_frame && s.frame() < *last_frame)) {
+            const auto bad = ++stats.bad_samples;
+            if ((bad & (bad - 1)) == 0)
+                spdlog::warn(
+                    "planner: dropped intent sample #{} (frame {}, shard {}/{}): non-finite, shard out of "
+                    "range or out of order",
+                    bad, s.frame(), s.shard(), s.shard_count());
+            return;
+        }
+        if (gathering && s.frame() > gathering->frame) {
+            // A newer frame starts: process what the older one has.
+            ++stats.frames_incomplete;
+            hand_over(std::move(*gathering));
+            gathering.reset();
+        }
+        if (!gathering) gathering = Gathering{s.frame(), s.sim_time_s(), s.shard_count(), {}};
+        last_frame = s.frame();
+        gathering->shard_count = std::max(gathering->shard_count, s.shard_count());
+        gathering->shards[s.shard()] = s;
+        if (gathering->complete()) {
+            hand_over(std::move(*gathering));
+            gathering.reset();
+        }
+    }
+
+    /// Under the lock.
+    void hand_over(Gathering g) {
+        if (ready) ++stats.frames_dropped;
+        ready = std::move(g);
+        wake.notify_one();
+    }
+
+    void on_views(const msg::Views& v) {
+        std::vector<VesselView> list;
+        list.reserve(v.views().size());
+        for (const auto& o : v.views()) {
+            VesselView view;
+            view.observer = o.observer();
+            for (const auto& c : o.visible()) view.visible.push_back(c.id());
+            for (const auto& l : o.lost()) {
+                if (l.projection_in_view()) view.lost_in_view.push_back(l.id());
+            }
+            list.push_back(std::move(view));
+        }
+        std::lock_guard lock(mutex);
+        views = std::move(list);
+    }
+
+    void on_state(const msg::WorldState& s) {
+        if (!dds::valid_frame(s)) return;  // the recognizers count these; poses stay as they were
+        std::map<std::uint32_t, Pose> p;
+        for (const auto& a : s.agents()) p[a.id()] = {{a.x_m(), a.y_m()}, a.heading_rad()};
+        std::lock_guard lock(mutex);
+        poses = std::move(p);
+    }
+
+    void on_alert(const msg::Alert& a) {
+        if (a.kind() != msg::ALERT_RESTRICTED_ZONE && a.kind() != msg::ALERT_WAKE_ZONE) return;
+        const auto key = std::tuple(static_cast<int>(a.kind()), a.subject(), a.other());
+        std::lock_guard lock(mutex);
+        if (a.active()) {
+            violations[key] = {a.kind() == msg::ALERT_RESTRICTED_ZONE ? "restricted_zone" : "wake_zone", a.subject(),
+                               a.other()};
+        } else {
+            violations.erase(key);
+        }
+    }
+
+    void run() {
+        while (true) {
+            Gathering g;
+            PlannerFrame frame;
+            std::optional<msg::AgentInfoList> agents;
+            {
+                std::unique_lock lock(mutex);
+                wake.wait(lock, [this] { return stopping || ready.has_value(); });
+                if (stopping) return;
+                g = std::move(*ready);
+                ready.reset();
+                if (!have_agents) {
+                    ++stats.frames_before_agents;
+                    continue;
+                }
+                agents.swap(new_agents);
+                frame.poses = poses;
+                frame.views = views;
+                for (const auto& [key, v] : violations) frame.violations.push_back(v);
+            }
+            if (agents) apply_agents(*agents);
+            frame.frame = g.frame;
+            frame.sim_time_s = g.sim_time_s;
+            std::uint64_t unknown = 0;
+            for (const auto& [shard, sample] : g.shards) {
+                for (const auto& p : sample.pairs()) {
+                    const auto intention = intention_of(p.intention());
+                    if (!intention) continue;
+                    if (!std::binary_search(known.begin(), known.end(), p.actor()) ||
+                        !std::binary_search(known.begin(), known.end(), p.target())) {
+                        ++unknown;
+                        continue;
+                    }
+                    frame.recognized.push_back({p.actor(), p.target(), *intention});
+                }
+            }
+            const PlannerOutput& result = planner.step(frame);
+            publish(result);
+            std::lock_guard lock(mutex);
+            ++stats.frames_processed;
+            ++stats.publications;
+            stats.unknown_ships += unknown;
+            stats.alerts += result.alerts.size();
+        }
+    }
+
+    void apply_agents(const msg::AgentInfoList& list) {
+        std::vector<AgentSpec> specs;
+        known.clear();
+        for (const auto& a : list.agents()) {
+            AgentSpec s;
+            s.id = a.id();
+            s.name = a.name();
+            s.agent_class = static_cast<AgentClass>(a.agent_class());
+            specs.push_back(std::move(s));
+            known.push_back(a.id());
+        }
+        std::sort(known.begin(), known.end());
+        planner.set_agents(specs);
+        spdlog::info("planner: {} ships, {} naval vessels with {} networks each", specs.size(),
+                     planner.vessels().size(), planner.networks().plans.size() + (planner.networks().threat ? 1 : 0));
+    }
+
+    void publish(const PlannerOutput& r) {
+        out.frame(r.frame);
+        out.sim_time_s(r.sim_time_s);
+        out.nodes().resize(r.nodes.size());
+        for (std::size_t i = 0; i < r.nodes.size(); ++i) {
+            out.nodes()[i].node(r.nodes[i].node);
+            out.nodes()[i].target(r.nodes[i].target);
+            out.nodes()[i].activation(static_cast<float>(r.nodes[i].activation));
+        }
+        out.plans().resize(r.plans.size());
+        for (std::size_t i = 0; i < r.plans.size(); ++i) {
+            out.plans()[i].plan(r.plans[i].plan);
+            out.plans()[i].target(r.plans[i].target);
+            out.plans()[i].members(r.plans[i].members);
+            out.plans()[i].activation(static_cast<float>(r.plans[i].activation));
+        }
+        out.threats().resize(r.threats.size());
+        for (std::size_t i = 0; i < r.threats.size(); ++i) {
+            out.threats()[i].vessel(r.threats[i].vessel);
+            out.threats()[i].level(static_cast<float>(r.threats[i].level));
+        }
+        high_writer.write(out);
+        for (const PlannerAlert& a : r.alerts) {
+            alert_msg.sequence_number(++alert_sequence);
+            alert_msg.frame(r.frame);
+            alert_msg.sim_time_s(r.sim_time_s);
+            alert_msg.kind(alert_kind(a.kind));
+            alert_msg.active(a.active);
+            alert_msg.subject(a.subject);
+            alert_msg.other(a.other);
+            alert_msg.members(a.members);
+            alert_msg.distance_m(0.0);
+            alert_msg.speed_mps(0.0);
+            alert_msg.text(a.text);
+            alert_writer.write(alert_msg);
+            spdlog::debug("planner alert: {}", a.text);
+        }
+    }
+};
+
+PlannerService::PlannerService(dds::Participant& participant, NetworkSet networks, PlannerOptions options)
+    : impl_(std::make_unique<Impl>(participant, std::move(networks), options)) {}
+
+PlannerService::~PlannerService() { stop(); }
+
+void PlannerService::start() {
+    auto& d = *impl_;
+    if (d.worker.joinable()) return;
+    {
+        std::lock_guard lock(d.mutex);
+        d.stopping = false;
+    }
+    d.worker = std::thread([&d] { d.run(); });
+    d.agents_reader.emplace(d.participant.reader(dds::topics::world_agents, [&d](const msg::AgentInfoList& a) {
+        std::lock_guard lock(d.mutex);
+        d.new_agents = a;
+        d.have_agents = true;
+    }));
+    d.state_reader.emplace(
+        d.participant.reader(dds::topics::world_state, [&d](const msg::WorldState& s) { d.on_state(s); }));
+    d.views_reader.emplace(
+        d.participant.reader(dds::topics::visibility_views, [&d](const msg::Views& v) { d.on_views(v); }));
+    d.alerts_reader.emplace(d.participant.reader(dds::topics::alerts, [&d](const msg::Alert& a) { d.on_alert(a); }));
+    d.intents_reader.emplace(
+        d.participant.reader(dds::topics::intent_low, [&d](const msg::LowLevelIntents& s) { d.on_intents(s); }));
+    spdlog::info("planner: {} plan networks{}", d.planner.networks().plans.size(),
+                 d.planner.networks().threat ? " and a threat network" : "");
+}
+
+void PlannerService::stop() {
+    auto& d = *impl_;
+    d.intents_reader.reset();
+    d.alerts_reader.reset();
+    d.views_reader.reset();
+    d.state_reader.reset();
+    d.agents_reader.reset();
+    {
+        std::lock_guard lock(d.mutex);
+        d.stopping = true;
+    }
+    d.wake.notify_all();
+    if (d.worker.joinable()) d.worker.join();
+}
+
+PlannerStats PlannerService::stats() const {
+    std::lock_guard lock(impl_->mutex);
+    return impl_->stats;
+}
+
+}  // namespace navint::planner

@@ -1,0 +1,198 @@
+#include "highlevel.hpp"
+
+#include "navint/kernels/frame_recognizer.hpp"
+#include "navint/simulator/runner.hpp"
+#include "navint/visibility/visibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace navint::tools {
+
+std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet& models,
+                                       const planner::NetworkSet& networks, const PipelineOptions& options,
+                                       const std::function<void(const PipelineStep&)>& on_step) {
+    sim::Runner runner(scenario);
+    kernels::FrameRecognizer recognizer(models, kernels::CoreKind::cpu);
+    std::optional<visibility::Visibility> sight;
+    if (options.visibility) sight.emplace(scenario.land, scenario.agents);
+    planner::Planner planner(networks);
+    planner.set_agents(scenario.agents);
+    std::set<std::uint32_t> navy;
+    for (const AgentSpec& a : scenario.agents) {
+        if (a.agent_class == AgentClass::navy) navy.insert(a.id);
+    }
+
+    std::vector<PipelineStep> steps;
+    std::vector<kernels::AgentSample> agents;
+    std::vector<visibility::ShipState> ships;
+    std::map<std::tuple<int, std::uint32_t, std::uint32_t>, planner::LawViolation> violations;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;
+    const auto frames = static_cast<std::uint64_t>(std::llround(scenario.duration_s * scenario.physics_hz));
+    for (std::uint64_t f = 0; f <= frames; ++f) {
+        if (f > 0) runner.step();
+        const sim::World& world = runner.world();
+        for (const sim::Event& e : world.events()) {
+            if (e.kind != sim::EventKind::restricted_zone && e.kind != sim::EventKind::wake_zone) continue;
+            const auto key = std::tuple(static_cast<int>(e.kind), e.subject, e.other);
+            if (e.active) {
+                violations[key] = {e.kind == sim::EventKind::restricted_zone ? "restricted_zone" : "wake_zone",
+                                   e.subject, e.other};
+            } else {
+                violations.erase(key);
+            }
+        }
+        const auto states = world.states();
+        const double t = world.sim_time_s();
+        agents.resize(states.size());
+        ships.resize(states.size());
+        for (std::size_t i = 0; i < states.size(); ++i) {
+            const std::uint32_t id = scenario.agents[i].id;
+            agents[i] = {id, {states[i].position, states[i].heading_rad, states[i].speed_mps}};
+            ships[i] = {id, states[i].position, states[i].heading_rad, states[i].speed_mps};
+        }
+        bool stepped = false;
+        if (sight) {
+            sight->update(t, ships);
+            stepped = recognizer.observe(
+                t, agents, [&](std::uint32_t actor, std::uint32_t target) { return sight->sees(target, actor); });
+        } else {
+            stepped = recognizer.observe(t, agents);
+        }
+        if (!stepped) continue;
+
+        planner::PlannerFrame frame;
+        frame.frame = world.frame();
+        frame.sim_time_s = t;
+        for (const auto& a : agents) frame.poses[a.id] = {a.kinematics.position, a.kinematics.heading_rad};
+        for (const auto& r : recognizer.recognitions()) {
+            frame.recognized.push_back(
+                {r.actor, r.target, models.models[static_cast<std::size_t>(r.result.model)].intention});
+        }
+        if (sight) {
+            std::vector<planner::VesselView> views;
+            for (const std::uint32_t v : navy) {
+                const visibility::ObserverView* view = sight->view(v);
+                if (view == nullptr) continue;
+                planner::VesselView pv;
+                pv.observer = v;
+                for (const auto& c : view->visible) pv.visible.push_back(c.id);
+                for (const auto& l : view->lost) {
+                    if (l.projection_in_view) pv.lost_in_view.push_back(l.id);
+                }
+                views.push_back(std::move(pv));
+            }
+            frame.views = std::move(views);
+        }
+        for (const auto& [key, v] : violations) frame.violations.push_back(v);
+
+        PipelineStep step;
+        step.time_s = t;
+        step.recognized = frame.recognized;
+        step.planner = planner.step(frame);
+        for (const planner::PlannerAlert& a : step.planner.alerts) {
+            if (a.kind != planner::PlannerAlert::Kind::hiding) continue;
+            if (a.active) {
+                hiding.insert({a.other, a.subject});
+            } else {
+                hiding.erase({a.other, a.subject});
+            }
+        }
+        step.hiding = hiding;
+        if (on_step) on_step(step);
+        steps.push_back(std::move(step));
+    }
+    return steps;
+}
+
+ComplexResult evaluate_complex(const Scenario& scenario, const std::vector<PipelineStep>& steps) {
+    ComplexResult result;
+    result.scenario = scenario.name;
+    for (const TruthLabel& label : scenario.truth) {
+        const double end = label.end_s.value_or(scenario.duration_s);
+        std::vector<double> times;
+        std::vector<bool> right;
+        for (const PipelineStep& s : steps) {
+            if (s.time_s < label.start_s || s.time_s > end) continue;
+            bool ok = false;
+            if (label.intention == Intention::hide) {
+                ok = s.hiding.count({label.target, label.actor}) != 0;
+            } else {
+                ok = std::any_of(s.recognized.begin(), s.recognized.end(), [&](const planner::Recognized& r) {
+                    return r.actor == label.actor && r.target == label.target && r.intention == label.intention;
+                });
+            }
+            times.push_back(s.time_s - label.start_s);
+            right.push_back(ok);
+        }
+        result.keys.push_back({label, judge(times, right, end - label.start_s)});
+    }
+    if (!result.keys.empty()) {
+        double right = 0.0, early = 0.0;
+        for (const KeyIntention& k : result.keys) {
+            right += k.judged.final_right ? 1.0 : 0.0;
+            early += k.judged.early_detection;
+        }
+        result.accuracy = 100.0 * right / static_cast<double>(result.keys.size());
+        result.early_detection = early / static_cast<double>(result.keys.size());
+    }
+    return result;
+}
+
+std::optional<PlanTruth> plan_truth(const Scenario& scenario, const std::string& plan, std::uint32_t vessel) {
+    const bool hammer = plan == "hammer_and_anvil";
+    const bool blockade = plan == "blockade" || plan == "hammer_and_anvil/blockade";
+    if (!hammer && !blockade) return std::nullopt;
+    auto open = [&](Intention intention, double t) {
+        int n = 0;
+        for (const TruthLabel& l : scenario.truth) {
+            if (l.target == vessel && l.intention == intention && l.start_s <= t &&
+                t <= l.end_s.value_or(scenario.duration_s))
+                ++n;
+        }
+        return n;
+    };
+    auto holds = [&](double t) {
+        const bool b = open(Intention::intercept, t) >= 3;
+        return hammer ? b && open(Intention::approach, t) >= 1 : b;
+    };
+    // The first stretch it holds, on a 0.1 s grid of the truth labels' times.
+    std::optional<PlanTruth> truth;
+    for (double t = 0.0; t <= scenario.duration_s; t += 0.1) {
+        if (holds(t)) {
+            if (!truth) truth = PlanTruth{plan, vessel, t, t};
+            truth->end_s = t;
+        } else if (truth) {
+            break;
+        }
+    }
+    return truth;
+}
+
+PlanResult evaluate_plan(const PlanTruth& truth, const std::vector<PipelineStep>& steps) {
+    PlanResult r;
+    r.truth = truth;
+    std::vector<double> times;
+    std::vector<bool> right;
+    for (const PipelineStep& s : steps) {
+        const bool detected = std::any_of(s.planner.plans.begin(), s.planner.plans.end(), [&](const auto& p) {
+            return p.plan == truth.plan && p.target == truth.vessel;
+        });
+        if (detected && !r.first_detected_s) r.first_detected_s = s.time_s;
+        if (s.time_s < truth.start_s || s.time_s > truth.end_s) continue;
+        times.push_back(s.time_s - truth.start_s);
+        right.push_back(detected);
+    }
+    r.judged = judge(times, right, truth.end_s - truth.start_s);
+    return r;
+}
+
+double peak_threat(const std::vector<PipelineStep>& steps) {
+    double peak = 0.0;
+    for (const PipelineStep& s : steps) {
+        for (const auto& t : s.planner.threats) peak = std::max(peak, t.level);
+    }
+    return peak;
+}
+
+}  // namespace navint::tools

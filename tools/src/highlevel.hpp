@@ -1,0 +1,76 @@
+#pragma once
+// The whole recognition pipeline in-process (no DDS), wired as `navint run` wires the services:
+// simulator (Runner) → visibility → low-level recognizer (pairs whose target sees the actor) →
+// planner (activation networks, abnormal behaviours, threat), and the evaluations of the thesis's
+// Tables 4.2 (key intentions of the complex scenarios) and 5.1 (plans).
+
+#include "lowlevel.hpp"
+
+#include "navint/common/model.hpp"
+#include "navint/common/scenario.hpp"
+#include "navint/planner/planner.hpp"
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace navint::tools {
+
+struct PipelineOptions {
+    bool visibility = true;  // false: the recognizer sees every pair, no hiding evidence
+};
+
+/// One recognition step of the pipeline.
+struct PipelineStep {
+    double time_s = 0.0;
+    std::vector<planner::Recognized> recognized;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;  // (vessel, ship) in force after the step
+    planner::PlannerOutput planner;
+};
+
+/// Runs the scenario to its end; `on_step`, when given, sees each step as it is made (and the
+/// result keeps them all).
+std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet& models,
+                                       const planner::NetworkSet& networks, const PipelineOptions& options = {},
+                                       const std::function<void(const PipelineStep&)>& on_step = {});
+
+/// A key intention of a complex scenario (one of its truth labels) as the pipeline recognized it.
+struct KeyIntention {
+    TruthLabel label;
+    Judged judged;
+};
+
+struct ComplexResult {
+    std::string scenario;
+    std::vector<KeyIntention> keys;
+    double accuracy = 0.0;         // % of key intentions right at the end of their interval
+    double early_detection = 0.0;  // mean, %
+};
+
+ComplexResult evaluate_complex(const Scenario& scenario, const std::vector<PipelineStep>& steps);
+
+/// A plan and when the scenario's truth says it holds: blockade while at least three ships'
+/// intercept labels toward the vessel are open; hammer and anvil while the blockade holds and a ship
+/// approaches the vessel.
+struct PlanTruth {
+    std::string plan;  // as the planner names it ("blockade", "hammer_and_anvil/blockade", …)
+    std::uint32_t vessel = 0;
+    double start_s = 0.0;
+    double end_s = 0.0;
+};
+std::optional<PlanTruth> plan_truth(const Scenario& scenario, const std::string& plan, std::uint32_t vessel);
+
+struct PlanResult {
+    PlanTruth truth;
+    Judged judged;
+    std::optional<double> first_detected_s;
+};
+PlanResult evaluate_plan(const PlanTruth& truth, const std::vector<PipelineStep>& steps);
+
+/// The highest threat level any vessel reached, and the one vessel's threat over time.
+double peak_threat(const std::vector<PipelineStep>& steps);
+
+}  // namespace navint::tools

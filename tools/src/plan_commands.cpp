@@ -1,0 +1,265 @@
+// `navint eval complex` (Table 4.2) and `navint eval highlevel` (Table 5.1, Figures 5.3 and 5.4):
+// the complex scenarios through the whole pipeline in-process.
+
+#include "commands.hpp"
+#include "highlevel.hpp"
+#include "svg_plot.hpp"
+
+#include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
+#include "navint/common/logging.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace navint::tools {
+
+namespace {
+
+struct PlanEvalCli {
+    std::string models;
+    std::string networks;
+    std::vector<std::string> scenarios;
+    bool json = false;
+    bool no_visibility = false;
+    std::string plot_dir;
+};
+
+double round2(double v) { return std::round(v * 100.0) / 100.0; }
+
+struct Loaded {
+    ModelSet models;
+    planner::NetworkSet networks;
+    PipelineOptions options;
+};
+
+Loaded load_inputs(const PlanEvalCli& c) {
+    Loaded l;
+    l.models = load_model_set(c.models.empty() ? scenarios_dir() / "models" / "default.json"
+                                               : std::filesystem::path(c.models));
+    l.networks =
+        planner::load_networks(c.networks.empty() ? scenarios_dir() / "networks" : std::filesystem::path(c.networks));
+    l.options.visibility = !c.no_visibility;
+    return l;
+}
+
+Scenario load_named(const std::string& name) {
+    const std::filesystem::path given(name);
+    if (given.extension() == ".json" || std::filesystem::exists(given)) return load_scenario(given);
+    return load_scenario(scenarios_dir() / (name + ".json"));
+}
+
+std::vector<PipelineStep> run_with_status(const Scenario& s, const Loaded& l) {
+    app::StatusLine status(stderr, std::chrono::seconds(2));
+    auto steps = run_pipeline(s, l.models, l.networks, l.options, [&](const PipelineStep& step) {
+        status.update(s.name, s.duration_s > 0 ? step.time_s / s.duration_s : 0.0);
+    });
+    status.finish();
+    return steps;
+}
+
+// Table 4.2 of the thesis: early detection of the key intentions (all were right).
+const std::map<std::string, double>& thesis_complex() {
+    static const std::map<std::string, double> t{
+        {"hormuz", 1.50}, {"san_diego", 2.31}, {"hide", 3.03}, {"blockade", 0.0}, {"hammer_and_anvil", 5.04}};
+    return t;
+}
+
+int run_complex(const PlanEvalCli& c) {
+    logging::setup("warn");
+    const Loaded l = load_inputs(c);
+    std::vector<std::string> names = c.scenarios;
+    if (names.empty()) names = {"hormuz", "san_diego", "hide", "blockade", "hammer_and_anvil"};
+    nlohmann::json out = {{"visibility", l.options.visibility}};
+    if (!c.json) {
+        std::printf("Table 4.2 — key intentions of the complex scenarios (%s)\n",
+                    l.options.visibility ? "local views" : "global knowledge");
+        std::printf("%-18s %5s | %9s | %11s %9s\n", "scenario", "keys", "accuracy", "early det.", "(thesis)");
+    }
+    for (const std::string& name : names) {
+        const Scenario s = load_named(name);
+        const ComplexResult r = evaluate_complex(s, run_with_status(s, l));
+        nlohmann::json keys = nlohmann::json::array();
+        for (const KeyIntention& k : r.keys) {
+            keys.push_back({{"actor", k.label.actor},
+                            {"target", k.label.target},
+                            {"intention", std::string(to_string(k.label.intention))},
+                            {"start_s", k.label.start_s},
+                            {"end_s", k.label.end_s.value_or(s.duration_s)},
+                            {"right", k.judged.final_right},
+                            {"early_detection", round2(k.judged.early_detection)},
+                            {"correct_duration", round2(k.judged.correct_duration)}});
+        }
+        out["scenarios"][s.name] = {
+            {"accuracy", round2(r.accuracy)}, {"early_detection", round2(r.early_detection)}, {"keys", keys}};
+        if (!c.json) {
+            const auto t = thesis_complex().find(s.name);
+            std::printf("%-18s %5zu | %8.1f%% | %10.2f%% %8s\n", s.name.c_str(), r.keys.size(), r.accuracy,
+                        r.early_detection,
+                        t == thesis_complex().end() ? "-" : (std::to_string(t->second).substr(0, 4) + "%").c_str());
+            for (const KeyIntention& k : r.keys) {
+                std::printf("    %3u %-10s %3u [%5.0f, %5.0f] s: %-5s early %6.2f%%, right %5.1f%% of the time\n",
+                            k.label.actor, std::string(to_string(k.label.intention)).c_str(), k.label.target,
+                            k.label.start_s, k.label.end_s.value_or(s.duration_s),
+                            k.judged.final_right ? "right" : "WRONG", k.judged.early_detection,
+                            k.judged.correct_duration);
+            }
+        }
+    }
+    if (c.json) {
+        std::printf("%s\n", out.dump().c_str());
+    } else {
+        std::printf("early detection: t*/T over each key intention's interval, lower is better\n");
+    }
+    return 0;
+}
+
+/// Figures 5.3 and 5.4: activation of a network's nodes for one vessel, and its threat level.
+LinePlot activation_plot(const Scenario& s, const std::vector<PipelineStep>& steps, const planner::NetworkSet& networks,
+                         const std::string& network, std::uint32_t vessel) {
+    LinePlot plot;
+    plot.title = s.name + ": " + network + " network and threat level, vessel " + std::to_string(vessel);
+    plot.x_label = "simulation time (s)";
+    plot.y_label = "activation";
+    std::map<std::string, PlotSeries> series;
+    for (const PipelineStep& step : steps) {
+        for (const planner::NodeLevel& n : step.planner.nodes) {
+            if (n.target != vessel) continue;
+            const bool mine = n.node.rfind(network + "/", 0) == 0;
+            const bool threat = n.node == "threat/threat";
+            if (!mine && !threat) continue;
+            auto& ser = series[n.node];
+            ser.name = threat ? "threat level" : n.node.substr(network.size() + 1);
+            ser.points.emplace_back(step.time_s, n.activation);
+        }
+    }
+    for (auto& [name, ser] : series) plot.series.push_back(std::move(ser));
+    for (const planner::NetworkSpec& spec : networks.plans) {
+        if (spec.name != network) continue;
+        for (const planner::NodeSpec& node : spec.nodes) {
+            if (!node.detect_threshold) continue;
+            const auto same = std::find_if(plot.y_marks.begin(), plot.y_marks.end(),
+                                           [&](const auto& m) { return m.second == *node.detect_threshold; });
+            if (same == plot.y_marks.end()) {
+                plot.y_marks.emplace_back(node.id + " detected", *node.detect_threshold);
+            } else {
+                same->first = "plans detected";
+            }
+        }
+    }
+    return plot;
+}
+
+struct PlanRow {
+    std::string key;       // JSON key
+    std::string scenario;  // scenario it is judged in
+    std::string plan;      // planner's name
+    double thesis;
+};
+
+int run_highlevel(const PlanEvalCli& c) {
+    logging::setup("warn");
+    const Loaded l = load_inputs(c);
+    const std::vector<PlanRow> rows{
+        {"blockade", "blockade", "blockade", 3.12},
+        {"blockade_in_hammer_and_anvil", "hammer_and_anvil", "hammer_and_anvil/blockade", 3.10},
+        {"hammer_and_anvil", "hammer_and_anvil", "hammer_and_anvil", 5.23}};
+    std::map<std::string, Scenario> scenarios;
+    std::map<std::string, std::vector<PipelineStep>> runs;
+    for (const std::string& name : {std::string("blockade"), std::string("hammer_and_anvil"), std::string("transit")}) {
+        scenarios.emplace(name, load_named(name));
+        runs[name] = run_with_status(scenarios.at(name), l);
+    }
+    nlohmann::json out;
+    if (!c.json) {
+        std::printf("Table 5.1 — plans recognized by the activation networks (%s)\n",
+                    l.options.visibility ? "local views" : "global knowledge");
+        std::printf("%-30s %-18s | %9s | %11s %9s | %s\n", "plan", "scenario", "accuracy", "early det.", "(thesis)",
+                    "truth interval, first detected");
+    }
+    for (const PlanRow& row : rows) {
+        const Scenario& s = scenarios.at(row.scenario);
+        // The vessel the scenario's intercepts are aimed at.
+        std::optional<PlanTruth> truth;
+        for (const AgentSpec& a : s.agents) {
+            if (a.agent_class == AgentClass::navy && (truth = plan_truth(s, row.plan, a.id))) break;
+        }
+        if (!truth) throw Error("scenario '" + s.name + "': its truth labels hold no " + row.plan);
+        const PlanResult r = evaluate_plan(*truth, runs.at(row.scenario));
+        const double accuracy = r.judged.final_right ? 100.0 : 0.0;
+        out["plans"][row.key] = {
+            {"accuracy", accuracy},
+            {"early_detection", round2(r.judged.early_detection)},
+            {"correct_duration", round2(r.judged.correct_duration)},
+            {"scenario", row.scenario},
+            {"vessel", truth->vessel},
+            {"truth_start_s", truth->start_s},
+            {"truth_end_s", truth->end_s},
+            {"first_detected_s", r.first_detected_s ? nlohmann::json(*r.first_detected_s) : nlohmann::json(nullptr)},
+            {"thesis_early_detection", row.thesis}};
+        if (!c.json) {
+            std::printf(
+                "%-30s %-18s | %8.1f%% | %10.2f%% %8.2f%% | [%.0f, %.0f] s, %s\n", row.key.c_str(),
+                row.scenario.c_str(), accuracy, r.judged.early_detection, row.thesis, truth->start_s, truth->end_s,
+                r.first_detected_s ? (std::to_string(static_cast<int>(*r.first_detected_s)) + " s").c_str() : "never");
+        }
+    }
+    for (const auto& [name, steps] : runs) out["peak_threat"][name] = round2(peak_threat(steps));
+    if (c.json) {
+        std::printf("%s\n", out.dump().c_str());
+    } else {
+        std::printf("peak threat level: blockade %.2f, hammer and anvil %.2f, benign transit %.2f\n",
+                    peak_threat(runs.at("blockade")), peak_threat(runs.at("hammer_and_anvil")),
+                    peak_threat(runs.at("transit")));
+    }
+    if (!c.plot_dir.empty()) {
+        std::filesystem::create_directories(c.plot_dir);
+        const std::filesystem::path dir(c.plot_dir);
+        write_svg(activation_plot(scenarios.at("blockade"), runs.at("blockade"), l.networks, "blockade", 1),
+                  (dir / "fig5_3_blockade.svg").string());
+        write_svg(activation_plot(scenarios.at("hammer_and_anvil"), runs.at("hammer_and_anvil"), l.networks,
+                                  "hammer_and_anvil", 1),
+                  (dir / "fig5_4_hammer_and_anvil.svg").string());
+        write_svg(activation_plot(scenarios.at("transit"), runs.at("transit"), l.networks, "blockade", 1),
+                  (dir / "threat_transit.svg").string());
+        if (!c.json)
+            std::printf("wrote %s/{fig5_3_blockade,fig5_4_hammer_and_anvil,threat_transit}.svg\n", c.plot_dir.c_str());
+    }
+    return 0;
+}
+
+void common_options(CLI::App* cmd, PlanEvalCli& c) {
+    cmd->add_option("--models", c.models, "model file (default: scenarios/models/default.json)");
+    cmd->add_option("--networks", c.networks, "directory of activation networks (default: scenarios/networks)");
+    cmd->add_flag("--json", c.json, "one JSON object instead of the table");
+    cmd->add_flag("--no-visibility", c.no_visibility,
+                  "recognize every pair (global knowledge) instead of the pairs in each target's view");
+}
+
+}  // namespace
+
+void add_plan_eval_commands(CLI::App& eval) {
+    auto c = std::make_shared<PlanEvalCli>();
+    auto* complex = eval.add_subcommand(
+        "complex", "Table 4.2: accuracy and early detection of the key intentions of the complex scenarios");
+    common_options(complex, *c);
+    complex->add_option("scenarios", c->scenarios,
+                        "scenario names or files (default: hormuz san_diego hide blockade hammer_and_anvil)");
+    complex->callback(
+        [c] { command_result() = app::guarded_main("navint eval complex", [&] { return run_complex(*c); }); });
+
+    auto h = std::make_shared<PlanEvalCli>();
+    auto* high = eval.add_subcommand(
+        "highlevel", "Table 5.1: blockade and hammer and anvil recognized by the activation networks; threat levels");
+    common_options(high, *h);
+    high->add_option("--plot", h->plot_dir,
+                     "directory for the plots of activation and threat over time (thesis Figures 5.3 and 5.4)");
+    high->callback(
+        [h] { command_result() = app::guarded_main("navint eval highlevel", [&] { return run_highlevel(*h); }); });
+}
+
+}  // namespace navint::tools
