@@ -6,6 +6,7 @@
 #include "navint/common/scenario.hpp"
 #include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/planner/planner_service.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/runner.hpp"
 #include "navint/simulator/simulator_service.hpp"
@@ -489,6 +490,101 @@ TEST_F(SimulatorDds, VisibilityServicePublishesTheViewsComputedInProcess) {
     EXPECT_GT(compared, 10U);
     EXPECT_GT(contacts, 0U);
     EXPECT_EQ(service.stats().bad_samples, 0U);
+}
+
+// The planner over a private DDS domain, fed by the whole pipeline (simulator, controller,
+// visibility, recognizer, each its own participant): the blockade scenario's three intercepting boats
+// make a blockade of NV Endeavour, with them as members, announced on navint/alerts; nonsense intent
+// samples are dropped and counted.
+TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
+    const Scenario s = load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "blockade.json");
+    const ModelSet models = load_model_set(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json");
+    dds::Participant sim_participant(participant_options("simulator"));
+    dds::Participant control_participant(participant_options("controller"));
+    dds::Participant sight_participant(participant_options("visibility"));
+    dds::Participant recognizer_participant(participant_options("recognizer"));
+    dds::Participant planner_participant(participant_options("planner"));
+    dds::Participant watcher(participant_options("watcher"));
+    std::mutex mutex;
+    std::optional<msg::DetectedPlan> blockade;
+    double peak_threat = 0.0;
+    std::uint64_t high_samples = 0;
+    std::vector<msg::Alert> plan_alerts;
+    auto high = watcher.reader(dds::topics::intent_high, [&](const msg::HighLevelIntents& h) {
+        std::lock_guard lock(mutex);
+        ++high_samples;
+        for (const auto& t : h.threats()) peak_threat = std::max(peak_threat, static_cast<double>(t.level()));
+        for (const auto& p : h.plans()) {
+            if (p.plan() == "blockade" && !blockade) blockade = p;
+        }
+    });
+    dds::EndpointTweaks deep;
+    deep.depth = 200;
+    auto alerts = watcher.reader(
+        dds::topics::alerts,
+        [&](const msg::Alert& a) {
+            std::lock_guard lock(mutex);
+            if (a.kind() == msg::ALERT_PLAN_DETECTED) plan_alerts.push_back(a);
+        },
+        deep);
+    controller::ControllerService controller(control_participant, s);
+    controller.start();
+    visibility::VisibilityService sight(sight_participant);
+    sight.start();
+    recognizer::RecognizerOptions ro;
+    ro.backend = "cpu";
+    recognizer::RecognizerService recognizer(recognizer_participant, models, ro);
+    recognizer.start();
+    planner::PlannerService planner(planner_participant,
+                                    planner::load_networks(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks"));
+    planner.start();
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::realtime;
+    o.time_scale = 50.0;
+    o.max_frames = static_cast<std::uint64_t>(420.0 * s.physics_hz);  // past the blockade's start (~314 s)
+    o.wait_for_state_readers = 4;                                     // controller, visibility, recognizer, planner
+    sim::SimulatorService simulator(sim_participant, s, o);
+    ASSERT_TRUE(controller.wait_for_simulator(20s));
+    ASSERT_TRUE(high.wait_for_matched(1, 20s));
+    ASSERT_TRUE(alerts.wait_for_matched(2, 20s));  // the simulator's and the planner's writers
+    simulator.start();
+    ASSERT_TRUE(eventually([&] { return simulator.finished(); }, 90s));
+    ASSERT_TRUE(eventually([&] {
+        std::lock_guard lock(mutex);
+        return blockade.has_value();
+    })) << "no blockade on navint/intent/high";
+
+    // Nonsense arriving at the running service: dropped and counted, nothing else happens.
+    auto bad_writer = watcher.writer(dds::topics::intent_low);
+    ASSERT_TRUE(bad_writer.wait_for_matched(1, 20s));
+    const auto before = planner.stats();
+    msg::LowLevelIntents bad;
+    bad.shard(3);
+    bad.shard_count(2);  // shard out of its count
+    bad.frame(before.frames_processed + 1000000);
+    bad.sim_time_s(1.0);
+    bad_writer.write(bad);
+    bad.shard(0);
+    bad.sim_time_s(std::numeric_limits<double>::quiet_NaN());
+    bad_writer.write(bad);
+    EXPECT_TRUE(eventually([&] { return planner.stats().bad_samples >= before.bad_samples + 2; }));
+    planner.stop();
+
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(blockade->target(), 1U);
+    std::vector<std::uint32_t> members(blockade->members().begin(), blockade->members().end());
+    for (std::uint32_t boat : {10U, 11U, 12U}) {
+        EXPECT_NE(std::find(members.begin(), members.end(), boat), members.end()) << "boat " << boat << " not a member";
+    }
+    EXPECT_GT(peak_threat, 1.0);
+    ASSERT_FALSE(plan_alerts.empty()) << "no plan-detected alert";
+    EXPECT_TRUE(plan_alerts.front().active());
+    EXPECT_EQ(plan_alerts.front().other(), 1U);
+    const auto stats = planner.stats();
+    EXPECT_EQ(stats.bad_samples, before.bad_samples + 2);
+    EXPECT_EQ(stats.unknown_ships, 0U);
+    EXPECT_GT(stats.frames_processed, 150U);
+    EXPECT_EQ(stats.frames_before_agents, 0U);
 }
 
 TEST(RecognizerBackend, NamesResolveAndCudaFallsBackWithoutADevice) {

@@ -1,0 +1,224 @@
+// The whole planner step (planner.hpp) on hand-made frames: hiding from views, groups, law
+// violations, plan detection with members and edge-triggered alerts, the ordered hammer and anvil,
+// the threat level; and the shipped networks directory.
+
+#include "navint/common/error.hpp"
+#include "navint/planner/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include <unistd.h>
+
+using namespace navint;
+using namespace navint::planner;
+
+namespace {
+
+const std::filesystem::path kNetworks = std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks";
+
+AgentSpec ship(std::uint32_t id, AgentClass c) {
+    AgentSpec a;
+    a.id = id;
+    a.name = "ship " + std::to_string(id);
+    a.agent_class = c;
+    return a;
+}
+
+/// Vessel 1 (navy) at the origin heading north; ships 2..13 (small boats) 2 km ahead of it.
+struct Harness {
+    Harness() : planner_(load_networks(kNetworks)) {
+        std::vector<AgentSpec> agents{ship(1, AgentClass::navy)};
+        for (std::uint32_t id = 2; id <= 13; ++id) agents.push_back(ship(id, AgentClass::small_boat));
+        planner_.set_agents(agents);
+    }
+
+    PlannerFrame frame(std::vector<Recognized> recognized = {}) {
+        PlannerFrame f;
+        f.frame = ++frame_;
+        f.sim_time_s = 2.0 * static_cast<double>(frame_);
+        f.poses[1] = {{0.0, 0.0}, 0.0};
+        for (std::uint32_t id = 2; id <= 13; ++id) f.poses[id] = {{100.0 * id, 2000.0}, 0.0};  // ahead
+        f.recognized = std::move(recognized);
+        return f;
+    }
+
+    static double threat(const PlannerOutput& out, std::uint32_t vessel = 1) {
+        for (const auto& t : out.threats) {
+            if (t.vessel == vessel) return t.level;
+        }
+        return -1.0;
+    }
+    static const PlanDetection* plan(const PlannerOutput& out, const std::string& name) {
+        const auto it =
+            std::find_if(out.plans.begin(), out.plans.end(), [&](const PlanDetection& p) { return p.plan == name; });
+        return it == out.plans.end() ? nullptr : &*it;
+    }
+    static std::size_t alerts(const PlannerOutput& out, PlannerAlert::Kind kind, bool active) {
+        return static_cast<std::size_t>(std::count_if(
+            out.alerts.begin(), out.alerts.end(), [&](const auto& a) { return a.kind == kind && a.active == active; }));
+    }
+
+    Planner planner_;
+    std::uint64_t frame_ = 0;
+};
+
+class PlannerTest : public ::testing::Test, public Harness {};
+
+std::vector<Recognized> intercepts(std::initializer_list<std::uint32_t> actors, std::uint32_t target = 1) {
+    std::vector<Recognized> out;
+    for (std::uint32_t a : actors) out.push_back({a, target, Intention::intercept});
+    return out;
+}
+
+}  // namespace
+
+TEST(PlannerNetworks, TheShippedDirectoryHasThePlansAndOneThreatNetwork) {
+    const NetworkSet set = load_networks(kNetworks);
+    ASSERT_TRUE(set.threat.has_value());
+    std::vector<std::string> names;
+    for (const auto& p : set.plans) names.push_back(p.name);
+    EXPECT_EQ(names, (std::vector<std::string>{"blockade", "hammer_and_anvil"}));
+}
+
+TEST(PlannerNetworks, ADirectoryWithoutNetworksOrWithTwoThreatNetworksIsRefused) {
+    const auto dir = std::filesystem::temp_directory_path() / ("navint_networks_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    EXPECT_THROW(load_networks(dir), FileError);
+    EXPECT_THROW(load_networks(dir / "missing"), FileError);
+    for (const char* name : {"a.json", "b.json"}) {
+        std::ofstream(dir / name) << R"({"navint_network": 1, "name": "t", "hostile": [{"evidence": "intercept"}]})";
+    }
+    try {
+        load_networks(dir);
+        ADD_FAILURE() << "two threat networks accepted";
+    } catch (const FileError& e) {
+        EXPECT_NE(std::string(e.what()).find("b.json"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove_all(dir);
+}
+
+TEST_F(PlannerTest, OnlyNavalVesselsGetNetworkInstances) {
+    EXPECT_EQ(planner_.vessels(), (std::vector<std::uint32_t>{1}));
+    const auto& out = planner_.step(frame());
+    EXPECT_EQ(out.threats.size(), 1U);
+    EXPECT_DOUBLE_EQ(threat(out), 0.0);
+    EXPECT_TRUE(out.plans.empty());
+    EXPECT_FALSE(out.nodes.empty());
+    for (const auto& n : out.nodes) EXPECT_EQ(n.target, 1U);
+}
+
+TEST_F(PlannerTest, ThreeInterceptsMakeABlockadeWithItsMembersAndOneAlertEachWay) {
+    std::size_t detected_at = 0, started = 0, ended = 0;
+    for (int k = 0; k < 10; ++k) {
+        const auto& out = planner_.step(frame(intercepts({10, 11, 12})));
+        started += alerts(out, PlannerAlert::Kind::plan_detected, true);
+        if (plan(out, "blockade") != nullptr && detected_at == 0) {
+            detected_at = static_cast<std::size_t>(k) + 1;
+            EXPECT_EQ(plan(out, "blockade")->members, (std::vector<std::uint32_t>{10, 11, 12}));
+            EXPECT_EQ(plan(out, "blockade")->target, 1U);
+        }
+    }
+    ASSERT_GT(detected_at, 0U) << "no blockade after 10 frames of three intercepts";
+    EXPECT_LE(detected_at, 3U) << "the blockade network takes too long";
+    // Two detections: "blockade" and the first step of hammer and anvil; no hammer without the hammer.
+    EXPECT_EQ(started, 2U);
+    for (int k = 0; k < 120; ++k) ended += alerts(planner_.step(frame()), PlannerAlert::Kind::plan_detected, false);
+    EXPECT_EQ(ended, 2U) << "the plans never ended once the intercepts stopped";
+    EXPECT_TRUE(planner_.latest().plans.empty());
+}
+
+TEST_F(PlannerTest, TwoInterceptsAreNoBlockade) {
+    for (int k = 0; k < 30; ++k) EXPECT_TRUE(planner_.step(frame(intercepts({10, 11}))).plans.empty());
+}
+
+TEST_F(PlannerTest, HammerAndAnvilNeedsTheBlockadeBeforeTheApproachFromAstern) {
+    auto with_approach = [this](std::vector<Recognized> r, bool astern) {
+        PlannerFrame f = frame(std::move(r));
+        f.poses[13] = {{0.0, astern ? -1500.0 : 1500.0}, 0.0};
+        f.recognized.push_back({13, 1, Intention::approach});
+        return f;
+    };
+    // The approach from astern alone, for long: no hammer and anvil.
+    for (int k = 0; k < 20; ++k) EXPECT_EQ(plan(planner_.step(with_approach({}, true)), "hammer_and_anvil"), nullptr);
+    // Then the blockade forms while the approach goes on: still none until the approach fires after it.
+    bool found = false;
+    for (int k = 0; k < 20 && !found; ++k) {
+        found = plan(planner_.step(with_approach(intercepts({10, 11, 12}), true)), "hammer_and_anvil") != nullptr;
+    }
+    EXPECT_TRUE(found) << "blockade then approach from astern is hammer and anvil";
+}
+
+TEST_F(PlannerTest, AnApproachFromAheadIsNoHammer) {
+    for (int k = 0; k < 30; ++k) {
+        PlannerFrame f = frame(intercepts({10, 11, 12}));
+        f.recognized.push_back({13, 1, Intention::approach});  // ship 13 is ahead (y = 2000)
+        EXPECT_EQ(plan(planner_.step(f), "hammer_and_anvil"), nullptr);
+    }
+}
+
+TEST_F(PlannerTest, HidingStartsWhenTheProjectionIsInViewAndEndsWhenSeenAgain) {
+    PlannerFrame seen = frame();
+    seen.views = std::vector<VesselView>{{1, {2}, {}}};
+    EXPECT_TRUE(planner_.step(seen).alerts.empty());
+    const double calm = threat(planner_.latest());
+
+    PlannerFrame hidden = frame();
+    hidden.views = std::vector<VesselView>{{1, {}, {2}}};
+    const auto& out = planner_.step(hidden);
+    ASSERT_EQ(alerts(out, PlannerAlert::Kind::hiding, true), 1U);
+    EXPECT_EQ(out.alerts.front().subject, 2U);
+    EXPECT_EQ(out.alerts.front().other, 1U);
+    EXPECT_GT(threat(out), calm + 1.0) << "hiding must make the threat level jump";
+
+    // Lost from the views altogether (the visibility service forgot it): still hiding.
+    PlannerFrame forgotten = frame();
+    forgotten.views = std::vector<VesselView>{{1, {}, {}}};
+    EXPECT_EQ(alerts(planner_.step(forgotten), PlannerAlert::Kind::hiding, false), 0U);
+
+    PlannerFrame again = frame();
+    again.views = std::vector<VesselView>{{1, {2}, {}}};
+    EXPECT_EQ(alerts(planner_.step(again), PlannerAlert::Kind::hiding, false), 1U);
+}
+
+TEST_F(PlannerTest, HidingFromAShipThatIsNotNavalIsNoConcern) {
+    PlannerFrame f = frame();
+    f.views = std::vector<VesselView>{{5, {}, {2}}};  // ship 5 is a small boat
+    EXPECT_TRUE(planner_.step(f).alerts.empty());
+}
+
+TEST_F(PlannerTest, AGroupFormsAndBreaksUpFromFollows) {
+    const std::vector<Recognized> follows{{3, 2, Intention::follow}, {4, 3, Intention::follow}};
+    const auto& formed = planner_.step(frame(follows));
+    ASSERT_EQ(alerts(formed, PlannerAlert::Kind::group_formed, true), 1U);
+    EXPECT_EQ(formed.alerts.front().members, (std::vector<std::uint32_t>{2, 3, 4}));
+    EXPECT_TRUE(planner_.step(frame(follows)).alerts.empty()) << "the same group is no news";
+    const auto& broken = planner_.step(frame({{3, 2, Intention::follow}}));
+    EXPECT_EQ(alerts(broken, PlannerAlert::Kind::group_broken, false), 1U);
+}
+
+TEST_F(PlannerTest, ThreatRisesWithHostileIntentionsAndLawViolations) {
+    Harness one, three, violation;
+    double t1 = 0, t3 = 0, tv = 0;
+    for (int k = 0; k < 10; ++k) {
+        t1 = threat(one.planner_.step(one.frame(intercepts({10}))));
+        t3 = threat(three.planner_.step(three.frame(intercepts({10, 11, 12}))));
+        PlannerFrame f = violation.frame();
+        f.violations.push_back({"restricted_zone", 5, 1});
+        tv = threat(violation.planner_.step(f));
+    }
+    EXPECT_GT(t1, 0.0);
+    EXPECT_GT(t3, t1) << "three intercepting ships are more threat than one";
+    EXPECT_GT(tv, 0.0) << "a ship in the restricted zone is a threat";
+    // And it decays once the evidence stops.
+    for (int k = 0; k < 60; ++k) t3 = threat(three.planner_.step(three.frame()));
+    EXPECT_LT(t3, 0.01);
+}
+
+TEST_F(PlannerTest, IntentionsTowardOtherShipsDoNotFeedTheVessel) {
+    for (int k = 0; k < 10; ++k) planner_.step(frame(intercepts({10, 11, 12}, 5)));
+    EXPECT_DOUBLE_EQ(threat(planner_.latest()), 0.0);
+    EXPECT_TRUE(planner_.latest().plans.empty());
+}
