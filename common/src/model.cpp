@@ -149,6 +149,9 @@ ModelSet model_set_from_json(const nlohmann::json& document, const std::string& 
         m.filter.forgetting = filter.number("forgetting");
         if (!(m.filter.forgetting > 0.0 && m.filter.forgetting <= 1.0))
             filter.fail("forgetting", "must be within (0, 1]");
+        m.filter.switch_margin = filter.number_or("switch_margin", 0.0);
+        if (!(m.filter.switch_margin >= 0.0) || !std::isfinite(m.filter.switch_margin))
+            filter.fail("switch_margin", "must be a finite number >= 0 (0: no limit)");
     } else {
         filter.fail("mode", "unknown filter mode '" + mode + "' (expected window or forgetting)");
     }
@@ -217,6 +220,7 @@ nlohmann::json model_set_to_json(const ModelSet& m) {
         doc["filter"] = {{"mode", "window"}, {"window_symbols", m.filter.window_symbols}};
     } else {
         doc["filter"] = {{"mode", "forgetting"}, {"forgetting", m.filter.forgetting}};
+        if (m.filter.switch_margin > 0.0) doc["filter"]["switch_margin"] = m.filter.switch_margin;
     }
     doc["threshold_per_symbol"] = m.threshold_per_symbol;
     doc["min_symbols"] = m.min_symbols;

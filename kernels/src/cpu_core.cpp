@@ -112,6 +112,7 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
                 }
                 for (std::size_t m = 0; m < nm; ++m)
                     score[m] = (first ? 0.0F : p.forgetting * score[m]) + std::log(c[m]);
+                clamp_to_leader(score, 1, p.models, p.switch_margin);
                 ++n;
             }
         }

@@ -67,6 +67,21 @@ NAVINT_HD Selected select_scores(const float* score, std::size_t stride, int cou
     return r;
 }
 
+/// The forgetting filter's switching margin: no score below the best minus `margin` (margin ≤ 0:
+/// none). The same arithmetic in every core (serial in double, CPU and CUDA in float).
+template <class T>
+NAVINT_HD void clamp_to_leader(T* score, std::size_t stride, int models, T margin) {
+    if (!(margin > T(0))) return;
+    T best = score[0];
+    for (int m = 1; m < models; ++m)
+        best = score[static_cast<std::size_t>(m) * stride] > best ? score[static_cast<std::size_t>(m) * stride] : best;
+    const T floor = best - margin;
+    for (int m = 0; m < models; ++m) {
+        T& v = score[static_cast<std::size_t>(m) * stride];
+        if (v < floor) v = floor;
+    }
+}
+
 /// Whether a pair is close enough to be recognized (max_range_m ≤ 0: any range).
 NAVINT_HD bool in_range(const pair_math::Ship& actor, const pair_math::Ship& target, double max_range_m) {
     return max_range_m <= 0.0 || pair_math::length(target.x - actor.x, target.y - actor.y) <= max_range_m;
@@ -79,6 +94,7 @@ struct PackedModels {
     bool window = false;
     int window_symbols = 1;
     float forgetting = 1.0F;
+    float switch_margin = 0.0F;
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::vector<float> pi;  // models × states

@@ -80,6 +80,7 @@ PackedModels pack(const ModelSet& m, int padded_states) {
     p.window = m.filter.mode == FilterConfig::Mode::window;
     p.window_symbols = std::max(1, m.filter.window_symbols);
     p.forgetting = static_cast<float>(m.filter.forgetting);
+    p.switch_margin = static_cast<float>(m.filter.switch_margin);
     p.max_range_m = m.max_range_m;
     p.min_actor_speed_mps = m.min_actor_speed_mps;
     const auto nm = static_cast<std::size_t>(p.models);

@@ -59,6 +59,9 @@ public:
                                           filter_step(models_.models[m], alpha_[p][m], s, count_[p] == 1);
                     }
                 }
+                if (models_.filter.mode == FilterConfig::Mode::forgetting) {
+                    clamp_to_leader(ll_.data() + p * nm, 1, static_cast<int>(nm), models_.filter.switch_margin);
+                }
             }
             const PairResult r = select(models_, std::span(ll_).subspan(p * nm, nm), count_[p]);
             results_[p] = {static_cast<std::uint32_t>(p), r.model, r.confidence, r.log_likelihood_per_symbol};

@@ -17,7 +17,7 @@ using namespace navint::kernels;
 namespace {
 
 /// Six random models over the default evidence variables (2592 symbols), the last the background.
-ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed) {
+ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switch_margin = 0.0) {
     ModelSet s;
     s.features = {{Feature::distance_trend, 5.0},     {Feature::bearing_trend, 0.15},
                   {Feature::actor_faces_target, 1.0}, {Feature::target_faces_actor, 30.0},
@@ -26,6 +26,7 @@ ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed) {
     s.filter.mode = mode;
     s.filter.window_symbols = 9;
     s.filter.forgetting = 0.95;
+    s.filter.switch_margin = switch_margin;
     s.min_symbols = 2;
     s.threshold_per_symbol = -7.9;  // between random models' typical scores: both outcomes occur
     s.max_range_m = 2500.0;
@@ -46,10 +47,12 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
     if (!cuda_available(&why))
         GTEST_SKIP() << "no CUDA device here (" << why << "): the parity test runs on a GPU host";
     std::uint64_t seed = 1;
-    for (const auto mode : {FilterConfig::Mode::forgetting, FilterConfig::Mode::window}) {
+    // Forgetting, forgetting with a switching margin that binds, window.
+    for (const double margin : {0.0, 3.0, -1.0}) {
+        const auto mode = margin < 0.0 ? FilterConfig::Mode::window : FilterConfig::Mode::forgetting;
         for (const std::size_t agents : {2U, 3U, 17U, 33U, 130U, 701U}) {
             ++seed;
-            const ModelSet models = random_models(mode, seed);
+            const ModelSet models = random_models(mode, seed, std::max(margin, 0.0));
             auto cpu = make_core(CoreKind::cpu, models);
             auto cuda = make_core(CoreKind::cuda, models);
             ASSERT_EQ(cuda->name(), "cuda");

@@ -156,11 +156,14 @@ TEST(Symbolizer, ConstantDistanceWithinTheThreshold) {
 }
 
 TEST(Cores, BatchedAndSerialAgree) {
-    for (const auto mode : {FilterConfig::Mode::window, FilterConfig::Mode::forgetting}) {
+    // Window, forgetting, and forgetting with a switching margin small enough to bind often.
+    for (const double margin : {-1.0, 0.0, 3.0}) {
         FilterConfig filter;
-        filter.mode = mode;
+        filter.mode = margin < 0.0 ? FilterConfig::Mode::window : FilterConfig::Mode::forgetting;
         filter.window_symbols = 12;
         filter.forgetting = 0.9;
+        filter.switch_margin = std::max(margin, 0.0);
+        int clamped = 0;  // pairs whose lowest score sits at the margin
         ModelSet set = random_set(0, filter, 77);
         set.max_range_m = 3000.0;       // some pairs out of range: they forget
         set.min_actor_speed_mps = 1.0;  // some actors too slow: not observed
@@ -187,6 +190,11 @@ TEST(Cores, BatchedAndSerialAgree) {
                 ASSERT_EQ(la.size(), lb.size());
                 for (std::size_t m = 0; m < la.size(); ++m)
                     ASSERT_NEAR(la[m], lb[m], 1e-5 * std::max(1.0, std::abs(la[m]))) << "pair " << p;
+                if (filter.switch_margin > 0.0 && !la.empty()) {
+                    const auto [lo, hi] = std::minmax_element(la.begin(), la.end());
+                    ASSERT_GE(*lo, *hi - filter.switch_margin - 1e-9) << "a score below the margin, pair " << p;
+                    clamped += *lo <= *hi - filter.switch_margin + 1e-9 && serial->symbol_count(p) > 0 ? 1 : 0;
+                }
             }
             ASSERT_EQ(a_copy.size(), b.size()) << "step " << t;
             for (std::size_t i = 0; i < b.size(); ++i) {
@@ -197,6 +205,9 @@ TEST(Cores, BatchedAndSerialAgree) {
             recognized += static_cast<int>(b.size());
         }
         EXPECT_GT(recognized, 0) << "nothing recognized: the comparison of selections would be empty";
+        if (filter.switch_margin > 0.0) {
+            EXPECT_GT(clamped, 0) << "the switching margin never bound";
+        }
     }
 }
 

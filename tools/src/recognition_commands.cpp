@@ -37,6 +37,7 @@ struct TrainCli {
     std::string filter = "forgetting";
     int window = 45;
     double forgetting = 0.95;
+    double switch_margin = 45.0;
     int min_symbols = 1;
     std::vector<int> states{2, 3, 4, 5, 6};
     int folds = 4;
@@ -96,6 +97,7 @@ int run_train(const TrainCli& c) {
     o.filter.mode = c.filter == "window" ? FilterConfig::Mode::window : FilterConfig::Mode::forgetting;
     o.filter.window_symbols = c.window;
     o.filter.forgetting = c.forgetting;
+    o.filter.switch_margin = c.switch_margin;
     o.state_candidates = c.states;
     o.folds = c.folds;
     o.baum_welch.restarts = c.restarts;
@@ -352,6 +354,11 @@ void add_recognition_commands(CLI::App& app) {
         ->capture_default_str();
     train_cmd->add_option("--forgetting", t->forgetting, "forgetting factor per symbol")
         ->check(CLI::Range(0.01, 1.0))
+        ->capture_default_str();
+    train_cmd
+        ->add_option("--switch-margin", t->switch_margin,
+                     "forgetting filter: no model's score below the best's minus this many nats (0: no limit)")
+        ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     train_cmd->add_option("--states", t->states, "hidden-state counts to cross-validate")
         ->delimiter(',')

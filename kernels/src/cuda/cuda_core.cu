@@ -51,6 +51,7 @@ struct StepParams {
     int features = 0;
     int window = 0;  // window mode: W; forgetting: 0
     float forgetting = 1.0F;
+    float switch_margin = 0.0F;
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::uint32_t agents = 0;
@@ -147,8 +148,9 @@ __global__ void __launch_bounds__(kBlock)
 #pragma unroll
                 for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
                 sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
-                score[m * P + p] = sc[m];
             }
+            clamp_to_leader(sc, 1, prm.models, prm.switch_margin);
+            for (int m = 0; m < prm.models; ++m) score[m * P + p] = sc[m];
             ++n;
         }
         count[p] = n;
@@ -226,6 +228,7 @@ public:
         prm_.features = static_cast<int>(p_.features.size());
         prm_.window = p_.window ? p_.window_symbols : 0;
         prm_.forgetting = p_.forgetting;
+        prm_.switch_margin = p_.switch_margin;
         prm_.max_range_m = p_.max_range_m;
         prm_.min_actor_speed_mps = p_.min_actor_speed_mps;
         prm_.select = p_.select;

@@ -55,6 +55,11 @@ struct FilterConfig {
     Mode mode = Mode::window;
     int window_symbols = 30;
     double forgetting = 0.95;
+    // Forgetting mode: no model's score falls more than this many nats below the best one's (0: no
+    // limit). The intention may switch at any step, with prior e^−margin: a boat that loitered for
+    // ten minutes and now runs at a ship is not held back by how badly "intercept" explained the
+    // loitering.
+    double switch_margin = 0.0;
 
     friend bool operator==(const FilterConfig&, const FilterConfig&) = default;
 };
