@@ -88,3 +88,31 @@ TEST(Plans, HidingIsRaisedInTheHideScenario) {
     for (const PipelineStep& s : steps) hiding = hiding || s.hiding.count({1, 4}) != 0;
     EXPECT_TRUE(hiding) << "the go-fast boat never hid from NV Sentinel";
 }
+
+TEST(FalseAlarms, UnbackedHostileCallsAndPlansAreCountedAndBackedOnesAreNot) {
+    Scenario s = load_scenario(kScenarios / "blockade.json");  // vessel 1; boats 10..13 intercept it
+    std::vector<PipelineStep> steps;
+    for (int k = 0; k < 200; ++k) {
+        PipelineStep step;
+        step.time_s = 2.0 * k;
+        if (k >= 10 && k < 20) step.recognized.push_back({30, 1, Intention::intercept});    // 20 s, no label
+        if (k >= 30 && k < 33) step.recognized.push_back({31, 1, Intention::approach});     // too short
+        if (k >= 140 && k < 160) step.recognized.push_back({10, 1, Intention::intercept});  // backed [260, 575]
+        if (k >= 40 && k < 45) step.planner.plans.push_back({"blockade", 1, {}, 3.0});      // before [300, 632]
+        steps.push_back(std::move(step));
+    }
+    const auto alarms = false_alarms(s, steps);
+    ASSERT_EQ(alarms.size(), 2U);
+    EXPECT_EQ(alarms[0].what, "intercept");
+    EXPECT_EQ(alarms[0].actor, 30U);
+    EXPECT_DOUBLE_EQ(alarms[0].start_s, 20.0);
+    EXPECT_DOUBLE_EQ(alarms[0].end_s, 38.0);
+    EXPECT_EQ(alarms[1].what, "blockade");
+    EXPECT_EQ(alarms[1].actor, 0U);
+}
+
+TEST(FalseAlarms, NoneInTheBenignTransitAndNoFalsePlanInTheBlockade) {
+    EXPECT_TRUE(false_alarms(load_scenario(kScenarios / "transit.json"), run("transit")).empty());
+    for (const FalseAlarm& a : false_alarms(load_scenario(kScenarios / "blockade.json"), run("blockade")))
+        EXPECT_NE(a.actor, 0U) << "false plan " << a.what << " at " << a.start_s << " s";
+}

@@ -5,6 +5,8 @@
 #include "navint/common/error.hpp"
 #include "navint/planner/planner.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -221,4 +223,31 @@ TEST_F(PlannerTest, IntentionsTowardOtherShipsDoNotFeedTheVessel) {
     for (int k = 0; k < 10; ++k) planner_.step(frame(intercepts({10, 11, 12}, 5)));
     EXPECT_DOUBLE_EQ(threat(planner_.latest()), 0.0);
     EXPECT_TRUE(planner_.latest().plans.empty());
+}
+
+TEST(PlannerEvidence, AnInputMaySayHowLongAnIntentionMustHold) {
+    NetworkSpec spec = network_from_json(nlohmann::json::parse(R"({"navint_network": 1, "name": "held", "nodes": [
+            {"id": "i", "input": {"evidence": "intercept", "min_steps": 3}, "fire": 0.5}], "links": []})"),
+                                         "inline");
+    NetworkSet set;
+    set.plans.push_back(std::move(spec));
+    Planner planner(std::move(set));
+    planner.set_agents(std::vector<AgentSpec>{ship(1, AgentClass::navy), ship(2, AgentClass::small_boat)});
+    std::vector<double> activation;
+    for (int k = 0; k < 4; ++k) {
+        PlannerFrame f;
+        f.frame = static_cast<std::uint64_t>(k);
+        f.recognized = {{2, 1, Intention::intercept}};
+        activation.push_back(planner.step(f).nodes.at(0).activation);
+    }
+    EXPECT_EQ(activation[0], 0.0);
+    EXPECT_EQ(activation[1], 0.0);
+    EXPECT_GT(activation[2], 0.0) << "held three frames: counts";
+    // A break restarts the count.
+    PlannerFrame gap;
+    planner.step(gap);
+    PlannerFrame again;
+    again.recognized = {{2, 1, Intention::intercept}};
+    const double before = planner.latest().nodes.at(0).activation;
+    EXPECT_LT(planner.step(again).nodes.at(0).activation, before) << "one frame after a break does not count";
 }

@@ -187,6 +187,91 @@ PlanResult evaluate_plan(const PlanTruth& truth, const std::vector<PipelineStep>
     return r;
 }
 
+std::vector<FalseAlarm> false_alarms(const Scenario& scenario, const std::vector<PipelineStep>& steps, int min_steps) {
+    std::set<std::uint32_t> navy;
+    for (const AgentSpec& a : scenario.agents) {
+        if (a.agent_class == AgentClass::navy) navy.insert(a.id);
+    }
+    const auto labelled = [&](std::uint32_t actor, std::uint32_t vessel, Intention i, double t) {
+        return std::any_of(scenario.truth.begin(), scenario.truth.end(), [&](const TruthLabel& l) {
+            return l.actor == actor && l.target == vessel && l.intention == i && l.start_s <= t &&
+                   t <= l.end_s.value_or(scenario.duration_s);
+        });
+    };
+    std::vector<FalseAlarm> out;
+    // Runs of unbacked hostile calls, per (actor, vessel, intention); and of unbacked plans.
+    std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, std::pair<double, int>> runs;
+    std::map<std::pair<std::string, std::uint32_t>, double> plan_runs;
+    std::map<std::pair<std::string, std::uint32_t>, std::optional<PlanTruth>> truths;
+    std::map<std::pair<std::string, std::uint32_t>, bool> detected_before;             // detected last step: backed
+    std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, bool> calls_before;  // likewise
+    const auto close_run = [&](const FalseAlarm& alarm, int length) {
+        if (length >= min_steps) out.push_back(alarm);
+    };
+    double last_t = 0.0;
+    for (const PipelineStep& s : steps) {
+        // A call that began while a truth label backed it stays backed until it ends (the recognizer
+        // holds an intention a little past the label's end, as the plans do).
+        std::set<std::tuple<std::uint32_t, std::uint32_t, Intention>> now;
+        std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, bool> calls_now;
+        for (const planner::Recognized& r : s.recognized) {
+            const bool hostile = r.intention == Intention::approach || r.intention == Intention::intercept;
+            if (!hostile || !navy.count(r.target) || navy.count(r.actor)) continue;
+            const auto key = std::tuple(r.actor, r.target, r.intention);
+            const auto before = calls_before.find(key);
+            const bool backed =
+                before != calls_before.end() ? before->second : labelled(r.actor, r.target, r.intention, s.time_s);
+            calls_now[key] = backed;
+            if (!backed) now.insert(key);
+        }
+        calls_before = std::move(calls_now);
+        for (auto it = runs.begin(); it != runs.end();) {
+            if (now.count(it->first)) {
+                ++it->second.second;
+                ++it;
+                continue;
+            }
+            const auto& [actor, vessel, intention] = it->first;
+            close_run({std::string(to_string(intention)), actor, vessel, it->second.first, last_t}, it->second.second);
+            it = runs.erase(it);
+        }
+        for (const auto& key : now) runs.try_emplace(key, s.time_s, 1);
+        // A detection that began while its truth held stays backed until it ends (the network's
+        // decay outlasts the truth a little); one that began without it is a false alarm throughout.
+        std::set<std::pair<std::string, std::uint32_t>> plans_now;
+        std::map<std::pair<std::string, std::uint32_t>, bool> detected_now;
+        for (const auto& p : s.planner.plans) {
+            const auto key = std::pair(p.plan, p.target);
+            auto t = truths.find(key);
+            if (t == truths.end()) t = truths.emplace(key, plan_truth(scenario, p.plan, p.target)).first;
+            const auto before = detected_before.find(key);
+            const bool backed = before != detected_before.end()
+                                    ? before->second
+                                    : t->second && t->second->start_s <= s.time_s && s.time_s <= t->second->end_s;
+            detected_now[key] = backed;
+            if (!backed) plans_now.insert(key);
+        }
+        detected_before = std::move(detected_now);
+        for (auto it = plan_runs.begin(); it != plan_runs.end();) {
+            if (plans_now.count(it->first)) {
+                ++it;
+                continue;
+            }
+            out.push_back({it->first.first, 0, it->first.second, it->second, last_t});
+            it = plan_runs.erase(it);
+        }
+        for (const auto& key : plans_now) plan_runs.try_emplace(key, s.time_s);
+        last_t = s.time_s;
+    }
+    for (const auto& [key, run] : runs) {
+        const auto& [actor, vessel, intention] = key;
+        close_run({std::string(to_string(intention)), actor, vessel, run.first, last_t}, run.second);
+    }
+    for (const auto& [key, start] : plan_runs) out.push_back({key.first, 0, key.second, start, last_t});
+    std::sort(out.begin(), out.end(), [](const FalseAlarm& a, const FalseAlarm& b) { return a.start_s < b.start_s; });
+    return out;
+}
+
 double peak_threat(const std::vector<PipelineStep>& steps) {
     double peak = 0.0;
     for (const PipelineStep& s : steps) {

@@ -52,6 +52,19 @@ struct ComplexResult {
 
 ComplexResult evaluate_complex(const Scenario& scenario, const std::vector<PipelineStep>& steps);
 
+/// A hostile call no truth label backs: an approach or intercept toward a naval vessel held for at
+/// least `min_steps` recognition steps in a row while the scenario's truth has no such label for
+/// that pair, or a plan detected while its truth (plan_truth) does not hold.
+struct FalseAlarm {
+    std::string what;         // "intercept", "approach", or the plan's name
+    std::uint32_t actor = 0;  // 0 for plans
+    std::uint32_t vessel = 0;
+    double start_s = 0.0;
+    double end_s = 0.0;
+};
+std::vector<FalseAlarm> false_alarms(const Scenario& scenario, const std::vector<PipelineStep>& steps,
+                                     int min_steps = 5);
+
 /// A plan and when the scenario's truth says it holds: blockade while at least three ships'
 /// intercept labels toward the vessel are open; hammer and anvil while the blockade holds and a ship
 /// approaches the vessel.

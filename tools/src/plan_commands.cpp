@@ -9,6 +9,7 @@
 #include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -73,16 +74,28 @@ int run_complex(const PlanEvalCli& c) {
     logging::setup("warn");
     const Loaded l = load_inputs(c);
     std::vector<std::string> names = c.scenarios;
-    if (names.empty()) names = {"hormuz", "san_diego", "hide", "blockade", "hammer_and_anvil"};
+    // The thesis's five, and two with nothing hostile in them (false alarms only).
+    if (names.empty()) names = {"hormuz", "san_diego", "hide", "blockade", "hammer_and_anvil", "harbour", "transit"};
     nlohmann::json out = {{"visibility", l.options.visibility}};
     if (!c.json) {
         std::printf("Table 4.2 — key intentions of the complex scenarios (%s)\n",
                     l.options.visibility ? "local views" : "global knowledge");
-        std::printf("%-18s %5s | %9s | %11s %9s\n", "scenario", "keys", "accuracy", "early det.", "(thesis)");
+        std::printf("%-18s %5s | %9s | %11s %9s | %s\n", "scenario", "keys", "accuracy", "early det.", "(thesis)",
+                    "false alarms");
     }
     for (const std::string& name : names) {
         const Scenario s = load_named(name);
-        const ComplexResult r = evaluate_complex(s, run_with_status(s, l));
+        const auto steps = run_with_status(s, l);
+        const ComplexResult r = evaluate_complex(s, steps);
+        const auto alarms = false_alarms(s, steps);
+        nlohmann::json alarm_list = nlohmann::json::array();
+        for (const FalseAlarm& a : alarms) {
+            alarm_list.push_back({{"what", a.what},
+                                  {"actor", a.actor},
+                                  {"vessel", a.vessel},
+                                  {"start_s", round2(a.start_s)},
+                                  {"end_s", round2(a.end_s)}});
+        }
         nlohmann::json keys = nlohmann::json::array();
         for (const KeyIntention& k : r.keys) {
             keys.push_back({{"actor", k.label.actor},
@@ -95,12 +108,20 @@ int run_complex(const PlanEvalCli& c) {
                             {"correct_duration", round2(k.judged.correct_duration)}});
         }
         out["scenarios"][s.name] = {
-            {"accuracy", round2(r.accuracy)}, {"early_detection", round2(r.early_detection)}, {"keys", keys}};
+            {"accuracy", r.keys.empty() ? nlohmann::json(nullptr) : nlohmann::json(round2(r.accuracy))},
+            {"early_detection", r.keys.empty() ? nlohmann::json(nullptr) : nlohmann::json(round2(r.early_detection))},
+            {"keys", keys},
+            {"false_alarms", alarm_list}};
         if (!c.json) {
             const auto t = thesis_complex().find(s.name);
-            std::printf("%-18s %5zu | %8.1f%% | %10.2f%% %8s\n", s.name.c_str(), r.keys.size(), r.accuracy,
-                        r.early_detection,
-                        t == thesis_complex().end() ? "-" : (std::to_string(t->second).substr(0, 4) + "%").c_str());
+            const std::string thesis = t == thesis_complex().end() ? "-" : fmt::format("{:.2f}%", t->second);
+            if (r.keys.empty()) {
+                std::printf("%-18s %5zu | %9s | %11s %9s | %zu\n", s.name.c_str(), r.keys.size(), "-", "-",
+                            thesis.c_str(), alarms.size());
+            } else {
+                std::printf("%-18s %5zu | %8.1f%% | %10.2f%% %9s | %zu\n", s.name.c_str(), r.keys.size(), r.accuracy,
+                            r.early_detection, thesis.c_str(), alarms.size());
+            }
             for (const KeyIntention& k : r.keys) {
                 std::printf("    %3u %-10s %3u [%5.0f, %5.0f] s: %-5s early %6.2f%%, right %5.1f%% of the time\n",
                             k.label.actor, std::string(to_string(k.label.intention)).c_str(), k.label.target,
@@ -108,12 +129,24 @@ int run_complex(const PlanEvalCli& c) {
                             k.judged.final_right ? "right" : "WRONG", k.judged.early_detection,
                             k.judged.correct_duration);
             }
+            for (const FalseAlarm& a : alarms) {
+                if (a.actor != 0) {
+                    std::printf("    false alarm: %u %s %u over [%.0f, %.0f] s\n", a.actor, a.what.c_str(), a.vessel,
+                                a.start_s, a.end_s);
+                } else {
+                    std::printf("    false alarm: %s against %u over [%.0f, %.0f] s\n", a.what.c_str(), a.vessel,
+                                a.start_s, a.end_s);
+                }
+            }
         }
     }
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
-        std::printf("early detection: t*/T over each key intention's interval, lower is better\n");
+        std::printf(
+            "early detection: t*/T over each key intention's interval, lower is better; false alarms: an "
+            "approach or intercept toward a naval vessel held 10 s or more, or a plan, that no truth label "
+            "backs\n");
     }
     return 0;
 }

@@ -286,6 +286,7 @@ int run_trace(const TraceCli& c) {
         c.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.models);
     const ModelSet models = load_model_set(models_path);
     Scenario scenario = load_scenario(c.scenario);
+    bool unlabelled = false;
     if (!c.pair.empty()) {
         // The label of that pair goes first: it is the one traced.
         unsigned actor = 0, target = 0;
@@ -294,14 +295,25 @@ int run_trace(const TraceCli& c) {
         const auto it = std::find_if(scenario.truth.begin(), scenario.truth.end(), [&](const TruthLabel& l) {
             return l.actor == actor && l.target == target && is_low_level(l.intention);
         });
-        if (it == scenario.truth.end())
-            throw ConfigError("--pair " + c.pair + ": the scenario has no low-level truth label for that pair");
-        std::rotate(scenario.truth.begin(), it, std::next(it));
+        if (it == scenario.truth.end()) {
+            // No label: trace the pair over the whole scenario (its "truth" printed as none).
+            TruthLabel none;
+            none.actor = actor;
+            none.target = target;
+            none.intention = Intention::approach;
+            none.start_s = 0.0;
+            none.end_s = scenario.duration_s;
+            scenario.truth.insert(scenario.truth.begin(), none);
+            unlabelled = true;
+        } else {
+            std::rotate(scenario.truth.begin(), it, std::next(it));
+        }
     }
     std::vector<SymbolStep> steps;
     const RunTrace run = evaluate_scenario(scenario, models, Noise{}, &steps);
     std::printf("%s: truth %s over %.0f s; models %s\n", scenario.name.c_str(),
-                std::string(to_string(run.truth)).c_str(), run.duration_s, models_path.string().c_str());
+                unlabelled ? "none (no label for this pair)" : std::string(to_string(run.truth)).c_str(),
+                run.duration_s, models_path.string().c_str());
     std::printf("%7s %8s ", "t_s", "range_m");
     for (const FeatureSpec& f : models.features) std::printf(" %.4s", std::string(to_string(f.kind)).c_str());
     std::printf(" |");
@@ -407,7 +419,9 @@ void add_recognition_commands(CLI::App& app) {
         "trace", "one scenario's labelled pair symbol by symbol: evidence, log-likelihood per model, selection");
     trace->add_option("scenario", tr->scenario, "scenario file with a low-level truth label")->required();
     trace->add_option("--models", tr->models, "model file (default: scenarios/models/default.json)");
-    trace->add_option("--pair", tr->pair, "ACTOR:TARGET of the truth label to trace (default: the first)");
+    trace->add_option("--pair", tr->pair,
+                      "ACTOR:TARGET to trace: its truth label, or any pair over the whole scenario (default: the first "
+                      "label)");
     trace->callback(
         [tr] { command_result() = app::guarded_main("navint eval trace", [&] { return run_trace(*tr); }); });
     low->callback([e] { command_result() = app::guarded_main("navint eval lowlevel", [&] { return run_eval(*e); }); });

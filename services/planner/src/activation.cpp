@@ -123,6 +123,8 @@ NetworkSpec network_from_json(const nlohmann::json& document, const std::string&
             }
             input.min_actors = static_cast<int>(in.unsigned_integer_or("min_actors", 1, 1000));
             if (input.min_actors < 1) in.fail("min_actors", "must be at least 1");
+            input.min_steps = static_cast<int>(in.unsigned_integer_or("min_steps", 1, 1000));
+            if (input.min_steps < 1) in.fail("min_steps", "must be at least 1");
             const std::string aspect = in.string_or("aspect", "any");
             if (aspect == "any") {
                 input.aspect = Aspect::any;
@@ -190,7 +192,7 @@ NetworkSpec threat_network(std::span<const std::pair<std::string, double>> hosti
         if (!known_evidence(evidence)) throw ConfigError("threat network: unknown evidence '" + evidence + "'");
         NodeSpec n;
         n.id = evidence;
-        n.input = OriginInput{evidence, 1, Aspect::any, 1.0, true};
+        n.input = OriginInput{evidence, 1, 1, Aspect::any, 1.0, true};
         n.fire_threshold = 0.5;
         spec.nodes.push_back(n);
     }

@@ -35,7 +35,8 @@ std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target,
         std::set<std::uint32_t> actors;
         if (low_level) {
             for (const Recognized& r : recognized) {
-                if (r.target == target && r.intention == *intention && r.actor != target && from_where_asked(r.actor)) {
+                if (r.target == target && r.intention == *intention && r.actor != target &&
+                    r.held_steps >= input->min_steps && from_where_asked(r.actor)) {
                     actors.insert(r.actor);
                 }
             }

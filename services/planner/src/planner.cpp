@@ -96,8 +96,9 @@ struct Planner::Impl {
     PlannerOptions options;
     std::vector<Template> templates;
     std::map<std::uint32_t, std::string> names;
-    std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
-    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;  // (vessel, ship)
+    std::map<std::uint32_t, std::vector<Instance>> instances;                    // per naval vessel
+    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;                    // (vessel, ship)
+    std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, int> streaks;  // frames in a row recognized
     GroupTracker groups;
     PlannerOutput out;
 
@@ -248,8 +249,18 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
     }
 }
 
-const PlannerOutput& Planner::step(const PlannerFrame& f) {
+const PlannerOutput& Planner::step(const PlannerFrame& input) {
     auto& d = *impl_;
+    // How long each intention has held (the frame's own held_steps are ignored: the planner counts).
+    PlannerFrame f = input;
+    std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, int> streaks;
+    for (Recognized& r : f.recognized) {
+        const auto key = std::tuple(r.actor, r.target, r.intention);
+        const auto it = d.streaks.find(key);
+        r.held_steps = (it == d.streaks.end() ? 0 : it->second) + 1;
+        streaks[key] = r.held_steps;
+    }
+    d.streaks = std::move(streaks);
     d.out = PlannerOutput{};
     d.out.frame = f.frame;
     d.out.sim_time_s = f.sim_time_s;

@@ -38,6 +38,7 @@ enum class Aspect { any, ahead, abeam, astern };
 struct OriginInput {
     std::string evidence;  // a low-level intention ("intercept"), or an abnormal behaviour ("hiding", ...)
     int min_actors = 1;    // the input is on while at least this many distinct actors show it
+    int min_steps = 1;     // a low-level intention counts once recognized this many frames in a row
     Aspect aspect = Aspect::any;
     double gain = 1.0;  // activation added per frame while on (× the number of actors when per_actor)
     bool per_actor = false;

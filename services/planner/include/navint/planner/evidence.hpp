@@ -21,6 +21,7 @@ struct Recognized {
     std::uint32_t actor = 0;
     std::uint32_t target = 0;
     Intention intention = Intention::approach;
+    int held_steps = 1;  // recognition frames in a row it has been recognized, this one included
 };
 
 /// An abnormal behaviour this frame (`kind` one of abnormal_behaviours()).
