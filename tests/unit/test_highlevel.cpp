@@ -30,15 +30,12 @@ std::vector<PipelineStep> run(const std::string& name) {
 
 class KeyIntentions : public ::testing::TestWithParam<std::string> {};
 
-// Every key intention right at the end of its interval, recognized early. The hide scenario's last
-// key (the boat's run at the anchored naval vessel) is not yet recognized: a target lying still is
-// outside what the generated training scenarios show (their targets make 3 to 6 m/s).
+// Every key intention right at the end of its interval, recognized early.
 TEST_P(KeyIntentions, AreRightAtTheEndAndRecognizedEarly) {
     const Scenario s = load_scenario(kScenarios / (GetParam() + ".json"));
     const ComplexResult r = evaluate_complex(s, run(GetParam()));
     ASSERT_FALSE(r.keys.empty());
     for (const KeyIntention& k : r.keys) {
-        if (s.name == "hide" && k.label.intention == Intention::intercept) continue;
         EXPECT_TRUE(k.judged.final_right)
             << s.name << ": " << k.label.actor << " " << to_string(k.label.intention) << " " << k.label.target;
         EXPECT_LT(k.judged.early_detection, 25.0)

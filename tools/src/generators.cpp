@@ -188,13 +188,35 @@ Scenario generate_background(std::uint64_t seed) {
     one.start_heading_deg = rng.nice(0.0, 360.0);
     one.start_speed_mps = rng.nice(2.0, 7.0);
     AgentSpec two = make_ship(2, "ship two", AgentClass::fishing, rng);
-    const double range = rng.uniform(1500.0, 5000.0);
-    const double bearing = rng.uniform(0.0, kTwoPi);
-    two.start_position = {round2(range * std::sin(bearing)), round2(range * std::cos(bearing))};
-    two.start_heading_deg = rng.nice(0.0, 360.0);
-    two.start_speed_mps = rng.nice(1.0, 8.0);
+    // Every other pair is crossing traffic: ship two holds a course across ship one's and closes at
+    // a steady bearing, but would pass 600 m to 3 km off (what harbour lanes are full of, and what
+    // an intercept looks like from afar before it turns onto a collision course). It ends at the
+    // closest point: what follows, two ships drawing apart, the other pairs show.
+    const bool crossing = seed % 2 == 0;
+    if (crossing) {
+        two.start_speed_mps = rng.nice(2.0, std::min(10.0, two.max_speed_mps));
+        const double h1 = deg_to_rad(one.start_heading_deg);
+        const double h2 = h1 + rng.sign() * deg_to_rad(rng.uniform(40.0, 140.0));
+        two.start_heading_deg = round2(rad_to_deg(wrap_two_pi(h2)));
+        const Vec2 relative_velocity = heading_vector(deg_to_rad(two.start_heading_deg)) * two.start_speed_mps -
+                                       heading_vector(h1) * one.start_speed_mps;
+        const double vr = std::max(0.5, norm(relative_velocity));
+        const Vec2 along = relative_velocity * (1.0 / vr);
+        const Vec2 across{along.y_m, -along.x_m};
+        const double t_cpa = std::round(rng.uniform(150.0, 450.0));
+        const Vec2 at = across * (rng.sign() * rng.uniform(600.0, 3000.0)) - relative_velocity * t_cpa;
+        two.start_position = {round2(at.x_m), round2(at.y_m)};
+        s.duration_s = t_cpa;
+    } else {
+        const double range = rng.uniform(1500.0, 5000.0);
+        const double bearing = rng.uniform(0.0, kTwoPi);
+        two.start_position = {round2(range * std::sin(bearing)), round2(range * std::cos(bearing))};
+        two.start_heading_deg = rng.nice(0.0, 360.0);
+        two.start_speed_mps = rng.nice(1.0, 8.0);
+    }
     s.agents = {one, two};
     for (const AgentSpec& a : s.agents) {
+        if (crossing) break;  // straight courses
         AgentPlan plan;
         plan.agent = a.id;
         Order turn;

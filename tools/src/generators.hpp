@@ -23,7 +23,7 @@ inline constexpr SeedRange kTrainingSeeds{1, 100};
 inline constexpr SeedRange kTestSeeds{100001, 40};
 /// Background pairs for the "none" model (generated in-process by `navint train`): 100, since 20 left
 /// crossing traffic in the harbour called an intercept twice as often.
-inline constexpr SeedRange kBackgroundSeeds{200001, 100};
+inline constexpr SeedRange kBackgroundSeeds{200001, 400};
 
 /// The five intentions the generators know (the low-level ones).
 std::vector<Intention> generated_intentions();

@@ -64,7 +64,8 @@ std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet&
         planner::PlannerFrame frame;
         frame.frame = world.frame();
         frame.sim_time_s = t;
-        for (const auto& a : agents) frame.poses[a.id] = {a.kinematics.position, a.kinematics.heading_rad};
+        for (const auto& a : agents)
+            frame.poses[a.id] = {a.kinematics.position, a.kinematics.heading_rad, a.kinematics.speed_mps};
         for (const auto& r : recognizer.recognitions()) {
             frame.recognized.push_back(
                 {r.actor, r.target, models.models[static_cast<std::size_t>(r.result.model)].intention});

@@ -34,9 +34,11 @@ std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target,
         };
         std::set<std::uint32_t> actors;
         if (low_level) {
+            const bool still = target_pose != poses.end() && target_pose->second.speed_mps < kLyingStillMps;
             for (const Recognized& r : recognized) {
-                if (r.target == target && r.intention == *intention && r.actor != target &&
-                    r.held_steps >= input->min_steps && from_where_asked(r.actor)) {
+                const Intention seen = still && r.intention == Intention::intercept ? Intention::approach : r.intention;
+                if (r.target == target && seen == *intention && r.actor != target && r.held_steps >= input->min_steps &&
+                    from_where_asked(r.actor)) {
                     actors.insert(r.actor);
                 }
             }

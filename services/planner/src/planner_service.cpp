@@ -151,7 +151,7 @@ struct PlannerService::Impl {
     void on_state(const msg::WorldState& s) {
         if (!dds::valid_frame(s)) return;  // the recognizers count these; poses stay as they were
         std::map<std::uint32_t, Pose> p;
-        for (const auto& a : s.agents()) p[a.id()] = {{a.x_m(), a.y_m()}, a.heading_rad()};
+        for (const auto& a : s.agents()) p[a.id()] = {{a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()};
         std::lock_guard lock(mutex);
         poses = std::move(p);
     }

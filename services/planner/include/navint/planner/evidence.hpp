@@ -34,7 +34,13 @@ struct Abnormal {
 struct Pose {
     Vec2 position;
     double heading_rad = 0.0;
+    double speed_mps = 1.0;  // unknown: taken as under way
 };
+
+/// Below this speed a vessel is lying still (moored, anchored, hove to): a ship heading for it
+/// approaches it, it cannot be intercepted — one intercepts something that moves. An intercept
+/// recognized toward it counts as an approach.
+inline constexpr double kLyingStillMps = 0.5;
 
 /// Where `actor` is seen from `target`: ahead or astern within 45° of the bow or the stern, else abeam.
 Aspect aspect_of(const Pose& target, const Pose& actor);
