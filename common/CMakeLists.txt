@@ -19,7 +19,9 @@ add_library(navint_dds STATIC
   src/dds/check.cpp
   src/dds/frame_worker.cpp
   src/dds/participant.cpp
-  src/dds/qos.cpp)
+  src/dds/qos.cpp
+  src/dds/sample_json.cpp
+  src/dds/spy.cpp)
 add_library(navint::dds ALIAS navint_dds)
 target_include_directories(navint_dds PUBLIC include)
 target_link_libraries(navint_dds PUBLIC navint::common navint::msg fastrtps fastcdr)

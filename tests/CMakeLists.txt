@@ -45,3 +45,18 @@ add_test(NAME system.three_processes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/three_processes.sh ${CMAKE_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR}/scenarios/hide.json 196)
 set_tests_properties(system.three_processes PROPERTIES TIMEOUT 150 LABELS system)
+
+# navint spy from another process against a running navint run, configured by NAVINT_DOMAIN alone.
+add_test(NAME system.spy_against_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/spy_against_run.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 195)
+set_tests_properties(system.spy_against_run PROPERTIES TIMEOUT 150 LABELS system)
+add_test(NAME cli.spy_bad_filter COMMAND ${_expect} 2 "--filter 'kind~x': expected PATH OP VALUE"
+         -- $<TARGET_FILE:navint> spy echo navint/alerts --filter kind~x)
+add_test(NAME cli.spy_no_writer COMMAND ${_expect} 2 "no writer of nobody/here on domain 194 within 2 s"
+         -- env NAVINT_DOMAIN=194 $<TARGET_FILE:navint> spy echo nobody/here --timeout 2)
+add_test(NAME cli.planner_help COMMAND ${_expect} 0 "plans, abnormal behaviours and threat levels"
+         -- $<TARGET_FILE:navint-planner> --help)
+add_test(NAME cli.eval_highlevel_json COMMAND ${_expect} 0 "\"hammer_and_anvil\":\\{\"accuracy\":100"
+         -- $<TARGET_FILE:navint> eval highlevel --json)
+

@@ -10,6 +10,8 @@ add_library(navint_tools STATIC
   src/recognition_commands.cpp
   src/run_command.cpp
   src/scenarios_command.cpp
+  src/spy_command.cpp
+  src/spy_filter.cpp
   src/svg_plot.cpp)
 target_include_directories(navint_tools PUBLIC src)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

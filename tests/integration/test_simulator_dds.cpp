@@ -6,6 +6,8 @@
 #include "navint/common/scenario.hpp"
 #include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/dds/sample_json.hpp"
+#include "navint/dds/spy.hpp"
 #include "navint/planner/planner_service.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/runner.hpp"
@@ -15,6 +17,9 @@
 #include "test_ships.hpp"
 
 #include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <unistd.h>
 
@@ -585,6 +590,150 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     EXPECT_EQ(stats.unknown_ships, 0U);
     EXPECT_GT(stats.frames_processed, 150U);
     EXPECT_EQ(stats.frames_before_agents, 0U);
+}
+
+// navint spy's machinery against a running system: it lists the simulator's topics with their type
+// and QoS, measures the frame rate within 10%, and its raw samples decode to the JSON echo prints.
+TEST_F(SimulatorDds, SpySeesTheSimulatorsTopicsAndMeasuresTheFrameRate) {
+    dds::Participant participant(participant_options("simulator"));
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::realtime;
+    o.max_frames = 30 * 8;
+    sim::SimulatorService simulator(participant, harbour(), o);
+    dds::Spy spy(participant_options("spy"));
+    const std::string state_topic = options_.topic_prefix + "navint/world/state";
+    ASSERT_TRUE(eventually([&] {
+        for (const auto& e : spy.endpoints()) {
+            if (e.writer && e.topic == state_topic) return true;
+        }
+        return false;
+    })) << "the spy never discovered the state writer";
+    for (const auto& e : spy.endpoints()) {
+        if (e.topic != state_topic) continue;
+        EXPECT_EQ(e.type, "navint::msg::WorldState");
+        EXPECT_TRUE(e.qos.reliable);
+        EXPECT_EQ(e.qos.durability, "volatile");
+    }
+    std::mutex mutex;
+    std::vector<std::chrono::steady_clock::time_point> arrivals;
+    std::optional<nlohmann::json> first;
+    ASSERT_TRUE(spy.subscribe(state_topic, [&](std::span<const std::uint8_t> cdr, bool) {
+        std::lock_guard lock(mutex);
+        arrivals.push_back(std::chrono::steady_clock::now());
+        if (!first) first = dds::decode_json("navint::msg::WorldState", cdr);
+    }));
+    simulator.start();
+    ASSERT_TRUE(eventually([&] { return simulator.finished(); }, 30s));
+    std::lock_guard lock(mutex);
+    ASSERT_GT(arrivals.size(), 100U);
+    // The rate over the steady middle of the run (the start waits for matching).
+    const std::size_t a = arrivals.size() / 4, b = arrivals.size() - 1;
+    const double rate = static_cast<double>(b - a) / std::chrono::duration<double>(arrivals[b] - arrivals[a]).count();
+    EXPECT_NEAR(rate, 30.0, 3.0);
+    ASSERT_TRUE(first.has_value()) << "a WorldState sample did not decode";
+    EXPECT_EQ((*first)["agents"].size(), harbour().agents.size());
+    EXPECT_TRUE((*first)["agents"][0].contains("speed_mps"));
+}
+
+namespace {
+/// A type of someone else's program: 8 bytes of payload, unkeyed.
+struct Ping {
+    std::uint32_t sequence = 0;
+    float value = 0.0F;
+};
+class PingType : public eprosima::fastdds::dds::TopicDataType {
+public:
+    PingType() {
+        setName("acme::Ping");
+        m_typeSize = 4 + sizeof(Ping);
+        m_isGetKeyDefined = false;
+    }
+    bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* p) override {
+        const std::uint8_t header[4] = {0, 1, 0, 0};  // CDR little endian
+        std::memcpy(p->data, header, 4);
+        std::memcpy(p->data + 4, data, sizeof(Ping));
+        p->length = 4 + sizeof(Ping);
+        return true;
+    }
+    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* p, void* data) override {
+        std::memcpy(data, p->data + 4, sizeof(Ping));
+        return true;
+    }
+    std::function<std::uint32_t()> getSerializedSizeProvider(void*) override {
+        return [] { return static_cast<std::uint32_t>(4 + sizeof(Ping)); };
+    }
+    void* createData() override { return new Ping(); }
+    void deleteData(void* data) override { delete static_cast<Ping*>(data); }
+    bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+}  // namespace
+
+// A topic of a plain Fast DDS program, of a type navint does not know: listed with its type name, its
+// rate measured, its samples' size seen (they do not decode: no JSON for them).
+TEST_F(SimulatorDds, SpySeesATopicOfAProgramThatIsNotNavint) {
+    namespace fdds = eprosima::fastdds::dds;
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    const auto options = participant_options("acme");
+    auto* other =
+        factory->create_participant(options.domain_id.value(), dds::participant_qos(options, *options.domain_id));
+    ASSERT_NE(other, nullptr);
+    fdds::TypeSupport type(new PingType());
+    ASSERT_EQ(type.register_type(other), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    const std::string name = options_.topic_prefix + "acme/ping";
+    auto* topic = other->create_topic(name, "acme::Ping", fdds::TOPIC_QOS_DEFAULT);
+    auto* publisher = other->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+    wq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    auto* writer = publisher->create_datawriter(topic, wq);
+    ASSERT_NE(writer, nullptr);
+    std::atomic<bool> stop{false};
+    std::thread pinger([&] {
+        Ping p;
+        auto next = std::chrono::steady_clock::now();
+        while (!stop) {
+            ++p.sequence;
+            writer->write(&p);
+            next += 50ms;  // 20 Hz
+            std::this_thread::sleep_until(next);
+        }
+    });
+
+    dds::Spy spy(participant_options("spy"));
+    std::optional<dds::DiscoveredEndpoint> seen;
+    EXPECT_TRUE(eventually([&] {
+        for (const auto& e : spy.endpoints()) {
+            if (e.writer && e.topic == name) seen = e;
+        }
+        return seen.has_value();
+    }));
+    std::mutex mutex;
+    std::vector<std::chrono::steady_clock::time_point> arrivals;
+    std::vector<std::size_t> sizes;
+    bool decoded = false;
+    if (seen) {
+        EXPECT_EQ(seen->type, "acme::Ping");
+        EXPECT_FALSE(seen->qos.reliable);
+        EXPECT_TRUE(spy.subscribe(name, [&](std::span<const std::uint8_t> cdr, bool) {
+            std::lock_guard lock(mutex);
+            arrivals.push_back(std::chrono::steady_clock::now());
+            sizes.push_back(cdr.size());
+            decoded = decoded || dds::decode_json("acme::Ping", cdr).has_value();
+        }));
+        EXPECT_TRUE(eventually([&] {
+            std::lock_guard lock(mutex);
+            return arrivals.size() >= 41;
+        }));
+    }
+    stop = true;
+    pinger.join();
+    other->delete_contained_entities();
+    factory->delete_participant(other);
+    std::lock_guard lock(mutex);
+    ASSERT_GE(arrivals.size(), 41U);
+    const double rate = 40.0 / std::chrono::duration<double>(arrivals[40] - arrivals[0]).count();
+    EXPECT_NEAR(rate, 20.0, 2.0);
+    EXPECT_EQ(sizes.front(), 4 + sizeof(Ping));
+    EXPECT_FALSE(decoded);
 }
 
 TEST(RecognizerBackend, NamesResolveAndCudaFallsBackWithoutADevice) {

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     navint::tools::add_scenario_commands(app);
     navint::tools::add_recognition_commands(app);
     navint::tools::add_bench_commands(app);
+    navint::tools::add_spy_commands(app);
     CLI11_PARSE(app, argc, argv);
     return navint::tools::command_result();
 }

@@ -86,6 +86,15 @@ void restrict_to_loopback(fdds::DomainParticipantQos& qos, int domain_id) {
 
 }  // namespace
 
+fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id) {
+    fdds::DomainParticipantQos qos;
+    check(fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos(qos),
+          "get_default_participant_qos");
+    qos.name(options.name);
+    if (options.loopback_only) restrict_to_loopback(qos, domain_id);
+    return qos;
+}
+
 Participant::Participant(const ParticipantOptions& options) : core_(std::make_shared<detail::Core>()) {
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     if (!options.profiles_file.empty()) {
@@ -93,10 +102,7 @@ Participant::Participant(const ParticipantOptions& options) : core_(std::make_sh
               "loading XML profiles '" + options.profiles_file + "'");
     }
     domain_id_ = options.domain_id.value_or(domain_from_env());
-    fdds::DomainParticipantQos qos;
-    check(factory->get_default_participant_qos(qos), "get_default_participant_qos");
-    qos.name(options.name);
-    if (options.loopback_only) restrict_to_loopback(qos, domain_id_);
+    const fdds::DomainParticipantQos qos = participant_qos(options, domain_id_);
     core_->topic_prefix = options.topic_prefix;
     core_->participant = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos),
                                        "create_participant(domain " + std::to_string(domain_id_) + ")");

@@ -42,6 +42,10 @@ struct ParticipantOptions {
     std::string profiles_file;   // extra Fast DDS XML profiles to load (besides FASTRTPS_DEFAULT_PROFILES_FILE)
 };
 
+/// The participant QoS every navint participant gets: the name, and loopback-only transports and
+/// discovery when asked (Fast DDS's defaults otherwise, including XML profiles and ROS_DISCOVERY_SERVER).
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id);
+
 namespace detail {
 
 /// Shared by the Participant and every endpoint it created, so they can outlive it safely.

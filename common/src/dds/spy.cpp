@@ -1,0 +1,286 @@
+#include "navint/dds/spy.hpp"
+
+#include "navint/dds/sample_json.hpp"
+
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+
+#include <chrono>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+namespace navint::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+std::string to_string(const rtps::GuidPrefix_t& p) {
+    std::ostringstream s;
+    s << p;
+    return s.str();
+}
+std::string to_string(const rtps::GUID_t& g) {
+    std::ostringstream s;
+    s << g;
+    return s.str();
+}
+
+const char* durability_name(fdds::DurabilityQosPolicyKind k) {
+    switch (k) {
+        case fdds::VOLATILE_DURABILITY_QOS:
+            return "volatile";
+        case fdds::TRANSIENT_LOCAL_DURABILITY_QOS:
+            return "transient_local";
+        case fdds::TRANSIENT_DURABILITY_QOS:
+            return "transient";
+        case fdds::PERSISTENT_DURABILITY_QOS:
+            return "persistent";
+    }
+    return "volatile";
+}
+
+int durability_rank(const std::string& d) {
+    if (d == "transient_local") return 1;
+    if (d == "transient") return 2;
+    if (d == "persistent") return 3;
+    return 0;
+}
+
+struct RawSample {
+    std::vector<std::uint8_t> bytes;
+};
+
+/// A type support that keeps a sample's serialized bytes as they are, registered under another
+/// type's name. Keyed when the writers are: navint's keyed types get their true key, others one key.
+class RawType : public fdds::TopicDataType {
+public:
+    RawType(const std::string& name, bool keyed) {
+        setName(name.c_str());
+        m_typeSize = 4U << 20;  // the largest sample taken; memory is allocated per sample
+        m_isGetKeyDefined = keyed;
+    }
+    bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
+        const auto& s = *static_cast<RawSample*>(data);
+        if (s.bytes.size() > payload->max_size) return false;
+        std::memcpy(payload->data, s.bytes.data(), s.bytes.size());
+        payload->length = static_cast<std::uint32_t>(s.bytes.size());
+        return true;
+    }
+    bool deserialize(rtps::SerializedPayload_t* payload, void* data) override {
+        auto& s = *static_cast<RawSample*>(data);
+        s.bytes.assign(payload->data, payload->data + payload->length);
+        return true;
+    }
+    std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+        return [data] { return static_cast<std::uint32_t>(static_cast<RawSample*>(data)->bytes.size()); };
+    }
+    void* createData() override { return new RawSample(); }
+    void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
+    bool getKey(void* data, rtps::InstanceHandle_t* handle, bool) override {
+        if (!m_isGetKeyDefined) return false;
+        const auto& s = *static_cast<RawSample*>(data);
+        std::uint8_t key[16] = {};
+        instance_key(getName(), s.bytes, key);  // unknown types: all in one instance
+        std::memcpy(handle->value, key, 16);
+        return true;
+    }
+};
+
+double now_epoch_s() {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+class RawListener : public fdds::DataReaderListener {
+public:
+    explicit RawListener(Spy::RawCallback cb) : cb_(std::move(cb)), since_s_(now_epoch_s() - 0.05) {}
+    void on_data_available(fdds::DataReader* reader) override {
+        RawSample s;
+        fdds::SampleInfo info;
+        while (reader->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+            if (!info.valid_data) continue;
+            const double written_s = static_cast<double>(info.source_timestamp.to_ns()) * 1e-9;
+            cb_(s.bytes, written_s < since_s_);
+        }
+    }
+
+private:
+    Spy::RawCallback cb_;
+    double since_s_;
+};
+
+}  // namespace
+
+std::vector<QosMismatch> qos_mismatches(const std::vector<DiscoveredEndpoint>& endpoints) {
+    std::vector<QosMismatch> out;
+    for (const auto& w : endpoints) {
+        if (!w.writer) continue;
+        for (const auto& r : endpoints) {
+            if (r.writer || r.topic != w.topic) continue;
+            auto add = [&](std::string problem) { out.push_back({w.topic, w.guid, r.guid, std::move(problem)}); };
+            if (r.type != w.type) add("type names differ: writer " + w.type + ", reader " + r.type);
+            if (r.qos.keyed != w.qos.keyed) add("one is keyed, the other not");
+            if (r.qos.reliable && !w.qos.reliable) add("reliable reader, best-effort writer");
+            if (durability_rank(r.qos.durability) > durability_rank(w.qos.durability))
+                add("reader asks " + r.qos.durability + " durability, writer offers " + w.qos.durability);
+        }
+    }
+    return out;
+}
+
+struct Spy::Impl : public fdds::DomainParticipantListener {
+    mutable std::mutex mutex;
+    fdds::DomainParticipant* participant = nullptr;
+    fdds::Subscriber* subscriber = nullptr;
+    int domain_id = 0;
+    std::string own_prefix;
+    std::map<std::string, DiscoveredParticipant> participants;
+    std::map<std::string, DiscoveredEndpoint> endpoints;  // by guid
+    std::set<std::string> registered_types;
+    struct Subscription {
+        fdds::Topic* topic = nullptr;
+        fdds::DataReader* reader = nullptr;
+        std::unique_ptr<RawListener> listener;
+    };
+    std::vector<Subscription> subscriptions;
+
+    void on_participant_discovery(fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+        const std::string prefix = to_string(info.info.m_guid.guidPrefix);
+        std::lock_guard lock(mutex);
+        if (prefix == own_prefix) return;
+        using S = rtps::ParticipantDiscoveryInfo;
+        if (info.status == S::DISCOVERED_PARTICIPANT || info.status == S::CHANGED_QOS_PARTICIPANT) {
+            participants[prefix] = {prefix, info.info.m_participantName.to_string()};
+        } else {
+            participants.erase(prefix);
+            for (auto it = endpoints.begin(); it != endpoints.end();)
+                it = it->second.participant == prefix ? endpoints.erase(it) : std::next(it);
+        }
+    }
+
+    template <class Info>
+    void endpoint(const rtps::GUID_t& guid, bool alive, bool writer, const Info& data) {
+        const std::string prefix = to_string(guid.guidPrefix);
+        std::lock_guard lock(mutex);
+        if (prefix == own_prefix) return;
+        const std::string id = to_string(guid);
+        if (!alive) {
+            endpoints.erase(id);
+            return;
+        }
+        DiscoveredEndpoint e;
+        e.writer = writer;
+        e.guid = id;
+        e.participant = prefix;
+        e.topic = data.topicName().to_string();
+        e.type = data.typeName().to_string();
+        e.qos.reliable = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
+        e.qos.durability = durability_name(data.m_qos.m_durability.kind);
+        e.qos.keyed = data.topicKind() == rtps::WITH_KEY;
+        endpoints[id] = std::move(e);
+    }
+
+    void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+        using S = rtps::WriterDiscoveryInfo;
+        const bool alive = info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER;
+        endpoint(info.info.guid(), alive, true, info.info);
+    }
+    void on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
+        using S = rtps::ReaderDiscoveryInfo;
+        const bool alive = info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER;
+        endpoint(info.info.guid(), alive, false, info.info);
+    }
+};
+
+Spy::Spy(const ParticipantOptions& options) : impl_(std::make_unique<Impl>()) {
+    // The same set-up as a Participant (domain, loopback, profiles), with this listener.
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    if (!options.profiles_file.empty()) {
+        check(factory->load_XML_profiles_file(options.profiles_file),
+              "loading XML profiles '" + options.profiles_file + "'");
+    }
+    impl_->domain_id = options.domain_id.value_or(domain_from_env());
+    fdds::DomainParticipantQos qos = participant_qos(options, impl_->domain_id);
+    {
+        std::lock_guard lock(impl_->mutex);
+        impl_->participant = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(impl_->domain_id),
+                                                                       qos, impl_.get(), fdds::StatusMask::none()),
+                                           "create_participant(domain " + std::to_string(impl_->domain_id) + ")");
+        impl_->own_prefix = to_string(impl_->participant->guid().guidPrefix);
+    }
+    impl_->subscriber =
+        check_created(impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "create_subscriber");
+}
+
+Spy::~Spy() {
+    auto& d = *impl_;
+    for (auto& s : d.subscriptions) {
+        s.reader->set_listener(nullptr);
+        d.subscriber->delete_datareader(s.reader);
+        d.participant->delete_topic(s.topic);
+    }
+    d.participant->delete_subscriber(d.subscriber);
+    d.participant->set_listener(nullptr);
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(d.participant);
+}
+
+int Spy::domain_id() const { return impl_->domain_id; }
+
+std::vector<DiscoveredParticipant> Spy::participants() const {
+    std::lock_guard lock(impl_->mutex);
+    std::vector<DiscoveredParticipant> out;
+    for (const auto& [k, p] : impl_->participants) out.push_back(p);
+    return out;
+}
+
+std::vector<DiscoveredEndpoint> Spy::endpoints() const {
+    std::lock_guard lock(impl_->mutex);
+    std::vector<DiscoveredEndpoint> out;
+    for (const auto& [k, e] : impl_->endpoints) out.push_back(e);
+    return out;
+}
+
+bool Spy::subscribe(const std::string& topic, RawCallback on_sample) {
+    auto& d = *impl_;
+    std::optional<DiscoveredEndpoint> writer;
+    bool reliable = true;
+    int durability = 1;
+    for (const auto& e : endpoints()) {
+        if (!e.writer || e.topic != topic) continue;
+        if (!writer) writer = e;
+        reliable = reliable && e.qos.reliable;
+        durability = std::min(durability, durability_rank(e.qos.durability));
+    }
+    if (!writer) return false;
+    if (!d.registered_types.count(writer->type)) {
+        fdds::TypeSupport type(new RawType(writer->type, writer->qos.keyed));
+        check(type.register_type(d.participant), "register_type(" + writer->type + ")");
+        d.registered_types.insert(writer->type);
+    }
+    auto* t = check_created(d.participant->create_topic(topic, writer->type, fdds::TOPIC_QOS_DEFAULT),
+                            "create_topic(" + topic + ")");
+    fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+    qos.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    qos.durability().kind = durability > 0 ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+    qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    qos.history().depth = 64;
+    qos.resource_limits().max_instances = 4096;
+    qos.resource_limits().max_samples_per_instance = 64;
+    qos.resource_limits().max_samples = 4096 * 64;
+    qos.endpoint().history_memory_policy = rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+    auto listener = std::make_unique<RawListener>(std::move(on_sample));
+    auto* r =
+        check_created(d.subscriber->create_datareader(t, qos, listener.get()), "create_datareader(" + topic + ")");
+    d.subscriptions.push_back({t, r, std::move(listener)});
+    return true;
+}
+
+}  // namespace navint::dds
