@@ -14,12 +14,14 @@ PACKAGES=(
   libfastrtps-dev fastddsgen default-jre-headless fastdds-tools
   libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev
 )
+# Only the tests need these: node and npm run the MCAP project's own reader over navint's recordings.
+TEST_PACKAGES=(nodejs npm)
 
 say() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 
 install_missing() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -57,6 +59,14 @@ check_format() {
   clang-format --dry-run --Werror $(cxx_files)
 }
 
+# tests/js: the npm packages that check MCAP files (pinned in package-lock.json). Without the registry
+# the MCAP check inside the record/replay test is skipped, with a message saying so.
+install_js_test_deps() {
+  [ -d tests/js/node_modules/@mcap/core ] && [ tests/js/node_modules -nt tests/js/package-lock.json ] && return 0
+  say "installing the MCAP checkers (npm ci in tests/js)"
+  (cd tests/js && npm ci --no-audit --no-fund --loglevel=error) || say "npm ci failed: the MCAP reader check will be skipped"
+}
+
 run_tests() {
   local dir=$1
   say "running tests in $dir"
@@ -72,7 +82,8 @@ case "$command" in
     exec build/bin/navint demo "$@"
     ;;
   test)
-    install_missing
+    install_missing "${TEST_PACKAGES[@]}"
+    install_js_test_deps
     check_format
     build build
     run_tests build

@@ -6,6 +6,7 @@ add_library(navint_common STATIC
   src/intention.cpp
   src/json_reader.cpp
   src/logging.cpp
+  src/mcap.cpp
   src/model.cpp
   src/scenario.cpp)
 add_library(navint::common ALIAS navint_common)

@@ -60,3 +60,10 @@ add_test(NAME cli.planner_help COMMAND ${_expect} 0 "plans, abnormal behaviours 
 add_test(NAME cli.eval_highlevel_json COMMAND ${_expect} 0 "\"hammer_and_anvil\":\\{\"accuracy\":100"
          -- $<TARGET_FILE:navint> eval highlevel --json)
 
+
+# Record a live run to MCAP, check it with the MCAP project's reader and Foxglove's IDL decoder, replay
+# it into a fresh recognizer on another domain and compare what it recognizes.
+add_test(NAME system.record_replay
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/record_replay.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 193 192)
+set_tests_properties(system.record_replay PROPERTIES TIMEOUT 180 LABELS system)

@@ -8,6 +8,7 @@ add_library(navint_tools STATIC
   src/lowlevel.cpp
   src/plan_commands.cpp
   src/recognition_commands.cpp
+  src/record_command.cpp
   src/run_command.cpp
   src/scenarios_command.cpp
   src/spy_command.cpp

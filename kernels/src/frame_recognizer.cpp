@@ -45,7 +45,9 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
         gather(agents);
         previous_ = now_;
         have_previous_ = true;
-        next_symbol_s_ = sim_time_s + period;
+        // Symbol steps fall on multiples of the period in simulation time, wherever the first frame
+        // falls: a recognizer that starts late, restarts, or sees a replay is in step with the others.
+        next_symbol_s_ = (std::floor(sim_time_s / period + 1e-9) + 1.0) * period;
         return false;
     }
     // Frame times are multiples of the physics step in floating point: allow a hair of slack.

@@ -617,7 +617,7 @@ TEST_F(SimulatorDds, SpySeesTheSimulatorsTopicsAndMeasuresTheFrameRate) {
     std::mutex mutex;
     std::vector<std::chrono::steady_clock::time_point> arrivals;
     std::optional<nlohmann::json> first;
-    ASSERT_TRUE(spy.subscribe(state_topic, [&](std::span<const std::uint8_t> cdr, bool) {
+    ASSERT_TRUE(spy.subscribe(state_topic, [&](std::span<const std::uint8_t> cdr, const dds::Spy::SampleMeta&) {
         std::lock_guard lock(mutex);
         arrivals.push_back(std::chrono::steady_clock::now());
         if (!first) first = dds::decode_json("navint::msg::WorldState", cdr);
@@ -713,7 +713,7 @@ TEST_F(SimulatorDds, SpySeesATopicOfAProgramThatIsNotNavint) {
     if (seen) {
         EXPECT_EQ(seen->type, "acme::Ping");
         EXPECT_FALSE(seen->qos.reliable);
-        EXPECT_TRUE(spy.subscribe(name, [&](std::span<const std::uint8_t> cdr, bool) {
+        EXPECT_TRUE(spy.subscribe(name, [&](std::span<const std::uint8_t> cdr, const dds::Spy::SampleMeta&) {
             std::lock_guard lock(mutex);
             arrivals.push_back(std::chrono::steady_clock::now());
             sizes.push_back(cdr.size());

@@ -162,8 +162,8 @@ std::map<std::string, std::unique_ptr<Meter>> meter_topics(dds::Spy& spy, const 
             continue;
         auto meter = std::make_unique<Meter>();
         Meter* m = meter.get();
-        spy.subscribe(topic, [m, t0](std::span<const std::uint8_t> cdr, bool historical) {
-            if (historical) {
+        spy.subscribe(topic, [m, t0](std::span<const std::uint8_t> cdr, const dds::Spy::SampleMeta& meta) {
+            if (meta.historical) {
                 ++m->historical;  // a transient local writer's history: no part of the rate
                 return;
             }
@@ -340,8 +340,8 @@ int run_echo(const SpyCli& c) {
                 std::none_of(c.topics.begin(), c.topics.end(), [&](const std::string& p) { return matches(p, topic); }))
                 continue;
             const std::string type = s.writers.front().type;
-            spy->subscribe(topic,
-                           [&print, topic, type](std::span<const std::uint8_t> cdr, bool) { print(topic, type, cdr); });
+            spy->subscribe(topic, [&print, topic, type](std::span<const std::uint8_t> cdr,
+                                                        const dds::Spy::SampleMeta&) { print(topic, type, cdr); });
             subscribed.insert(topic);
         }
         const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();

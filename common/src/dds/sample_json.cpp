@@ -1,5 +1,7 @@
 #include "navint/dds/sample_json.hpp"
 
+#include "idl_sources.hpp"
+
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
@@ -237,6 +239,36 @@ json to_json(const msg::Command& m) {
     if (m.has_heading()) j["heading_rad"] = m.heading_rad();
     if (m.has_speed()) j["speed_mps"] = m.speed_mps();
     return j;
+}
+
+std::string idl_schema(const std::string& type_name) {
+    static const std::map<std::string, std::string> file_of{
+        {"navint::msg::WorldMap", "world.idl"},         {"navint::msg::AgentInfoList", "world.idl"},
+        {"navint::msg::WorldState", "world.idl"},       {"navint::msg::Views", "visibility.idl"},
+        {"navint::msg::LowLevelIntents", "intent.idl"}, {"navint::msg::HighLevelIntents", "intent.idl"},
+        {"navint::msg::Alert", "alerts.idl"},           {"navint::msg::GroundTruth", "truth.idl"},
+        {"navint::msg::Command", "control.idl"}};
+    const auto f = file_of.find(type_name);
+    if (f == file_of.end()) return {};
+    const auto& sources = msg::idl_sources();
+    std::string out;
+    std::string text = sources.at(f->second);
+    // Inline the includes (only geometry.idl is ever included), drop the directives.
+    std::string body;
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        const auto end = text.find('\n', pos);
+        const std::string line = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos + 1);
+        if (line.rfind("#include", 0) == 0) {
+            const auto q1 = line.find('"'), q2 = line.rfind('"');
+            if (q1 != std::string::npos && q2 > q1) out += sources.at(line.substr(q1 + 1, q2 - q1 - 1)) + "\n";
+        } else {
+            body += line;
+        }
+        if (end == std::string::npos) break;
+        pos = end + 1;
+    }
+    return out + body;
 }
 
 std::vector<std::string> navint_type_names() {

@@ -7,6 +7,8 @@
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <chrono>
@@ -107,8 +109,10 @@ public:
         fdds::SampleInfo info;
         while (reader->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
             if (!info.valid_data) continue;
-            const double written_s = static_cast<double>(info.source_timestamp.to_ns()) * 1e-9;
-            cb_(s.bytes, written_s < since_s_);
+            Spy::SampleMeta meta;
+            meta.source_time_ns = static_cast<std::uint64_t>(info.source_timestamp.to_ns());
+            meta.historical = static_cast<double>(meta.source_time_ns) * 1e-9 < since_s_;
+            cb_(s.bytes, meta);
         }
     }
 
@@ -144,9 +148,12 @@ struct Spy::Impl : public fdds::DomainParticipantListener {
     std::string own_prefix;
     std::map<std::string, DiscoveredParticipant> participants;
     std::map<std::string, DiscoveredEndpoint> endpoints;  // by guid
+    std::mutex entities_mutex;                            // creating topics, readers and writers
     std::set<std::string> registered_types;
+    std::map<std::string, fdds::Topic*> topics;
+    fdds::Publisher* publisher = nullptr;
+    fdds::Topic* topic(const std::string& name, const std::string& type, bool keyed);
     struct Subscription {
-        fdds::Topic* topic = nullptr;
         fdds::DataReader* reader = nullptr;
         std::unique_ptr<RawListener> listener;
     };
@@ -225,9 +232,11 @@ Spy::~Spy() {
     for (auto& s : d.subscriptions) {
         s.reader->set_listener(nullptr);
         d.subscriber->delete_datareader(s.reader);
-        d.participant->delete_topic(s.topic);
     }
     d.participant->delete_subscriber(d.subscriber);
+    // Writers from advertise() must be gone by now (they are the caller's); then the publisher, topics.
+    if (d.publisher != nullptr) d.participant->delete_publisher(d.publisher);
+    for (auto& [name, t] : d.topics) d.participant->delete_topic(t);
     d.participant->set_listener(nullptr);
     fdds::DomainParticipantFactory::get_instance()->delete_participant(d.participant);
 }
@@ -248,6 +257,64 @@ std::vector<DiscoveredEndpoint> Spy::endpoints() const {
     return out;
 }
 
+namespace {
+
+class FastRawWriter : public Spy::RawWriter {
+public:
+    FastRawWriter(fdds::Publisher* publisher, fdds::DataWriter* writer) : publisher_(publisher), writer_(writer) {}
+    ~FastRawWriter() override { publisher_->delete_datawriter(writer_); }
+    bool write(std::span<const std::uint8_t> cdr) override {
+        RawSample s;
+        s.bytes.assign(cdr.begin(), cdr.end());
+        return writer_->write(&s);
+    }
+    std::size_t matched() const override {
+        fdds::PublicationMatchedStatus status;
+        writer_->get_publication_matched_status(status);
+        return static_cast<std::size_t>(status.current_count);
+    }
+
+private:
+    fdds::Publisher* publisher_;
+    fdds::DataWriter* writer_;
+};
+
+}  // namespace
+
+fdds::Topic* Spy::Impl::topic(const std::string& name, const std::string& type, bool keyed) {
+    if (!registered_types.count(type)) {
+        fdds::TypeSupport support(new RawType(type, keyed));
+        check(support.register_type(participant), "register_type(" + type + ")");
+        registered_types.insert(type);
+    }
+    if (const auto it = topics.find(name); it != topics.end()) return it->second;
+    auto* t =
+        check_created(participant->create_topic(name, type, fdds::TOPIC_QOS_DEFAULT), "create_topic(" + name + ")");
+    topics[name] = t;
+    return t;
+}
+
+std::unique_ptr<Spy::RawWriter> Spy::advertise(const std::string& topic_name, const std::string& type,
+                                               const EndpointQosInfo& qos, int depth) {
+    auto& d = *impl_;
+    std::lock_guard lock(d.entities_mutex);
+    if (d.publisher == nullptr)
+        d.publisher = check_created(d.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "create_publisher");
+    auto* t = d.topic(topic_name, type, qos.keyed);
+    fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+    wq.reliability().kind = qos.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    wq.durability().kind =
+        durability_rank(qos.durability) > 0 ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+    wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    wq.history().depth = depth;
+    wq.resource_limits().max_instances = 4096;
+    wq.resource_limits().max_samples_per_instance = depth;
+    wq.resource_limits().max_samples = 4096 * depth;
+    wq.endpoint().history_memory_policy = rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+    auto* w = check_created(d.publisher->create_datawriter(t, wq), "create_datawriter(" + topic_name + ")");
+    return std::make_unique<FastRawWriter>(d.publisher, w);
+}
+
 bool Spy::subscribe(const std::string& topic, RawCallback on_sample) {
     auto& d = *impl_;
     std::optional<DiscoveredEndpoint> writer;
@@ -260,13 +327,8 @@ bool Spy::subscribe(const std::string& topic, RawCallback on_sample) {
         durability = std::min(durability, durability_rank(e.qos.durability));
     }
     if (!writer) return false;
-    if (!d.registered_types.count(writer->type)) {
-        fdds::TypeSupport type(new RawType(writer->type, writer->qos.keyed));
-        check(type.register_type(d.participant), "register_type(" + writer->type + ")");
-        d.registered_types.insert(writer->type);
-    }
-    auto* t = check_created(d.participant->create_topic(topic, writer->type, fdds::TOPIC_QOS_DEFAULT),
-                            "create_topic(" + topic + ")");
+    std::lock_guard lock(d.entities_mutex);
+    auto* t = d.topic(topic, writer->type, writer->qos.keyed);
     fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
     qos.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
     qos.durability().kind = durability > 0 ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
@@ -279,7 +341,7 @@ bool Spy::subscribe(const std::string& topic, RawCallback on_sample) {
     auto listener = std::make_unique<RawListener>(std::move(on_sample));
     auto* r =
         check_created(d.subscriber->create_datareader(t, qos, listener.get()), "create_datareader(" + topic + ")");
-    d.subscriptions.push_back({t, r, std::move(listener)});
+    d.subscriptions.push_back({r, std::move(listener)});
     return true;
 }
 

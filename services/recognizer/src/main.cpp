@@ -43,8 +43,10 @@ int main(int argc, char** argv) {
         }
         recognizer.stop();
         const auto s = recognizer.stats();
-        spdlog::info("navint-recognizer: {} frames received, {} processed, {} dropped, {} bad, {} symbol steps",
-                     s.frames_received, s.frames_processed, s.frames_dropped, s.bad_samples, s.symbol_steps);
+        spdlog::info(
+            "navint-recognizer: {} frames received, {} processed, {} dropped, {} bad, {} symbol steps ({} "
+            "from local views)",
+            s.frames_received, s.frames_processed, s.frames_dropped, s.bad_samples, s.symbol_steps, s.steps_with_views);
         return 0;
     });
 }

@@ -33,6 +33,10 @@ bool is_navint_type(const std::string& type_name);
 /// navint's types; nullopt for other types, or bytes that do not decode.
 std::optional<nlohmann::json> decode_json(const std::string& type_name, std::span<const std::uint8_t> cdr);
 
+/// A navint type's definition as self-contained OMG IDL (the IDL file that defines it, with what it
+/// includes inlined), for MCAP schemas; empty for other types.
+std::string idl_schema(const std::string& type_name);
+
 /// For keyed navint types, the instance key of a serialized sample (16 bytes, as Fast DDS computes it);
 /// false for other types or bytes that do not decode.
 bool instance_key(const std::string& type_name, std::span<const std::uint8_t> cdr, std::uint8_t (&key)[16]);

@@ -62,13 +62,28 @@ public:
     /// Alive endpoints of other participants.
     std::vector<DiscoveredEndpoint> endpoints() const;
 
-    /// A sample's serialized bytes, and whether it was written before the subscription (a transient
-    /// local writer's history: by its source timestamp, more than 50 ms before subscribing).
-    using RawCallback = std::function<void(std::span<const std::uint8_t> cdr, bool historical)>;
+    struct SampleMeta {
+        bool historical = false;           // written before the subscription (a transient local writer's
+                                           // history: by its source timestamp, > 50 ms before subscribing)
+        std::uint64_t source_time_ns = 0;  // when the writer wrote it (its clock), ns since the epoch
+    };
+    /// A sample's serialized bytes, as on the wire.
+    using RawCallback = std::function<void(std::span<const std::uint8_t> cdr, const SampleMeta& meta)>;
     /// Subscribes to `topic` as its writers offer it (type name, key, reliability, durability up to
     /// transient local); `on_sample` runs on Fast DDS's thread with each sample.
     /// False when no writer of the topic has been discovered.
     bool subscribe(const std::string& topic, RawCallback on_sample);
+
+    /// A writer of serialized samples under any type name (replay): QoS as given.
+    class RawWriter {
+    public:
+        virtual ~RawWriter() = default;
+        virtual bool write(std::span<const std::uint8_t> cdr) = 0;
+        /// Readers matched so far.
+        virtual std::size_t matched() const = 0;
+    };
+    std::unique_ptr<RawWriter> advertise(const std::string& topic, const std::string& type, const EndpointQosInfo& qos,
+                                         int depth = 64);
 
 private:
     struct Impl;
