@@ -14,8 +14,6 @@ PACKAGES=(
   libfastrtps-dev fastddsgen default-jre-headless fastdds-tools
   libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev
 )
-# Only the tests need these: node and npm run the MCAP project's own reader over navint's recordings.
-TEST_PACKAGES=(nodejs npm)
 
 say() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 
@@ -59,9 +57,13 @@ check_format() {
   clang-format --dry-run --Werror $(cxx_files)
 }
 
-# tests/js: the npm packages that check MCAP files (pinned in package-lock.json). Without the registry
-# the MCAP check inside the record/replay test is skipped, with a message saying so.
+# tests/js: node, npm and the npm packages that check MCAP files (pinned in package-lock.json). A
+# machine that has node and npm already (from Debian's nodejs and npm, or elsewhere) keeps them.
+# Without them or the registry the MCAP check inside the record/replay test is skipped, saying so.
 install_js_test_deps() {
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    install_missing nodejs npm || { say "could not install nodejs and npm: the MCAP reader check will be skipped"; return 0; }
+  fi
   [ -d tests/js/node_modules/@mcap/core ] && [ tests/js/node_modules -nt tests/js/package-lock.json ] && return 0
   say "installing the MCAP checkers (npm ci in tests/js)"
   (cd tests/js && npm ci --no-audit --no-fund --loglevel=error) || say "npm ci failed: the MCAP reader check will be skipped"
@@ -82,7 +84,7 @@ case "$command" in
     exec build/bin/navint demo "$@"
     ;;
   test)
-    install_missing "${TEST_PACKAGES[@]}"
+    install_missing
     install_js_test_deps
     check_format
     build build
