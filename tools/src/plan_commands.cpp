@@ -281,7 +281,7 @@ void add_plan_eval_commands(CLI::App& eval) {
         "complex", "Table 4.2: accuracy and early detection of the key intentions of the complex scenarios");
     common_options(complex, *c);
     complex->add_option("scenarios", c->scenarios,
-                        "scenario names or files (default: hormuz san_diego hide blockade hammer_and_anvil)");
+                        "scenario names or files (default: the five complex scenarios, harbour and transit)");
     complex->callback(
         [c] { command_result() = app::guarded_main("navint eval complex", [&] { return run_complex(*c); }); });
 
