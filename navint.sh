@@ -12,7 +12,7 @@ cd "$(dirname "$0")"
 PACKAGES=(
   cmake ninja-build g++ pkg-config git clang-format
   libfastrtps-dev fastddsgen default-jre-headless fastdds-tools
-  libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev
+  libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev libcpp-httplib-dev
 )
 
 say() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
@@ -57,6 +57,9 @@ check_format() {
   clang-format --dry-run --Werror $(cxx_files)
 }
 
+# The system tests' tools: python3 and curl in their scripts, chromium for the live map's test.
+TEST_PACKAGES=(python3 curl)
+
 # tests/js: node, npm and the npm packages that check MCAP files (pinned in package-lock.json). A
 # machine that has node and npm already (from Debian's nodejs and npm, or elsewhere) keeps them.
 # Without them or the registry the MCAP check inside the record/replay test is skipped, saying so.
@@ -84,7 +87,8 @@ case "$command" in
     exec build/bin/navint demo "$@"
     ;;
   test)
-    install_missing
+    install_missing "${TEST_PACKAGES[@]}"
+    command -v chromium >/dev/null || install_missing chromium || say "no chromium: the live map's test will be skipped"
     install_js_test_deps
     check_format
     build build

@@ -67,3 +67,11 @@ add_test(NAME system.record_replay
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/record_replay.sh ${CMAKE_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 193 192)
 set_tests_properties(system.record_replay PROPERTIES TIMEOUT 180 LABELS system)
+
+# The live map in headless Chromium (skipped where no chromium is installed).
+add_test(NAME system.view_chromium
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/view_chromium.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 191 18191)
+set_tests_properties(system.view_chromium PROPERTIES TIMEOUT 180 LABELS system SKIP_RETURN_CODE 77)
+add_test(NAME cli.view_bad_recording COMMAND ${_expect} 1 "nan.json: byte 0: not an MCAP file"
+         -- $<TARGET_FILE:navint> view --mcap ${PROJECT_SOURCE_DIR}/tests/data/bad/nan.json)

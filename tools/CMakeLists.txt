@@ -13,10 +13,13 @@ add_library(navint_tools STATIC
   src/scenarios_command.cpp
   src/spy_command.cpp
   src/spy_filter.cpp
-  src/svg_plot.cpp)
+  src/svg_plot.cpp
+  src/view_command.cpp)
 target_include_directories(navint_tools PUBLIC src)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-target_link_libraries(navint_tools PRIVATE OpenMP::OpenMP_CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(navint_tools PRIVATE OpenMP::OpenMP_CXX PkgConfig::HTTPLIB)
 target_link_libraries(navint_tools PUBLIC navint::visibility navint::planner navint::kernels navint::recognizer navint::controller navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
 target_compile_definitions(navint_tools PRIVATE NAVINT_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 navint_strict(navint_tools)

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     navint::tools::add_bench_commands(app);
     navint::tools::add_spy_commands(app);
     navint::tools::add_record_commands(app);
+    navint::tools::add_view_command(app);
     CLI11_PARSE(app, argc, argv);
     return navint::tools::command_result();
 }

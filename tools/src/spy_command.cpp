@@ -150,6 +150,22 @@ json endpoint_json(const dds::DiscoveredEndpoint& e, const std::map<std::string,
         {"guid", e.guid}, {"participant", it == names.end() ? e.participant : it->second}, {"qos", qos_json(e.qos)}};
 }
 
+/// Listens to discovery for `discovery_s`, and on (up to `timeout_s`) until every pattern names a
+/// topic with a writer: discovery takes longer on a loaded machine.
+void discover(const dds::Spy& spy, const std::vector<std::string>& patterns, double discovery_s, double timeout_s) {
+    sleep_for(discovery_s);
+    const auto until = Clock::now() + std::chrono::duration<double>(std::max(0.0, timeout_s - discovery_s));
+    auto all_found = [&] {
+        const auto topics = summarize(spy.endpoints());
+        return std::all_of(patterns.begin(), patterns.end(), [&](const std::string& p) {
+            return std::any_of(topics.begin(), topics.end(),
+                               [&](const auto& t) { return !t.second.writers.empty() && matches(p, t.first); });
+        });
+    };
+    while (!all_found() && Clock::now() < until && !app::shutdown_requested())
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+}
+
 /// Waits for discovery, then meters the chosen topics (all with writers when `patterns` is empty).
 std::map<std::string, std::unique_ptr<Meter>> meter_topics(dds::Spy& spy, const std::vector<std::string>& patterns,
                                                            double window_s) {
@@ -202,7 +218,7 @@ int run_participants(const SpyCli& c) {
 
 int run_topics(const SpyCli& c, bool one_topic) {
     auto spy = make_spy(c);
-    sleep_for(c.discovery_s);
+    discover(*spy, c.topics, c.discovery_s, c.timeout_s);
     const auto meters = meter_topics(*spy, c.topics, c.window_s);
     const auto endpoints = spy->endpoints();
     const auto names = participant_names(*spy);
@@ -270,7 +286,7 @@ int run_topics(const SpyCli& c, bool one_topic) {
 
 int run_rates(const SpyCli& c, bool bandwidth) {
     auto spy = make_spy(c);
-    sleep_for(c.discovery_s);
+    discover(*spy, c.topics, c.discovery_s, c.timeout_s);
     const auto meters = meter_topics(*spy, c.topics, c.window_s);
     if (meters.empty())
         throw ConfigError("no writer of " + c.topics.front() + " on domain " + std::to_string(spy->domain_id()));
@@ -368,6 +384,8 @@ void connection_options(CLI::App* cmd, SpyCli& c) {
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     cmd->add_flag("--json", c.json_out, "JSON lines");
+    cmd->add_option("--timeout", c.timeout_s, "seconds to wait for the topics asked for to appear")
+        ->capture_default_str();
 }
 
 }  // namespace
@@ -417,8 +435,6 @@ void add_spy_commands(CLI::App& app) {
                      "only samples where PATH OP VALUE holds, e.g. 'agents.*.speed_mps>5' or 'kind==hiding' "
                      "(OP: == != < <= > >=; * matches any array element)");
     echo->add_option("--field", e->field, "print only this field, e.g. 'sim_time_s' or 'pairs.0.intention'");
-    echo->add_option("--timeout", e->timeout_s, "give up when no writer appears within this many seconds")
-        ->capture_default_str();
     echo->callback(guard("navint spy echo", [e] { return run_echo(*e); }));
 
     auto h = std::make_shared<SpyCli>();
