@@ -76,6 +76,8 @@ int run_record(const RecordCli& c) {
     std::mutex mutex;
     std::map<std::string, std::uint64_t> counts;
     std::set<std::string> subscribed;
+    bool closed = false;                           // under mutex: no more writes
+    std::string failure;                           // under mutex: a write that failed
     std::map<std::string, std::uint16_t> schemas;  // by type name
     const auto started = Clock::now();
     app::StatusLine status(stderr, std::chrono::seconds(1));
@@ -103,8 +105,14 @@ int run_record(const RecordCli& c) {
             const std::string topic = e.topic;
             spy.subscribe(topic, [&, channel, topic](std::span<const std::uint8_t> cdr, const dds::Spy::SampleMeta& m) {
                 std::lock_guard lock(mutex);
-                writer.write(channel, now_ns(), m.source_time_ns, cdr);
-                ++counts[topic];
+                if (closed) return;  // samples still arriving while the spy shuts down
+                try {
+                    writer.write(channel, now_ns(), m.source_time_ns, cdr);
+                    ++counts[topic];
+                } catch (const std::exception& error) {
+                    failure = error.what();  // reported on the main thread; never thrown on Fast DDS's
+                    closed = true;
+                }
             });
             subscribed.insert(topic);
         }
@@ -112,6 +120,7 @@ int run_record(const RecordCli& c) {
         if (c.duration_s && elapsed >= *c.duration_s) break;
         {
             std::lock_guard lock(mutex);
+            if (!failure.empty()) break;
             status.update(
                 fmt::format("recording {} topics, {} messages to {}", subscribed.size(), writer.messages(), c.out),
                 c.duration_s ? std::optional(elapsed / *c.duration_s) : std::nullopt);
@@ -120,6 +129,8 @@ int run_record(const RecordCli& c) {
     }
     status.finish();
     std::lock_guard lock(mutex);
+    closed = true;
+    if (!failure.empty()) throw Error("navint record: " + failure);
     writer.close();
     std::printf("wrote %s: %llu messages on %zu topics\n", c.out.c_str(),
                 static_cast<unsigned long long>(writer.messages()), subscribed.size());
