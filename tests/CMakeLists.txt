@@ -75,3 +75,11 @@ add_test(NAME system.view_chromium
 set_tests_properties(system.view_chromium PROPERTIES TIMEOUT 180 LABELS system SKIP_RETURN_CODE 77)
 add_test(NAME cli.view_bad_recording COMMAND ${_expect} 1 "nan.json: byte 0: not an MCAP file"
          -- $<TARGET_FILE:navint> view --mcap ${PROJECT_SOURCE_DIR}/tests/data/bad/nan.json)
+
+# The evaluations' HTML reports: written, self-contained (no outside references), with the tables.
+add_test(NAME cli.eval_complex_report COMMAND ${_expect} 0 "wrote .*complex_report.html"
+         -- $<TARGET_FILE:navint> eval complex blockade hide --report ${CMAKE_CURRENT_BINARY_DIR}/complex_report.html)
+add_test(NAME cli.eval_complex_report_content
+         COMMAND sh -c "grep -q '<td>blockade</td><td>4</td><td>100.0</td>' $0 && grep -q '<svg' $0 && ! grep -qE 'src=|href=' $0"
+                 ${CMAKE_CURRENT_BINARY_DIR}/complex_report.html)
+set_tests_properties(cli.eval_complex_report_content PROPERTIES DEPENDS cli.eval_complex_report)

@@ -106,6 +106,13 @@ std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet&
     return steps;
 }
 
+bool key_recognized(const TruthLabel& label, const PipelineStep& s) {
+    if (label.intention == Intention::hide) return s.hiding.count({label.target, label.actor}) != 0;
+    return std::any_of(s.recognized.begin(), s.recognized.end(), [&](const planner::Recognized& r) {
+        return r.actor == label.actor && r.target == label.target && r.intention == label.intention;
+    });
+}
+
 ComplexResult evaluate_complex(const Scenario& scenario, const std::vector<PipelineStep>& steps) {
     ComplexResult result;
     result.scenario = scenario.name;
@@ -115,16 +122,8 @@ ComplexResult evaluate_complex(const Scenario& scenario, const std::vector<Pipel
         std::vector<bool> right;
         for (const PipelineStep& s : steps) {
             if (s.time_s < label.start_s || s.time_s > end) continue;
-            bool ok = false;
-            if (label.intention == Intention::hide) {
-                ok = s.hiding.count({label.target, label.actor}) != 0;
-            } else {
-                ok = std::any_of(s.recognized.begin(), s.recognized.end(), [&](const planner::Recognized& r) {
-                    return r.actor == label.actor && r.target == label.target && r.intention == label.intention;
-                });
-            }
             times.push_back(s.time_s - label.start_s);
-            right.push_back(ok);
+            right.push_back(key_recognized(label, s));
         }
         result.keys.push_back({label, judge(times, right, end - label.start_s)});
     }

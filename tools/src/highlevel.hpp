@@ -51,6 +51,8 @@ struct ComplexResult {
 };
 
 ComplexResult evaluate_complex(const Scenario& scenario, const std::vector<PipelineStep>& steps);
+/// Whether a step recognized a key intention (hiding from the planner's hiding, others low-level).
+bool key_recognized(const TruthLabel& label, const PipelineStep& step);
 
 /// A hostile call no truth label backs: an approach or intercept toward a naval vessel held for at
 /// least `min_steps` recognition steps in a row while the scenario's truth has no such label for

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 
 namespace navint::tools {
@@ -28,7 +29,82 @@ struct PlanEvalCli {
     bool json = false;
     bool no_visibility = false;
     std::string plot_dir;
+    std::string report;
 };
+
+/// One self-contained HTML file: inline styles, inline SVG, nothing fetched.
+class Report {
+public:
+    explicit Report(std::string title) : title_(std::move(title)) {}
+    void heading(const std::string& text) { body_ += "<h2>" + escape(text) + "</h2>\n"; }
+    void paragraph(const std::string& text) { body_ += "<p>" + escape(text) + "</p>\n"; }
+    void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+        body_ += "<table><tr>";
+        for (const auto& h : header) body_ += "<th>" + escape(h) + "</th>";
+        body_ += "</tr>\n";
+        for (const auto& r : rows) {
+            body_ += "<tr>";
+            for (const auto& c : r) body_ += "<td>" + escape(c) + "</td>";
+            body_ += "</tr>\n";
+        }
+        body_ += "</table>\n";
+    }
+    void svg(const std::string& svg) { body_ += "<div class=\"fig\">" + svg + "</div>\n"; }
+    void write(const std::string& path) const {
+        std::ofstream out(path);
+        if (!out) throw FileError(path, "", "cannot open for writing");
+        out << "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(title_)
+            << "</title><style>body{font:14px system-ui,sans-serif;margin:24px;max-width:1100px}"
+               "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #ccc;padding:3px "
+               "8px;text-align:right}"
+               "th{background:#eef}td:first-child{text-align:left}.fig{margin:12px 0}</style></head><body><h1>"
+            << escape(title_) << "</h1>\n"
+            << body_ << "</body></html>\n";
+        if (!out) throw FileError(path, "", "write failed");
+    }
+    static std::string escape(const std::string& s) {
+        std::string o;
+        for (char ch : s) o += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : std::string(1, ch);
+        return o;
+    }
+
+private:
+    std::string title_, body_;
+};
+
+std::string fixed(double v, int digits = 2) { return fmt::format("{:.{}f}", v, digits); }
+
+/// Each key intention's interval (outline) and the steps it was recognized (filled), on one time axis.
+std::string timeline_svg(const Scenario& s, const ComplexResult& r, const std::vector<PipelineStep>& steps) {
+    const double w = 900, left = 190, row = 20, h = 30 + row * static_cast<double>(r.keys.size());
+    const double T = s.duration_s > 0 ? s.duration_s : (steps.empty() ? 1.0 : steps.back().time_s);
+    auto X = [&](double t) { return left + (w - left - 10) * t / T; };
+    std::string out = fmt::format(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" "
+        "font-family=\"sans-serif\" font-size=\"11\">",
+        w, h);
+    for (int k = 0; k <= 10; ++k) {
+        const double t = T * k / 10.0;
+        out += fmt::format(
+            "<line x1=\"{0}\" x2=\"{0}\" y1=\"0\" y2=\"{1}\" stroke=\"#eee\"/>"
+            "<text x=\"{0}\" y=\"{2}\" text-anchor=\"middle\">{3:.0f} s</text>",
+            X(t), h - 18, h - 4, t);
+    }
+    for (std::size_t i = 0; i < r.keys.size(); ++i) {
+        const TruthLabel& l = r.keys[i].label;
+        const double y = 6 + row * static_cast<double>(i), end = l.end_s.value_or(s.duration_s);
+        out += fmt::format("<text x=\"4\" y=\"{}\">{} {} {}</text>", y + 12, l.actor, to_string(l.intention), l.target);
+        out += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"14\" fill=\"none\" stroke=\"#888\"/>",
+                           X(l.start_s), y, std::max(1.0, X(end) - X(l.start_s)));
+        for (std::size_t k = 0; k + 1 < steps.size(); ++k) {
+            if (!key_recognized(l, steps[k])) continue;
+            out += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"10\" fill=\"{}\"/>", X(steps[k].time_s),
+                               y + 2, std::max(0.5, X(steps[k + 1].time_s) - X(steps[k].time_s)),
+                               steps[k].time_s >= l.start_s && steps[k].time_s <= end ? "#3a3" : "#da3");
+        }
+    }
+    return out + "</svg>";
+}
 
 double round2(double v) { return std::round(v * 100.0) / 100.0; }
 
@@ -83,11 +159,22 @@ int run_complex(const PlanEvalCli& c) {
         std::printf("%-18s %5s | %9s | %11s %9s | %s\n", "scenario", "keys", "accuracy", "early det.", "(thesis)",
                     "false alarms");
     }
+    Report report("navint — key intentions of the complex scenarios (thesis Table 4.2)");
+    std::vector<std::vector<std::string>> report_rows;
+    std::vector<std::string> timelines;
     for (const std::string& name : names) {
         const Scenario s = load_named(name);
         const auto steps = run_with_status(s, l);
         const ComplexResult r = evaluate_complex(s, steps);
         const auto alarms = false_alarms(s, steps);
+        {
+            const auto t = thesis_complex().find(s.name);
+            report_rows.push_back({s.name, std::to_string(r.keys.size()), r.keys.empty() ? "-" : fixed(r.accuracy, 1),
+                                   r.keys.empty() ? "-" : fixed(r.early_detection),
+                                   t == thesis_complex().end() ? "-" : fixed(t->second),
+                                   std::to_string(alarms.size())});
+            if (!r.keys.empty()) timelines.push_back("<h3>" + s.name + "</h3>" + timeline_svg(s, r, steps));
+        }
         nlohmann::json alarm_list = nlohmann::json::array();
         for (const FalseAlarm& a : alarms) {
             alarm_list.push_back({{"what", a.what},
@@ -139,6 +226,20 @@ int run_complex(const PlanEvalCli& c) {
                 }
             }
         }
+    }
+    if (!c.report.empty()) {
+        report.paragraph(std::string("The whole pipeline in-process (") +
+                         (l.options.visibility ? "local views" : "global knowledge") +
+                         "). Early detection: t*/T over each key intention's interval, lower is better. False alarms: "
+                         "an approach or intercept toward a naval vessel held 10 s or more, or a plan, that no truth "
+                         "label backs.");
+        report.table({"scenario", "key intentions", "right %", "early detection %", "thesis %", "false alarms"},
+                     report_rows);
+        report.heading(
+            "Recognized over time (outline: the key intention's interval; green: recognized in it, amber: after it)");
+        for (const auto& t : timelines) report.svg(t);
+        report.write(c.report);
+        if (!c.json) std::printf("wrote %s\n", c.report.c_str());
     }
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
@@ -242,6 +343,30 @@ int run_highlevel(const PlanEvalCli& c) {
         }
     }
     for (const auto& [name, steps] : runs) out["peak_threat"][name] = round2(peak_threat(steps));
+    if (!c.report.empty()) {
+        Report report("navint — plans recognized by the activation networks (thesis Table 5.1)");
+        std::vector<std::vector<std::string>> rows_out;
+        for (const PlanRow& row : rows) {
+            const auto& p = out["plans"][row.key];
+            rows_out.push_back(
+                {row.key, row.scenario, fixed(p["accuracy"].get<double>(), 1),
+                 fixed(p["early_detection"].get<double>()), fixed(row.thesis),
+                 p["first_detected_s"].is_null() ? "never" : fixed(p["first_detected_s"].get<double>(), 0)});
+        }
+        report.table({"plan", "scenario", "right %", "early detection %", "thesis %", "first detected (s)"}, rows_out);
+        report.paragraph(
+            fmt::format("Peak threat level: blockade {:.1f}, hammer and anvil {:.1f}, benign transit {:.1f}.",
+                        peak_threat(runs.at("blockade")), peak_threat(runs.at("hammer_and_anvil")),
+                        peak_threat(runs.at("transit"))));
+        report.heading("Activation and threat over time (thesis Figures 5.3 and 5.4)");
+        report.svg(
+            render_svg(activation_plot(scenarios.at("blockade"), runs.at("blockade"), l.networks, "blockade", 1)));
+        report.svg(render_svg(activation_plot(scenarios.at("hammer_and_anvil"), runs.at("hammer_and_anvil"), l.networks,
+                                              "hammer_and_anvil", 1)));
+        report.svg(render_svg(activation_plot(scenarios.at("transit"), runs.at("transit"), l.networks, "blockade", 1)));
+        report.write(c.report);
+        if (!c.json) std::printf("wrote %s\n", c.report.c_str());
+    }
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
@@ -269,6 +394,7 @@ void common_options(CLI::App* cmd, PlanEvalCli& c) {
     cmd->add_option("--models", c.models, "model file (default: scenarios/models/default.json)");
     cmd->add_option("--networks", c.networks, "directory of activation networks (default: scenarios/networks)");
     cmd->add_flag("--json", c.json, "one JSON object instead of the table");
+    cmd->add_option("--report", c.report, "also write one self-contained HTML report here (tables and plots)");
     cmd->add_flag("--no-visibility", c.no_visibility,
                   "recognize every pair (global knowledge) instead of the pairs in each target's view");
 }
