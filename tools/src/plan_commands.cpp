@@ -342,7 +342,19 @@ int run_highlevel(const PlanEvalCli& c) {
                 r.first_detected_s ? (std::to_string(static_cast<int>(*r.first_detected_s)) + " s").c_str() : "never");
         }
     }
-    for (const auto& [name, steps] : runs) out["peak_threat"][name] = round2(peak_threat(steps));
+    std::map<std::string, double> peaks;
+    for (const auto& [name, steps] : runs) out["peak_threat"][name] = round2(peaks[name] = peak_threat(steps));
+    // Figures 5.3 and 5.4, and the transit's threat: for --report and --plot alike.
+    std::vector<std::pair<std::string, LinePlot>> figures;
+    if (!c.report.empty() || !c.plot_dir.empty()) {
+        figures.emplace_back("fig5_3_blockade.svg",
+                             activation_plot(scenarios.at("blockade"), runs.at("blockade"), l.networks, "blockade", 1));
+        figures.emplace_back("fig5_4_hammer_and_anvil.svg",
+                             activation_plot(scenarios.at("hammer_and_anvil"), runs.at("hammer_and_anvil"), l.networks,
+                                             "hammer_and_anvil", 1));
+        figures.emplace_back("threat_transit.svg",
+                             activation_plot(scenarios.at("transit"), runs.at("transit"), l.networks, "blockade", 1));
+    }
     if (!c.report.empty()) {
         Report report("navint — plans recognized by the activation networks (thesis Table 5.1)");
         std::vector<std::vector<std::string>> rows_out;
@@ -356,14 +368,9 @@ int run_highlevel(const PlanEvalCli& c) {
         report.table({"plan", "scenario", "right %", "early detection %", "thesis %", "first detected (s)"}, rows_out);
         report.paragraph(
             fmt::format("Peak threat level: blockade {:.1f}, hammer and anvil {:.1f}, benign transit {:.1f}.",
-                        peak_threat(runs.at("blockade")), peak_threat(runs.at("hammer_and_anvil")),
-                        peak_threat(runs.at("transit"))));
+                        peaks.at("blockade"), peaks.at("hammer_and_anvil"), peaks.at("transit")));
         report.heading("Activation and threat over time (thesis Figures 5.3 and 5.4)");
-        report.svg(
-            render_svg(activation_plot(scenarios.at("blockade"), runs.at("blockade"), l.networks, "blockade", 1)));
-        report.svg(render_svg(activation_plot(scenarios.at("hammer_and_anvil"), runs.at("hammer_and_anvil"), l.networks,
-                                              "hammer_and_anvil", 1)));
-        report.svg(render_svg(activation_plot(scenarios.at("transit"), runs.at("transit"), l.networks, "blockade", 1)));
+        for (const auto& [file, plot] : figures) report.svg(render_svg(plot));
         report.write(c.report);
         if (!c.json) std::printf("wrote %s\n", c.report.c_str());
     }
@@ -371,19 +378,12 @@ int run_highlevel(const PlanEvalCli& c) {
         std::printf("%s\n", out.dump().c_str());
     } else {
         std::printf("peak threat level: blockade %.2f, hammer and anvil %.2f, benign transit %.2f\n",
-                    peak_threat(runs.at("blockade")), peak_threat(runs.at("hammer_and_anvil")),
-                    peak_threat(runs.at("transit")));
+                    peaks.at("blockade"), peaks.at("hammer_and_anvil"), peaks.at("transit"));
     }
     if (!c.plot_dir.empty()) {
         std::filesystem::create_directories(c.plot_dir);
         const std::filesystem::path dir(c.plot_dir);
-        write_svg(activation_plot(scenarios.at("blockade"), runs.at("blockade"), l.networks, "blockade", 1),
-                  (dir / "fig5_3_blockade.svg").string());
-        write_svg(activation_plot(scenarios.at("hammer_and_anvil"), runs.at("hammer_and_anvil"), l.networks,
-                                  "hammer_and_anvil", 1),
-                  (dir / "fig5_4_hammer_and_anvil.svg").string());
-        write_svg(activation_plot(scenarios.at("transit"), runs.at("transit"), l.networks, "blockade", 1),
-                  (dir / "threat_transit.svg").string());
+        for (const auto& [file, plot] : figures) write_svg(plot, (dir / file).string());
         if (!c.json)
             std::printf("wrote %s/{fig5_3_blockade,fig5_4_hammer_and_anvil,threat_transit}.svg\n", c.plot_dir.c_str());
     }

@@ -4,6 +4,7 @@
 // recognizers can be re-run on recorded traffic.
 
 #include "commands.hpp"
+#include "dds_cli.hpp"
 
 #include "navint/common/app.hpp"
 #include "navint/common/error.hpp"
@@ -11,8 +12,6 @@
 #include "navint/common/mcap.hpp"
 #include "navint/dds/sample_json.hpp"
 #include "navint/dds/spy.hpp"
-
-#include <fnmatch.h>
 
 #include <algorithm>
 #include <chrono>
@@ -33,32 +32,6 @@ std::uint64_t now_ns() {
     return static_cast<std::uint64_t>(
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
             .count());
-}
-
-bool matches_any(const std::vector<std::string>& patterns, const std::string& topic) {
-    return std::any_of(patterns.begin(), patterns.end(),
-                       [&](const std::string& p) { return fnmatch(p.c_str(), topic.c_str(), 0) == 0; });
-}
-
-struct ConnectionCli {
-    std::optional<int> domain;
-    bool loopback = false;
-    std::string profiles;
-};
-
-dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::string& name) {
-    dds::ParticipantOptions o;
-    o.name = name;
-    o.domain_id = c.domain;
-    o.loopback_only = c.loopback;
-    o.profiles_file = c.profiles;
-    return o;
-}
-
-void connection_options(CLI::App* cmd, ConnectionCli& c) {
-    cmd->add_option("--domain", c.domain, "DDS domain (default: $NAVINT_DOMAIN or 0)")->check(CLI::Range(0, 232));
-    cmd->add_flag("--loopback", c.loopback, "loopback only: UDP on 127.0.0.1 and shared memory (as navint's tests)");
-    cmd->add_option("--profiles", c.profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
 }
 
 struct RecordCli {
@@ -163,8 +136,7 @@ int run_replay(const ReplayCli& c) {
             const auto it = ch.metadata.find(k);
             return it == ch.metadata.end() ? fallback : it->second;
         };
-        std::string type = meta("dds_type", "");
-        if (type.empty() && ch.schema_id != 0) type = file.schemas.at(ch.schema_id).name;
+        const std::string type = recorded_type(file, ch);
         if (type.empty()) throw FileError(c.file, "channel " + std::to_string(id), "no DDS type name for " + ch.topic);
         dds::EndpointQosInfo qos;
         qos.reliable = meta("reliability", "reliable") == "reliable";
@@ -182,12 +154,7 @@ int run_replay(const ReplayCli& c) {
         if (all) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    std::vector<const mcap::Message*> order;
-    for (const auto& m : file.messages) {
-        if (writers.count(m.channel_id)) order.push_back(&m);
-    }
-    std::stable_sort(order.begin(), order.end(),
-                     [](const auto* a, const auto* b) { return a->log_time_ns < b->log_time_ns; });
+    const auto order = in_log_order(file, [&](const mcap::Channel& ch) { return writers.count(ch.id) != 0; });
     if (order.empty()) throw ConfigError(c.file + ": no messages on the chosen topics");
     const std::uint64_t first = order.front()->log_time_ns;
     const auto start = Clock::now();
@@ -240,10 +207,7 @@ int run_mcap_cat(const std::string& path, const std::vector<std::string>& topics
     for (const auto& m : f.messages) {
         const auto& ch = f.channels.at(m.channel_id);
         if (!topics.empty() && !matches_any(topics, ch.topic)) continue;
-        const auto t = ch.metadata.find("dds_type");
-        const std::string type = t != ch.metadata.end() ? t->second
-                                 : ch.schema_id         ? f.schemas.at(ch.schema_id).name
-                                                        : "";
+        const std::string type = recorded_type(f, ch);
         nlohmann::json line{{"topic", ch.topic}, {"log_time_ns", m.log_time_ns}};
         if (auto j = dds::decode_json(type, m.data)) {
             line["sample"] = std::move(*j);
@@ -260,7 +224,7 @@ int run_mcap_cat(const std::string& path, const std::vector<std::string>& topics
 void add_record_commands(CLI::App& app) {
     auto r = std::make_shared<RecordCli>();
     auto* record = app.add_subcommand("record", "record DDS topics into an MCAP file until Ctrl-C (or --duration)");
-    connection_options(record, r->connection);
+    add_connection_options(record, r->connection);
     record->add_option("-o,--out", r->out, "MCAP file to write")->capture_default_str();
     record->add_option("topics", r->topics, "topic names or wildcards (default: navint/*)");
     record->add_option("--duration", r->duration_s, "seconds to record")->check(CLI::PositiveNumber);
@@ -268,7 +232,7 @@ void add_record_commands(CLI::App& app) {
 
     auto p = std::make_shared<ReplayCli>();
     auto* replay = app.add_subcommand("replay", "publish an MCAP recording again, with its timing or faster");
-    connection_options(replay, p->connection);
+    add_connection_options(replay, p->connection);
     replay->add_option("file", p->file, "MCAP file")->required()->check(CLI::ExistingFile);
     replay->add_option("--rate", p->rate, "speed: 1 the original timing, 10 ten times faster, 0 as fast as possible")
         ->check(CLI::NonNegativeNumber)

@@ -4,6 +4,7 @@
 // reads it): navint's types decode to JSON, other types show their name, endpoints, rate and size.
 
 #include "commands.hpp"
+#include "dds_cli.hpp"
 #include "spy_filter.hpp"
 
 #include "navint/common/app.hpp"
@@ -11,8 +12,6 @@
 #include "navint/common/logging.hpp"
 #include "navint/dds/sample_json.hpp"
 #include "navint/dds/spy.hpp"
-
-#include <fnmatch.h>
 
 #include <algorithm>
 #include <atomic>
@@ -33,9 +32,7 @@ using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 struct SpyCli {
-    std::optional<int> domain;
-    bool loopback = false;
-    std::string profiles;
+    ConnectionCli connection;
     double discovery_s = 2.0;
     double window_s = 3.0;
     bool json_out = false;
@@ -48,12 +45,7 @@ struct SpyCli {
 };
 
 std::unique_ptr<dds::Spy> make_spy(const SpyCli& c) {
-    dds::ParticipantOptions o;
-    o.name = "navint-spy";
-    o.domain_id = c.domain;
-    o.loopback_only = c.loopback;
-    o.profiles_file = c.profiles;
-    return std::make_unique<dds::Spy>(o);
+    return std::make_unique<dds::Spy>(participant_options(c.connection, "navint-spy"));
 }
 
 void sleep_for(double seconds) {
@@ -62,11 +54,7 @@ void sleep_for(double seconds) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
-bool matches(const std::string& pattern, const std::string& topic) {
-    return fnmatch(pattern.c_str(), topic.c_str(), 0) == 0;
-}
-
-/// Topics with at least one writer, and what is known of them.
+/// Every topic discovered, its endpoints, and its type: the writers' (else the readers').
 struct TopicSummary {
     std::string type;
     std::vector<dds::DiscoveredEndpoint> writers, readers;
@@ -76,9 +64,8 @@ std::map<std::string, TopicSummary> summarize(const std::vector<dds::DiscoveredE
     for (const auto& e : endpoints) {
         auto& t = out[e.topic];
         (e.writer ? t.writers : t.readers).push_back(e);
-        if (e.writer && t.type.empty()) t.type = e.type;
-        if (t.type.empty()) t.type = e.type;
     }
+    for (auto& [topic, t] : out) t.type = (t.writers.empty() ? t.readers : t.writers).front().type;
     return out;
 }
 
@@ -159,7 +146,7 @@ void discover(const dds::Spy& spy, const std::vector<std::string>& patterns, dou
         const auto topics = summarize(spy.endpoints());
         return std::all_of(patterns.begin(), patterns.end(), [&](const std::string& p) {
             return std::any_of(topics.begin(), topics.end(),
-                               [&](const auto& t) { return !t.second.writers.empty() && matches(p, t.first); });
+                               [&](const auto& t) { return !t.second.writers.empty() && topic_matches(p, t.first); });
         });
     };
     while (!all_found() && Clock::now() < until && !app::shutdown_requested())
@@ -173,9 +160,7 @@ std::map<std::string, std::unique_ptr<Meter>> meter_topics(dds::Spy& spy, const 
     const auto t0 = Clock::now();
     for (const auto& [topic, summary] : summarize(spy.endpoints())) {
         if (summary.writers.empty()) continue;
-        if (!patterns.empty() &&
-            std::none_of(patterns.begin(), patterns.end(), [&](const std::string& p) { return matches(p, topic); }))
-            continue;
+        if (!patterns.empty() && !matches_any(patterns, topic)) continue;
         auto meter = std::make_unique<Meter>();
         Meter* m = meter.get();
         spy.subscribe(topic, [m, t0](std::span<const std::uint8_t> cdr, const dds::Spy::SampleMeta& meta) {
@@ -226,9 +211,7 @@ int run_topics(const SpyCli& c, bool one_topic) {
     const auto topics = summarize(endpoints);
     std::size_t shown = 0;
     for (const auto& [topic, s] : topics) {
-        if (!c.topics.empty() &&
-            std::none_of(c.topics.begin(), c.topics.end(), [&](const std::string& p) { return matches(p, topic); }))
-            continue;
+        if (!c.topics.empty() && !matches_any(c.topics, topic)) continue;
         ++shown;
         Rates r;
         if (const auto m = meters.find(topic); m != meters.end()) r = rates(*m->second, c.window_s);
@@ -352,9 +335,7 @@ int run_echo(const SpyCli& c) {
     };
     while (!app::shutdown_requested()) {
         for (const auto& [topic, s] : summarize(spy->endpoints())) {
-            if (s.writers.empty() || subscribed.count(topic) ||
-                std::none_of(c.topics.begin(), c.topics.end(), [&](const std::string& p) { return matches(p, topic); }))
-                continue;
+            if (s.writers.empty() || subscribed.count(topic) || !matches_any(c.topics, topic)) continue;
             const std::string type = s.writers.front().type;
             spy->subscribe(topic, [&print, topic, type](std::span<const std::uint8_t> cdr,
                                                         const dds::Spy::SampleMeta&) { print(topic, type, cdr); });
@@ -377,9 +358,7 @@ int run_echo(const SpyCli& c) {
 }
 
 void connection_options(CLI::App* cmd, SpyCli& c) {
-    cmd->add_option("--domain", c.domain, "DDS domain (default: $NAVINT_DOMAIN or 0)")->check(CLI::Range(0, 232));
-    cmd->add_flag("--loopback", c.loopback, "loopback only: UDP on 127.0.0.1 and shared memory (as navint's tests)");
-    cmd->add_option("--profiles", c.profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
+    add_connection_options(cmd, c.connection);
     cmd->add_option("--discovery", c.discovery_s, "seconds to listen to discovery first")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();

@@ -3,6 +3,7 @@
 // like any other participant, or played from an MCAP recording with its timing.
 
 #include "commands.hpp"
+#include "dds_cli.hpp"
 #include "view_page.hpp"
 
 #include "navint/common/app.hpp"
@@ -76,30 +77,22 @@ private:
 struct ViewCli {
     int port = 8080;
     std::string bind = "127.0.0.1";
-    std::optional<int> domain;
-    bool loopback = false;
+    ConnectionCli connection;
     std::string mcap_file;
     double rate = 1.0;
     std::optional<double> seconds;
 };
 
 /// Plays a recording into the snapshot with its timing (log times) × 1/rate.
-void play(const std::string& file, double rate, Snapshot& snapshot, const std::atomic<bool>& stop) {
-    const mcap::Contents c = mcap::read(file);
-    std::vector<const mcap::Message*> order;
-    for (const auto& m : c.messages) order.push_back(&m);
-    std::stable_sort(order.begin(), order.end(),
-                     [](const auto* a, const auto* b) { return a->log_time_ns < b->log_time_ns; });
+void play(const mcap::Contents& c, double rate, Snapshot& snapshot, const std::atomic<bool>& stop) {
+    const auto order = in_log_order(c);
     if (order.empty()) return;
     const auto start = std::chrono::steady_clock::now();
     const std::uint64_t first = order.front()->log_time_ns;
     for (const mcap::Message* m : order) {
         if (stop) return;
         const auto& ch = c.channels.at(m->channel_id);
-        const auto t = ch.metadata.find("dds_type");
-        const std::string type = t != ch.metadata.end() ? t->second
-                                 : ch.schema_id         ? c.schemas.at(ch.schema_id).name
-                                                        : "";
+        const std::string type = recorded_type(c, ch);
         if (rate > 0.0) {
             std::this_thread::sleep_until(
                 start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -115,16 +108,13 @@ int run_view(const ViewCli& c) {
     Snapshot snapshot;
     std::atomic<bool> stop{false};
     std::unique_ptr<dds::Spy> spy;
+    std::optional<mcap::Contents> recording;
     std::thread player;
     if (!c.mcap_file.empty()) {
-        mcap::read(c.mcap_file);  // a bad file fails here, before the server starts
-        player = std::thread([&] { play(c.mcap_file, c.rate, snapshot, stop); });
+        recording = mcap::read(c.mcap_file);  // a bad file fails here, before the server starts
+        player = std::thread([&] { play(*recording, c.rate, snapshot, stop); });
     } else {
-        dds::ParticipantOptions o;
-        o.name = "navint-view";
-        o.domain_id = c.domain;
-        o.loopback_only = c.loopback;
-        spy = std::make_unique<dds::Spy>(o);
+        spy = std::make_unique<dds::Spy>(participant_options(c.connection, "navint-view"));
     }
     httplib::Server server;
     server.Get("/", [](const httplib::Request&, httplib::Response& res) { res.set_content(kViewPage, "text/html"); });
@@ -172,8 +162,7 @@ void add_view_command(CLI::App& app) {
         "view", "live map in the browser: land, ships, intentions, plans, alerts, threat (or play an MCAP file)");
     view->add_option("--port", c->port, "HTTP port")->check(CLI::Range(1, 65535))->capture_default_str();
     view->add_option("--bind", c->bind, "address to listen on (0.0.0.0: every interface)")->capture_default_str();
-    view->add_option("--domain", c->domain, "DDS domain (default: $NAVINT_DOMAIN or 0)")->check(CLI::Range(0, 232));
-    view->add_flag("--loopback", c->loopback, "loopback only (as navint's tests)");
+    add_connection_options(view, c->connection);
     view->add_option("--mcap", c->mcap_file, "play this recording instead of listening live")->check(CLI::ExistingFile);
     view->add_option("--rate", c->rate, "playback speed (0: at once)")
         ->check(CLI::NonNegativeNumber)

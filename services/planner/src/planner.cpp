@@ -158,9 +158,9 @@ struct Planner::Impl {
         }
     }
 
-    void update_groups(const PlannerFrame& f, std::vector<Abnormal>& abnormal) {
+    void update_groups(const PlannerFrame& f, std::span<const Recognized> recognized, std::vector<Abnormal>& abnormal) {
         std::vector<std::pair<std::uint32_t, std::uint32_t>> follows;
-        for (const Recognized& r : f.recognized) {
+        for (const Recognized& r : recognized) {
             if (r.intention == Intention::follow) follows.emplace_back(r.actor, r.target);
         }
         for (const GroupEvent& e : groups.update(follows)) {
@@ -185,13 +185,14 @@ struct Planner::Impl {
         }
     }
 
-    void step_instances(const PlannerFrame& f, const std::vector<Abnormal>& abnormal) {
+    void step_instances(const PlannerFrame& f, std::span<const Recognized> recognized,
+                        const std::vector<Abnormal>& abnormal) {
         std::vector<std::vector<std::uint32_t>> actors;
         for (auto& [vessel, list] : instances) {
             for (Instance& inst : list) {
                 const Template& t = *inst.tmpl;
                 const NetworkSpec& spec = *t.spec;
-                const auto inputs = origin_inputs(spec, vessel, f.recognized, abnormal, f.poses, &actors);
+                const auto inputs = origin_inputs(spec, vessel, recognized, abnormal, f.poses, &actors);
                 inst.network.step(inputs);
                 for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
                     if (inputs[n] > 0.0) {
@@ -249,12 +250,12 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
     }
 }
 
-const PlannerOutput& Planner::step(const PlannerFrame& input) {
+const PlannerOutput& Planner::step(const PlannerFrame& f) {
     auto& d = *impl_;
     // How long each intention has held (the frame's own held_steps are ignored: the planner counts).
-    PlannerFrame f = input;
+    std::vector<Recognized> recognized = f.recognized;
     std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, int> streaks;
-    for (Recognized& r : f.recognized) {
+    for (Recognized& r : recognized) {
         const auto key = std::tuple(r.actor, r.target, r.intention);
         const auto it = d.streaks.find(key);
         r.held_steps = (it == d.streaks.end() ? 0 : it->second) + 1;
@@ -266,10 +267,10 @@ const PlannerOutput& Planner::step(const PlannerFrame& input) {
     d.out.sim_time_s = f.sim_time_s;
     d.update_hiding(f);
     std::vector<Abnormal> abnormal;
-    d.update_groups(f, abnormal);
+    d.update_groups(f, recognized, abnormal);
     for (const auto& [vessel, ship] : d.hiding) abnormal.push_back({"hiding", ship, vessel});
     for (const LawViolation& v : f.violations) abnormal.push_back({v.kind, v.subject, v.vessel});
-    d.step_instances(f, abnormal);
+    d.step_instances(f, recognized, abnormal);
     return d.out;
 }
 

@@ -77,14 +77,16 @@ struct PlannerService::Impl {
     // Latest inputs, from Fast DDS's threads.
     std::optional<msg::AgentInfoList> new_agents;
     bool have_agents = false;
-    std::map<std::uint32_t, Pose> poses;
-    std::optional<std::vector<VesselView>> views;
+
     std::map<std::tuple<int, std::uint32_t, std::uint32_t>, LawViolation> violations;
     std::optional<Gathering> gathering;  // the newest frame, still gathering shards
     std::optional<Gathering> ready;      // a frame to process
     std::optional<std::uint64_t> last_frame;
 
-    // Worker-only.
+    // Worker-only. State and views have no callback: they arrive 30 times a second and the planner
+    // needs them once a recognition frame, so the worker takes the newest (KEEP_LAST 1) when it steps.
+    std::optional<msg::WorldState> state;
+    std::optional<msg::Views> views;
     std::vector<std::uint32_t> known;  // sorted agent ids
     msg::HighLevelIntents out;
     msg::Alert alert_msg;
@@ -132,9 +134,24 @@ struct PlannerService::Impl {
         wake.notify_one();
     }
 
-    void on_views(const msg::Views& v) {
-        std::vector<VesselView> list;
-        list.reserve(v.views().size());
+    /// The newest state and views (worker thread); a state that is not valid leaves the last one.
+    void take_newest() {
+        msg::WorldState s;
+        if (state_reader->take_latest(s) && dds::valid_frame(s))
+            state = std::move(s);  // the recognizers count bad ones
+        msg::Views v;
+        if (views_reader->take_latest(v)) views = std::move(v);
+    }
+
+    static std::map<std::uint32_t, Pose> poses_of(const msg::WorldState& s) {
+        std::map<std::uint32_t, Pose> out;
+        for (const auto& a : s.agents()) out[a.id()] = {{a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()};
+        return out;
+    }
+
+    static std::vector<VesselView> vessel_views_of(const msg::Views& v) {
+        std::vector<VesselView> out;
+        out.reserve(v.views().size());
         for (const auto& o : v.views()) {
             VesselView view;
             view.observer = o.observer();
@@ -142,18 +159,9 @@ struct PlannerService::Impl {
             for (const auto& l : o.lost()) {
                 if (l.projection_in_view()) view.lost_in_view.push_back(l.id());
             }
-            list.push_back(std::move(view));
+            out.push_back(std::move(view));
         }
-        std::lock_guard lock(mutex);
-        views = std::move(list);
-    }
-
-    void on_state(const msg::WorldState& s) {
-        if (!dds::valid_frame(s)) return;  // the recognizers count these; poses stay as they were
-        std::map<std::uint32_t, Pose> p;
-        for (const auto& a : s.agents()) p[a.id()] = {{a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()};
-        std::lock_guard lock(mutex);
-        poses = std::move(p);
+        return out;
     }
 
     void on_alert(const msg::Alert& a) {
@@ -184,10 +192,11 @@ struct PlannerService::Impl {
                     continue;
                 }
                 agents.swap(new_agents);
-                frame.poses = poses;
-                frame.views = views;
                 for (const auto& [key, v] : violations) frame.violations.push_back(v);
             }
+            take_newest();
+            if (state) frame.poses = poses_of(*state);
+            if (views) frame.views = vessel_views_of(*views);
             if (agents) apply_agents(*agents);
             frame.frame = g.frame;
             frame.sim_time_s = g.sim_time_s;
@@ -289,10 +298,8 @@ void PlannerService::start() {
         d.new_agents = a;
         d.have_agents = true;
     }));
-    d.state_reader.emplace(
-        d.participant.reader(dds::topics::world_state, [&d](const msg::WorldState& s) { d.on_state(s); }));
-    d.views_reader.emplace(
-        d.participant.reader(dds::topics::visibility_views, [&d](const msg::Views& v) { d.on_views(v); }));
+    d.state_reader.emplace(d.participant.reader(dds::topics::world_state));
+    d.views_reader.emplace(d.participant.reader(dds::topics::visibility_views));
     d.alerts_reader.emplace(d.participant.reader(dds::topics::alerts, [&d](const msg::Alert& a) { d.on_alert(a); }));
     d.intents_reader.emplace(
         d.participant.reader(dds::topics::intent_low, [&d](const msg::LowLevelIntents& s) { d.on_intents(s); }));
@@ -302,17 +309,18 @@ void PlannerService::start() {
 
 void PlannerService::stop() {
     auto& d = *impl_;
-    d.intents_reader.reset();
-    d.alerts_reader.reset();
-    d.views_reader.reset();
-    d.state_reader.reset();
-    d.agents_reader.reset();
+    // The worker first: it takes from the state and views readers.
     {
         std::lock_guard lock(d.mutex);
         d.stopping = true;
     }
     d.wake.notify_all();
     if (d.worker.joinable()) d.worker.join();
+    d.intents_reader.reset();
+    d.alerts_reader.reset();
+    d.views_reader.reset();
+    d.state_reader.reset();
+    d.agents_reader.reset();
 }
 
 PlannerStats PlannerService::stats() const {

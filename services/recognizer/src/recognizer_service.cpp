@@ -162,10 +162,7 @@ void RecognizerService::stop() {
 RecognizerStats RecognizerService::stats() const {
     std::lock_guard lock(impl_->mutex);
     RecognizerStats s = impl_->stats;
-    const auto f = impl_->frames.counts();
-    s.frames_received = f.received;
-    s.frames_dropped = f.dropped;
-    s.bad_samples = f.bad;
+    dds::set_frame_counts(s, impl_->frames.counts());
     return s;
 }
 

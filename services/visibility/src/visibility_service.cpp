@@ -159,10 +159,7 @@ void VisibilityService::stop() {
 VisibilityStats VisibilityService::stats() const {
     std::lock_guard lock(impl_->mutex);
     VisibilityStats s = impl_->stats;
-    const auto f = impl_->frames.counts();
-    s.frames_received = f.received;
-    s.frames_dropped = f.dropped;
-    s.bad_samples = f.bad;
+    dds::set_frame_counts(s, impl_->frames.counts());
     return s;
 }
 

@@ -25,6 +25,14 @@ struct FrameCounts {
     std::uint64_t bad = 0;      // non-finite, or out of order (ignored)
 };
 
+/// A service's statistics (frames_received, frames_dropped, bad_samples) from its worker's counts.
+template <class Stats>
+void set_frame_counts(Stats& stats, const FrameCounts& counts) {
+    stats.frames_received = counts.received;
+    stats.frames_dropped = counts.dropped;
+    stats.bad_samples = counts.bad;
+}
+
 class FrameWorker {
 public:
     using Process = std::function<void(const msg::WorldState&)>;

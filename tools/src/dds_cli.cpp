@@ -1,0 +1,49 @@
+#include "dds_cli.hpp"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+
+namespace navint::tools {
+
+void add_connection_options(CLI::App* cmd, ConnectionCli& c) {
+    cmd->add_option("--domain", c.domain, "DDS domain (default: $NAVINT_DOMAIN or 0)")->check(CLI::Range(0, 232));
+    cmd->add_flag("--loopback", c.loopback, "loopback only: UDP on 127.0.0.1 and shared memory (as navint's tests)");
+    cmd->add_option("--profiles", c.profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
+}
+
+dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::string& name) {
+    dds::ParticipantOptions o;
+    o.name = name;
+    o.domain_id = c.domain;
+    o.loopback_only = c.loopback;
+    o.profiles_file = c.profiles;
+    return o;
+}
+
+bool topic_matches(const std::string& pattern, const std::string& topic) {
+    return fnmatch(pattern.c_str(), topic.c_str(), 0) == 0;
+}
+
+bool matches_any(const std::vector<std::string>& patterns, const std::string& topic) {
+    return std::any_of(patterns.begin(), patterns.end(), [&](const std::string& p) { return topic_matches(p, topic); });
+}
+
+std::string recorded_type(const mcap::Contents& file, const mcap::Channel& channel) {
+    if (const auto t = channel.metadata.find("dds_type"); t != channel.metadata.end()) return t->second;
+    if (channel.schema_id != 0) return file.schemas.at(channel.schema_id).name;
+    return {};
+}
+
+std::vector<const mcap::Message*> in_log_order(const mcap::Contents& file,
+                                               const std::function<bool(const mcap::Channel&)>& wanted) {
+    std::vector<const mcap::Message*> order;
+    for (const auto& m : file.messages) {
+        if (!wanted || wanted(file.channels.at(m.channel_id))) order.push_back(&m);
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [](const auto* a, const auto* b) { return a->log_time_ns < b->log_time_ns; });
+    return order;
+}
+
+}  // namespace navint::tools
