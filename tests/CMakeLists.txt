@@ -83,3 +83,14 @@ add_test(NAME cli.eval_complex_report_content
          COMMAND sh -c "grep -q '<td>blockade</td><td>4</td><td>100.0</td>' $0 && grep -q '<svg' $0 && ! grep -qE 'src=|href=' $0"
                  ${CMAKE_CURRENT_BINARY_DIR}/complex_report.html)
 set_tests_properties(cli.eval_complex_report_content PROPERTIES DEPENDS cli.eval_complex_report)
+
+# `navint run --report`: the run over DDS judged as `navint eval` judges it, in one self-contained file.
+add_test(NAME cli.run_report COMMAND ${_expect} 0 "wrote .*run_report.html"
+         -- env NAVINT_DOMAIN=187 $<TARGET_FILE:navint> run ${PROJECT_SOURCE_DIR}/scenarios/blockade.json --mode fast
+            --quiet-alerts --report ${CMAKE_CURRENT_BINARY_DIR}/run_report.html --report-at 100,500)
+add_test(NAME cli.run_report_content
+         COMMAND sh -c "grep -q '<td>blockade</td><td>NV Endeavour (1)</td><td>300 – 632</td><td>3[0-9][0-9]</td><td>right</td>' $0 && grep -q 't = 100 s: chosen moment' $0 && grep -q 'Boat 1 (10) → NV Endeavour (1)' $0 && ! grep -qE 'src=|href=' $0"
+                 ${CMAKE_CURRENT_BINARY_DIR}/run_report.html)
+set_tests_properties(cli.run_report_content PROPERTIES DEPENDS cli.run_report)
+add_test(NAME cli.run_report_bad_moment COMMAND ${_expect} 2 "--report-at"
+         -- $<TARGET_FILE:navint> run ${PROJECT_SOURCE_DIR}/scenarios/blockade.json --report x.html --report-at 10,-5)

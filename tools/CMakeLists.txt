@@ -8,9 +8,11 @@ add_library(navint_tools STATIC
   src/highlevel.cpp
   src/lowlevel.cpp
   src/plan_commands.cpp
+  src/report.cpp
   src/recognition_commands.cpp
   src/record_command.cpp
   src/run_command.cpp
+  src/run_report.cpp
   src/scenarios_command.cpp
   src/spy_command.cpp
   src/spy_filter.cpp

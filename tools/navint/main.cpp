@@ -2,7 +2,7 @@
 
 #include "../src/commands.hpp"
 
-#include <CLI/CLI.hpp>
+#include "navint/common/cli.hpp"
 
 namespace navint::tools {
 int& command_result() {
@@ -24,6 +24,6 @@ int main(int argc, char** argv) {
     navint::tools::add_spy_commands(app);
     navint::tools::add_record_commands(app);
     navint::tools::add_view_command(app);
-    CLI11_PARSE(app, argc, argv);
+    NAVINT_PARSE(app, argc, argv);
     return navint::tools::command_result();
 }

@@ -295,13 +295,13 @@ void add_bench_recognize_command(CLI::App& bench) {
     cmd->add_option("--agents", o->agents, "fleet sizes")->delimiter(',')->capture_default_str();
     cmd->add_option("--models", o->models, "model file (default: scenarios/models/default.json)");
     cmd->add_option("--seconds", o->seconds, "wall time per measurement")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cmd->add_option("--max-frame-s", o->max_frame_s, "skip sizes predicted to take longer per frame")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cmd->add_option("--serial-window", o->serial_window, "window of the serial baseline, in symbols")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "seed of the generated fleets")->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line (the first describes the machine)");

@@ -216,7 +216,7 @@ void add_bench_commands(CLI::App& app) {
     auto* sim = bench->add_subcommand("sim", "simulator steps per second, without and with DDS publishing (one core)");
     sim->add_option("--agents", o->agents, "ship counts to measure")->delimiter(',')->capture_default_str();
     sim->add_option("--seconds", o->seconds, "wall time per measurement")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     sim->add_option("--dds", o->dds, "off, on or both")
         ->check(CLI::IsMember({"off", "on", "both"}))

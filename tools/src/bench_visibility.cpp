@@ -87,7 +87,7 @@ void add_bench_visibility_command(CLI::App& bench) {
     auto* cmd = bench.add_subcommand("visibility", "milliseconds per frame of every ship's local view (one core)");
     cmd->add_option("--agents", o->agents, "ship counts to measure")->delimiter(',')->capture_default_str();
     cmd->add_option("--seconds", o->seconds, "wall time per measurement")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "seed of the generated worlds")->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line");

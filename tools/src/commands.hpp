@@ -1,7 +1,7 @@
 #pragma once
 // The subcommands of the `navint` launcher; each registers itself on the CLI.
 
-#include <CLI/CLI.hpp>
+#include "navint/common/cli.hpp"
 
 #include <filesystem>
 

@@ -3,7 +3,7 @@
 
 #include "commands.hpp"
 #include "highlevel.hpp"
-#include "svg_plot.hpp"
+#include "report.hpp"
 
 #include "navint/common/app.hpp"
 #include "navint/common/error.hpp"
@@ -31,80 +31,6 @@ struct PlanEvalCli {
     std::string plot_dir;
     std::string report;
 };
-
-/// One self-contained HTML file: inline styles, inline SVG, nothing fetched.
-class Report {
-public:
-    explicit Report(std::string title) : title_(std::move(title)) {}
-    void heading(const std::string& text) { body_ += "<h2>" + escape(text) + "</h2>\n"; }
-    void paragraph(const std::string& text) { body_ += "<p>" + escape(text) + "</p>\n"; }
-    void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
-        body_ += "<table><tr>";
-        for (const auto& h : header) body_ += "<th>" + escape(h) + "</th>";
-        body_ += "</tr>\n";
-        for (const auto& r : rows) {
-            body_ += "<tr>";
-            for (const auto& c : r) body_ += "<td>" + escape(c) + "</td>";
-            body_ += "</tr>\n";
-        }
-        body_ += "</table>\n";
-    }
-    void svg(const std::string& svg) { body_ += "<div class=\"fig\">" + svg + "</div>\n"; }
-    void write(const std::string& path) const {
-        std::ofstream out(path);
-        if (!out) throw FileError(path, "", "cannot open for writing");
-        out << "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(title_)
-            << "</title><style>body{font:14px system-ui,sans-serif;margin:24px;max-width:1100px}"
-               "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #ccc;padding:3px "
-               "8px;text-align:right}"
-               "th{background:#eef}td:first-child{text-align:left}.fig{margin:12px 0}</style></head><body><h1>"
-            << escape(title_) << "</h1>\n"
-            << body_ << "</body></html>\n";
-        if (!out) throw FileError(path, "", "write failed");
-    }
-    static std::string escape(const std::string& s) {
-        std::string o;
-        for (char ch : s) o += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : std::string(1, ch);
-        return o;
-    }
-
-private:
-    std::string title_, body_;
-};
-
-std::string fixed(double v, int digits = 2) { return fmt::format("{:.{}f}", v, digits); }
-
-/// Each key intention's interval (outline) and the steps it was recognized (filled), on one time axis.
-std::string timeline_svg(const Scenario& s, const ComplexResult& r, const std::vector<PipelineStep>& steps) {
-    const double w = 900, left = 190, row = 20, h = 30 + row * static_cast<double>(r.keys.size());
-    const double T = s.duration_s > 0 ? s.duration_s : (steps.empty() ? 1.0 : steps.back().time_s);
-    auto X = [&](double t) { return left + (w - left - 10) * t / T; };
-    std::string out = fmt::format(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" "
-        "font-family=\"sans-serif\" font-size=\"11\">",
-        w, h);
-    for (int k = 0; k <= 10; ++k) {
-        const double t = T * k / 10.0;
-        out += fmt::format(
-            "<line x1=\"{0}\" x2=\"{0}\" y1=\"0\" y2=\"{1}\" stroke=\"#eee\"/>"
-            "<text x=\"{0}\" y=\"{2}\" text-anchor=\"middle\">{3:.0f} s</text>",
-            X(t), h - 18, h - 4, t);
-    }
-    for (std::size_t i = 0; i < r.keys.size(); ++i) {
-        const TruthLabel& l = r.keys[i].label;
-        const double y = 6 + row * static_cast<double>(i), end = l.end_s.value_or(s.duration_s);
-        out += fmt::format("<text x=\"4\" y=\"{}\">{} {} {}</text>", y + 12, l.actor, to_string(l.intention), l.target);
-        out += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"14\" fill=\"none\" stroke=\"#888\"/>",
-                           X(l.start_s), y, std::max(1.0, X(end) - X(l.start_s)));
-        for (std::size_t k = 0; k + 1 < steps.size(); ++k) {
-            if (!key_recognized(l, steps[k])) continue;
-            out += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"10\" fill=\"{}\"/>", X(steps[k].time_s),
-                               y + 2, std::max(0.5, X(steps[k + 1].time_s) - X(steps[k].time_s)),
-                               steps[k].time_s >= l.start_s && steps[k].time_s <= end ? "#3a3" : "#da3");
-        }
-    }
-    return out + "</svg>";
-}
 
 double round2(double v) { return std::round(v * 100.0) / 100.0; }
 
@@ -139,13 +65,6 @@ std::vector<PipelineStep> run_with_status(const Scenario& s, const Loaded& l) {
     return steps;
 }
 
-// Table 4.2 of the thesis: early detection of the key intentions (all were right).
-const std::map<std::string, double>& thesis_complex() {
-    static const std::map<std::string, double> t{
-        {"hormuz", 1.50}, {"san_diego", 2.31}, {"hide", 3.03}, {"blockade", 0.0}, {"hammer_and_anvil", 5.04}};
-    return t;
-}
-
 int run_complex(const PlanEvalCli& c) {
     logging::setup("warn");
     const Loaded l = load_inputs(c);
@@ -159,7 +78,7 @@ int run_complex(const PlanEvalCli& c) {
         std::printf("%-18s %5s | %9s | %11s %9s | %s\n", "scenario", "keys", "accuracy", "early det.", "(thesis)",
                     "false alarms");
     }
-    Report report("navint — key intentions of the complex scenarios (thesis Table 4.2)");
+    HtmlReport report("navint — key intentions of the complex scenarios (thesis Table 4.2)");
     std::vector<std::vector<std::string>> report_rows;
     std::vector<std::string> timelines;
     for (const std::string& name : names) {
@@ -173,7 +92,8 @@ int run_complex(const PlanEvalCli& c) {
                                    r.keys.empty() ? "-" : fixed(r.early_detection),
                                    t == thesis_complex().end() ? "-" : fixed(t->second),
                                    std::to_string(alarms.size())});
-            if (!r.keys.empty()) timelines.push_back("<h3>" + s.name + "</h3>" + timeline_svg(s, r, steps));
+            if (!r.keys.empty())
+                timelines.push_back("<h3>" + s.name + "</h3>" + timeline_svg(pair_timelines(s, steps), s.duration_s));
         }
         nlohmann::json alarm_list = nlohmann::json::array();
         for (const FalseAlarm& a : alarms) {
@@ -236,7 +156,7 @@ int run_complex(const PlanEvalCli& c) {
         report.table({"scenario", "key intentions", "right %", "early detection %", "thesis %", "false alarms"},
                      report_rows);
         report.heading(
-            "Recognized over time (outline: the key intention's interval; green: recognized in it, amber: after it)");
+            "Recognized per pair over time (outline: the truth label; fill: what was recognized, by intention)");
         for (const auto& t : timelines) report.svg(t);
         report.write(c.report);
         if (!c.json) std::printf("wrote %s\n", c.report.c_str());
@@ -252,56 +172,10 @@ int run_complex(const PlanEvalCli& c) {
     return 0;
 }
 
-/// Figures 5.3 and 5.4: activation of a network's nodes for one vessel, and its threat level.
-LinePlot activation_plot(const Scenario& s, const std::vector<PipelineStep>& steps, const planner::NetworkSet& networks,
-                         const std::string& network, std::uint32_t vessel) {
-    LinePlot plot;
-    plot.title = s.name + ": " + network + " network and threat level, vessel " + std::to_string(vessel);
-    plot.x_label = "simulation time (s)";
-    plot.y_label = "activation";
-    std::map<std::string, PlotSeries> series;
-    for (const PipelineStep& step : steps) {
-        for (const planner::NodeLevel& n : step.planner.nodes) {
-            if (n.target != vessel) continue;
-            const bool mine = n.node.rfind(network + "/", 0) == 0;
-            const bool threat = n.node == "threat/threat";
-            if (!mine && !threat) continue;
-            auto& ser = series[n.node];
-            ser.name = threat ? "threat level" : n.node.substr(network.size() + 1);
-            ser.points.emplace_back(step.time_s, n.activation);
-        }
-    }
-    for (auto& [name, ser] : series) plot.series.push_back(std::move(ser));
-    for (const planner::NetworkSpec& spec : networks.plans) {
-        if (spec.name != network) continue;
-        for (const planner::NodeSpec& node : spec.nodes) {
-            if (!node.detect_threshold) continue;
-            const auto same = std::find_if(plot.y_marks.begin(), plot.y_marks.end(),
-                                           [&](const auto& m) { return m.second == *node.detect_threshold; });
-            if (same == plot.y_marks.end()) {
-                plot.y_marks.emplace_back(node.id + " detected", *node.detect_threshold);
-            } else {
-                same->first = "plans detected";
-            }
-        }
-    }
-    return plot;
-}
-
-struct PlanRow {
-    std::string key;       // JSON key
-    std::string scenario;  // scenario it is judged in
-    std::string plan;      // planner's name
-    double thesis;
-};
-
 int run_highlevel(const PlanEvalCli& c) {
     logging::setup("warn");
     const Loaded l = load_inputs(c);
-    const std::vector<PlanRow> rows{
-        {"blockade", "blockade", "blockade", 3.12},
-        {"blockade_in_hammer_and_anvil", "hammer_and_anvil", "hammer_and_anvil/blockade", 3.10},
-        {"hammer_and_anvil", "hammer_and_anvil", "hammer_and_anvil", 5.23}};
+    const std::vector<ThesisPlan>& rows = thesis_plans();
     std::map<std::string, Scenario> scenarios;
     std::map<std::string, std::vector<PipelineStep>> runs;
     for (const std::string& name : {std::string("blockade"), std::string("hammer_and_anvil"), std::string("transit")}) {
@@ -315,7 +189,7 @@ int run_highlevel(const PlanEvalCli& c) {
         std::printf("%-30s %-18s | %9s | %11s %9s | %s\n", "plan", "scenario", "accuracy", "early det.", "(thesis)",
                     "truth interval, first detected");
     }
-    for (const PlanRow& row : rows) {
+    for (const ThesisPlan& row : rows) {
         const Scenario& s = scenarios.at(row.scenario);
         // The vessel the scenario's intercepts are aimed at.
         std::optional<PlanTruth> truth;
@@ -334,11 +208,12 @@ int run_highlevel(const PlanEvalCli& c) {
             {"truth_start_s", truth->start_s},
             {"truth_end_s", truth->end_s},
             {"first_detected_s", r.first_detected_s ? nlohmann::json(*r.first_detected_s) : nlohmann::json(nullptr)},
-            {"thesis_early_detection", row.thesis}};
+            {"thesis_early_detection", row.early_detection}};
         if (!c.json) {
             std::printf(
                 "%-30s %-18s | %8.1f%% | %10.2f%% %8.2f%% | [%.0f, %.0f] s, %s\n", row.key.c_str(),
-                row.scenario.c_str(), accuracy, r.judged.early_detection, row.thesis, truth->start_s, truth->end_s,
+                row.scenario.c_str(), accuracy, r.judged.early_detection, row.early_detection, truth->start_s,
+                truth->end_s,
                 r.first_detected_s ? (std::to_string(static_cast<int>(*r.first_detected_s)) + " s").c_str() : "never");
         }
     }
@@ -348,21 +223,21 @@ int run_highlevel(const PlanEvalCli& c) {
     std::vector<std::pair<std::string, LinePlot>> figures;
     if (!c.report.empty() || !c.plot_dir.empty()) {
         figures.emplace_back("fig5_3_blockade.svg",
-                             activation_plot(scenarios.at("blockade"), runs.at("blockade"), l.networks, "blockade", 1));
-        figures.emplace_back("fig5_4_hammer_and_anvil.svg",
-                             activation_plot(scenarios.at("hammer_and_anvil"), runs.at("hammer_and_anvil"), l.networks,
-                                             "hammer_and_anvil", 1));
+                             activation_plot("blockade", runs.at("blockade"), l.networks, "blockade", 1));
+        figures.emplace_back(
+            "fig5_4_hammer_and_anvil.svg",
+            activation_plot("hammer_and_anvil", runs.at("hammer_and_anvil"), l.networks, "hammer_and_anvil", 1));
         figures.emplace_back("threat_transit.svg",
-                             activation_plot(scenarios.at("transit"), runs.at("transit"), l.networks, "blockade", 1));
+                             activation_plot("transit", runs.at("transit"), l.networks, "blockade", 1));
     }
     if (!c.report.empty()) {
-        Report report("navint — plans recognized by the activation networks (thesis Table 5.1)");
+        HtmlReport report("navint — plans recognized by the activation networks (thesis Table 5.1)");
         std::vector<std::vector<std::string>> rows_out;
-        for (const PlanRow& row : rows) {
+        for (const ThesisPlan& row : rows) {
             const auto& p = out["plans"][row.key];
             rows_out.push_back(
                 {row.key, row.scenario, fixed(p["accuracy"].get<double>(), 1),
-                 fixed(p["early_detection"].get<double>()), fixed(row.thesis),
+                 fixed(p["early_detection"].get<double>()), fixed(row.early_detection),
                  p["first_detected_s"].is_null() ? "never" : fixed(p["first_detected_s"].get<double>(), 0)});
         }
         report.table({"plan", "scenario", "right %", "early detection %", "thesis %", "first detected (s)"}, rows_out);

@@ -356,13 +356,13 @@ void add_recognition_commands(CLI::App& app) {
         ->delimiter(',')
         ->capture_default_str();
     train_cmd->add_option("--symbol-period", t->symbol_period_s, "seconds of simulated time per symbol")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     train_cmd->add_option("--filter", t->filter, "window or forgetting")
         ->check(CLI::IsMember({"window", "forgetting"}))
         ->capture_default_str();
     train_cmd->add_option("--window", t->window, "window length in symbols")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     train_cmd->add_option("--forgetting", t->forgetting, "forgetting factor per symbol")
         ->check(CLI::Range(0.01, 1.0))
@@ -370,7 +370,7 @@ void add_recognition_commands(CLI::App& app) {
     train_cmd
         ->add_option("--switch-margin", t->switch_margin,
                      "forgetting filter: no model's score below the best's minus this many nats (0: no limit)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(navint::cli::non_negative)
         ->capture_default_str();
     train_cmd->add_option("--states", t->states, "hidden-state counts to cross-validate")
         ->delimiter(',')
@@ -383,7 +383,7 @@ void add_recognition_commands(CLI::App& app) {
         ->capture_default_str();
     train_cmd->add_option("--seed", t->seed, "seed of the initialisations")->capture_default_str();
     train_cmd->add_option("--min-symbols", t->min_symbols, "symbols a pair must have seen before it is judged")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     train_cmd->add_option("--threshold", t->threshold, "mean log-likelihood per symbol below which: no intention")
         ->capture_default_str();
@@ -408,10 +408,10 @@ void add_recognition_commands(CLI::App& app) {
     low->add_option("--csv", e->csv, "write the per-percent curve (Figures 4.1/4.2) as CSV");
     low->add_option("--plot", e->plot, "write the per-percent curve as an SVG plot");
     low->add_option("--position-noise-m", e->noise.position_m, "sensor noise: position σ")
-        ->check(CLI::NonNegativeNumber);
+        ->check(navint::cli::non_negative);
     low->add_option("--heading-noise-deg", e->noise.heading_deg, "sensor noise: heading σ")
-        ->check(CLI::NonNegativeNumber);
-    low->add_option("--speed-noise-mps", e->noise.speed_mps, "sensor noise: speed σ")->check(CLI::NonNegativeNumber);
+        ->check(navint::cli::non_negative);
+    low->add_option("--speed-noise-mps", e->noise.speed_mps, "sensor noise: speed σ")->check(navint::cli::non_negative);
     low->add_option("--drop-frames", e->noise.drop_frames, "fraction of frames never seen")
         ->check(CLI::Range(0.0, 0.99));
     auto tr = std::make_shared<TraceCli>();

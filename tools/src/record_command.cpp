@@ -227,7 +227,7 @@ void add_record_commands(CLI::App& app) {
     add_connection_options(record, r->connection);
     record->add_option("-o,--out", r->out, "MCAP file to write")->capture_default_str();
     record->add_option("topics", r->topics, "topic names or wildcards (default: navint/*)");
-    record->add_option("--duration", r->duration_s, "seconds to record")->check(CLI::PositiveNumber);
+    record->add_option("--duration", r->duration_s, "seconds to record")->check(navint::cli::positive);
     record->callback([r] { command_result() = app::guarded_main("navint record", [&] { return run_record(*r); }); });
 
     auto p = std::make_shared<ReplayCli>();
@@ -235,7 +235,7 @@ void add_record_commands(CLI::App& app) {
     add_connection_options(replay, p->connection);
     replay->add_option("file", p->file, "MCAP file")->required()->check(CLI::ExistingFile);
     replay->add_option("--rate", p->rate, "speed: 1 the original timing, 10 ten times faster, 0 as fast as possible")
-        ->check(CLI::NonNegativeNumber)
+        ->check(navint::cli::non_negative)
         ->capture_default_str();
     replay->add_option("--topics", p->topics, "only these topics (names or wildcards)");
     replay->add_option("--wait", p->wait_s, "seconds to wait for readers to match before the first message")

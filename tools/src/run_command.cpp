@@ -2,6 +2,7 @@
 // summary line read back over DDS (so what it shows is what other hosts would see).
 
 #include "commands.hpp"
+#include "run_report.hpp"
 
 #include "navint/common/app.hpp"
 #include "navint/common/logging.hpp"
@@ -42,6 +43,8 @@ struct RunOptions {
     std::string networks;
     std::string log_level;
     bool quiet_alerts = false;
+    std::string report;
+    std::vector<double> report_at;
 };
 
 const char* alert_kind_name(msg::AlertKind k) {
@@ -69,8 +72,10 @@ const char* alert_kind_name(msg::AlertKind k) {
 /// Watches the system's topics like any other participant would.
 class Monitor {
 public:
-    explicit Monitor(dds::Participant& p)
-        : state_reader_(p.reader(dds::topics::world_state, [this](const msg::WorldState& s) { on_state(s); })),
+    /// `recorder`, when given, gets every sample the monitor hears (for --report).
+    Monitor(dds::Participant& p, RunRecorder* recorder)
+        : recorder_(recorder),
+          state_reader_(p.reader(dds::topics::world_state, [this](const msg::WorldState& s) { on_state(s); })),
           alert_reader_(p.reader(dds::topics::alerts, [this](const msg::Alert& a) { on_alert(a); })),
           agents_reader_(p.reader(dds::topics::world_agents, [this](const msg::AgentInfoList& l) { on_agents(l); })),
           truth_reader_(p.reader(dds::topics::truth_labels, [this](const msg::GroundTruth& t) { on_truth(t); })),
@@ -105,6 +110,7 @@ public:
 
 private:
     void on_state(const msg::WorldState& s) {
+        if (recorder_ != nullptr) recorder_->on_state(s);
         std::size_t moving = 0;
         std::size_t aground = 0;
         for (const auto& a : s.agents()) {
@@ -120,6 +126,7 @@ private:
         ++latest_.frames_received;
     }
     void on_alert(const msg::Alert& a) {
+        if (recorder_ != nullptr) recorder_->on_alert(a);
         std::lock_guard lock(mutex_);
         if (!a.active()) return;
         ++latest_.alerts_active;
@@ -129,6 +136,7 @@ private:
     }
 
     void on_high(const msg::HighLevelIntents& h) {
+        if (recorder_ != nullptr) recorder_->on_high(h);
         double threat = 0.0;
         for (const auto& t : h.threats()) threat = std::max(threat, static_cast<double>(t.level()));
         std::lock_guard lock(mutex_);
@@ -162,6 +170,7 @@ private:
     /// Prints when an approach or intercept toward a naval vessel has been recognized steadily (what a
     /// watch officer would want called out); the full picture is on navint/intent/low.
     void on_intents(const msg::LowLevelIntents& intents) {
+        if (recorder_ != nullptr) recorder_->on_intents(intents);
         std::lock_guard lock(mutex_);
         latest_.pairs_recognized = intents.pairs().size();
         std::map<std::pair<std::uint32_t, std::uint32_t>, msg::Intention> now;
@@ -210,6 +219,7 @@ private:
         }
     }
 
+    RunRecorder* const recorder_;
     std::mutex mutex_;
     std::map<std::uint32_t, std::string> names_;
     std::set<std::uint32_t> navy_;
@@ -243,7 +253,9 @@ int run_system(const RunOptions& o) {
     participant_options.name = "navint-run";
     participant_options.profiles_file = o.profiles;
     dds::Participant participant(participant_options);
-    Monitor monitor(participant);
+    std::optional<RunRecorder> recorder;
+    if (!o.report.empty()) recorder.emplace(scenario, o.report_at);
+    Monitor monitor(participant, recorder ? &*recorder : nullptr);
     // The controller first, and the simulator waits for it and the monitor, so behaviours steer from
     // frame 0 and the monitor sees every frame.
     controller::ControllerOptions controller_options;
@@ -264,10 +276,10 @@ int run_system(const RunOptions& o) {
         visibility->start();
     }
     std::optional<planner::PlannerService> planner;
+    const planner::NetworkSet networks =
+        planner::load_networks(o.networks.empty() ? scenarios_dir() / "networks" : std::filesystem::path(o.networks));
     if (!o.no_planner && recognizer) {
-        const std::filesystem::path networks =
-            o.networks.empty() ? scenarios_dir() / "networks" : std::filesystem::path(o.networks);
-        planner.emplace(participant, planner::load_networks(networks));
+        planner.emplace(participant, networks);
         planner->start();
     }
     controller.start();
@@ -366,6 +378,10 @@ int run_system(const RunOptions& o) {
     for (const auto& [kind, count] : monitor.alerts_by_kind()) {
         std::fprintf(stderr, "  %-26s %llu\n", kind.c_str(), static_cast<unsigned long long>(count));
     }
+    if (recorder) {
+        recorder->write(o.report, networks);
+        std::fprintf(stderr, "navint run: wrote %s\n", o.report.c_str());
+    }
     return 0;
 }
 
@@ -374,7 +390,7 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
         ->check(CLI::IsMember({"realtime", "fast"}))
         ->capture_default_str();
     cmd.add_option("--time-scale", o.time_scale, "realtime mode: simulated seconds per wall second")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cmd.add_option("--save", o.save, "when stopping, save the world as a scenario file here");
     cmd.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
@@ -391,6 +407,14 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
     cmd.add_option("--networks", o.networks, "planner's activation networks (default: scenarios/networks)");
     cmd.add_flag("--quiet-alerts", o.quiet_alerts, "count alerts without printing each one");
     cmd.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off");
+    cmd.add_option("--report", o.report,
+                   "at the end, write one self-contained HTML report here: maps, intentions per pair against the "
+                   "truth, activation and threat, the evaluation tables");
+    cmd.add_option("--report-at", o.report_at,
+                   "simulated times (s) to draw the report's map at (default: a quarter, half and three quarters "
+                   "of the scenario; plans' first detections and the end are always drawn)")
+        ->delimiter(',')
+        ->check(navint::cli::non_negative);
 }
 
 }  // namespace
@@ -406,7 +430,7 @@ void add_run_commands(CLI::App& app) {
     run->add_option("scenario", options->scenario, "scenario file (JSON)")->required();
     run->add_option("--duration", options->duration_s,
                     "stop after this many simulated seconds (default: the scenario's)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(navint::cli::non_negative);
     add_common_run_options(*run, *options);
     run->callback(
         [options] { command_result() = app::guarded_main("navint run", [&] { return run_system(*options); }); });
@@ -415,7 +439,7 @@ void add_run_commands(CLI::App& app) {
     demo_options->duration_s = 60.0;
     auto* demo = app.add_subcommand("demo", "run the default scenario (scenarios/harbour.json) in real time");
     demo->add_option("--duration", demo_options->duration_s, "simulated seconds to run")
-        ->check(CLI::NonNegativeNumber)
+        ->check(navint::cli::non_negative)
         ->capture_default_str();
     add_common_run_options(*demo, *demo_options);
     demo->callback([demo_options] {

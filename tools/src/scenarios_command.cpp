@@ -37,7 +37,7 @@ void add_scenario_commands(CLI::App& app) {
     generate->add_option("--intention", g->intention, "approach, pass, overtake, follow, intercept or all")
         ->capture_default_str();
     generate->add_option("--count", g->count, "scenarios per intention")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     generate->add_option("--seed", g->seed, "first seed")->capture_default_str();
     generate

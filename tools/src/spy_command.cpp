@@ -360,7 +360,7 @@ int run_echo(const SpyCli& c) {
 void connection_options(CLI::App* cmd, SpyCli& c) {
     add_connection_options(cmd, c.connection);
     cmd->add_option("--discovery", c.discovery_s, "seconds to listen to discovery first")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cmd->add_flag("--json", c.json_out, "JSON lines");
     cmd->add_option("--timeout", c.timeout_s, "seconds to wait for the topics asked for to appear")
@@ -421,7 +421,7 @@ void add_spy_commands(CLI::App& app) {
     auto* hz = spy->add_subcommand("hz", "samples per second of topics over a window");
     connection_options(hz, *h);
     hz->add_option("topics", h->topics, "topic names or wildcards")->required();
-    hz->add_option("--window", h->window_s, "seconds to measure")->check(CLI::PositiveNumber)->capture_default_str();
+    hz->add_option("--window", h->window_s, "seconds to measure")->check(navint::cli::positive)->capture_default_str();
     hz->callback(guard("navint spy hz", [h] { return run_rates(*h, false); }));
 
     auto b = std::make_shared<SpyCli>();
@@ -429,7 +429,7 @@ void add_spy_commands(CLI::App& app) {
     auto* bw = spy->add_subcommand("bw", "bytes per second of topics over a window");
     connection_options(bw, *b);
     bw->add_option("topics", b->topics, "topic names or wildcards")->required();
-    bw->add_option("--window", b->window_s, "seconds to measure")->check(CLI::PositiveNumber)->capture_default_str();
+    bw->add_option("--window", b->window_s, "seconds to measure")->check(navint::cli::positive)->capture_default_str();
     bw->callback(guard("navint spy bw", [b] { return run_rates(*b, true); }));
 }
 

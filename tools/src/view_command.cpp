@@ -165,7 +165,7 @@ void add_view_command(CLI::App& app) {
     add_connection_options(view, c->connection);
     view->add_option("--mcap", c->mcap_file, "play this recording instead of listening live")->check(CLI::ExistingFile);
     view->add_option("--rate", c->rate, "playback speed (0: at once)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(navint::cli::non_negative)
         ->capture_default_str();
     view->add_option("--seconds", c->seconds, "stop after this many seconds");
     view->callback([c] { command_result() = app::guarded_main("navint view", [&] { return run_view(*c); }); });

@@ -7,7 +7,7 @@
 #include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
 
-#include <CLI/CLI.hpp>
+#include "navint/common/cli.hpp"
 
 int main(int argc, char** argv) {
     CLI::App cli{"navint-controller: runs a scenario's behaviours and publishes ship commands over DDS"};
@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     cli.add_option("--log-level", log_level,
                    "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
-    CLI11_PARSE(cli, argc, argv);
+    NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-controller", [&] {
         navint::logging::setup(log_level);

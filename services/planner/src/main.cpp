@@ -7,7 +7,7 @@
 #include "navint/dds/participant.hpp"
 #include "navint/planner/planner_service.hpp"
 
-#include <CLI/CLI.hpp>
+#include "navint/common/cli.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -22,13 +22,13 @@ int main(int argc, char** argv) {
                    "directory of activation networks (default: $NAVINT_SCENARIOS/networks, else the source tree's)");
     cli.add_option("--group-radius", options.group_radius_m,
                    "metres: group events count as evidence for naval vessels this close to a member")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
     cli.add_option("--log-level", log_level,
                    "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
-    CLI11_PARSE(cli, argc, argv);
+    NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-planner", [&] {
         navint::logging::setup(log_level);

@@ -1,5 +1,6 @@
 #include "navint/planner/planner_service.hpp"
 
+#include "navint/dds/convert.hpp"
 #include "navint/dds/frame_worker.hpp"
 #include "navint/dds/participant.hpp"
 
@@ -15,23 +16,6 @@
 namespace navint::planner {
 
 namespace {
-
-std::optional<Intention> intention_of(msg::Intention i) {
-    switch (i) {
-        case msg::INTENT_APPROACH:
-            return Intention::approach;
-        case msg::INTENT_PASS:
-            return Intention::pass;
-        case msg::INTENT_OVERTAKE:
-            return Intention::overtake;
-        case msg::INTENT_FOLLOW:
-            return Intention::follow;
-        case msg::INTENT_INTERCEPT:
-            return Intention::intercept;
-        default:
-            return std::nullopt;
-    }
-}
 
 msg::AlertKind alert_kind(PlannerAlert::Kind k) {
     switch (k) {
@@ -203,7 +187,7 @@ struct PlannerService::Impl {
             std::uint64_t unknown = 0;
             for (const auto& [shard, sample] : g.shards) {
                 for (const auto& p : sample.pairs()) {
-                    const auto intention = intention_of(p.intention());
+                    const auto intention = dds::from_msg(p.intention());
                     if (!intention) continue;
                     if (!std::binary_search(known.begin(), known.end(), p.actor()) ||
                         !std::binary_search(known.begin(), known.end(), p.target())) {

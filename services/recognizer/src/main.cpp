@@ -7,7 +7,7 @@
 #include "navint/dds/participant.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
 
-#include <CLI/CLI.hpp>
+#include "navint/common/cli.hpp"
 
 int main(int argc, char** argv) {
     CLI::App cli{
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     cli.add_option("--log-level", log_level,
                    "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
-    CLI11_PARSE(cli, argc, argv);
+    NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-recognizer", [&] {
         navint::logging::setup(log_level);

@@ -1,6 +1,7 @@
 #include "navint/recognizer/recognizer_service.hpp"
 
 #include "navint/common/error.hpp"
+#include "navint/dds/convert.hpp"
 #include "navint/dds/frame_worker.hpp"
 #include "navint/dds/participant.hpp"
 #include "navint/kernels/frame_recognizer.hpp"
@@ -19,27 +20,6 @@ kernels::CoreKind resolve_backend(const std::string& requested) {
     if (const auto kind = kernels::core_kind_from_string(requested)) return *kind;
     throw ConfigError("--backend: unknown backend '" + requested + "' (expected cpu, serial, cuda or auto)");
 }
-
-namespace {
-
-msg::Intention to_msg(Intention i) {
-    switch (i) {
-        case Intention::approach:
-            return msg::INTENT_APPROACH;
-        case Intention::pass:
-            return msg::INTENT_PASS;
-        case Intention::overtake:
-            return msg::INTENT_OVERTAKE;
-        case Intention::follow:
-            return msg::INTENT_FOLLOW;
-        case Intention::intercept:
-            return msg::INTENT_INTERCEPT;
-        default:
-            return msg::INTENT_NONE;
-    }
-}
-
-}  // namespace
 
 struct RecognizerService::Impl {
     ModelSet models;
@@ -115,8 +95,9 @@ struct RecognizerService::Impl {
             msg::PairIntent p;
             p.actor(r.actor);
             p.target(r.target);
-            p.intention(r.result.model >= 0 ? to_msg(models.models[static_cast<std::size_t>(r.result.model)].intention)
-                                            : msg::INTENT_NONE);
+            p.intention(r.result.model >= 0
+                            ? dds::to_msg(models.models[static_cast<std::size_t>(r.result.model)].intention)
+                            : msg::INTENT_NONE);
             p.confidence(r.result.confidence);
             if (options.log_likelihoods) {
                 // In Intention order from APPROACH, whatever order the model file lists them in.

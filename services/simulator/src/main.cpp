@@ -7,7 +7,7 @@
 #include "navint/dds/participant.hpp"
 #include "navint/simulator/simulator_service.hpp"
 
-#include <CLI/CLI.hpp>
+#include "navint/common/cli.hpp"
 
 #include <algorithm>
 
@@ -28,10 +28,10 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"realtime", "fast"}))
         ->capture_default_str();
     cli.add_option("--time-scale", time_scale, "realtime mode: simulated seconds per wall second")
-        ->check(CLI::PositiveNumber)
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cli.add_option("--duration", duration_s, "stop after this many simulated seconds (default: the scenario's)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(navint::cli::non_negative);
     cli.add_option("--frames", frames, "stop after this many frames");
     cli.add_flag(
         "--wait-for-controller", wait_for_controller,
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     cli.add_option("--log-level", log_level,
                    "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
-    CLI11_PARSE(cli, argc, argv);
+    NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-simulator", [&] {
         navint::logging::setup(log_level);

@@ -6,7 +6,7 @@
 #include "navint/dds/participant.hpp"
 #include "navint/visibility/visibility_service.hpp"
 
-#include <CLI/CLI.hpp>
+#include "navint/common/cli.hpp"
 
 int main(int argc, char** argv) {
     CLI::App cli{"navint-visibility: what each ship can see (line of sight past land and hulls, sensor range)"};
@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     cli.add_option("--log-level", log_level,
                    "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
-    CLI11_PARSE(cli, argc, argv);
+    NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-visibility", [&] {
         navint::logging::setup(log_level);

@@ -1,0 +1,295 @@
+#include "run_report.hpp"
+
+#include "navint/dds/convert.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace navint::tools {
+
+namespace {
+
+constexpr std::size_t kMaxPlanMoments = 4;  // maps drawn at plans' first detections, at most
+
+std::string name_of(const Scenario& s, std::uint32_t id) {
+    const AgentSpec* a = s.find_agent(id);
+    return a != nullptr && !a->name.empty() ? a->name + " (" + std::to_string(id) + ")" : std::to_string(id);
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(Scenario scenario, std::vector<double> moments) : scenario_(std::move(scenario)) {
+    for (const AgentSpec& a : scenario_.agents) {
+        if (a.agent_class == AgentClass::navy) navy_.insert(a.id);
+    }
+    for (const TruthLabel& l : scenario_.truth) {
+        if (l.target != 0) labelled_.insert({l.actor, l.target});
+    }
+    if (moments.empty() && scenario_.duration_s > 0.0) {
+        for (const double f : {0.25, 0.5, 0.75}) moments.push_back(f * scenario_.duration_s);
+    }
+    std::sort(moments.begin(), moments.end());
+    pending_ = std::move(moments);
+}
+
+void RunRecorder::capture(const msg::WorldState& state, std::string why) {
+    Captured c;
+    c.time_s = state.sim_time_s();
+    c.why = std::move(why);
+    c.ships.reserve(state.agents().size());
+    for (const auto& a : state.agents()) c.ships.push_back({a.id(), a.x_m(), a.y_m(), a.heading_rad()});
+    if (c.why.empty()) {
+        latest_ = std::move(c);
+    } else {
+        captured_.push_back(std::move(c));
+    }
+}
+
+void RunRecorder::on_state(const msg::WorldState& state) {
+    std::lock_guard lock(mutex_);
+    ++states_;
+    const double t = state.sim_time_s();
+    if (capture_next_) {
+        capture_next_ = false;
+        capture(state, "a plan first detected");
+    }
+    bool reached = false;
+    while (!pending_.empty() && pending_.front() <= t) {
+        pending_.erase(pending_.begin());
+        reached = true;
+    }
+    if (reached) capture(state, "chosen moment");
+    if (!latest_ || std::floor(t) > std::floor(latest_->time_s)) capture(state, "");
+}
+
+void RunRecorder::on_intents(const msg::LowLevelIntents& intents) {
+    std::lock_guard lock(mutex_);
+    ++intents_;
+    PipelineStep& step = steps_[intents.frame()];
+    step.time_s = intents.sim_time_s();
+    for (const auto& p : intents.pairs()) {
+        const auto intention = dds::from_msg(p.intention());
+        if (!intention) continue;
+        if (!navy_.count(p.target()) && !labelled_.count({p.actor(), p.target()})) continue;
+        step.recognized.push_back({p.actor(), p.target(), *intention});
+    }
+}
+
+void RunRecorder::on_high(const msg::HighLevelIntents& high) {
+    std::lock_guard lock(mutex_);
+    ++highs_;
+    planner::PlannerOutput out;
+    out.frame = high.frame();
+    out.sim_time_s = high.sim_time_s();
+    for (const auto& n : high.nodes()) out.nodes.push_back({n.node(), n.target(), n.activation()});
+    for (const auto& p : high.plans()) {
+        out.plans.push_back({p.plan(), p.target(), {p.members().begin(), p.members().end()}, p.activation()});
+        if (plans_seen_.insert({p.plan(), p.target()}).second && plans_seen_.size() <= kMaxPlanMoments)
+            capture_next_ = true;
+    }
+    for (const auto& t : high.threats()) out.threats.push_back({t.vessel(), t.level()});
+    high_[high.frame()] = std::move(out);
+}
+
+void RunRecorder::on_alert(const msg::Alert& alert) {
+    std::lock_guard lock(mutex_);
+    ++alerts_;
+    if (alert.kind() == msg::ALERT_HIDING)
+        hiding_.push_back({alert.sim_time_s(), alert.active(), alert.other(), alert.subject()});
+}
+
+std::vector<PipelineStep> RunRecorder::steps() const {
+    std::lock_guard lock(mutex_);
+    std::vector<HidingEvent> events = hiding_;
+    std::stable_sort(events.begin(), events.end(),
+                     [](const HidingEvent& a, const HidingEvent& b) { return a.time_s < b.time_s; });
+    std::vector<PipelineStep> out;
+    out.reserve(steps_.size());
+    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;
+    std::size_t next_event = 0;
+    for (const auto& [frame, step] : steps_) {
+        PipelineStep s = step;
+        // The planner's output for this frame, or the latest before it (it skips when behind).
+        if (auto it = high_.upper_bound(frame); it != high_.begin()) s.planner = std::prev(it)->second;
+        for (; next_event < events.size() && events[next_event].time_s <= s.time_s; ++next_event) {
+            const HidingEvent& e = events[next_event];
+            if (e.active) {
+                hiding.insert({e.vessel, e.ship});
+            } else {
+                hiding.erase({e.vessel, e.ship});
+            }
+        }
+        s.hiding = hiding;
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+void RunRecorder::write(const std::string& path, const planner::NetworkSet& networks) const {
+    const std::vector<PipelineStep> steps = this->steps();
+    std::vector<Captured> moments;
+    std::uint64_t states = 0, intents = 0, highs = 0, alerts = 0;
+    {
+        std::lock_guard lock(mutex_);
+        moments = captured_;
+        if (latest_ && (moments.empty() || latest_->time_s > moments.back().time_s + 0.5)) {
+            moments.push_back(*latest_);
+            moments.back().why = "end of the run";
+        }
+        states = states_, intents = intents_, highs = highs_, alerts = alerts_;
+    }
+    std::stable_sort(moments.begin(), moments.end(),
+                     [](const Captured& a, const Captured& b) { return a.time_s < b.time_s; });
+    const double end_s = steps.empty() ? 0.0 : steps.back().time_s;
+
+    // Judged over what the run covered: labels that began after it ended are left out.
+    Scenario judged = scenario_;
+    const std::size_t labels_total = judged.truth.size();
+    std::erase_if(judged.truth, [&](const TruthLabel& l) { return l.start_s > end_s; });
+    if (judged.duration_s <= 0.0 || judged.duration_s > end_s) judged.duration_s = end_s;
+
+    HtmlReport report("navint run — " + scenario_.name);
+    if (!scenario_.description.empty()) report.paragraph(scenario_.description);
+    report.paragraph(fmt::format(
+        "Heard on the wire during the run: {} world states, {} low-level intention samples ({} recognition steps, "
+        "{:.0f} s simulated), {} high-level samples, {} alerts. Pairs kept for this report: those the scenario's "
+        "truth labels name and those toward a naval vessel.",
+        states, intents, steps.size(), end_s, highs, alerts));
+
+    // Key intentions (Table 4.2) and plans (Table 5.1), judged as `navint eval` judges them.
+    const ComplexResult complex = evaluate_complex(judged, steps);
+    const auto alarms = false_alarms(judged, steps);
+    report.heading("Key intentions against the truth (as in the thesis's Table 4.2)");
+    if (complex.keys.empty()) {
+        report.paragraph("The scenario states no truth labels" +
+                         std::string(labels_total > 0 ? " that began before the run ended." : "."));
+    } else {
+        std::vector<std::vector<std::string>> rows;
+        for (const KeyIntention& k : complex.keys) {
+            rows.push_back({name_of(scenario_, k.label.actor), std::string(to_string(k.label.intention)),
+                            name_of(scenario_, k.label.target),
+                            fmt::format("{:.0f} – {:.0f}", k.label.start_s, k.label.end_s.value_or(judged.duration_s)),
+                            k.judged.final_right ? "right" : "wrong", fixed(k.judged.early_detection),
+                            fixed(k.judged.correct_duration, 1)});
+        }
+        report.table(
+            {"actor", "intention", "target", "truth (s)", "at the end", "early detection %", "right % of time"}, rows);
+        const auto thesis = thesis_complex().find(scenario_.name);
+        report.table({"scenario", "key intentions", "right %", "early detection %", "thesis %", "false alarms"},
+                     {{scenario_.name, std::to_string(complex.keys.size()), fixed(complex.accuracy, 1),
+                       fixed(complex.early_detection), thesis == thesis_complex().end() ? "-" : fixed(thesis->second),
+                       std::to_string(alarms.size())}});
+    }
+    // Every (plan, vessel) the truth holds or the planner detected.
+    std::set<std::pair<std::string, std::uint32_t>> plan_keys;
+    for (const PipelineStep& s : steps) {
+        for (const auto& p : s.planner.plans) plan_keys.insert({p.plan, p.target});
+    }
+    for (const std::uint32_t vessel : navy_) {
+        for (const char* plan : {"blockade", "hammer_and_anvil/blockade", "hammer_and_anvil"}) {
+            if (plan_truth(judged, plan, vessel)) plan_keys.insert({plan, vessel});
+        }
+    }
+    report.heading("Plans (as in the thesis's Table 5.1)");
+    if (plan_keys.empty()) {
+        report.paragraph("No plan was detected, and the truth holds none.");
+    } else {
+        std::vector<std::vector<std::string>> rows;
+        for (const auto& [plan, vessel] : plan_keys) {
+            const auto truth = plan_truth(judged, plan, vessel);
+            std::string thesis = "-";
+            for (const ThesisPlan& t : thesis_plans()) {
+                if (t.plan == plan && t.scenario == scenario_.name) thesis = fixed(t.early_detection);
+            }
+            std::optional<double> first;
+            for (const PipelineStep& s : steps) {
+                for (const auto& p : s.planner.plans) {
+                    if (!first && p.plan == plan && p.target == vessel) first = s.time_s;
+                }
+            }
+            if (truth) {
+                const PlanResult r = evaluate_plan(*truth, steps);
+                rows.push_back({plan, name_of(scenario_, vessel),
+                                fmt::format("{:.0f} – {:.0f}", truth->start_s, truth->end_s),
+                                first ? fixed(*first, 0) : "never", r.judged.final_right ? "right" : "wrong",
+                                fixed(r.judged.early_detection), thesis});
+            } else {
+                rows.push_back({plan, name_of(scenario_, vessel), "not in the truth",
+                                first ? fixed(*first, 0) : "never", "false alarm", "-", thesis});
+            }
+        }
+        report.table(
+            {"plan", "vessel", "truth (s)", "first detected (s)", "at the end", "early detection %", "thesis %"}, rows);
+    }
+    if (!alarms.empty()) {
+        std::vector<std::vector<std::string>> rows;
+        for (const FalseAlarm& a : alarms) {
+            rows.push_back({a.what, a.actor != 0 ? name_of(scenario_, a.actor) : "-", name_of(scenario_, a.vessel),
+                            fmt::format("{:.0f} – {:.0f}", a.start_s, a.end_s)});
+        }
+        report.paragraph(
+            "False alarms: an approach or intercept toward a naval vessel held five recognition steps or more, or a "
+            "plan, that no truth label backs.");
+        report.table({"called", "actor", "vessel", "when (s)"}, rows);
+    }
+
+    // The map at each moment: the kept pairs' intentions of the step before it, plans and threats.
+    report.heading("The scene at chosen moments");
+    std::vector<std::pair<std::string, std::string>> maps;
+    for (const Captured& c : moments) {
+        MapMoment m;
+        m.time_s = c.time_s;
+        m.ships = c.ships;
+        const auto after = std::upper_bound(steps.begin(), steps.end(), c.time_s,
+                                            [](double t, const PipelineStep& s) { return t < s.time_s; });
+        if (after != steps.begin()) {
+            const PipelineStep& s = *std::prev(after);
+            m.intentions = s.recognized;
+            m.plans = s.planner.plans;
+            m.threats = s.planner.threats;
+            m.hiding = s.hiding;
+        }
+        maps.emplace_back(fmt::format("t = {:.0f} s: {}", c.time_s, c.why), map_svg(scenario_, m));
+    }
+    report.figures(maps);
+
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
+    for (const FalseAlarm& a : alarms) {
+        if (a.actor != 0) extra.emplace_back(a.actor, a.vessel);
+    }
+    const auto rows = pair_timelines(judged, steps, extra);
+    report.heading("Recognized per pair over time (outline: the truth label; fill: what was recognized, by intention)");
+    if (rows.empty()) {
+        report.paragraph("No pair has a truth label or a false alarm.");
+    } else {
+        report.svg(timeline_svg(rows, end_s));
+    }
+
+    report.heading("Activation and threat over time (as in the thesis's Figures 5.3 and 5.4)");
+    for (const std::uint32_t vessel : navy_) {
+        for (const planner::NetworkSpec& spec : networks.plans) {
+            double peak = 0.0;
+            for (const PipelineStep& s : steps) {
+                for (const planner::NodeLevel& n : s.planner.nodes) {
+                    if (n.target == vessel && n.node.rfind(spec.name + "/", 0) == 0)
+                        peak = std::max(peak, n.activation);
+                }
+            }
+            // The networks that stayed quiet for this vessel are summed up in one line below.
+            if (peak > 0.0) report.svg(render_svg(activation_plot(scenario_.name, steps, networks, spec.name, vessel)));
+        }
+        double threat = 0.0;
+        for (const PipelineStep& s : steps) {
+            for (const auto& t : s.planner.threats) {
+                if (t.vessel == vessel) threat = std::max(threat, t.level);
+            }
+        }
+        report.paragraph(fmt::format("{}: peak threat level {:.1f}; networks with no activation are not drawn.",
+                                     name_of(scenario_, vessel), threat));
+    }
+    report.write(path);
+}
+
+}  // namespace navint::tools
