@@ -57,8 +57,9 @@ check_format() {
   clang-format --dry-run --Werror $(cxx_files)
 }
 
-# The system tests' tools: python3 and curl in their scripts, chromium for the live map's test.
-TEST_PACKAGES=(python3 curl)
+# The system tests' tools: python3 and curl in their scripts, iproute2 (ip netns) for the multi-host test,
+# chromium for the live map's test.
+TEST_PACKAGES=(python3 curl iproute2)
 
 # tests/js: node, npm and the npm packages that check MCAP files (pinned in package-lock.json). A
 # machine that has node and npm already (from Debian's nodejs and npm, or elsewhere) keeps them.

@@ -94,3 +94,12 @@ add_test(NAME cli.run_report_content
 set_tests_properties(cli.run_report_content PROPERTIES DEPENDS cli.run_report)
 add_test(NAME cli.run_report_bad_moment COMMAND ${_expect} 2 "--report-at"
          -- $<TARGET_FILE:navint> run ${PROJECT_SOURCE_DIR}/scenarios/blockade.json --report x.html --report-at 10,-5)
+
+# Across hosts: one service per network namespace, a discovery server, two recognizer shards, UDP
+# only; a shard killed and restarted resumes (skipped where namespaces cannot be made).
+add_test(NAME system.multi_host
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/multi_host.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR}/scenarios/blockade.json ${PROJECT_SOURCE_DIR}/deploy/profiles/udp_only.xml)
+set_tests_properties(system.multi_host PROPERTIES TIMEOUT 180 LABELS system SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+add_test(NAME cli.recognizer_bad_shard COMMAND ${_expect} 2 "--shard '2/2': expected K/N"
+         -- $<TARGET_FILE:navint-recognizer> --shard 2/2)

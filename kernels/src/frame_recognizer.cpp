@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace navint::kernels {
 
@@ -68,15 +70,25 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
         return true;
     }
     const std::size_t n = ids_.size();
-    if (pair_filter) {
+    const bool masked = pair_filter || shard_count_ > 1;
+    if (masked && n > 1) {
+        // Actor-major: row ai is the N−1 pairs of actor ai.
         mask_.resize(core_->pairs());
-        for (std::size_t p = 0; p < mask_.size(); ++p) {
-            const auto [ai, ti] = pair_agents(n, p);
-            mask_[p] = pair_filter(ids_[ai], ids_[ti]) ? 1 : 0;
+        for (std::size_t ai = 0; ai < n; ++ai) {
+            std::uint8_t* row = mask_.data() + ai * (n - 1);
+            if (ids_[ai] % shard_count_ != shard_index_) {
+                std::fill(row, row + (n - 1), std::uint8_t{0});
+            } else if (!pair_filter) {
+                std::fill(row, row + (n - 1), std::uint8_t{1});
+            } else {
+                for (std::size_t ti = 0; ti < n; ++ti) {
+                    if (ti != ai) row[ti > ai ? ti - 1 : ti] = pair_filter(ids_[ai], ids_[ti]) ? 1 : 0;
+                }
+            }
         }
     }
     const auto intents = core_->step(
-        previous_, now_, pair_filter ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>());
+        previous_, now_, masked && n > 1 ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>());
     recognitions_.clear();
     for (const PairIntent& i : intents) {
         const auto [ai, ti] = pair_agents(n, i.pair);
@@ -94,9 +106,19 @@ std::vector<Recognition> FrameRecognizer::all_pairs() const {
     out.reserve(results.size());
     for (const PairIntent& i : results) {
         const auto [ai, ti] = pair_agents(ids_.size(), i.pair);
+        if (ids_[ai] % shard_count_ != shard_index_) continue;
         out.push_back({ids_[ai], ids_[ti], {i.model, i.confidence, i.log_likelihood_per_symbol}});
     }
     return out;
+}
+
+void FrameRecognizer::set_shard(std::uint32_t index, std::uint32_t count) {
+    if (count == 0 || index >= count) {
+        throw std::invalid_argument("shard " + std::to_string(index) + "/" + std::to_string(count) +
+                                    ": the index must be below the count");
+    }
+    shard_index_ = index;
+    shard_count_ = count;
 }
 
 std::optional<std::size_t> FrameRecognizer::pair_of(std::uint32_t actor, std::uint32_t target) const {

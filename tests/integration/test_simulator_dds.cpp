@@ -27,6 +27,7 @@
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 using namespace std::chrono_literals;
@@ -498,16 +499,18 @@ TEST_F(SimulatorDds, VisibilityServicePublishesTheViewsComputedInProcess) {
 }
 
 // The planner over a private DDS domain, fed by the whole pipeline (simulator, controller,
-// visibility, recognizer, each its own participant): the blockade scenario's three intercepting boats
-// make a blockade of NV Endeavour, with them as members, announced on navint/alerts; nonsense intent
-// samples are dropped and counted.
+// visibility, and the recognizer as two shards, each its own participant): the planner merges the
+// shards of each frame, and the blockade scenario's three intercepting boats — recognized by
+// different shards — make a blockade of NV Endeavour, with them as members, announced on
+// navint/alerts; nonsense intent samples are dropped and counted.
 TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     const Scenario s = load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "blockade.json");
     const ModelSet models = load_model_set(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json");
     dds::Participant sim_participant(participant_options("simulator"));
     dds::Participant control_participant(participant_options("controller"));
     dds::Participant sight_participant(participant_options("visibility"));
-    dds::Participant recognizer_participant(participant_options("recognizer"));
+    dds::Participant shard0_participant(participant_options("recognizer shard 0"));
+    dds::Participant shard1_participant(participant_options("recognizer shard 1"));
     dds::Participant planner_participant(participant_options("planner"));
     dds::Participant watcher(participant_options("watcher"));
     std::mutex mutex;
@@ -536,10 +539,24 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     controller.start();
     visibility::VisibilityService sight(sight_participant);
     sight.start();
+    std::map<std::uint32_t, std::set<std::uint32_t>> actors_by_shard;
+    auto low = watcher.reader(
+        dds::topics::intent_low,
+        [&](const msg::LowLevelIntents& l) {
+            std::lock_guard lock(mutex);
+            if (l.shard_count() != 2) return;
+            for (const auto& p : l.pairs()) actors_by_shard[l.shard()].insert(p.actor());
+        },
+        deep);
     recognizer::RecognizerOptions ro;
     ro.backend = "cpu";
-    recognizer::RecognizerService recognizer(recognizer_participant, models, ro);
-    recognizer.start();
+    ro.shard_count = 2;
+    ro.shard_index = 0;
+    recognizer::RecognizerService shard0(shard0_participant, models, ro);
+    ro.shard_index = 1;
+    recognizer::RecognizerService shard1(shard1_participant, models, ro);
+    shard0.start();
+    shard1.start();
     planner::PlannerService planner(planner_participant,
                                     planner::load_networks(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks"));
     planner.start();
@@ -547,10 +564,11 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     o.mode = sim::PacingMode::realtime;
     o.time_scale = 50.0;
     o.max_frames = static_cast<std::uint64_t>(420.0 * s.physics_hz);  // past the blockade's start (~314 s)
-    o.wait_for_state_readers = 4;                                     // controller, visibility, recognizer, planner
+    o.wait_for_state_readers = 5;                                     // controller, visibility, 2 shards, planner
     sim::SimulatorService simulator(sim_participant, s, o);
     ASSERT_TRUE(controller.wait_for_simulator(20s));
     ASSERT_TRUE(high.wait_for_matched(1, 20s));
+    ASSERT_TRUE(low.wait_for_matched(2, 20s));
     ASSERT_TRUE(alerts.wait_for_matched(2, 20s));  // the simulator's and the planner's writers
     simulator.start();
     ASSERT_TRUE(eventually([&] { return simulator.finished(); }, 90s));
@@ -576,6 +594,12 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     planner.stop();
 
     std::lock_guard lock(mutex);
+    // Each shard recognized its own actors only, and both recognized some.
+    ASSERT_EQ(actors_by_shard.size(), 2U);
+    for (const auto& [shard, actors] : actors_by_shard) {
+        EXPECT_FALSE(actors.empty());
+        for (const std::uint32_t a : actors) EXPECT_EQ(a % 2, shard) << "actor " << a << " in shard " << shard;
+    }
     EXPECT_EQ(blockade->target(), 1U);
     std::vector<std::uint32_t> members(blockade->members().begin(), blockade->members().end());
     for (std::uint32_t boat : {10U, 11U, 12U}) {
@@ -589,6 +613,7 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     EXPECT_EQ(stats.bad_samples, before.bad_samples + 2);
     EXPECT_EQ(stats.unknown_ships, 0U);
     EXPECT_GT(stats.frames_processed, 150U);
+    EXPECT_LT(stats.frames_incomplete * 10, stats.frames_processed) << "the shards of a frame rarely came together";
     EXPECT_EQ(stats.frames_before_agents, 0U);
 }
 

@@ -14,7 +14,8 @@ add_executable(navint_unit_tests
   test_highlevel.cpp
   test_spy.cpp
   test_mcap.cpp
-  test_run_report.cpp)
+  test_run_report.cpp
+  test_shards.cpp)
 target_link_libraries(navint_unit_tests PRIVATE navint::planner_engine navint::visibility_engine navint::kernels navint::controller navint::common navint::sim_engine navint::dds navint_tools GTest::gtest_main)
 target_compile_definitions(navint_unit_tests PRIVATE
   NAVINT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

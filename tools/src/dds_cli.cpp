@@ -10,6 +10,9 @@ void add_connection_options(CLI::App* cmd, ConnectionCli& c) {
     cmd->add_option("--domain", c.domain, "DDS domain (default: $NAVINT_DOMAIN or 0)")->check(CLI::Range(0, 232));
     cmd->add_flag("--loopback", c.loopback, "loopback only: UDP on 127.0.0.1 and shared memory (as navint's tests)");
     cmd->add_option("--profiles", c.profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
+    cmd->add_option("--discovery-server", c.discovery_server,
+                    "discover through these servers (ADDRESS:PORT;…, as a super client that learns every endpoint; "
+                    "default: $NAVINT_DISCOVERY_SERVER or $ROS_DISCOVERY_SERVER, else multicast)");
 }
 
 dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::string& name) {
@@ -18,6 +21,9 @@ dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::s
     o.domain_id = c.domain;
     o.loopback_only = c.loopback;
     o.profiles_file = c.profiles;
+    if (!c.discovery_server.empty()) o.discovery_servers = c.discovery_server;
+    // The tools watch the whole domain: through a discovery server they must hear of every endpoint.
+    o.super_client = true;
     return o;
 }
 

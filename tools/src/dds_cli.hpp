@@ -17,9 +17,10 @@ struct ConnectionCli {
     std::optional<int> domain;
     bool loopback = false;
     std::string profiles;
+    std::string discovery_server;
 };
 
-/// --domain, --loopback, --profiles.
+/// --domain, --loopback, --profiles, --discovery-server.
 void add_connection_options(CLI::App* cmd, ConnectionCli& c);
 dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::string& name);
 

@@ -2,6 +2,7 @@
 
 #include "navint/common/error.hpp"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -86,12 +87,34 @@ void restrict_to_loopback(fdds::DomainParticipantQos& qos, int domain_id) {
 
 }  // namespace
 
+std::string discovery_servers_from_env() {
+    for (const char* name : {"NAVINT_DISCOVERY_SERVER", "ROS_DISCOVERY_SERVER"}) {
+        if (const char* env = std::getenv(name); env != nullptr && *env != '\0') return env;
+    }
+    return {};
+}
+
 fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id) {
     fdds::DomainParticipantQos qos;
     check(fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos(qos),
           "get_default_participant_qos");
     qos.name(options.name);
     if (options.loopback_only) restrict_to_loopback(qos, domain_id);
+    const std::string servers = options.discovery_servers.value_or(discovery_servers_from_env());
+    if (!servers.empty()) {
+        namespace rtps = eprosima::fastrtps::rtps;
+        auto& discovery = qos.wire_protocol().builtin.discovery_config;
+        rtps::RemoteServerList_t list;
+        if (!rtps::load_environment_server_info(servers, list) || list.empty()) {
+            throw ConfigError("discovery server list '" + servers +
+                              "': expected ADDRESS:PORT entries separated by ';' (the n-th entry is server id n)");
+        }
+        discovery.discoveryProtocol =
+            options.super_client ? rtps::DiscoveryProtocol_t::SUPER_CLIENT : rtps::DiscoveryProtocol_t::CLIENT;
+        discovery.m_DiscoveryServers = std::move(list);
+        // The servers replace the loopback set-up's unicast peers.
+        qos.wire_protocol().builtin.initialPeersList.clear();
+    }
     return qos;
 }
 

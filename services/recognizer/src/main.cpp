@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     cli.add_flag("--log-likelihoods", options.log_likelihoods, "publish every model's log-likelihood per pair");
     cli.add_flag("!--only-recognized", options.only_recognized, "also publish pairs with no intention");
+    std::string shard;
+    cli.add_option("--shard", shard,
+                   "K/N: recognize only the pairs whose actor's id is K modulo N (N recognizers, one per GPU or "
+                   "host, share the work; the planner merges them)");
     cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
     cli.add_option("--log-level", log_level,
@@ -31,6 +35,7 @@ int main(int argc, char** argv) {
     return navint::app::guarded_main("navint-recognizer", [&] {
         navint::logging::setup(log_level);
         navint::app::install_signal_handlers();
+        if (!shard.empty()) std::tie(options.shard_index, options.shard_count) = navint::recognizer::parse_shard(shard);
         navint::ModelSet models = navint::load_model_set(models_path);
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-recognizer";

@@ -21,6 +21,24 @@ kernels::CoreKind resolve_backend(const std::string& requested) {
     throw ConfigError("--backend: unknown backend '" + requested + "' (expected cpu, serial, cuda or auto)");
 }
 
+std::pair<std::uint32_t, std::uint32_t> parse_shard(const std::string& text) {
+    const auto slash = text.find('/');
+    unsigned long k = 0, n = 0;
+    bool ok = slash != std::string::npos && slash > 0 && slash + 1 < text.size() &&
+              text.find_first_not_of("0123456789/") == std::string::npos &&
+              text.find('/', slash + 1) == std::string::npos;
+    if (ok) {
+        k = std::stoul(text.substr(0, slash));
+        n = std::stoul(text.substr(slash + 1));
+        ok = n >= 1 && n <= 65535 && k < n;
+    }
+    if (!ok) {
+        throw ConfigError("--shard '" + text +
+                          "': expected K/N, this recognizer's index K and the number of shards N, 0 <= K < N <= 65535");
+    }
+    return {static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(n)};
+}
+
 struct RecognizerService::Impl {
     ModelSet models;
     RecognizerOptions options;
@@ -48,7 +66,9 @@ struct RecognizerService::Impl {
           recognizer(models, resolve_backend(options.backend)),
           backend(recognizer.core_name()),
           participant(p),
-          writer(p.writer(dds::topics::intent_low)) {}
+          writer(p.writer(dds::topics::intent_low)) {
+        recognizer.set_shard(options.shard_index, options.shard_count);
+    }
 
     void process(const msg::WorldState& frame) {
         agents.resize(frame.agents().size());
@@ -84,8 +104,8 @@ struct RecognizerService::Impl {
         if (!stepped) return;
         ++stats.symbol_steps;
         if (local) ++stats.steps_with_views;
-        out.shard(0);
-        out.shard_count(1);
+        out.shard(static_cast<std::uint16_t>(options.shard_index));
+        out.shard_count(static_cast<std::uint16_t>(options.shard_count));
         out.frame(frame.frame());
         out.sim_time_s(frame.sim_time_s());
         out.dropped_frames(frames.counts().dropped);
@@ -130,8 +150,12 @@ void RecognizerService::start() {
     }));
     impl_->reader.emplace(impl_->participant.reader(dds::topics::world_state,
                                                     [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
-    spdlog::info("recognizer: {} models over {} symbols, {} backend, symbol period {:.1f} s",
-                 impl_->models.models.size(), impl_->models.symbols(), impl_->backend, impl_->models.symbol_period_s);
+    spdlog::info("recognizer: {} models over {} symbols, {} backend, symbol period {:.1f} s{}",
+                 impl_->models.models.size(), impl_->models.symbols(), impl_->backend, impl_->models.symbol_period_s,
+                 impl_->options.shard_count > 1
+                     ? fmt::format(", shard {}/{} (actors whose id is {} mod {})", impl_->options.shard_index,
+                                   impl_->options.shard_count, impl_->options.shard_index, impl_->options.shard_count)
+                     : std::string());
 }
 
 void RecognizerService::stop() {

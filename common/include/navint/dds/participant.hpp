@@ -40,10 +40,21 @@ struct ParticipantOptions {
     std::string topic_prefix;    // prepended to every topic name (tests use a unique one)
     bool loopback_only = false;  // UDP on 127.0.0.1 and shared memory only, unicast discovery
     std::string profiles_file;   // extra Fast DDS XML profiles to load (besides FASTRTPS_DEFAULT_PROFILES_FILE)
+    /// Discovery through these servers ("ADDRESS:PORT;ADDRESS:PORT", the n-th entry the server of
+    /// id n, as `fastdds discovery -i n` starts it) instead of multicast. Default:
+    /// discovery_servers_from_env().
+    std::optional<std::string> discovery_servers;
+    /// With discovery servers: learn every endpoint of the domain, not only those this participant
+    /// matches (what the spy, the recorder and the viewer need).
+    bool super_client = false;
 };
 
+/// $NAVINT_DISCOVERY_SERVER, else $ROS_DISCOVERY_SERVER (the variable Fast DDS and ROS 2 read), else "".
+std::string discovery_servers_from_env();
+
 /// The participant QoS every navint participant gets: the name, and loopback-only transports and
-/// discovery when asked (Fast DDS's defaults otherwise, including XML profiles and ROS_DISCOVERY_SERVER).
+/// discovery when asked the discovery servers' client when there are any (Fast DDS's defaults otherwise, including XML
+/// profiles). Throws ConfigError for a server list it cannot read.
 eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id);
 
 namespace detail {

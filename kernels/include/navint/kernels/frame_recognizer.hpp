@@ -41,9 +41,16 @@ public:
     bool observe(double sim_time_s, std::span<const AgentSample> agents,
                  const std::function<bool(std::uint32_t, std::uint32_t)>& pair_filter = {});
 
+    /// Recognize only the pairs whose actor's id ≡ index (mod count): one shard of N, so that N
+    /// recognizers (processes, GPUs, hosts) together recognize every pair exactly once, each as the
+    /// unsharded recognizer would. (The core still holds every pair's state; the others are never
+    /// observed.) Throws std::invalid_argument unless index < count.
+    void set_shard(std::uint32_t index, std::uint32_t count);
+    std::pair<std::uint32_t, std::uint32_t> shard() const { return {shard_index_, shard_count_}; }
+
     /// The pairs with an intention after the latest symbol step (actor-major order).
     const std::vector<Recognition>& recognitions() const { return recognitions_; }
-    /// Every ordered pair with its result (none included). Copies from the device for CUDA.
+    /// Every ordered pair of the shard with its result (none included). Copies from the device for CUDA.
     std::vector<Recognition> all_pairs() const;
     /// The latest result for one pair, if both ships are known.
     std::optional<PairResult> result(std::uint32_t actor, std::uint32_t target) const;
@@ -73,6 +80,8 @@ private:
     bool have_previous_ = false;             // previous_ belongs to the current layout
     std::vector<std::uint8_t> mask_;         // per pair, when a pair filter is given
     std::vector<Recognition> recognitions_;
+    std::uint32_t shard_index_ = 0;
+    std::uint32_t shard_count_ = 1;
     std::uint64_t steps_ = 0;
     std::uint64_t stretched_ = 0;
 };

@@ -21,10 +21,15 @@ class Participant;
 namespace navint::recognizer {
 
 struct RecognizerOptions {
-    std::string backend = "auto";  // cpu, serial, cuda, auto
-    bool log_likelihoods = false;  // publish every model's log-likelihood per pair
-    bool only_recognized = true;   // publish only pairs with an intention (not "none")
+    std::string backend = "auto";   // cpu, serial, cuda, auto
+    bool log_likelihoods = false;   // publish every model's log-likelihood per pair
+    bool only_recognized = true;    // publish only pairs with an intention (not "none")
+    std::uint32_t shard_index = 0;  // recognize the actors whose id ≡ shard_index (mod shard_count)
+    std::uint32_t shard_count = 1;
 };
+
+/// "K/N" (0 ≤ K < N ≤ 65535) as {K, N}; ConfigError naming --shard otherwise.
+std::pair<std::uint32_t, std::uint32_t> parse_shard(const std::string& text);
 
 struct RecognizerStats {
     std::uint64_t frames_received = 0;

@@ -1,0 +1,84 @@
+// Sharded recognition (`navint-recognizer --shard K/N`): N recognizers that each take the actors
+// whose id is K mod N together recognize exactly what one recognizer does, pair for pair.
+
+#include "navint/kernels/frame_recognizer.hpp"
+#include "navint/recognizer/recognizer_service.hpp"
+#include "navint/simulator/runner.hpp"
+
+#include "navint/common/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+using namespace navint;
+
+namespace {
+
+const std::filesystem::path kScenarios(NAVINT_SCENARIOS_DIR);
+
+using Key = std::tuple<std::uint32_t, std::uint32_t, int, float>;  // actor, target, model, confidence
+
+std::vector<Key> keys(const std::vector<kernels::Recognition>& r) {
+    std::vector<Key> out;
+    for (const auto& x : r) out.emplace_back(x.actor, x.target, x.result.model, x.result.confidence);
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+}  // namespace
+
+TEST(Shards, TogetherRecognizeExactlyWhatOneRecognizerDoes) {
+    const Scenario scenario = load_scenario(kScenarios / "blockade.json");
+    const ModelSet models = load_model_set(kScenarios / "models" / "default.json");
+    constexpr std::uint32_t kShards = 3;
+    kernels::FrameRecognizer whole(models, kernels::CoreKind::cpu);
+    std::vector<std::unique_ptr<kernels::FrameRecognizer>> shards;
+    for (std::uint32_t k = 0; k < kShards; ++k) {
+        shards.push_back(std::make_unique<kernels::FrameRecognizer>(models, kernels::CoreKind::cpu));
+        shards.back()->set_shard(k, kShards);
+    }
+    sim::Runner runner(scenario);
+    std::vector<kernels::AgentSample> agents;
+    // A pair filter as the service uses with local views: only even targets "see" their actors.
+    const auto filter = [](std::uint32_t, std::uint32_t target) { return target % 2 == 0 || target == 1; };
+    int steps = 0, recognized = 0;
+    for (int f = 0; f < static_cast<int>(500 * scenario.physics_hz); ++f) {
+        runner.step();
+        const auto states = runner.world().states();
+        agents.resize(states.size());
+        for (std::size_t i = 0; i < states.size(); ++i) {
+            agents[i] = {scenario.agents[i].id, {states[i].position, states[i].heading_rad, states[i].speed_mps}};
+        }
+        const double t = runner.world().sim_time_s();
+        const bool stepped = whole.observe(t, agents, filter);
+        std::vector<kernels::Recognition> merged;
+        for (std::uint32_t k = 0; k < kShards; ++k) {
+            ASSERT_EQ(shards[k]->observe(t, agents, filter), stepped);
+            for (const auto& r : shards[k]->recognitions()) {
+                EXPECT_EQ(r.actor % kShards, k) << "shard " << k << " recognized actor " << r.actor;
+                merged.push_back(r);
+            }
+        }
+        if (!stepped) continue;
+        ++steps;
+        recognized += static_cast<int>(whole.recognitions().size());
+        ASSERT_EQ(keys(merged), keys(whole.recognitions())) << "at t=" << t;
+    }
+    EXPECT_GT(steps, 200);
+    EXPECT_GT(recognized, 500);  // the comparison saw real intentions, not empty lists
+    // all_pairs of a shard: only its actors.
+    for (const auto& r : shards[1]->all_pairs()) EXPECT_EQ(r.actor % kShards, 1U);
+}
+
+TEST(Shards, ParseKOverN) {
+    EXPECT_EQ(recognizer::parse_shard("0/1"), std::pair(0U, 1U));
+    EXPECT_EQ(recognizer::parse_shard("3/4"), std::pair(3U, 4U));
+    for (const char* bad : {"4/4", "1", "/2", "1/", "-1/2", "1/0", "a/b", "1/2/3", "0/70000", ""}) {
+        EXPECT_THROW(recognizer::parse_shard(bad), ConfigError) << bad;
+    }
+    kernels::FrameRecognizer r(load_model_set(kScenarios / "models" / "default.json"), kernels::CoreKind::cpu);
+    EXPECT_THROW(r.set_shard(2, 2), std::invalid_argument);
+}
