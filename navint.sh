@@ -57,9 +57,10 @@ check_format() {
   clang-format --dry-run --Werror $(cxx_files)
 }
 
-# The system tests' tools: python3 and curl in their scripts, iproute2 (ip netns) for the multi-host test,
+# The tests' tools: python3 and curl in their scripts, iproute2 (ip netns) for the multi-host test, openssl
+# for DDS-Security's certificates,
 # chromium for the live map's test.
-TEST_PACKAGES=(python3 curl iproute2)
+TEST_PACKAGES=(python3 curl iproute2 openssl)
 
 # tests/js: node, npm and the npm packages that check MCAP files (pinned in package-lock.json). A
 # machine that has node and npm already (from Debian's nodejs and npm, or elsewhere) keeps them.

@@ -13,6 +13,10 @@ void add_connection_options(CLI::App* cmd, ConnectionCli& c) {
     cmd->add_option("--discovery-server", c.discovery_server,
                     "discover through these servers (ADDRESS:PORT;…, as a super client that learns every endpoint; "
                     "default: $NAVINT_DISCOVERY_SERVER or $ROS_DISCOVERY_SERVER, else multicast)");
+    cmd->add_option("--secure", c.secure,
+                    "DDS-Security on, with the files deploy/security/make_certs.sh made here (role 'viewer'; "
+                    "default: $NAVINT_SECURITY_DIR, else off)")
+        ->check(CLI::ExistingDirectory);
 }
 
 dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::string& name) {
@@ -24,6 +28,9 @@ dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::s
     if (!c.discovery_server.empty()) o.discovery_servers = c.discovery_server;
     // The tools watch the whole domain: through a discovery server they must hear of every endpoint.
     o.super_client = true;
+    if (!c.secure.empty()) o.security_dir = c.secure;
+    // Watching needs only the viewer's read permissions; replaying writes every topic, as navint run.
+    o.security_role = name == "navint-replay" ? "run" : "viewer";
     return o;
 }
 

@@ -18,9 +18,10 @@ struct ConnectionCli {
     bool loopback = false;
     std::string profiles;
     std::string discovery_server;
+    std::string secure;
 };
 
-/// --domain, --loopback, --profiles, --discovery-server.
+/// --domain, --loopback, --profiles, --discovery-server, --secure.
 void add_connection_options(CLI::App* cmd, ConnectionCli& c);
 dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::string& name);
 

@@ -45,6 +45,7 @@ struct RunOptions {
     bool quiet_alerts = false;
     std::string report;
     std::vector<double> report_at;
+    std::string secure;
 };
 
 const char* alert_kind_name(msg::AlertKind k) {
@@ -252,6 +253,7 @@ int run_system(const RunOptions& o) {
     dds::ParticipantOptions participant_options;
     participant_options.name = "navint-run";
     participant_options.profiles_file = o.profiles;
+    if (!o.secure.empty()) participant_options.security_dir = o.secure;
     dds::Participant participant(participant_options);
     std::optional<RunRecorder> recorder;
     if (!o.report.empty()) recorder.emplace(scenario, o.report_at);
@@ -407,6 +409,10 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
     cmd.add_option("--networks", o.networks, "planner's activation networks (default: scenarios/networks)");
     cmd.add_flag("--quiet-alerts", o.quiet_alerts, "count alerts without printing each one");
     cmd.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off");
+    cmd.add_option("--secure", o.secure,
+                   "DDS-Security on (authentication, access control, encryption) with the files "
+                   "deploy/security/make_certs.sh made here (role 'run'; default: $NAVINT_SECURITY_DIR, else off)")
+        ->check(CLI::ExistingDirectory);
     cmd.add_option("--report", o.report,
                    "at the end, write one self-contained HTML report here: maps, intentions per pair against the "
                    "truth, activation and threat, the evaluation tables");

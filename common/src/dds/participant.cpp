@@ -11,6 +11,7 @@
 
 #include <charconv>
 #include <cstdlib>
+#include <filesystem>
 
 namespace navint::dds {
 
@@ -94,6 +95,46 @@ std::string discovery_servers_from_env() {
     return {};
 }
 
+std::string security_role_of(const ParticipantOptions& options) {
+    if (!options.security_role.empty()) return options.security_role;
+    const std::string_view prefix = "navint-";
+    return options.name.rfind(prefix, 0) == 0 ? options.name.substr(prefix.size()) : options.name;
+}
+
+namespace {
+
+std::string security_dir_of(const ParticipantOptions& options) {
+    if (options.security_dir) return *options.security_dir;
+    const char* env = std::getenv("NAVINT_SECURITY_DIR");
+    return env != nullptr ? env : "";
+}
+
+/// Authentication (PKI-DH), access control (signed governance and permissions) and encryption
+/// (AES-GCM-GMAC) from the files of make_certs.sh; ConfigError naming the file that is missing.
+void enable_security(fdds::DomainParticipantQos& qos, const std::filesystem::path& dir, const std::string& role) {
+    const std::filesystem::path mine = dir / role;
+    for (const auto& file :
+         {dir / "ca.pem", dir / "governance.p7s", mine / "cert.pem", mine / "key.pem", mine / "permissions.p7s"}) {
+        if (!std::filesystem::is_regular_file(file)) {
+            throw ConfigError("DDS-Security (" + dir.string() + ", role '" + role + "'): " + file.string() +
+                              " is missing (deploy/security/make_certs.sh makes every role's files)");
+        }
+    }
+    auto uri = [](const std::filesystem::path& p) { return "file://" + std::filesystem::absolute(p).string(); };
+    auto& props = qos.properties().properties();
+    props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(dir / "ca.pem"));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(mine / "cert.pem"));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(mine / "key.pem"));
+    props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(dir / "ca.pem"));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(dir / "governance.p7s"));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(mine / "permissions.p7s"));
+    props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+}  // namespace
+
 fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id) {
     fdds::DomainParticipantQos qos;
     check(fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos(qos),
@@ -115,6 +156,8 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
         // The servers replace the loopback set-up's unicast peers.
         qos.wire_protocol().builtin.initialPeersList.clear();
     }
+    if (const std::string dir = security_dir_of(options); !dir.empty())
+        enable_security(qos, dir, security_role_of(options));
     return qos;
 }
 
@@ -127,8 +170,17 @@ Participant::Participant(const ParticipantOptions& options) : core_(std::make_sh
     domain_id_ = options.domain_id.value_or(domain_from_env());
     const fdds::DomainParticipantQos qos = participant_qos(options, domain_id_);
     core_->topic_prefix = options.topic_prefix;
-    core_->participant = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos),
-                                       "create_participant(domain " + std::to_string(domain_id_) + ")");
+    const std::string security = security_dir_of(options);
+    if (!security.empty())
+        core_->permissions = (std::filesystem::path(security) / security_role_of(options) / "permissions.p7s").string();
+    core_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
+    if (core_->participant == nullptr && !security.empty()) {
+        throw DdsError("create_participant(domain " + std::to_string(domain_id_) + "): refused with DDS-Security on (" +
+                       security + ", role '" + security_role_of(options) +
+                       "'): a certificate, key, governance or permissions file that Fast DDS would not accept (see its "
+                       "log above)");
+    }
+    check_created(core_->participant, "create_participant(domain " + std::to_string(domain_id_) + ")");
     core_->publisher =
         check_created(core_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "create_publisher");
     core_->subscriber =

@@ -47,7 +47,15 @@ struct ParticipantOptions {
     /// With discovery servers: learn every endpoint of the domain, not only those this participant
     /// matches (what the spy, the recorder and the viewer need).
     bool super_client = false;
+    /// DDS-Security: the directory deploy/security/make_certs.sh made (ca.pem, governance.p7s,
+    /// ROLE/{cert,key}.pem, ROLE/permissions.p7s). Default: $NAVINT_SECURITY_DIR; empty: security off.
+    std::optional<std::string> security_dir;
+    /// The identity to use from security_dir; empty: the name without its "navint-" prefix.
+    std::string security_role;
 };
+
+/// With security on (options or $NAVINT_SECURITY_DIR): the role whose identity a participant uses.
+std::string security_role_of(const ParticipantOptions& options);
 
 /// $NAVINT_DISCOVERY_SERVER, else $ROS_DISCOVERY_SERVER (the variable Fast DDS and ROS 2 read), else "".
 std::string discovery_servers_from_env();
@@ -65,6 +73,7 @@ struct Core {
     eprosima::fastdds::dds::Publisher* publisher = nullptr;
     eprosima::fastdds::dds::Subscriber* subscriber = nullptr;
     std::string topic_prefix;
+    std::string permissions;  // with DDS-Security on: the permissions file in force
     std::mutex mutex;
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics;
 
@@ -244,8 +253,12 @@ public:
     Writer<Sample> writer(const TopicDef<Sample, TypeSupport>& topic, const EndpointTweaks& tweaks = {}) {
         auto* t = core_->topic(topic.name, eprosima::fastdds::dds::TypeSupport(new TypeSupport()));
         auto qos = resolve_writer_qos(topic.qos, tweaks);
-        auto* w =
-            check_created(core_->publisher->create_datawriter(t, qos), "create_datawriter(" + t->get_name() + ")");
+        auto* w = core_->publisher->create_datawriter(t, qos);
+        if (w == nullptr && !core_->permissions.empty()) {
+            throw DdsError("create_datawriter(" + t->get_name() + "): refused with DDS-Security on: the permissions " +
+                           core_->permissions + " do not let this participant publish it");
+        }
+        check_created(w, "create_datawriter(" + t->get_name() + ")");
         return Writer<Sample>(core_, w);
     }
 
