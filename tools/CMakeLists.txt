@@ -4,6 +4,7 @@ add_library(navint_tools STATIC
   src/bench_sim.cpp
   src/bench_visibility.cpp
   src/dds_cli.cpp
+  src/discovery_command.cpp
   src/generators.cpp
   src/highlevel.cpp
   src/lowlevel.cpp

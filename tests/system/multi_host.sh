@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # System test across hosts: every service in its own network namespace (its own "host"), joined by
 # a bridge over veth pairs on 198.18.0.0/24 (RFC 2544's range for such tests), discovery through a
-# Fast DDS discovery server in another namespace, UDP only (no shared memory between the "hosts").
+# discovery server (`navint discovery`, Fast DDS's protocol) in another namespace, UDP only (no shared memory between the "hosts").
 # The simulator, controller, visibility, two recognizer shards and the planner produce intentions
 # end to end, seen by `navint spy` from a seventh host as a super client; then one shard is killed
 # with SIGKILL and restarted, and its recognition resumes.
@@ -46,7 +46,7 @@ on() { local h=$1; shift; ip netns exec "$tag-$h" "$@"; }
 ds=198.18.0.1:11811
 export NAVINT_DISCOVERY_SERVER=$ds FASTRTPS_DEFAULT_PROFILES_FILE=$profile NAVINT_LOG_LEVEL=info NAVINT_DOMAIN=0
 
-on ds fastdds discovery -i 0 -l 198.18.0.1 -p 11811 > "$out/ds.log" 2>&1 &
+on ds "$bin/navint" discovery --id 0 --listen 198.18.0.1:11811 > "$out/ds.log" 2>&1 &
 on ctl "$bin/navint-controller" "$scenario" > "$out/controller.log" 2>&1 &
 on vis "$bin/navint-visibility" > "$out/visibility.log" 2>&1 &
 on rec0 "$bin/navint-recognizer" --shard 0/2 > "$out/rec0.log" 2>&1 &

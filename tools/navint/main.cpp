@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     navint::tools::add_spy_commands(app);
     navint::tools::add_record_commands(app);
     navint::tools::add_view_command(app);
+    navint::tools::add_discovery_command(app);
     NAVINT_PARSE(app, argc, argv);
     return navint::tools::command_result();
 }

@@ -16,6 +16,7 @@ void add_recognition_commands(CLI::App& app);  // train, eval lowlevel|trace
 void add_plan_eval_commands(CLI::App& eval);   // eval complex|highlevel
 void add_record_commands(CLI::App& app);       // record, replay, mcap info|cat
 void add_view_command(CLI::App& app);          // view
+void add_discovery_command(CLI::App& app);     // discovery
 void add_spy_commands(CLI::App& app);          // spy participants|topics|info|echo|hz|bw
 
 /// The exit code of the subcommand that ran (set by its callback).

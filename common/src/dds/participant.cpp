@@ -141,7 +141,9 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
           "get_default_participant_qos");
     qos.name(options.name);
     if (options.loopback_only) restrict_to_loopback(qos, domain_id);
-    const std::string servers = options.discovery_servers.value_or(discovery_servers_from_env());
+    // A server is never made a client of the servers the environment names.
+    const std::string servers =
+        options.serve_discovery ? std::string() : options.discovery_servers.value_or(discovery_servers_from_env());
     if (!servers.empty()) {
         namespace rtps = eprosima::fastrtps::rtps;
         auto& discovery = qos.wire_protocol().builtin.discovery_config;
@@ -155,6 +157,30 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
         discovery.m_DiscoveryServers = std::move(list);
         // The servers replace the loopback set-up's unicast peers.
         qos.wire_protocol().builtin.initialPeersList.clear();
+    }
+    if (options.serve_discovery) {
+        namespace rtps = eprosima::fastrtps::rtps;
+        const auto& [id, address] = *options.serve_discovery;
+        const auto colon = address.rfind(':');
+        rtps::Locator_t where;
+        int port = -1;
+        if (colon != std::string::npos) {
+            const auto digits = address.substr(colon + 1);
+            const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), port);
+            if (error != std::errc() || end != digits.data() + digits.size()) port = -1;
+        }
+        if (port <= 0 || port > 65535 || !rtps::IPLocator::setIPv4(where, address.substr(0, colon))) {
+            throw ConfigError("discovery server address '" + address + "': expected IPv4:PORT, e.g. 0.0.0.0:11811");
+        }
+        where.port = static_cast<std::uint32_t>(port);
+        if (id < 0 || id > 255 || !rtps::get_server_client_default_guidPrefix(id, qos.wire_protocol().prefix)) {
+            throw ConfigError("discovery server id " + std::to_string(id) + ": expected 0..255");
+        }
+        auto& builtin = qos.wire_protocol().builtin;
+        builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SERVER;
+        builtin.initialPeersList.clear();
+        builtin.metatrafficUnicastLocatorList.clear();
+        builtin.metatrafficUnicastLocatorList.push_back(where);
     }
     if (const std::string dir = security_dir_of(options); !dir.empty())
         enable_security(qos, dir, security_role_of(options));

@@ -47,6 +47,10 @@ struct ParticipantOptions {
     /// With discovery servers: learn every endpoint of the domain, not only those this participant
     /// matches (what the spy, the recorder and the viewer need).
     bool super_client = false;
+    /// Be a discovery server instead (`navint discovery`): its id (0 is the first entry of the
+    /// clients' server lists) and the UDPv4 address it listens on, "IP:PORT". (Not with DDS-Security:
+    /// Fast DDS 2.9.1's secured servers and clients do not match — see deploy/README.md.)
+    std::optional<std::pair<int, std::string>> serve_discovery;
     /// DDS-Security: the directory deploy/security/make_certs.sh made (ca.pem, governance.p7s,
     /// ROLE/{cert,key}.pem, ROLE/permissions.p7s). Default: $NAVINT_SECURITY_DIR; empty: security off.
     std::optional<std::string> security_dir;
