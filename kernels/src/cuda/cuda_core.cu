@@ -305,14 +305,15 @@ public:
         NAVINT_CUDA(cudaMemcpyAsync(found_, found_device_.data(), sizeof(int), cudaMemcpyDeviceToHost, stream_));
         NAVINT_CUDA(cudaStreamSynchronize(stream_));
         const auto found = static_cast<std::size_t>(*found_);
-        if (found > 0) {
-            out_.reserve(found);
-            NAVINT_CUDA(cudaMemcpyAsync(out_.data(), compact_.data(), found * sizeof(PairIntent),
-                                        cudaMemcpyDeviceToHost, stream_));
-            NAVINT_CUDA(cudaStreamSynchronize(stream_));
-            intents_.assign(out_.data(), out_.data() + found);
-        }
-        return intents_;
+        if (found == 0) return intents_;
+        // Straight into page-locked memory, and handed out from there (valid until the next step,
+        // as the interface says): no second copy on the host, which at 10,000 ships (12 million
+        // pairs with an intention, 196 MB) cost more than the copy across PCIe.
+        out_.reserve(found);
+        NAVINT_CUDA(cudaMemcpyAsync(out_.data(), compact_.data(), found * sizeof(PairIntent), cudaMemcpyDeviceToHost,
+                                    stream_));
+        NAVINT_CUDA(cudaStreamSynchronize(stream_));
+        return {out_.data(), found};
     }
 
     std::vector<PairIntent> all_results() const override {
