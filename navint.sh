@@ -58,9 +58,10 @@ check_format() {
 }
 
 # The tests' tools: python3 and curl in their scripts, iproute2 (ip netns) for the multi-host test, openssl
-# for DDS-Security's certificates,
-# chromium for the live map's test.
+# for DDS-Security's certificates. Optional (their tests skip, saying so, without them): chromium for
+# the live map's test; docker.io, docker-compose and debootstrap for the compose demo's.
 TEST_PACKAGES=(python3 curl iproute2 openssl)
+DOCKER_PACKAGES=(docker.io docker-compose debootstrap)
 
 # tests/js: node, npm and the npm packages that check MCAP files (pinned in package-lock.json). A
 # machine that has node and npm already (from Debian's nodejs and npm, or elsewhere) keeps them.
@@ -91,6 +92,7 @@ case "$command" in
   test)
     install_missing "${TEST_PACKAGES[@]}"
     command -v chromium >/dev/null || install_missing chromium || say "no chromium: the live map's test will be skipped"
+    install_missing "${DOCKER_PACKAGES[@]}" || say "no docker engine packages: the compose demo's test will be skipped"
     install_js_test_deps
     check_format
     build build

@@ -103,3 +103,9 @@ add_test(NAME system.multi_host
 set_tests_properties(system.multi_host PROPERTIES TIMEOUT 180 LABELS system SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 add_test(NAME cli.recognizer_bad_shard COMMAND ${_expect} 2 "--shard '2/2': expected K/N"
          -- $<TARGET_FILE:navint-recognizer> --shard 2/2)
+
+# The docker-compose demo: the image built from the sources (on a debian:bookworm base the test makes
+# with debootstrap when there is none), the services up, intentions and plans on the wire, the viewer
+# serving the scene (skipped only where no docker engine can start). Alone: it takes every core.
+add_test(NAME system.compose_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/compose_demo.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.compose_demo PROPERTIES TIMEOUT 2400 LABELS system SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

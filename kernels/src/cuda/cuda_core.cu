@@ -310,8 +310,8 @@ public:
         // as the interface says): no second copy on the host, which at 10,000 ships (12 million
         // pairs with an intention, 196 MB) cost more than the copy across PCIe.
         out_.reserve(found);
-        NAVINT_CUDA(cudaMemcpyAsync(out_.data(), compact_.data(), found * sizeof(PairIntent), cudaMemcpyDeviceToHost,
-                                    stream_));
+        NAVINT_CUDA(
+            cudaMemcpyAsync(out_.data(), compact_.data(), found * sizeof(PairIntent), cudaMemcpyDeviceToHost, stream_));
         NAVINT_CUDA(cudaStreamSynchronize(stream_));
         return {out_.data(), found};
     }

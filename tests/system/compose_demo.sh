@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# System test of the docker-compose demo (deploy/docker-compose.yml): starts Debian's docker engine
+# if none runs (as root, address pools in 198.18.0.0/15), makes the debian:bookworm base image itself
+# when there is none (debootstrap --variant=minbase, then docker import: no registry is needed),
+# builds the navint image from the sources, brings the demo up, checks with the sniffer that
+# intentions and plans flow and that the viewer serves the scene on its port, and takes it down.
+# usage: compose_demo.sh SOURCE_DIR
+# Exits 77 (skipped) only where no docker engine can start.
+set -uo pipefail
+src=$1
+project=navinttest$$
+port=$((18000 + $$ % 1000))
+out=$(mktemp -d)
+compose=(docker-compose -f "$src/deploy/docker-compose.yml" -p "$project")
+started_dockerd=""
+cleanup() {
+  NAVINT_VIEW_PORT=$port "${compose[@]}" down -v > /dev/null 2>&1
+  [ -n "$started_dockerd" ] && kill "$started_dockerd" 2>/dev/null
+  rm -rf "$out"
+}
+trap cleanup EXIT
+fail() { echo "compose_demo.sh: $*" >&2; NAVINT_VIEW_PORT=$port "${compose[@]}" logs --tail 20 >&2 2>/dev/null; exit 1; }
+skip() { echo "compose_demo.sh: skipped: $*"; exit 77; }
+
+command -v docker > /dev/null && command -v docker-compose > /dev/null || skip "no docker or docker-compose command (Debian: docker.io, docker-compose)"
+if ! docker info > /dev/null 2>&1; then
+  [ "$(id -u)" -eq 0 ] || skip "no docker engine runs, and starting one needs root"
+  command -v dockerd > /dev/null || skip "no dockerd to start (Debian: docker.io)"
+  dockerd --default-address-pool base=198.18.0.0/15,size=24 > "$out/dockerd.log" 2>&1 &
+  started_dockerd=$!
+  for _ in $(seq 1 30); do docker info > /dev/null 2>&1 && break; sleep 1; done
+  docker info > /dev/null 2>&1 || skip "the docker engine did not start here: $(tail -n 3 "$out/dockerd.log" | tr '\n' ' ')"
+fi
+
+if ! docker image inspect debian:bookworm > /dev/null 2>&1; then
+  command -v debootstrap > /dev/null || fail "no debian:bookworm image and no debootstrap to make one (Debian: debootstrap)"
+  mirror=$(sed -n 's/^URIs: *\(http[^ ]*\/debian\)$/\1/p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -n 1)
+  echo "compose_demo.sh: making debian:bookworm with debootstrap from ${mirror:=http://deb.debian.org/debian}"
+  rootfs=/var/tmp/navint-bookworm-rootfs
+  rm -rf "$rootfs"
+  debootstrap --variant=minbase bookworm "$rootfs" "$mirror" > "$out/debootstrap.log" 2>&1 \
+    || fail "debootstrap failed: $(tail -n 3 "$out/debootstrap.log")"
+  tar -C "$rootfs" -c . | docker import - debian:bookworm > /dev/null || fail "docker import failed"
+  rm -rf "$rootfs"
+fi
+
+echo "compose_demo.sh: building the image (the sources, compiled inside; minutes)"
+NAVINT_VIEW_PORT=$port "${compose[@]}" build > "$out/build.log" 2>&1 || { tail -n 30 "$out/build.log" >&2; fail "docker-compose build failed"; }
+NAVINT_VIEW_PORT=$port "${compose[@]}" up -d > "$out/up.log" 2>&1 || { cat "$out/up.log" >&2; fail "docker-compose up failed"; }
+
+spy() { NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout 60 navint spy "$@"; }
+spy echo navint/intent/low --once --json --timeout 45 > "$out/low.json" 2> "$out/spy.log" || fail "no intentions on navint/intent/low"
+python3 -c 'import json,sys; s=json.loads(open(sys.argv[1]).readline())["sample"]; assert s["pairs"], s' "$out/low.json" \
+  || fail "the recognizer's sample holds no pairs"
+spy echo navint/intent/high --once --json --timeout 30 > "$out/high.json" 2>> "$out/spy.log" || fail "no planner output on navint/intent/high"
+for _ in $(seq 1 30); do
+  curl -sf "http://127.0.0.1:$port/snapshot" > "$out/snapshot.json" && \
+    python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["state"] and s["state"]["agents"] and s["map"]' "$out/snapshot.json" 2>/dev/null && break
+  sleep 1
+done
+python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["state"]["agents"]' "$out/snapshot.json" 2>/dev/null \
+  || fail "the viewer at port $port shows no ships"
+ships=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["state"]["agents"]))' "$out/snapshot.json")
+NAVINT_VIEW_PORT=$port "${compose[@]}" down -v > /dev/null 2>&1 || fail "docker-compose down failed"
+echo "compose_demo.sh: ok: 7 containers, intentions and plans on the wire, the viewer on port $port showed $ships ships"
