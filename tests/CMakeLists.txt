@@ -109,3 +109,6 @@ add_test(NAME cli.recognizer_bad_shard COMMAND ${_expect} 2 "--shard '2/2': expe
 # serving the scene (skipped only where no docker engine can start). Alone: it takes every core.
 add_test(NAME system.compose_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/compose_demo.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.compose_demo PROPERTIES TIMEOUT 2400 LABELS system SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"dropped_frames\":[0-9]+,.*\"stages\":"
+         -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 4 --json)
+set_tests_properties(cli.bench_pipeline_small PROPERTIES TIMEOUT 120)

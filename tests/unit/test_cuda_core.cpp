@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <string>
 
 using namespace navint;
@@ -77,28 +80,42 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                 const auto all = cuda->all_results();
                 ASSERT_EQ(all.size(), cpu->pairs());
                 for (std::size_t p = 0; p < all.size(); ++p) ASSERT_EQ(all[p].pair, p) << "unwritten result, " << where;
-                ASSERT_EQ(expected.size(), b.size()) << where;
-                for (std::size_t i = 0; i < b.size(); ++i) {
-                    ASSERT_EQ(expected[i].pair, b[i].pair) << where;
-                    if (expected[i].model != b[i].model) {
-                        // float32 on both sides, summed in another order: two models whose scores
-                        // tie (to 1e-4, or at the switching margin) may go either way. Anything
-                        // else is a real difference: the scores themselves must agree.
-                        const auto la = cpu->log_likelihoods(b[i].pair);
-                        const auto lb = cuda->log_likelihoods(b[i].pair);
-                        for (std::size_t m = 0; m < la.size(); ++m)
-                            ASSERT_NEAR(la[m], lb[m], 1e-4 * std::max(1.0, std::abs(la[m]))) << where;
-                        const double gap = std::abs(la[static_cast<std::size_t>(expected[i].model)] -
-                                                    la[static_cast<std::size_t>(b[i].model)]);
-                        const double tol = 2e-4 * std::max(1.0, std::abs(la[static_cast<std::size_t>(b[i].model)]));
-                        ASSERT_TRUE(gap <= tol || std::abs(gap - models.filter.switch_margin) <= tol ||
-                                    (models.filter.switch_margin > 0.0 && gap <= models.filter.switch_margin + tol))
-                            << where << ", pair " << b[i].pair << ": model " << expected[i].model << " vs "
-                            << b[i].model << " with scores " << gap << " apart, not a tie";
-                        ++ties;
+                // The compact lists, pair by pair. float32 on both sides, summed in another order:
+                // a pair whose decision sits on a tie — two models' scores equal to 1e-4 or at the
+                // switching margin, or the score per symbol at the threshold — may go either way.
+                // Anything else is a real difference, and the scores themselves must always agree.
+                std::map<std::uint32_t, PairIntent> on_cpu, on_gpu;
+                for (const PairIntent& x : expected) on_cpu[x.pair] = x;
+                for (const PairIntent& x : b) on_gpu[x.pair] = x;
+                std::set<std::uint32_t> pairs_seen;
+                for (const auto& [pair, x] : on_cpu) pairs_seen.insert(pair);
+                for (const auto& [pair, x] : on_gpu) pairs_seen.insert(pair);
+                for (const std::uint32_t pair : pairs_seen) {
+                    const auto c = on_cpu.find(pair);
+                    const auto g = on_gpu.find(pair);
+                    if (c != on_cpu.end() && g != on_gpu.end() && c->second.model == g->second.model) {
+                        ASSERT_NEAR(c->second.confidence, g->second.confidence, 1e-4) << where;
                         continue;
                     }
-                    ASSERT_NEAR(expected[i].confidence, b[i].confidence, 1e-4) << where;
+                    const auto la = cpu->log_likelihoods(pair);
+                    const auto lb = cuda->log_likelihoods(pair);
+                    for (std::size_t m = 0; m < la.size(); ++m)
+                        ASSERT_NEAR(la[m], lb[m], 1e-4 * std::max(1.0, std::abs(la[m]))) << where << ", pair " << pair;
+                    std::vector<double> sorted(la.begin(), la.end());
+                    std::sort(sorted.rbegin(), sorted.rend());
+                    const double tol = 2e-4 * std::max(1.0, std::abs(sorted[0]));
+                    const double gap = sorted.size() > 1 ? sorted[0] - sorted[1] : 1e9;
+                    const double switching = models.filter.switch_margin;
+                    const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol);
+                    const PairIntent& shown = c != on_cpu.end() ? c->second : g->second;
+                    const bool threshold_tie = std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=
+                                               1e-3 * std::max(1.0, std::abs(models.threshold_per_symbol));
+                    ASSERT_TRUE(models_tie || threshold_tie)
+                        << where << ", pair " << pair << ": cpu model "
+                        << (c != on_cpu.end() ? c->second.model : -1) << ", cuda model "
+                        << (g != on_gpu.end() ? g->second.model : -1) << ", top scores " << gap
+                        << " apart, per symbol " << shown.log_likelihood_per_symbol << ": not a tie";
+                    ++ties;
                 }
                 for (std::size_t p = 0; p < cpu->pairs(); p += 1 + cpu->pairs() / 97) {
                     ASSERT_EQ(cpu->symbol_count(p), cuda->symbol_count(p)) << where;
@@ -111,7 +128,7 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                 recognized += b.size();
                 unrecognized += cpu->pairs() - b.size();
             }
-            // Ties are rare: at most one recognized pair in ten thousand.
+            // Ties are rare: at most one recognized pair in ten thousand (and a few).
             EXPECT_LE(ties * 10000, recognized + 10000) << "agents " << agents << ": " << ties << " ties";
             if (agents >= 17) {
                 EXPECT_GT(recognized, 0U) << "agents " << agents;

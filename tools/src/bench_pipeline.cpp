@@ -1,0 +1,277 @@
+// `navint bench pipeline`: the services as separate processes (simulator → visibility → recognizer
+// → planner) on a private DDS domain at the simulator's real-time rate, and a monitor that hears
+// every stage's output and times it on one clock: per frame, when the world state, the views, the
+// low-level intentions (on the recognizer's symbol steps) and the planner's output arrived. Stage
+// latencies are differences of arrival times at the monitor (the state's own publication is not
+// seen, so "e2e" starts at the state's arrival, which on one host is within a fraction of a ms).
+
+#include "commands.hpp"
+
+#include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
+#include "navint/common/logging.hpp"
+#include "navint/common/scenario.hpp"
+#include "navint/dds/participant.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+
+extern char** environ;
+
+namespace navint::tools {
+
+Scenario make_benchmark_scenario(std::size_t agents, std::uint64_t seed, std::size_t islands_wanted);
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct PipelineCli {
+    std::size_t agents = 200;
+    double duration_s = 60.0;
+    std::uint64_t seed = 1;
+    bool json = false;
+    std::string backend = "cpu";
+};
+
+/// Arrival times per frame of each stage's output.
+struct Arrivals {
+    std::mutex mutex;
+    std::map<std::uint64_t, Clock::time_point> state, views, low, high;
+    std::uint64_t last_state_frame = 0;
+};
+
+/// A child process; SIGINT and a wait when it goes out of scope.
+class Child {
+public:
+    Child(const std::filesystem::path& program, const std::vector<std::string>& args, const std::string& log) {
+        std::vector<std::string> all{program.string()};
+        all.insert(all.end(), args.begin(), args.end());
+        std::vector<char*> argv;
+        for (auto& a : all) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        posix_spawn_file_actions_t actions;
+        posix_spawn_file_actions_init(&actions);
+        posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+        const int rc = posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv.data(), environ);
+        posix_spawn_file_actions_destroy(&actions);
+        if (rc != 0) throw Error("cannot start " + program.string() + ": " + std::strerror(rc));
+    }
+    Child(const Child&) = delete;
+    Child& operator=(const Child&) = delete;
+    ~Child() { stop(); }
+    /// Whether it is still running.
+    bool running() {
+        if (pid_ <= 0) return false;
+        int status = 0;
+        if (waitpid(pid_, &status, WNOHANG) == pid_) {
+            pid_ = -1;
+            return false;
+        }
+        return true;
+    }
+    void stop() {
+        if (pid_ <= 0) return;
+        ::kill(pid_, SIGINT);
+        for (int i = 0; i < 50 && running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        if (pid_ > 0) {
+            ::kill(pid_, SIGKILL);
+            waitpid(pid_, nullptr, 0);
+            pid_ = -1;
+        }
+    }
+
+private:
+    pid_t pid_ = -1;
+};
+
+struct Percentiles {
+    std::size_t samples = 0;
+    double p50 = 0.0, p99 = 0.0, max = 0.0;
+};
+
+Percentiles percentiles(std::vector<double> ms) {
+    Percentiles p;
+    p.samples = ms.size();
+    if (ms.empty()) return p;
+    std::sort(ms.begin(), ms.end());
+    auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5))]; };
+    p.p50 = at(0.5);
+    p.p99 = at(0.99);
+    p.max = ms.back();
+    return p;
+}
+
+/// Latencies (ms) from `from` to `to` for every frame both have.
+std::vector<double> between(const std::map<std::uint64_t, Clock::time_point>& from,
+                            const std::map<std::uint64_t, Clock::time_point>& to) {
+    std::vector<double> out;
+    for (const auto& [frame, t] : to) {
+        const auto f = from.find(frame);
+        if (f != from.end()) out.push_back(std::chrono::duration<double, std::milli>(t - f->second).count());
+    }
+    return out;
+}
+
+double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
+
+int run_bench_pipeline(const PipelineCli& c) {
+    logging::setup("warn");
+    app::install_signal_handlers();
+    const std::filesystem::path bin = std::filesystem::canonical("/proc/self/exe").parent_path();
+    for (const char* p : {"navint-simulator", "navint-visibility", "navint-recognizer", "navint-planner"}) {
+        if (!std::filesystem::exists(bin / p)) throw Error("bench pipeline: " + (bin / p).string() + " is missing");
+    }
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("navint_bench_pipeline_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path scenario_file = dir / "scenario.json";
+    const Scenario scenario = make_benchmark_scenario(c.agents, c.seed, 0);
+    save_scenario(scenario, scenario_file);
+    // A domain of its own: nothing else on the machine joins it.
+    const int domain = 150 + static_cast<int>(::getpid() % 50);
+    ::setenv("NAVINT_DOMAIN", std::to_string(domain).c_str(), 1);
+    ::setenv("NAVINT_LOG_LEVEL", "info", 1);
+
+    dds::ParticipantOptions o;
+    o.name = "navint-bench-pipeline";
+    o.domain_id = domain;
+    dds::Participant monitor(o);
+    Arrivals arrivals;
+    auto stamp = [&arrivals](std::map<std::uint64_t, Clock::time_point>& where, std::uint64_t frame) {
+        const auto now = Clock::now();
+        std::lock_guard lock(arrivals.mutex);
+        where.emplace(frame, now);
+    };
+    auto state_reader = monitor.reader(dds::topics::world_state, [&](const msg::WorldState& s) {
+        stamp(arrivals.state, s.frame());
+        std::lock_guard lock(arrivals.mutex);
+        arrivals.last_state_frame = std::max(arrivals.last_state_frame, s.frame());
+    });
+    auto views_reader =
+        monitor.reader(dds::topics::visibility_views, [&](const msg::Views& v) { stamp(arrivals.views, v.frame()); });
+    auto low_reader = monitor.reader(dds::topics::intent_low,
+                                     [&](const msg::LowLevelIntents& l) { stamp(arrivals.low, l.frame()); });
+    auto high_reader = monitor.reader(dds::topics::intent_high,
+                                      [&](const msg::HighLevelIntents& h) { stamp(arrivals.high, h.frame()); });
+
+    const std::string logs = dir.string() + "/";
+    Child visibility(bin / "navint-visibility", {}, logs + "visibility.log");
+    Child recognizer(bin / "navint-recognizer", {"--backend", c.backend}, logs + "recognizer.log");
+    Child planner(bin / "navint-planner", {}, logs + "planner.log");
+    // Waits for the three services and this monitor before its first frame.
+    Child simulator(bin / "navint-simulator",
+                    {scenario_file.string(), "--mode", "realtime", "--duration", std::to_string(c.duration_s),
+                     "--wait-for-readers", "4"},
+                    logs + "simulator.log");
+    app::StatusLine status(stderr, std::chrono::seconds(1));
+    const double hz = scenario.physics_hz;
+    const auto expected_frames = static_cast<std::uint64_t>(std::llround(c.duration_s * hz));
+    const auto started = Clock::now();
+    while (simulator.running() && !app::shutdown_requested()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        std::uint64_t frame = 0;
+        {
+            std::lock_guard lock(arrivals.mutex);
+            frame = arrivals.last_state_frame;
+        }
+        status.update(fmt::format("{} ships, frame {} of {}", c.agents, frame, expected_frames),
+                      static_cast<double>(frame) / static_cast<double>(std::max<std::uint64_t>(1, expected_frames)));
+        if (Clock::now() - started > std::chrono::duration<double>(c.duration_s + 120.0)) {
+            throw Error("bench pipeline: the simulator did not finish " + std::to_string(c.duration_s) +
+                        " s in time (logs in " + dir.string() + ")");
+        }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last outputs arrive
+    status.finish();
+    simulator.stop();
+    planner.stop();
+    recognizer.stop();
+    visibility.stop();
+
+    std::lock_guard lock(arrivals.mutex);
+    // A frame is dropped when a stage that handles every frame (visibility) never answered it, or
+    // the monitor never heard it; the recognizer and planner answer on symbol steps only.
+    std::uint64_t dropped = 0;
+    for (std::uint64_t f = 1; f <= arrivals.last_state_frame; ++f) {
+        if (!arrivals.state.count(f) || !arrivals.views.count(f)) ++dropped;
+    }
+    const auto visibility_ms = percentiles(between(arrivals.state, arrivals.views));
+    const auto recognizer_ms = percentiles(between(arrivals.state, arrivals.low));
+    const auto planner_ms = percentiles(between(arrivals.low, arrivals.high));
+    const auto e2e_ms = percentiles(between(arrivals.state, arrivals.high));
+    auto stage = [](const Percentiles& p) {
+        return nlohmann::json{{"samples", p.samples}, {"p50_ms", round3(p.p50)}, {"p99_ms", round3(p.p99)},
+                              {"max_ms", round3(p.max)}};
+    };
+    const nlohmann::json out = {
+        {"agents", c.agents},
+        {"rate_hz", hz},
+        {"duration_s", c.duration_s},
+        {"frames", arrivals.last_state_frame},
+        {"dropped_frames", dropped},
+        {"recognition_steps", arrivals.low.size()},
+        {"e2e_p50_ms", round3(e2e_ms.p50)},
+        {"e2e_p99_ms", round3(e2e_ms.p99)},
+        {"stages",
+         {{"state_to_views", stage(visibility_ms)},
+          {"state_to_intent_low", stage(recognizer_ms)},
+          {"intent_low_to_intent_high", stage(planner_ms)},
+          {"state_to_intent_high", stage(e2e_ms)}}},
+        {"backend", c.backend},
+        {"processes", 4}};
+    if (c.json) {
+        std::printf("%s\n", out.dump().c_str());
+    } else {
+        std::printf("%zu ships at %.0f Hz for %.0f s, services as 4 processes: %llu frames, %llu dropped\n",
+                    c.agents, hz, c.duration_s, static_cast<unsigned long long>(arrivals.last_state_frame),
+                    static_cast<unsigned long long>(dropped));
+        const auto line = [](const char* what, const Percentiles& p) {
+            std::printf("  %-34s %6zu samples  p50 %7.2f ms  p99 %7.2f ms  max %7.2f ms\n", what, p.samples, p.p50,
+                        p.p99, p.max);
+        };
+        line("state -> views (visibility)", visibility_ms);
+        line("state -> intent/low (recognizer)", recognizer_ms);
+        line("intent/low -> intent/high (planner)", planner_ms);
+        line("state -> intent/high (end to end)", e2e_ms);
+    }
+    std::filesystem::remove_all(dir);
+    return 0;
+}
+
+}  // namespace
+
+void add_bench_pipeline_command(CLI::App& bench) {
+    auto c = std::make_shared<PipelineCli>();
+    auto* cmd = bench.add_subcommand(
+        "pipeline", "latency and dropped frames of simulator -> visibility -> recognizer -> planner as processes");
+    cmd->add_option("--agents", c->agents, "ships in the generated world")->check(CLI::Range(2, 100000))->capture_default_str();
+    cmd->add_option("--duration", c->duration_s, "simulated (= wall) seconds to run")
+        ->check(navint::cli::positive)
+        ->capture_default_str();
+    cmd->add_option("--seed", c->seed, "seed of the generated world")->capture_default_str();
+    cmd->add_option("--backend", c->backend, "recognizer backend")
+        ->check(CLI::IsMember({"cpu", "serial", "cuda", "auto"}))
+        ->capture_default_str();
+    cmd->add_flag("--json", c->json, "one JSON object");
+    cmd->callback(
+        [c] { command_result() = app::guarded_main("navint bench pipeline", [&] { return run_bench_pipeline(*c); }); });
+}
+
+}  // namespace navint::tools
