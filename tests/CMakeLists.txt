@@ -112,3 +112,5 @@ set_tests_properties(system.compose_demo PROPERTIES TIMEOUT 2400 LABELS system S
 add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"dropped_frames\":[0-9]+,.*\"stages\":"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 4 --json)
 set_tests_properties(cli.bench_pipeline_small PROPERTIES TIMEOUT 120)
+add_test(NAME cli.run_report_unwritable COMMAND ${_expect} 1 "/nonexistent/x.html: cannot open for writing"
+         -- $<TARGET_FILE:navint> run ${PROJECT_SOURCE_DIR}/scenarios/blockade.json --mode fast --report /nonexistent/x.html)

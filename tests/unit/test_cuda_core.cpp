@@ -108,12 +108,12 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                     const double switching = models.filter.switch_margin;
                     const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol);
                     const PairIntent& shown = c != on_cpu.end() ? c->second : g->second;
-                    const bool threshold_tie = std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=
-                                               1e-3 * std::max(1.0, std::abs(models.threshold_per_symbol));
+                    const bool threshold_tie =
+                        std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=
+                        1e-3 * std::max(1.0, std::abs(models.threshold_per_symbol));
                     ASSERT_TRUE(models_tie || threshold_tie)
-                        << where << ", pair " << pair << ": cpu model "
-                        << (c != on_cpu.end() ? c->second.model : -1) << ", cuda model "
-                        << (g != on_gpu.end() ? g->second.model : -1) << ", top scores " << gap
+                        << where << ", pair " << pair << ": cpu model " << (c != on_cpu.end() ? c->second.model : -1)
+                        << ", cuda model " << (g != on_gpu.end() ? g->second.model : -1) << ", top scores " << gap
                         << " apart, per symbol " << shown.log_likelihood_per_symbol << ": not a tie";
                     ++ties;
                 }

@@ -25,8 +25,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -111,7 +111,9 @@ Percentiles percentiles(std::vector<double> ms) {
     p.samples = ms.size();
     if (ms.empty()) return p;
     std::sort(ms.begin(), ms.end());
-    auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5))]; };
+    auto at = [&](double q) {
+        return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5))];
+    };
     p.p50 = at(0.5);
     p.p99 = at(0.99);
     p.max = ms.back();
@@ -166,8 +168,8 @@ int run_bench_pipeline(const PipelineCli& c) {
     });
     auto views_reader =
         monitor.reader(dds::topics::visibility_views, [&](const msg::Views& v) { stamp(arrivals.views, v.frame()); });
-    auto low_reader = monitor.reader(dds::topics::intent_low,
-                                     [&](const msg::LowLevelIntents& l) { stamp(arrivals.low, l.frame()); });
+    auto low_reader =
+        monitor.reader(dds::topics::intent_low, [&](const msg::LowLevelIntents& l) { stamp(arrivals.low, l.frame()); });
     auto high_reader = monitor.reader(dds::topics::intent_high,
                                       [&](const msg::HighLevelIntents& h) { stamp(arrivals.high, h.frame()); });
 
@@ -217,30 +219,29 @@ int run_bench_pipeline(const PipelineCli& c) {
     const auto planner_ms = percentiles(between(arrivals.low, arrivals.high));
     const auto e2e_ms = percentiles(between(arrivals.state, arrivals.high));
     auto stage = [](const Percentiles& p) {
-        return nlohmann::json{{"samples", p.samples}, {"p50_ms", round3(p.p50)}, {"p99_ms", round3(p.p99)},
-                              {"max_ms", round3(p.max)}};
+        return nlohmann::json{
+            {"samples", p.samples}, {"p50_ms", round3(p.p50)}, {"p99_ms", round3(p.p99)}, {"max_ms", round3(p.max)}};
     };
-    const nlohmann::json out = {
-        {"agents", c.agents},
-        {"rate_hz", hz},
-        {"duration_s", c.duration_s},
-        {"frames", arrivals.last_state_frame},
-        {"dropped_frames", dropped},
-        {"recognition_steps", arrivals.low.size()},
-        {"e2e_p50_ms", round3(e2e_ms.p50)},
-        {"e2e_p99_ms", round3(e2e_ms.p99)},
-        {"stages",
-         {{"state_to_views", stage(visibility_ms)},
-          {"state_to_intent_low", stage(recognizer_ms)},
-          {"intent_low_to_intent_high", stage(planner_ms)},
-          {"state_to_intent_high", stage(e2e_ms)}}},
-        {"backend", c.backend},
-        {"processes", 4}};
+    const nlohmann::json out = {{"agents", c.agents},
+                                {"rate_hz", hz},
+                                {"duration_s", c.duration_s},
+                                {"frames", arrivals.last_state_frame},
+                                {"dropped_frames", dropped},
+                                {"recognition_steps", arrivals.low.size()},
+                                {"e2e_p50_ms", round3(e2e_ms.p50)},
+                                {"e2e_p99_ms", round3(e2e_ms.p99)},
+                                {"stages",
+                                 {{"state_to_views", stage(visibility_ms)},
+                                  {"state_to_intent_low", stage(recognizer_ms)},
+                                  {"intent_low_to_intent_high", stage(planner_ms)},
+                                  {"state_to_intent_high", stage(e2e_ms)}}},
+                                {"backend", c.backend},
+                                {"processes", 4}};
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
-        std::printf("%zu ships at %.0f Hz for %.0f s, services as 4 processes: %llu frames, %llu dropped\n",
-                    c.agents, hz, c.duration_s, static_cast<unsigned long long>(arrivals.last_state_frame),
+        std::printf("%zu ships at %.0f Hz for %.0f s, services as 4 processes: %llu frames, %llu dropped\n", c.agents,
+                    hz, c.duration_s, static_cast<unsigned long long>(arrivals.last_state_frame),
                     static_cast<unsigned long long>(dropped));
         const auto line = [](const char* what, const Percentiles& p) {
             std::printf("  %-34s %6zu samples  p50 %7.2f ms  p99 %7.2f ms  max %7.2f ms\n", what, p.samples, p.p50,
@@ -261,7 +262,9 @@ void add_bench_pipeline_command(CLI::App& bench) {
     auto c = std::make_shared<PipelineCli>();
     auto* cmd = bench.add_subcommand(
         "pipeline", "latency and dropped frames of simulator -> visibility -> recognizer -> planner as processes");
-    cmd->add_option("--agents", c->agents, "ships in the generated world")->check(CLI::Range(2, 100000))->capture_default_str();
+    cmd->add_option("--agents", c->agents, "ships in the generated world")
+        ->check(CLI::Range(2, 100000))
+        ->capture_default_str();
     cmd->add_option("--duration", c->duration_s, "simulated (= wall) seconds to run")
         ->check(navint::cli::positive)
         ->capture_default_str();

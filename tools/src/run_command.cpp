@@ -5,6 +5,7 @@
 #include "run_report.hpp"
 
 #include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
 #include "navint/common/scenario.hpp"
 #include "navint/controller/controller_service.hpp"
@@ -19,6 +20,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <deque>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -256,7 +258,11 @@ int run_system(const RunOptions& o) {
     if (!o.secure.empty()) participant_options.security_dir = o.secure;
     dds::Participant participant(participant_options);
     std::optional<RunRecorder> recorder;
-    if (!o.report.empty()) recorder.emplace(scenario, o.report_at);
+    if (!o.report.empty()) {
+        // Fail before the run, not after it, when the report cannot be written.
+        if (!std::ofstream(o.report, std::ios::app)) throw FileError(o.report, "", "cannot open for writing");
+        recorder.emplace(scenario, o.report_at);
+    }
     Monitor monitor(participant, recorder ? &*recorder : nullptr);
     // The controller first, and the simulator waits for it and the monitor, so behaviours steer from
     // frame 0 and the monitor sees every frame.
