@@ -29,8 +29,8 @@ dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::s
     // The tools watch the whole domain: through a discovery server they must hear of every endpoint.
     o.super_client = true;
     if (!c.secure.empty()) o.security_dir = c.secure;
-    // Watching needs only the viewer's read permissions; replaying writes every topic, as navint run.
-    o.security_role = name == "navint-replay" ? "run" : "viewer";
+    // Watching needs only the viewer's read permissions (replay, which writes, asks for more).
+    o.security_role = "viewer";
     return o;
 }
 

@@ -125,7 +125,9 @@ int run_replay(const ReplayCli& c) {
     logging::setup("warn");
     app::install_signal_handlers();
     const mcap::Contents file = mcap::read(c.file);
-    dds::Spy spy(participant_options(c.connection, "navint-replay"));
+    auto options = participant_options(c.connection, "navint-replay");
+    options.security_role = "run";  // it writes every topic it replays, as navint run does
+    dds::Spy spy(options);
     std::map<std::uint16_t, std::unique_ptr<dds::Spy::RawWriter>> writers;
     for (const auto& [id, ch] : file.channels) {
         if (!matches_any(c.topics, ch.topic)) continue;

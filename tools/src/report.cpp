@@ -113,6 +113,11 @@ std::string HtmlReport::escape(const std::string& s) {
 
 std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
 
+std::string agent_label(const Scenario& scenario, std::uint32_t id) {
+    const AgentSpec* a = scenario.find_agent(id);
+    return a != nullptr && !a->name.empty() ? a->name + " (" + std::to_string(id) + ")" : std::to_string(id);
+}
+
 const std::map<std::string, double>& thesis_complex() {
     static const std::map<std::string, double> t{
         {"hormuz", 1.50}, {"san_diego", 2.31}, {"hide", 3.03}, {"blockade", 0.0}, {"hammer_and_anvil", 5.04}};
@@ -129,10 +134,7 @@ const std::vector<ThesisPlan>& thesis_plans() {
 
 std::vector<TimelineRow> pair_timelines(const Scenario& scenario, const std::vector<PipelineStep>& steps,
                                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra) {
-    const auto name = [&](std::uint32_t id) {
-        const AgentSpec* a = scenario.find_agent(id);
-        return a != nullptr && !a->name.empty() ? a->name + " (" + std::to_string(id) + ")" : std::to_string(id);
-    };
+    const auto name = [&](std::uint32_t id) { return agent_label(scenario, id); };
     // The recognized spans of one ordered pair (or, for hiding, of the ship hiding from the vessel).
     const auto spans = [&](std::uint32_t actor, std::uint32_t target, bool hiding) {
         std::vector<TimelineSpan> out;

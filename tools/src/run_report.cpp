@@ -13,11 +13,6 @@ namespace {
 
 constexpr std::size_t kMaxPlanMoments = 4;  // maps drawn at plans' first detections, at most
 
-std::string name_of(const Scenario& s, std::uint32_t id) {
-    const AgentSpec* a = s.find_agent(id);
-    return a != nullptr && !a->name.empty() ? a->name + " (" + std::to_string(id) + ")" : std::to_string(id);
-}
-
 }  // namespace
 
 RunRecorder::RunRecorder(Scenario scenario, std::vector<double> moments) : scenario_(std::move(scenario)) {
@@ -168,8 +163,8 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
     } else {
         std::vector<std::vector<std::string>> rows;
         for (const KeyIntention& k : complex.keys) {
-            rows.push_back({name_of(scenario_, k.label.actor), std::string(to_string(k.label.intention)),
-                            name_of(scenario_, k.label.target),
+            rows.push_back({agent_label(scenario_, k.label.actor), std::string(to_string(k.label.intention)),
+                            agent_label(scenario_, k.label.target),
                             fmt::format("{:.0f} – {:.0f}", k.label.start_s, k.label.end_s.value_or(judged.duration_s)),
                             k.judged.final_right ? "right" : "wrong", fixed(k.judged.early_detection),
                             fixed(k.judged.correct_duration, 1)});
@@ -182,14 +177,14 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
                        fixed(complex.early_detection), thesis == thesis_complex().end() ? "-" : fixed(thesis->second),
                        std::to_string(alarms.size())}});
     }
-    // Every (plan, vessel) the truth holds or the planner detected.
-    std::set<std::pair<std::string, std::uint32_t>> plan_keys;
+    // Every (plan, vessel) the planner detected (with when it first did) or the truth holds.
+    std::map<std::pair<std::string, std::uint32_t>, std::optional<double>> plan_keys;
     for (const PipelineStep& s : steps) {
-        for (const auto& p : s.planner.plans) plan_keys.insert({p.plan, p.target});
+        for (const auto& p : s.planner.plans) plan_keys.try_emplace({p.plan, p.target}, s.time_s);
     }
     for (const std::uint32_t vessel : navy_) {
-        for (const char* plan : {"blockade", "hammer_and_anvil/blockade", "hammer_and_anvil"}) {
-            if (plan_truth(judged, plan, vessel)) plan_keys.insert({plan, vessel});
+        for (const ThesisPlan& t : thesis_plans()) {
+            if (plan_truth(judged, t.plan, vessel)) plan_keys.try_emplace({t.plan, vessel}, std::nullopt);
         }
     }
     report.heading("Plans (as in the thesis's Table 5.1)");
@@ -197,26 +192,21 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
         report.paragraph("No plan was detected, and the truth holds none.");
     } else {
         std::vector<std::vector<std::string>> rows;
-        for (const auto& [plan, vessel] : plan_keys) {
+        for (const auto& [key, first] : plan_keys) {
+            const auto& [plan, vessel] = key;
             const auto truth = plan_truth(judged, plan, vessel);
             std::string thesis = "-";
             for (const ThesisPlan& t : thesis_plans()) {
                 if (t.plan == plan && t.scenario == scenario_.name) thesis = fixed(t.early_detection);
             }
-            std::optional<double> first;
-            for (const PipelineStep& s : steps) {
-                for (const auto& p : s.planner.plans) {
-                    if (!first && p.plan == plan && p.target == vessel) first = s.time_s;
-                }
-            }
             if (truth) {
                 const PlanResult r = evaluate_plan(*truth, steps);
-                rows.push_back({plan, name_of(scenario_, vessel),
+                rows.push_back({plan, agent_label(scenario_, vessel),
                                 fmt::format("{:.0f} – {:.0f}", truth->start_s, truth->end_s),
                                 first ? fixed(*first, 0) : "never", r.judged.final_right ? "right" : "wrong",
                                 fixed(r.judged.early_detection), thesis});
             } else {
-                rows.push_back({plan, name_of(scenario_, vessel), "not in the truth",
+                rows.push_back({plan, agent_label(scenario_, vessel), "not in the truth",
                                 first ? fixed(*first, 0) : "never", "false alarm", "-", thesis});
             }
         }
@@ -226,8 +216,8 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
     if (!alarms.empty()) {
         std::vector<std::vector<std::string>> rows;
         for (const FalseAlarm& a : alarms) {
-            rows.push_back({a.what, a.actor != 0 ? name_of(scenario_, a.actor) : "-", name_of(scenario_, a.vessel),
-                            fmt::format("{:.0f} – {:.0f}", a.start_s, a.end_s)});
+            rows.push_back({a.what, a.actor != 0 ? agent_label(scenario_, a.actor) : "-",
+                            agent_label(scenario_, a.vessel), fmt::format("{:.0f} – {:.0f}", a.start_s, a.end_s)});
         }
         report.paragraph(
             "False alarms: an approach or intercept toward a naval vessel held five recognition steps or more, or a "
@@ -287,7 +277,7 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
             }
         }
         report.paragraph(fmt::format("{}: peak threat level {:.1f}; networks with no activation are not drawn.",
-                                     name_of(scenario_, vessel), threat));
+                                     agent_label(scenario_, vessel), threat));
     }
     report.write(path);
 }
