@@ -207,4 +207,6 @@ private:
 
 std::unique_ptr<RecognitionCore> make_cpu_core(const ModelSet& models) { return std::make_unique<CpuCore>(models); }
 
+void set_cpu_threads(int n) { omp_set_num_threads(n > 0 ? n : omp_get_num_procs()); }
+
 }  // namespace navint::kernels

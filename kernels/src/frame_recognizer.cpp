@@ -39,8 +39,11 @@ void FrameRecognizer::gather(std::span<const AgentSample> agents) {
     }
 }
 
-bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> agents,
-                              const std::function<bool(std::uint32_t, std::uint32_t)>& pair_filter) {
+bool FrameRecognizer::steps_at(double sim_time_s) const {
+    return next_symbol_s_ && sim_time_s + 1e-6 >= *next_symbol_s_;
+}
+
+FrameRecognizer::Due FrameRecognizer::begin_step(double sim_time_s, std::span<const AgentSample> agents) {
     const double period = models_.symbol_period_s;
     if (!next_symbol_s_) {
         rebuild(agents);
@@ -50,10 +53,10 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
         // Symbol steps fall on multiples of the period in simulation time, wherever the first frame
         // falls: a recognizer that starts late, restarts, or sees a replay is in step with the others.
         next_symbol_s_ = (std::floor(sim_time_s / period + 1e-9) + 1.0) * period;
-        return false;
+        return Due::no;
     }
     // Frame times are multiples of the physics step in floating point: allow a hair of slack.
-    if (sim_time_s + 1e-6 < *next_symbol_s_) return false;
+    if (!steps_at(sim_time_s)) return Due::no;
     int periods = 0;
     while (*next_symbol_s_ <= sim_time_s + 1e-6) {
         *next_symbol_s_ += period;
@@ -67,8 +70,28 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
         previous_ = now_;
         have_previous_ = true;
         ++steps_;
-        return true;
+        return Due::new_layout;
     }
+    return Due::recognize;
+}
+
+bool FrameRecognizer::recognize(bool masked) {
+    const std::size_t n = ids_.size();
+    const auto intents = core_->step(
+        previous_, now_, masked && n > 1 ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>());
+    recognitions_.clear();
+    for (const PairIntent& i : intents) {
+        const auto [ai, ti] = pair_agents(n, i.pair);
+        recognitions_.push_back({ids_[ai], ids_[ti], {i.model, i.confidence, i.log_likelihood_per_symbol}});
+    }
+    previous_.swap(now_);
+    ++steps_;
+    return true;
+}
+
+bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> agents,
+                              const std::function<bool(std::uint32_t, std::uint32_t)>& pair_filter) {
+    if (const Due due = begin_step(sim_time_s, agents); due != Due::recognize) return due == Due::new_layout;
     const std::size_t n = ids_.size();
     const bool masked = pair_filter || shard_count_ > 1;
     if (masked && n > 1) {
@@ -87,16 +110,26 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
             }
         }
     }
-    const auto intents = core_->step(
-        previous_, now_, masked && n > 1 ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>());
-    recognitions_.clear();
-    for (const PairIntent& i : intents) {
-        const auto [ai, ti] = pair_agents(n, i.pair);
-        recognitions_.push_back({ids_[ai], ids_[ti], {i.model, i.confidence, i.log_likelihood_per_symbol}});
+    return recognize(masked);
+}
+
+bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> agents,
+                              std::span<const std::pair<std::uint32_t, std::uint32_t>> observed) {
+    if (const Due due = begin_step(sim_time_s, agents); due != Due::recognize) return due == Due::new_layout;
+    const std::size_t n = ids_.size();
+    mask_.assign(core_->pairs(), 0);
+    const auto index = [this](std::uint32_t id) -> std::optional<std::size_t> {
+        const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+        if (it == ids_.end() || *it != id) return std::nullopt;
+        return static_cast<std::size_t>(it - ids_.begin());
+    };
+    for (const auto& [actor, target] : observed) {
+        if (actor % shard_count_ != shard_index_) continue;
+        const auto ai = index(actor), ti = index(target);
+        if (!ai || !ti || *ai == *ti) continue;
+        mask_[*ai * (n - 1) + (*ti > *ai ? *ti - 1 : *ti)] = 1;
     }
-    previous_.swap(now_);
-    ++steps_;
-    return true;
+    return recognize(true);
 }
 
 std::vector<Recognition> FrameRecognizer::all_pairs() const {

@@ -487,7 +487,10 @@ TEST_F(SimulatorDds, VisibilityServicePublishesTheViewsComputedInProcess) {
                 << "observer " << want.observer << ", frame " << v.frame();
             for (std::size_t k = 0; k < want.visible.size(); ++k) {
                 EXPECT_EQ(got.visible()[k].id(), want.visible[k].id);
-                EXPECT_DOUBLE_EQ(got.visible()[k].range_m(), want.visible[k].range_m);
+                // Range and bearing in single precision: within centimetres and microradians.
+                EXPECT_NEAR(got.visible()[k].range_m(), want.visible[k].range_m, 0.01);
+                const Vec2 observer{ships[i].position};
+                EXPECT_NEAR(got.visible()[k].bearing_rad(), bearing_rad(observer, want.visible[k].position), 1e-6);
             }
             contacts += want.visible.size();
         }

@@ -1,5 +1,6 @@
 // Sharded recognition (`navint-recognizer --shard K/N`): N recognizers that each take the actors
-// whose id is K mod N together recognize exactly what one recognizer does, pair for pair.
+// whose id is K mod N together recognize exactly what one recognizer does, pair for pair; and the
+// pairs in view given as a list (as the service has them) recognize what the same filter does.
 
 #include "navint/kernels/frame_recognizer.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
@@ -40,10 +41,18 @@ TEST(Shards, TogetherRecognizeExactlyWhatOneRecognizerDoes) {
         shards.push_back(std::make_unique<kernels::FrameRecognizer>(models, kernels::CoreKind::cpu));
         shards.back()->set_shard(k, kShards);
     }
+    kernels::FrameRecognizer listed(models, kernels::CoreKind::cpu);
     sim::Runner runner(scenario);
     std::vector<kernels::AgentSample> agents;
     // A pair filter as the service uses with local views: only even targets "see" their actors.
     const auto filter = [](std::uint32_t, std::uint32_t target) { return target % 2 == 0 || target == 1; };
+    // The same pairs as (actor, target) list, with a pair of an unknown ship and a self-pair to skip.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> in_view{{999, 2}, {2, 2}};
+    for (const auto& a : scenario.agents) {
+        for (const auto& b : scenario.agents) {
+            if (a.id != b.id && filter(a.id, b.id)) in_view.emplace_back(a.id, b.id);
+        }
+    }
     int steps = 0, recognized = 0;
     for (int f = 0; f < static_cast<int>(500 * scenario.physics_hz); ++f) {
         runner.step();
@@ -55,8 +64,11 @@ TEST(Shards, TogetherRecognizeExactlyWhatOneRecognizerDoes) {
         const double t = runner.world().sim_time_s();
         const bool stepped = whole.observe(t, agents, filter);
         std::vector<kernels::Recognition> merged;
+        ASSERT_EQ(listed.observe(t, agents, in_view), stepped);
         for (std::uint32_t k = 0; k < kShards; ++k) {
-            ASSERT_EQ(shards[k]->observe(t, agents, filter), stepped);
+            // The last shard gets the list: shards and lists together.
+            ASSERT_EQ(k + 1 < kShards ? shards[k]->observe(t, agents, filter) : shards[k]->observe(t, agents, in_view),
+                      stepped);
             for (const auto& r : shards[k]->recognitions()) {
                 EXPECT_EQ(r.actor % kShards, k) << "shard " << k << " recognized actor " << r.actor;
                 merged.push_back(r);
@@ -66,6 +78,7 @@ TEST(Shards, TogetherRecognizeExactlyWhatOneRecognizerDoes) {
         ++steps;
         recognized += static_cast<int>(whole.recognitions().size());
         ASSERT_EQ(keys(merged), keys(whole.recognitions())) << "at t=" << t;
+        ASSERT_EQ(keys(listed.recognitions()), keys(whole.recognitions())) << "at t=" << t;
     }
     EXPECT_GT(steps, 200);
     EXPECT_GT(recognized, 500);  // the comparison saw real intentions, not empty lists

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
+#include <random>
 
 using namespace navint;
 using namespace navint::visibility;
@@ -130,4 +132,67 @@ TEST(Visibility, TheHidingBoatIsProjectedInViewButNotSeenAndTheShieldIsNot) {
     EXPECT_GT(boat_hidden_in_view, 10) << "the boat's projected position in view while it is not seen";
     EXPECT_GT(boat_seen, 10) << "the boat is seen before it hides and when it attacks";
     EXPECT_EQ(shield_hidden_in_view, 0) << "the container ship is never hidden";
+}
+
+TEST(Visibility, ManyThreadsSeeExactlyWhatOneDoes) {
+    // A crowded world (ships of every class within a few kilometres, some behind islands and each
+    // other) where hulls block sightlines often; ships move between frames and some vanish, so
+    // lost contacts and their projections are compared too.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> where(-4000.0, 4000.0), heading(0.0, 2.0 * std::numbers::pi);
+    const AgentClass classes[] = {AgentClass::navy,    AgentClass::merchant, AgentClass::tanker,    AgentClass::tug,
+                                  AgentClass::fishing, AgentClass::pleasure, AgentClass::small_boat};
+    std::vector<AgentSpec> agents;
+    std::vector<ShipState> ships;
+    for (std::uint32_t id = 1; id <= 300; ++id) {
+        const AgentClass c = classes[id % std::size(classes)];
+        agents.push_back(ship(id, c, c == AgentClass::merchant || c == AgentClass::tanker ? 300.0 : 40.0, 20.0));
+        ships.push_back({id, {where(rng), where(rng)}, heading(rng), 5.0});
+    }
+    std::vector<LandMass> land;
+    for (const Vec2 centre : {Vec2{-2500.0, 1500.0}, Vec2{2000.0, -2000.0}, Vec2{500.0, 2500.0}}) {
+        LandMass l = square_island(300.0);
+        for (Vec2& p : l.outline) p = p + centre;
+        land.push_back(l);
+    }
+    VisibilityOptions one, many;
+    one.threads = 1;
+    many.threads = 4;
+    Visibility a(land, agents, one), b(land, agents, many);
+    std::size_t compared = 0, lost = 0, not_seen = 0;
+    for (int frame = 0; frame < 20; ++frame) {
+        const double t = frame * 2.0;
+        a.update(t, ships);
+        b.update(t, ships);
+        ASSERT_EQ(a.pairs_tested(), b.pairs_tested());
+        ASSERT_EQ(a.views().size(), b.views().size());
+        for (std::size_t i = 0; i < a.views().size(); ++i) {
+            const ObserverView& x = a.views()[i];
+            const ObserverView& y = b.views()[i];
+            ASSERT_EQ(x.observer, y.observer);
+            ASSERT_EQ(x.visible.size(), y.visible.size()) << "observer " << x.observer << " at " << t;
+            for (std::size_t k = 0; k < x.visible.size(); ++k) {
+                EXPECT_EQ(x.visible[k].id, y.visible[k].id);
+                EXPECT_EQ(x.visible[k].range_m, y.visible[k].range_m);
+            }
+            ASSERT_EQ(x.lost.size(), y.lost.size()) << "observer " << x.observer << " at " << t;
+            for (std::size_t k = 0; k < x.lost.size(); ++k) {
+                EXPECT_EQ(x.lost[k].id, y.lost[k].id);
+                EXPECT_EQ(x.lost[k].projection_in_view, y.lost[k].projection_in_view);
+            }
+            compared += x.visible.size();
+            lost += x.lost.size();
+        }
+        // Directions of the pairs tested that ended unseen (blocked by land or hulls, or beyond one
+        // side's range): the blocking tests decided many of them.
+        std::size_t seen_now = 0;
+        for (const auto& v : a.views()) seen_now += v.visible.size();
+        not_seen += 2 * a.pairs_tested() - seen_now;
+        // Move everyone a little, and let every tenth ship vanish for good halfway.
+        for (ShipState& s : ships) s.position = s.position + heading_vector(s.heading_rad) * 10.0;
+        if (frame == 10) std::erase_if(ships, [](const ShipState& s) { return s.id % 10 == 0; });
+    }
+    EXPECT_GT(compared, 100000U);  // the comparison covered real sightlines
+    EXPECT_GT(lost, 100U);
+    EXPECT_GT(not_seen, 1000U);
 }

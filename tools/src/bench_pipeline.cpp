@@ -17,6 +17,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -47,6 +48,8 @@ struct PipelineCli {
     std::uint64_t seed = 1;
     bool json = false;
     std::string backend = "cpu";
+    unsigned threads = 1;        // per service: the visibility's and the cpu recognizer's
+    std::filesystem::path logs;  // keep the services' logs here (empty: a temporary folder, removed)
 };
 
 /// Arrival times per frame of each stage's output.
@@ -140,8 +143,9 @@ int run_bench_pipeline(const PipelineCli& c) {
     for (const char* p : {"navint-simulator", "navint-visibility", "navint-recognizer", "navint-planner"}) {
         if (!std::filesystem::exists(bin / p)) throw Error("bench pipeline: " + (bin / p).string() + " is missing");
     }
-    const std::filesystem::path dir =
-        std::filesystem::temp_directory_path() / ("navint_bench_pipeline_" + std::to_string(::getpid()));
+    const std::filesystem::path dir = c.logs.empty() ? std::filesystem::temp_directory_path() /
+                                                           ("navint_bench_pipeline_" + std::to_string(::getpid()))
+                                                     : c.logs;
     std::filesystem::create_directories(dir);
     const std::filesystem::path scenario_file = dir / "scenario.json";
     const Scenario scenario = make_benchmark_scenario(c.agents, c.seed, 0);
@@ -174,8 +178,10 @@ int run_bench_pipeline(const PipelineCli& c) {
                                       [&](const msg::HighLevelIntents& h) { stamp(arrivals.high, h.frame()); });
 
     const std::string logs = dir.string() + "/";
-    Child visibility(bin / "navint-visibility", {}, logs + "visibility.log");
-    Child recognizer(bin / "navint-recognizer", {"--backend", c.backend}, logs + "recognizer.log");
+    const std::string threads = std::to_string(c.threads);
+    Child visibility(bin / "navint-visibility", {"--threads", threads}, logs + "visibility.log");
+    Child recognizer(bin / "navint-recognizer", {"--backend", c.backend, "--threads", threads},
+                     logs + "recognizer.log");
     Child planner(bin / "navint-planner", {}, logs + "planner.log");
     // Waits for the three services and this monitor before its first frame.
     Child simulator(bin / "navint-simulator",
@@ -208,11 +214,17 @@ int run_bench_pipeline(const PipelineCli& c) {
     visibility.stop();
 
     std::lock_guard lock(arrivals.mutex);
-    // A frame is dropped when a stage that handles every frame (visibility) never answered it, or
-    // the monitor never heard it; the recognizer and planner answer on symbol steps only.
-    std::uint64_t dropped = 0;
+    // A frame is dropped when the stage that handles every frame (visibility) never answered it
+    // (the recognizer and planner answer on symbol steps only); a state the monitor itself never
+    // heard is counted apart.
+    std::uint64_t dropped = 0, unheard = 0;
+    std::vector<std::uint64_t> dropped_first;  // the first few, to tell start-up from load
     for (std::uint64_t f = 1; f <= arrivals.last_state_frame; ++f) {
-        if (!arrivals.state.count(f) || !arrivals.views.count(f)) ++dropped;
+        if (!arrivals.state.count(f)) ++unheard;
+        if (!arrivals.views.count(f)) {
+            ++dropped;
+            if (dropped_first.size() < 10) dropped_first.push_back(f);
+        }
     }
     const auto visibility_ms = percentiles(between(arrivals.state, arrivals.views));
     const auto recognizer_ms = percentiles(between(arrivals.state, arrivals.low));
@@ -227,6 +239,8 @@ int run_bench_pipeline(const PipelineCli& c) {
                                 {"duration_s", c.duration_s},
                                 {"frames", arrivals.last_state_frame},
                                 {"dropped_frames", dropped},
+                                {"dropped_frame_numbers", dropped_first},
+                                {"states_unheard_by_monitor", unheard},
                                 {"recognition_steps", arrivals.low.size()},
                                 {"e2e_p50_ms", round3(e2e_ms.p50)},
                                 {"e2e_p99_ms", round3(e2e_ms.p99)},
@@ -236,13 +250,17 @@ int run_bench_pipeline(const PipelineCli& c) {
                                   {"intent_low_to_intent_high", stage(planner_ms)},
                                   {"state_to_intent_high", stage(e2e_ms)}}},
                                 {"backend", c.backend},
+                                {"threads_per_service", c.threads},
                                 {"processes", 4}};
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
-        std::printf("%zu ships at %.0f Hz for %.0f s, services as 4 processes: %llu frames, %llu dropped\n", c.agents,
+        std::printf("%zu ships at %.0f Hz for %.0f s, services as 4 processes: %llu frames, %llu dropped%s\n", c.agents,
                     hz, c.duration_s, static_cast<unsigned long long>(arrivals.last_state_frame),
-                    static_cast<unsigned long long>(dropped));
+                    static_cast<unsigned long long>(dropped),
+                    unheard > 0 ? fmt::format(" ({} states not heard by the monitor)", unheard).c_str() : "");
+        if (!dropped_first.empty())
+            std::printf("  dropped: frames %s\n", fmt::format("{}", fmt::join(dropped_first, ", ")).c_str());
         const auto line = [](const char* what, const Percentiles& p) {
             std::printf("  %-34s %6zu samples  p50 %7.2f ms  p99 %7.2f ms  max %7.2f ms\n", what, p.samples, p.p50,
                         p.p99, p.max);
@@ -252,7 +270,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         line("intent/low -> intent/high (planner)", planner_ms);
         line("state -> intent/high (end to end)", e2e_ms);
     }
-    std::filesystem::remove_all(dir);
+    if (c.logs.empty()) std::filesystem::remove_all(dir);
     return 0;
 }
 
@@ -272,6 +290,12 @@ void add_bench_pipeline_command(CLI::App& bench) {
     cmd->add_option("--backend", c->backend, "recognizer backend")
         ->check(CLI::IsMember({"cpu", "serial", "cuda", "auto"}))
         ->capture_default_str();
+    cmd->add_option("--threads", c->threads,
+                    "threads of the visibility service and of the cpu recognizer each (0: one per core; the "
+                    "services share this host's cores, and a service whose threads wait for a busy core is slower "
+                    "than one on a thread of its own)")
+        ->capture_default_str();
+    cmd->add_option("--logs", c->logs, "keep each service's log in this folder (default: a temporary one, removed)");
     cmd->add_flag("--json", c->json, "one JSON object");
     cmd->callback(
         [c] { command_result() = app::guarded_main("navint bench pipeline", [&] { return run_bench_pipeline(*c); }); });

@@ -27,6 +27,7 @@ struct BenchVisibilityOptions {
     double seconds = 2.0;
     std::uint64_t seed = 1;
     bool json = false;
+    unsigned threads = 1;
 };
 
 int run_bench_visibility(const BenchVisibilityOptions& o) {
@@ -37,7 +38,9 @@ int run_bench_visibility(const BenchVisibilityOptions& o) {
     for (std::size_t agents : o.agents) {
         const Scenario s = make_benchmark_scenario(agents, o.seed, std::clamp<std::size_t>(agents / 4, 4, 100));
         sim::Runner runner(s);
-        visibility::Visibility v(s.land, s.agents);
+        visibility::VisibilityOptions options;
+        options.threads = o.threads;
+        visibility::Visibility v(s.land, s.agents, options);
         std::vector<visibility::ShipState> ships;
         auto frame = [&] {
             runner.step();
@@ -68,7 +71,8 @@ int run_bench_visibility(const BenchVisibilityOptions& o) {
                               {"ms_per_frame", std::round(median * 1000.0) / 1000.0},
                               {"pairs_tested", std::round(pairs / n)},
                               {"seen_per_ship", std::round(seen / n / static_cast<double>(agents) * 10.0) / 10.0},
-                              {"frames", times.size()}};
+                              {"frames", times.size()},
+                              {"threads", o.threads}};
         if (o.json) {
             std::printf("%s\n", row.dump().c_str());
         } else {
@@ -84,12 +88,13 @@ int run_bench_visibility(const BenchVisibilityOptions& o) {
 
 void add_bench_visibility_command(CLI::App& bench) {
     auto o = std::make_shared<BenchVisibilityOptions>();
-    auto* cmd = bench.add_subcommand("visibility", "milliseconds per frame of every ship's local view (one core)");
+    auto* cmd = bench.add_subcommand("visibility", "milliseconds per frame of every ship's local view");
     cmd->add_option("--agents", o->agents, "ship counts to measure")->delimiter(',')->capture_default_str();
     cmd->add_option("--seconds", o->seconds, "wall time per measurement")
         ->check(navint::cli::positive)
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "seed of the generated worlds")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "threads computing the views (0: one per core)")->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line");
     cmd->callback([o] {
         command_result() = app::guarded_main("navint bench visibility", [&] { return run_bench_visibility(*o); });

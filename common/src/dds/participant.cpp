@@ -65,12 +65,20 @@ void apply(const EndpointTweaks& tweaks, Qos& qos) {
     qos.resource_limits().max_samples = *tweaks.depth * qos.resource_limits().max_instances;
 }
 
+/// Shared memory with room for a frame's samples in flight to every reader: Fast DDS's default
+/// segment (512 kB) is smaller than one frame's views at 200 ships (600 kB), and the fragments that
+/// do not fit are lost and repaired by the reliability protocol, a heartbeat round later.
+std::shared_ptr<eprosima::fastdds::rtps::SharedMemTransportDescriptor> shared_memory() {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(16U << 20U);
+    return shm;
+}
+
 void restrict_to_loopback(fdds::DomainParticipantQos& qos, int domain_id) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
     qos.transport().user_transports.push_back(udp);
-    qos.transport().user_transports.push_back(
-        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    qos.transport().user_transports.push_back(shared_memory());
     qos.transport().use_builtin_transports = false;
     // Unicast discovery on loopback: the well-known metatraffic ports (RTPS 9.6.1.1) of the first
     // participants of the domain, as Fast DDS computes them for a port-less initial peer.
@@ -140,7 +148,15 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
     check(fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos(qos),
           "get_default_participant_qos");
     qos.name(options.name);
-    if (options.loopback_only) restrict_to_loopback(qos, domain_id);
+    if (options.loopback_only) {
+        restrict_to_loopback(qos, domain_id);
+    } else if (qos.transport().use_builtin_transports && qos.transport().user_transports.empty()) {
+        // Fast DDS's builtin transports (UDPv4 and shared memory), with a larger shared memory segment.
+        qos.transport().user_transports.push_back(
+            std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+        qos.transport().user_transports.push_back(shared_memory());
+        qos.transport().use_builtin_transports = false;
+    }
     // A server is never made a client of the servers the environment names.
     const std::string servers =
         options.serve_discovery ? std::string() : options.discovery_servers.value_or(discovery_servers_from_env());

@@ -142,24 +142,21 @@ json to_json(const msg::Views& m) {
     return {{"frame", m.frame()},
             {"sim_time_s", m.sim_time_s()},
             {"views", list(m.views(), [](const msg::ObserverView& v) {
-                 return json{{"observer", v.observer()},
-                             {"visible", list(v.visible(),
-                                              [](const msg::Contact& c) {
-                                                  return json{{"id", c.id()},
-                                                              {"x_m", c.x_m()},
-                                                              {"y_m", c.y_m()},
-                                                              {"heading_rad", c.heading_rad()},
-                                                              {"speed_mps", c.speed_mps()},
-                                                              {"range_m", c.range_m()}};
-                                              })},
-                             {"lost", list(v.lost(), [](const msg::LostContact& l) {
-                                  return json{{"id", l.id()},
-                                              {"projected", vec2(l.projected())},
-                                              {"heading_rad", l.heading_rad()},
-                                              {"speed_mps", l.speed_mps()},
-                                              {"last_seen_sim_time_s", l.last_seen_sim_time_s()},
-                                              {"projection_in_view", l.projection_in_view()}};
-                              })}};
+                 return json{
+                     {"observer", v.observer()},
+                     {"visible",
+                      list(v.visible(),
+                           [](const msg::Contact& c) {
+                               return json{{"id", c.id()}, {"range_m", c.range_m()}, {"bearing_rad", c.bearing_rad()}};
+                           })},
+                     {"lost", list(v.lost(), [](const msg::LostContact& l) {
+                          return json{{"id", l.id()},
+                                      {"projected", vec2(l.projected())},
+                                      {"heading_rad", l.heading_rad()},
+                                      {"speed_mps", l.speed_mps()},
+                                      {"last_seen_sim_time_s", l.last_seen_sim_time_s()},
+                                      {"projection_in_view", l.projection_in_view()}};
+                      })}};
              })}};
 }
 

@@ -133,19 +133,21 @@ struct PlannerService::Impl {
         return out;
     }
 
-    static std::vector<VesselView> vessel_views_of(const msg::Views& v) {
-        std::vector<VesselView> out;
-        out.reserve(v.views().size());
+    /// The views of the naval vessels (the planner reads no other observer's).
+    std::vector<VesselView> vessel_views_of(const msg::Views& v) const {
+        const std::vector<std::uint32_t> vessels = planner.vessels();
+        std::vector<VesselView> views_out;
         for (const auto& o : v.views()) {
+            if (!std::binary_search(vessels.begin(), vessels.end(), o.observer())) continue;
             VesselView view;
             view.observer = o.observer();
             for (const auto& c : o.visible()) view.visible.push_back(c.id());
             for (const auto& l : o.lost()) {
                 if (l.projection_in_view()) view.lost_in_view.push_back(l.id());
             }
-            out.push_back(std::move(view));
+            views_out.push_back(std::move(view));
         }
-        return out;
+        return views_out;
     }
 
     void on_alert(const msg::Alert& a) {
@@ -179,9 +181,9 @@ struct PlannerService::Impl {
                 for (const auto& [key, v] : violations) frame.violations.push_back(v);
             }
             take_newest();
+            if (agents) apply_agents(*agents);  // first: the views kept are those of its vessels
             if (state) frame.poses = poses_of(*state);
             if (views) frame.views = vessel_views_of(*views);
-            if (agents) apply_agents(*agents);
             frame.frame = g.frame;
             frame.sim_time_s = g.sim_time_s;
             std::uint64_t unknown = 0;

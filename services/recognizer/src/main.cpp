@@ -5,6 +5,7 @@
 #include "navint/common/logging.hpp"
 #include "navint/common/model.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/kernels/recognizer.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
 
 #include "navint/common/cli.hpp"
@@ -22,6 +23,10 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     cli.add_flag("--log-likelihoods", options.log_likelihoods, "publish every model's log-likelihood per pair");
     cli.add_flag("!--only-recognized", options.only_recognized, "also publish pairs with no intention");
+    int threads = 0;
+    cli.add_option("--threads", threads, "threads of the cpu backend (0: one per core)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     std::string shard;
     cli.add_option("--shard", shard,
                    "K/N: recognize only the pairs whose actor's id is K modulo N (N recognizers, one per GPU or "
@@ -36,6 +41,7 @@ int main(int argc, char** argv) {
         navint::logging::setup(log_level);
         navint::app::install_signal_handlers();
         if (!shard.empty()) std::tie(options.shard_index, options.shard_count) = navint::recognizer::parse_shard(shard);
+        navint::kernels::set_cpu_threads(threads);
         navint::ModelSet models = navint::load_model_set(models_path);
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-recognizer";

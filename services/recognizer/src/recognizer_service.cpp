@@ -51,9 +51,8 @@ struct RecognizerService::Impl {
     dds::FrameWorker frames{"recognizer", [this](const msg::WorldState& f) { process(f); }};
 
     mutable std::mutex mutex;
-    std::optional<msg::Views> pending_views;  // the newest views not yet taken by the worker
-    // Worker-only: who sees whom in the latest views (observer → sorted visible ids) and when.
-    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> seen_by;
+    // Worker-only: who sees whom in the latest views ((actor, target): the target sees the actor) and when.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> in_view;
     std::optional<double> views_time_s;
     RecognizerStats stats;  // the service's own counts (the frame counts are the worker's)
     std::vector<kernels::AgentSample> agents;
@@ -76,28 +75,20 @@ struct RecognizerService::Impl {
             const auto& a = frame.agents()[i];
             agents[i] = {a.id(), {{a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()}};
         }
-        std::optional<msg::Views> views;
-        {
-            std::lock_guard lock(mutex);
-            views.swap(pending_views);
-        }
-        if (views) {
-            seen_by.clear();
-            for (const auto& v : views->views()) {
-                auto& ids = seen_by[v.observer()];
-                for (const auto& c : v.visible()) ids.push_back(c.id());
-                std::sort(ids.begin(), ids.end());
+        // The views are needed on symbol steps only: the newest then (KEEP_LAST 1, taken, not
+        // copied out of every sample in Fast DDS's callback).
+        msg::Views views;
+        if (recognizer.steps_at(frame.sim_time_s()) && views_reader->take_latest(views)) {
+            in_view.clear();
+            for (const auto& v : views.views()) {
+                for (const auto& c : v.visible()) in_view.emplace_back(c.id(), v.observer());
             }
-            views_time_s = views->sim_time_s();
+            views_time_s = views.sim_time_s();
         }
         // Local views when the visibility service is running (views no older than two symbol
         // periods): a pair is recognized only while the target sees the actor. Otherwise every pair.
         const bool local = views_time_s && frame.sim_time_s() - *views_time_s <= 2.0 * models.symbol_period_s;
-        const auto target_sees_actor = [this](std::uint32_t actor, std::uint32_t target) {
-            const auto it = seen_by.find(target);
-            return it != seen_by.end() && std::binary_search(it->second.begin(), it->second.end(), actor);
-        };
-        const bool stepped = local ? recognizer.observe(frame.sim_time_s(), agents, target_sees_actor)
+        const bool stepped = local ? recognizer.observe(frame.sim_time_s(), agents, in_view)
                                    : recognizer.observe(frame.sim_time_s(), agents);
         std::lock_guard lock(mutex);
         ++stats.frames_processed;
@@ -144,10 +135,7 @@ RecognizerService::~RecognizerService() { stop(); }
 void RecognizerService::start() {
     if (impl_->reader) return;
     impl_->frames.start();
-    impl_->views_reader.emplace(impl_->participant.reader(dds::topics::visibility_views, [this](const msg::Views& v) {
-        std::lock_guard lock(impl_->mutex);
-        impl_->pending_views = v;
-    }));
+    impl_->views_reader.emplace(impl_->participant.reader(dds::topics::visibility_views));
     impl_->reader.emplace(impl_->participant.reader(dds::topics::world_state,
                                                     [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
     spdlog::info("recognizer: {} models over {} symbols, {} backend, symbol period {:.1f} s{}",
@@ -160,8 +148,8 @@ void RecognizerService::start() {
 
 void RecognizerService::stop() {
     impl_->reader.reset();
+    impl_->frames.stop();  // before the views reader: the worker takes from it
     impl_->views_reader.reset();
-    impl_->frames.stop();
 }
 
 RecognizerStats RecognizerService::stats() const {

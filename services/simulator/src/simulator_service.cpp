@@ -237,6 +237,19 @@ struct SimulatorService::Impl {
     void run() {
         wait_for_peers();
         publish_state();  // frame 0: the start states, so behaviours steer from the first step
+        if (options.wait_for_state_readers > 0) {
+            // The readers awaited have the map, the agents and frame 0 before frame 1 comes: a reader
+            // matched on the writer's side may not yet have matched the writer on its own, and would
+            // miss the first frames (a VOLATILE KEEP_LAST 1 topic repairs only the newest).
+            const auto timeout = std::chrono::milliseconds(static_cast<std::int64_t>(options.match_timeout_s * 1000.0));
+            if (!map_writer.wait_for_acknowledgments(timeout) || !agents_writer.wait_for_acknowledgments(timeout) ||
+                !state_writer.wait_for_acknowledgments(timeout)) {
+                spdlog::warn(
+                    "simulator: not every reader acknowledged the map, agents and first state after {:.0f} s; "
+                    "starting anyway",
+                    options.match_timeout_s);
+            }
+        }
         using clock = std::chrono::steady_clock;
         const auto step = std::chrono::duration_cast<clock::duration>(
             std::chrono::duration<double>(world.time_step_s() / options.time_scale));

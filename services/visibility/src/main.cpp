@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
     CLI::App cli{"navint-visibility: what each ship can see (line of sight past land and hulls, sensor range)"};
     std::string profiles;
     std::string log_level;
+    navint::visibility::VisibilityOptions options;
+    cli.add_option("--threads", options.threads, "threads computing the views (0: one per core)")
+        ->capture_default_str();
     cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
     cli.add_option("--log-level", log_level,
@@ -25,7 +28,7 @@ int main(int argc, char** argv) {
         participant_options.name = "navint-visibility";
         participant_options.profiles_file = profiles;
         navint::dds::Participant participant(participant_options);
-        navint::visibility::VisibilityService service(participant);
+        navint::visibility::VisibilityService service(participant, options);
         service.start();
         spdlog::info("navint-visibility: on DDS domain {}; Ctrl-C stops", participant.domain_id());
         while (!navint::app::wait_for_shutdown(std::chrono::seconds(1))) {

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numbers>
 #include <span>
+#include <thread>
 #include <unordered_map>
 
 namespace navint::visibility {
@@ -180,6 +182,53 @@ struct Grid {
     }
 };
 
+/// What one thread needs of its own to test sightlines.
+struct Scratch {
+    std::vector<std::uint32_t> stamp;       // per placed hull: last sightline that tested it
+    std::vector<std::uint32_t> land_stamp;  // per land mass: last sightline that tested it
+    std::uint32_t sightline = 0;
+    std::size_t pairs_tested = 0;
+
+    void reset(std::size_t ships, std::size_t lands) {
+        stamp.assign(ships, 0);
+        land_stamp.assign(lands, 0);
+        sightline = 0;
+        pairs_tested = 0;
+    }
+    /// A fresh sightline number (the stamps start over when it wraps).
+    void next_sightline() {
+        if (++sightline == 0) {
+            std::fill(stamp.begin(), stamp.end(), 0);
+            std::fill(land_stamp.begin(), land_stamp.end(), 0);
+            sightline = 1;
+        }
+    }
+};
+
+/// A pair an observer's thread found in range and in sight: the target, and who of the two sees whom.
+struct Sighting {
+    std::uint32_t target = 0;
+    bool observer_sees = false, target_sees = false;
+};
+
+/// Calls work(thread, i) for i in [0, n) on `threads` threads (the caller's among them), in small
+/// blocks taken in turn so that uneven items balance.
+template <class Work>
+void parallel_for(std::size_t n, std::size_t threads, Work&& work) {
+    constexpr std::size_t kBlock = 4;
+    std::atomic<std::size_t> next{0};
+    auto run = [&](std::size_t thread) {
+        for (std::size_t start = next.fetch_add(kBlock); start < n; start = next.fetch_add(kBlock)) {
+            for (std::size_t i = start; i < std::min(n, start + kBlock); ++i) work(thread, i);
+        }
+    };
+    constexpr std::size_t kWorthAThread = 64;  // items; fewer take less time than starting a thread
+    threads = std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(1, n / kWorthAThread));
+    std::vector<std::jthread> helpers;
+    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(run, t);
+    run(0);
+}
+
 }  // namespace
 
 struct Visibility::Impl {
@@ -190,20 +239,21 @@ struct Visibility::Impl {
     std::size_t land_polygons = 0;
     std::map<std::uint32_t, AgentSpec> specs;
     std::unordered_map<std::uint32_t, Hull> hulls;
-    std::vector<Placed> placed;             // this frame, by ship index
-    Grid hull_grid;                         // items: indices into placed, rebuilt every frame
-    Grid land_grid;                         // items: indices into walls_objects, built once
-    std::vector<std::uint32_t> land_stamp;  // per land mass: last sightline that tested it
-    std::vector<std::uint32_t> stamp;       // per placed: last sightline that tested it
-    std::uint32_t sightline = 0;
+    std::vector<Placed> placed;                                      // this frame, by ship index
+    Grid hull_grid;                                                  // items: indices into placed, rebuilt every frame
+    Grid land_grid;                                                  // items: indices into walls_objects, built once
+    std::vector<Scratch> scratch;                                    // per thread
     std::map<std::uint32_t, std::map<std::uint32_t, Track>> tracks;  // observer → target → last seen
     std::vector<ObserverView> views;
     std::unordered_map<std::uint32_t, std::size_t> view_of;
-    Grid range_grid;                               // items: ship indices, cells as large as the longest range
+    Grid range_grid;                               // items: ship indices, cells as large as the longest sensor range
+    std::vector<std::vector<Sighting>> sightings;  // per ship index: pairs (it, later index) in sight
     std::vector<std::vector<std::uint32_t>> seen;  // per ship index: the ship indices it sees (this frame)
     std::size_t pairs_tested = 0;
 
     Impl(std::span<const LandMass> land, std::span<const AgentSpec> agents, VisibilityOptions o) : options(o) {
+        if (options.threads == 0) options.threads = std::max(1U, std::thread::hardware_concurrency());
+        scratch.resize(options.threads);
         for (const AgentSpec& a : agents) specs[a.id] = a;
         // One Bullet object per land mass (its coastline as walls, in Bullet's triangle BVH), found
         // through the land grid, so a sightline is tested only against the land it passes near.
@@ -244,7 +294,6 @@ struct Visibility::Impl {
         // Cells of ~1/64 of the land's extent, at least 250 m.
         land_grid.cell = std::max(250.0, std::max(hi.x_m - lo.x_m, hi.y_m - lo.y_m) / 64.0);
         land_grid.build(lo, hi, boxes);
-        land_stamp.assign(boxes.size(), 0);
     }
 
     /// The index of a ship in this frame, -1 if absent.
@@ -253,9 +302,7 @@ struct Visibility::Impl {
         return it == view_of.end() ? -1 : static_cast<std::ptrdiff_t>(it->second);
     }
 
-    Hull& hull(std::uint32_t id) {
-        auto it = hulls.find(id);
-        if (it != hulls.end()) return it->second;
+    Hull make_hull(std::uint32_t id) const {
         const auto spec = specs.find(id);
         const AgentClass c = spec != specs.end() ? spec->second.agent_class : AgentClass::unknown;
         const double length = spec != specs.end() && spec->second.length_m > 0 ? spec->second.length_m : 20.0;
@@ -264,39 +311,35 @@ struct Visibility::Impl {
         h.sight = default_sight(c);
         h.half_length_m = length / 2.0;
         h.half_beam_m = beam / 2.0;
-        return hulls.emplace(id, h).first->second;
+        return h;
     }
 
-    /// Whether the sightline from (a, ha) to (b, hb) passes clear of every hull but those of ships
-    /// `skip_a` and `skip_b` (indices into placed, or -1) and of all land.
-    bool clear(Vec2 a, double ha, Vec2 b, double hb, std::ptrdiff_t skip_a, std::ptrdiff_t skip_b) {
-        if (++sightline == 0) {
-            std::fill(stamp.begin(), stamp.end(), 0);
-            std::fill(land_stamp.begin(), land_stamp.end(), 0);
-            sightline = 1;
-        }
-        const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
-        const bool hull_blocks = hull_grid.walk(a, b, [&](std::uint32_t k) {
-            if (stamp[k] == sightline || static_cast<std::ptrdiff_t>(k) == skip_a ||
-                static_cast<std::ptrdiff_t>(k) == skip_b) {
-                return false;
-            }
-            stamp[k] = sightline;
-            double u0 = 0.0, u1 = 0.0;
-            if (!footprint_stretch(placed[k], a.x_m, a.y_m, dx, dy, u0, u1)) return false;
-            // The sightline is straight: its lowest point over the stretch is at an end.
-            return std::min(ha + u0 * (hb - ha), ha + u1 * (hb - ha)) < placed[k].height;
-        });
-        if (hull_blocks) return false;
-        // Land: Bullet's ray test against the walls of each land mass whose cells the line crosses.
+    /// The hull of a ship, kept for later frames (not from the worker threads: it may insert).
+    Hull& hull(std::uint32_t id) {
+        auto it = hulls.find(id);
+        if (it != hulls.end()) return it->second;
+        return hulls.emplace(id, make_hull(id)).first->second;
+    }
+
+    /// Whether hull k is taller than the sightline from (a, ha) to (b, hb) anywhere over its footprint.
+    bool hull_blocks(std::size_t k, Vec2 a, double ha, Vec2 b, double hb) const {
+        double u0 = 0.0, u1 = 0.0;
+        if (!footprint_stretch(placed[k], a.x_m, a.y_m, b.x_m - a.x_m, b.y_m - a.y_m, u0, u1)) return false;
+        // The sightline is straight: its lowest point over the stretch is at an end.
+        return std::min(ha + u0 * (hb - ha), ha + u1 * (hb - ha)) < placed[k].height;
+    }
+
+    /// Whether the sightline from (a, ha) to (b, hb) passes clear of all land: Bullet's ray test
+    /// against the walls of each land mass whose cells the line crosses.
+    bool land_clear(Vec2 a, double ha, Vec2 b, double hb, Scratch& s) const {
         btTransform from, to;
         from.setIdentity();
         to.setIdentity();
         from.setOrigin(btVector3(a.x_m, a.y_m, ha));
         to.setOrigin(btVector3(b.x_m, b.y_m, hb));
         return !land_grid.walk(a, b, [&](std::uint32_t k) {
-            if (land_stamp[k] == sightline) return false;
-            land_stamp[k] = sightline;
+            if (s.land_stamp[k] == s.sightline) return false;
+            s.land_stamp[k] = s.sightline;
             FirstBlocker cb;
             btCollisionObject* o = walls_objects[k].get();
             btCollisionWorld::rayTestSingle(from, to, o, o->getCollisionShape(), o->getWorldTransform(), cb);
@@ -304,22 +347,95 @@ struct Visibility::Impl {
         });
     }
 
+    /// Whether the sightline from (a, ha) to (b, hb) passes clear of every hull but those of ships
+    /// `skip_a` and `skip_b` (indices into placed, or -1) and of all land.
+    bool clear(Vec2 a, double ha, Vec2 b, double hb, std::ptrdiff_t skip_a, std::ptrdiff_t skip_b, Scratch& s) const {
+        s.next_sightline();
+        const bool blocked = hull_grid.walk(a, b, [&](std::uint32_t k) {
+            if (s.stamp[k] == s.sightline || static_cast<std::ptrdiff_t>(k) == skip_a ||
+                static_cast<std::ptrdiff_t>(k) == skip_b) {
+                return false;
+            }
+            s.stamp[k] = s.sightline;
+            return hull_blocks(k, a, ha, b, hb);
+        });
+        return !blocked && land_clear(a, ha, b, hb, s);
+    }
+
+    /// The pairs (i, j > i) within either's range and in sight of each other, into sightings[i].
+    void sight_from(std::size_t i, std::span<const ShipState> ships, std::span<const Hull* const> hull_of, Scratch& s) {
+        auto& found = sightings[i];
+        found.clear();
+        const ShipState& a = ships[i];
+        range_grid.around(a.position, [&](std::uint32_t j) {
+            if (j <= i) return;
+            const ShipState& b = ships[j];
+            const double d = distance(a.position, b.position);
+            const bool i_sees = d <= hull_of[i]->sight.range_m;
+            const bool j_sees = d <= hull_of[j]->sight.range_m;
+            if (!i_sees && !j_sees) return;
+            ++s.pairs_tested;
+            if (clear(a.position, hull_of[i]->sight.height_m, b.position, hull_of[j]->sight.height_m,
+                      static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j), s)) {
+                found.push_back({j, i_sees, j_sees});
+            }
+        });
+    }
+
+    /// Observer i's view: its contacts, its tracks and its lost contacts (tracks[id] exists).
+    void view_from(std::size_t i, double t, std::span<const ShipState> ships, std::span<const Hull* const> hull_of,
+                   std::map<std::uint32_t, Track>& known, Scratch& s) {
+        const ShipState& o = ships[i];
+        ObserverView& v = views[i];
+        v.observer = o.id;
+        std::sort(seen[i].begin(), seen[i].end(), [&](auto x, auto y) { return ships[x].id < ships[y].id; });
+        for (const std::uint32_t j : seen[i]) {
+            const ShipState& c = ships[j];
+            v.visible.push_back({c.id, c.position, c.heading_rad, c.speed_mps, distance(o.position, c.position)});
+            known[c.id] = {c.position, c.heading_rad, c.speed_mps, t};
+        }
+        for (auto it = known.begin(); it != known.end();) {
+            Track& tr = it->second;
+            if (tr.seen_s == t) {
+                ++it;
+                continue;
+            }
+            if (t - tr.seen_s > options.lost_timeout_s) {
+                it = known.erase(it);
+                continue;
+            }
+            LostContact lost;
+            lost.id = it->first;
+            lost.projected = tr.position + heading_vector(tr.heading_rad) * (tr.speed_mps * (t - tr.seen_s));
+            lost.heading_rad = tr.heading_rad;
+            lost.speed_mps = tr.speed_mps;
+            lost.last_seen_s = tr.seen_s;
+            const auto cached = hulls.find(it->first);
+            const double target_height = (cached != hulls.end() ? cached->second : make_hull(it->first)).sight.height_m;
+            lost.projection_in_view = distance(o.position, lost.projected) <= hull_of[i]->sight.range_m &&
+                                      clear(o.position, hull_of[i]->sight.height_m, lost.projected, target_height,
+                                            static_cast<std::ptrdiff_t>(i), index_now(it->first), s);
+            v.lost.push_back(lost);
+            ++it;
+        }
+    }
+
     void update(double t, std::span<const ShipState> ships) {
         // The hulls where they are, in the cells their footprints' bounding boxes touch.
-        std::vector<Hull*> hull_of(ships.size());
+        std::vector<const Hull*> hull_of(ships.size());
         placed.resize(ships.size());
-        stamp.assign(ships.size(), 0);
-        sightline = 0;
         std::vector<std::pair<Vec2, Vec2>> boxes(ships.size());
         Vec2 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
         Vec2 hi{-lo.x_m, -lo.y_m};
+        double longest_range = 1.0;
         for (std::size_t i = 0; i < ships.size(); ++i) {
-            Hull& h = hull(ships[i].id);
+            const Hull& h = hull(ships[i].id);
             hull_of[i] = &h;
             const Vec2 f = heading_vector(ships[i].heading_rad);
             Placed& p = placed[i];
             p = {ships[i].id, ships[i].position.x_m, ships[i].position.y_m, f.x_m,
                  f.y_m,       h.half_length_m,       h.half_beam_m,         h.sight.height_m};
+            longest_range = std::max(longest_range, h.sight.range_m);
             const double ext_x = std::abs(p.fx) * p.half_length + std::abs(p.fy) * p.half_beam;
             const double ext_y = std::abs(p.fy) * p.half_length + std::abs(p.fx) * p.half_beam;
             boxes[i] = {{p.x - ext_x, p.y - ext_y}, {p.x + ext_x, p.y + ext_y}};
@@ -328,75 +444,37 @@ struct Visibility::Impl {
         }
         hull_grid.cell = kHullCell_m;
         hull_grid.build(lo, hi, boxes);
+        for (Scratch& s : scratch) s.reset(ships.size(), walls_objects.size());
 
-        // Pairs within range, through a grid of cells as large as the longest sensor range.
-        range_grid.cell = 1.0;
-        for (const Hull* h : hull_of) range_grid.cell = std::max(range_grid.cell, h->sight.range_m);
+        // Pairs within range, through a grid of cells as large as the longest sensor range, each
+        // observer's on one of the threads.
+        range_grid.cell = longest_range;
         std::vector<std::pair<Vec2, Vec2>> points(ships.size());
         for (std::size_t i = 0; i < ships.size(); ++i) points[i] = {ships[i].position, ships[i].position};
         range_grid.build(lo, hi, points);
+        sightings.resize(ships.size());
+        parallel_for(ships.size(), scratch.size(),
+                     [&](std::size_t thread, std::size_t i) { sight_from(i, ships, hull_of, scratch[thread]); });
         seen.resize(ships.size());
         for (auto& s : seen) s.clear();
         pairs_tested = 0;
+        for (const Scratch& s : scratch) pairs_tested += s.pairs_tested;
         for (std::size_t i = 0; i < ships.size(); ++i) {
-            const ShipState& a = ships[i];
-            range_grid.around(a.position, [&](std::uint32_t j) {
-                if (j <= i) return;
-                const ShipState& b = ships[j];
-                const double d = distance(a.position, b.position);
-                const bool a_in = d <= hull_of[i]->sight.range_m;
-                const bool b_in = d <= hull_of[j]->sight.range_m;
-                if (!a_in && !b_in) return;
-                ++pairs_tested;
-                if (!clear(a.position, hull_of[i]->sight.height_m, b.position, hull_of[j]->sight.height_m,
-                           static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j))) {
-                    return;
-                }
-                if (a_in) seen[i].push_back(j);
-                if (b_in) seen[j].push_back(static_cast<std::uint32_t>(i));
-            });
+            for (const Sighting& f : sightings[i]) {
+                if (f.observer_sees) seen[i].push_back(f.target);
+                if (f.target_sees) seen[f.target].push_back(static_cast<std::uint32_t>(i));
+            }
         }
 
-        // Views and tracks.
+        // Views and tracks (each observer's tracks made here, so the threads only touch their own).
         views.assign(ships.size(), {});
         view_of.clear();
         for (std::size_t i = 0; i < ships.size(); ++i) view_of[ships[i].id] = i;
-        for (std::size_t i = 0; i < ships.size(); ++i) {
-            const ShipState& o = ships[i];
-            ObserverView& v = views[i];
-            v.observer = o.id;
-            auto& known = tracks[o.id];
-            std::sort(seen[i].begin(), seen[i].end(), [&](auto x, auto y) { return ships[x].id < ships[y].id; });
-            for (const std::uint32_t j : seen[i]) {
-                const ShipState& s = ships[j];
-                v.visible.push_back({s.id, s.position, s.heading_rad, s.speed_mps, distance(o.position, s.position)});
-                known[s.id] = {s.position, s.heading_rad, s.speed_mps, t};
-            }
-            for (auto it = known.begin(); it != known.end();) {
-                Track& tr = it->second;
-                if (tr.seen_s == t) {
-                    ++it;
-                    continue;
-                }
-                if (t - tr.seen_s > options.lost_timeout_s) {
-                    it = known.erase(it);
-                    continue;
-                }
-                LostContact lost;
-                lost.id = it->first;
-                lost.projected = tr.position + heading_vector(tr.heading_rad) * (tr.speed_mps * (t - tr.seen_s));
-                lost.heading_rad = tr.heading_rad;
-                lost.speed_mps = tr.speed_mps;
-                lost.last_seen_s = tr.seen_s;
-                const Hull& target = hull(it->first);
-                lost.projection_in_view =
-                    distance(o.position, lost.projected) <= hull_of[i]->sight.range_m &&
-                    clear(o.position, hull_of[i]->sight.height_m, lost.projected, target.sight.height_m,
-                          static_cast<std::ptrdiff_t>(i), index_now(it->first));
-                v.lost.push_back(lost);
-                ++it;
-            }
-        }
+        std::vector<std::map<std::uint32_t, Track>*> known(ships.size());
+        for (std::size_t i = 0; i < ships.size(); ++i) known[i] = &tracks[ships[i].id];
+        parallel_for(ships.size(), scratch.size(), [&](std::size_t thread, std::size_t i) {
+            view_from(i, t, ships, hull_of, *known[i], scratch[thread]);
+        });
     }
 };
 

@@ -42,6 +42,7 @@ std::vector<AgentSpec> agents_of(const msg::AgentInfoList& list) {
 
 struct VisibilityService::Impl {
     dds::Participant& participant;
+    VisibilityOptions options;
     dds::Writer<msg::Views> writer;
     std::optional<dds::Reader<msg::WorldMap>> map_reader;
     std::optional<dds::Reader<msg::AgentInfoList>> agents_reader;
@@ -61,7 +62,8 @@ struct VisibilityService::Impl {
     std::vector<ShipState> ships;
     msg::Views out;
 
-    explicit Impl(dds::Participant& p) : participant(p), writer(p.writer(dds::topics::visibility_views)) {}
+    Impl(dds::Participant& p, VisibilityOptions o)
+        : participant(p), options(o), writer(p.writer(dds::topics::visibility_views)) {}
 
     void on_frame(const msg::WorldState& frame) {
         std::optional<msg::WorldMap> new_map;
@@ -77,7 +79,7 @@ struct VisibilityService::Impl {
         }
         if (new_map) land = land_of(*new_map);
         if (new_agents) agents = agents_of(*new_agents);
-        if (new_map || new_agents || !engine) engine = std::make_unique<Visibility>(land, agents);
+        if (new_map || new_agents || !engine) engine = std::make_unique<Visibility>(land, agents, options);
         process(frame);
     }
 
@@ -100,11 +102,8 @@ struct VisibilityService::Impl {
                 const Contact& c = v.visible[k];
                 auto& mc = m.visible()[k];
                 mc.id(c.id);
-                mc.x_m(c.position.x_m);
-                mc.y_m(c.position.y_m);
-                mc.heading_rad(c.heading_rad);
-                mc.speed_mps(c.speed_mps);
-                mc.range_m(c.range_m);
+                mc.range_m(static_cast<float>(c.range_m));
+                mc.bearing_rad(static_cast<float>(bearing_rad(ships[i].position, c.position)));
             }
             m.lost().resize(v.lost.size());
             for (std::size_t k = 0; k < v.lost.size(); ++k) {
@@ -126,7 +125,8 @@ struct VisibilityService::Impl {
     }
 };
 
-VisibilityService::VisibilityService(dds::Participant& participant) : impl_(std::make_unique<Impl>(participant)) {}
+VisibilityService::VisibilityService(dds::Participant& participant, VisibilityOptions options)
+    : impl_(std::make_unique<Impl>(participant, options)) {}
 
 VisibilityService::~VisibilityService() { stop(); }
 

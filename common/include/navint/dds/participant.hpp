@@ -136,6 +136,13 @@ public:
     bool wait_for_matched(std::size_t at_least, std::chrono::milliseconds timeout) const {
         return detail::wait_until([this] { return matched(); }, at_least, timeout);
     }
+    /// Blocks until every matched reader has acknowledged every sample written (reliable topics), or
+    /// the timeout passes; false on timeout.
+    bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
+        const auto seconds = std::chrono::duration<double>(timeout).count();
+        return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds)) ==
+               eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    }
     std::uint64_t failed_writes() const { return failed_writes_; }
     eprosima::fastdds::dds::DataWriter* raw() const { return writer_; }
 

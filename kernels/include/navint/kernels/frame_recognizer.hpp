@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace navint::kernels {
@@ -40,6 +41,13 @@ public:
     /// gets no symbol (a ship lying still intends nothing toward anyone).
     bool observe(double sim_time_s, std::span<const AgentSample> agents,
                  const std::function<bool(std::uint32_t, std::uint32_t)>& pair_filter = {});
+    /// As above, recognizing only the listed (actor, target) pairs (e.g. those in the target's view):
+    /// the same as a pair_filter accepting exactly them, in time linear in the list.
+    bool observe(double sim_time_s, std::span<const AgentSample> agents,
+                 std::span<const std::pair<std::uint32_t, std::uint32_t>> observed);
+    /// Whether a frame at this time makes a symbol step (so the caller can gather what the step's
+    /// pair_filter needs only then).
+    bool steps_at(double sim_time_s) const;
 
     /// Recognize only the pairs whose actor's id ≡ index (mod count): one shard of N, so that N
     /// recognizers (processes, GPUs, hosts) together recognize every pair exactly once, each as the
@@ -70,6 +78,12 @@ private:
     /// Copies the frame's states into `now_` in the order of ids_ (no allocation once warm).
     void gather(std::span<const AgentSample> agents);
     std::optional<std::size_t> pair_of(std::uint32_t actor, std::uint32_t target) const;
+    /// The timing of observe: whether this frame makes no step, one that only starts a new layout
+    /// (this frame becomes the previous state), or one that recognizes.
+    enum class Due { no, new_layout, recognize };
+    Due begin_step(double sim_time_s, std::span<const AgentSample> agents);
+    /// The recognition of a due step, over mask_ when `masked`.
+    bool recognize(bool masked);
 
     ModelSet models_;
     std::unique_ptr<RecognitionCore> core_;

@@ -38,6 +38,7 @@ SightClass default_sight(AgentClass c);
 
 struct VisibilityOptions {
     double lost_timeout_s = 120.0;  // a lost contact is forgotten after this long unseen
+    unsigned threads = 0;           // observers' views computed on this many threads (0: one per core)
 };
 
 struct ShipState {

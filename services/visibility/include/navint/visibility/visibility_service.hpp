@@ -5,6 +5,8 @@
 // frames (counted) and never slows the simulator. Frames that arrive before the map and the agent
 // list are counted and skipped.
 
+#include "navint/visibility/visibility.hpp"
+
 #include <cstdint>
 #include <memory>
 
@@ -25,7 +27,7 @@ struct VisibilityStats {
 
 class VisibilityService {
 public:
-    explicit VisibilityService(dds::Participant& participant);
+    explicit VisibilityService(dds::Participant& participant, VisibilityOptions options = {});
     VisibilityService(const VisibilityService&) = delete;
     VisibilityService& operator=(const VisibilityService&) = delete;
     ~VisibilityService();
