@@ -1,6 +1,7 @@
 // The batched CPU implementation: float32; each pair's filter state of every model contiguous, the
 // states padded to a multiple of 4 (zeros) so that a forward step is whole SIMD vectors; every
-// pair × model of a step in one pass, the pairs split into one contiguous chunk per core (OpenMP).
+// pair × model of a step in one pass, the pairs split into contiguous chunks, a few per core, taken
+// in turn (OpenMP, dynamic).
 // The hot loop is compiled twice (AVX2+FMA and baseline x86-64) and chosen at run time.
 
 #include "cores.hpp"
@@ -156,13 +157,15 @@ public:
                          observe,      alpha_.data(),  score_.data(),  count_.data(),
                          ring_.data(), symbol_.data(), results_.data()};
         const int threads = std::max(1, std::min(omp_get_max_threads(), static_cast<int>(n / 512) + 1));
-        per_thread_.resize(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
-        {
-            const auto t = static_cast<std::size_t>(omp_get_thread_num());
-            const std::size_t begin = n * t / static_cast<std::size_t>(threads);
-            const std::size_t end = n * (t + 1) / static_cast<std::size_t>(threads);
-            auto& out = per_thread_[t];
+        // A few contiguous chunks per thread, taken in turn: a thread that shares its core with
+        // another process takes fewer, instead of holding the step up with an equal share.
+        const std::size_t chunks = threads == 1 ? 1 : static_cast<std::size_t>(threads) * 8;
+        per_chunk_.resize(chunks);
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+        for (std::size_t chunk = 0; chunk < chunks; ++chunk) {
+            const std::size_t begin = n * chunk / chunks;
+            const std::size_t end = n * (chunk + 1) / chunks;
+            auto& out = per_chunk_[chunk];
             out.clear();
             switch (p_.states) {
                 case 4:
@@ -177,7 +180,7 @@ public:
             }
         }
         intents_.clear();
-        for (const auto& part : per_thread_) intents_.insert(intents_.end(), part.begin(), part.end());
+        for (const auto& part : per_chunk_) intents_.insert(intents_.end(), part.begin(), part.end());
         return intents_;
     }
     std::vector<PairIntent> all_results() const override { return results_; }
@@ -199,7 +202,7 @@ private:
     std::vector<std::uint16_t> ring_;
     std::vector<int> symbol_;
     std::vector<PairIntent> results_;
-    std::vector<std::vector<PairIntent>> per_thread_;
+    std::vector<std::vector<PairIntent>> per_chunk_;
     std::vector<PairIntent> intents_;
 };
 
