@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # navint's one entry point for people: installs what is missing (Debian 12 packages), builds, and
 #   ./navint.sh demo      runs the demo (extra arguments go to `navint demo`)
-#   ./navint.sh test      runs every test (format check, unit, integration)
+#   ./navint.sh test      runs every test (format check, unit, integration, system; each fuzz target 60 s)
 #   ./navint.sh build     only builds
 #   ./navint.sh sanitize  builds with AddressSanitizer + UBSan in build-asan/ and runs the tests there
+#   ./navint.sh fuzz [S]  builds the libFuzzer targets with clang in build-fuzz/ and runs each S s (60)
 #   ./navint.sh format    reformats every C++ file with clang-format (the test command checks it)
 # Idempotent and fast when nothing changed: packages are checked with dpkg, the build is incremental.
 set -euo pipefail
@@ -62,6 +63,8 @@ check_format() {
 # the live map's test; docker.io, docker-compose and debootstrap for the compose demo's.
 TEST_PACKAGES=(python3 curl iproute2 openssl)
 DOCKER_PACKAGES=(docker.io docker-compose debootstrap)
+# The fuzz targets (tests/fuzz): clang with libFuzzer and the sanitizers' runtimes.
+FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 
 # tests/js: node, npm and the npm packages that check MCAP files (pinned in package-lock.json). A
 # machine that has node and npm already (from Debian's nodejs and npm, or elsewhere) keeps them.
@@ -73,6 +76,22 @@ install_js_test_deps() {
   [ -d tests/js/node_modules/@mcap/core ] && [ tests/js/node_modules -nt tests/js/package-lock.json ] && return 0
   say "installing the MCAP checkers (npm ci in tests/js)"
   (cd tests/js && npm ci --no-audit --no-fund --loglevel=error) || say "npm ci failed: the MCAP reader check will be skipped"
+}
+
+# Builds tests/fuzz with clang (address, undefined, libFuzzer) and runs every target for $1 seconds
+# from its committed seeds, two at a time; a crash fails the run and leaves its input in build-fuzz.
+run_fuzzers() {
+  local seconds=$1
+  if [ ! -f build-fuzz/build.ninja ]; then
+    say "configuring build-fuzz (clang, libFuzzer)"
+    CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DNAVINT_FUZZ=ON -DNAVINT_BUILD_TESTS=OFF \
+      -DNAVINT_CUDA=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  fi
+  cmake -S . -B build-fuzz -DNAVINT_FUZZ_SECONDS="$seconds" >/dev/null
+  say "building the fuzz targets"
+  cmake --build build-fuzz --target navint_fuzzers --parallel "$(nproc)"
+  say "fuzzing each target for $seconds s"
+  ctest --test-dir build-fuzz -L fuzz --output-on-failure --parallel 2
 }
 
 run_tests() {
@@ -97,6 +116,15 @@ case "$command" in
     check_format
     build build
     run_tests build
+    if install_missing "${FUZZ_PACKAGES[@]}"; then
+      run_fuzzers 60
+    else
+      say "no clang/libFuzzer: the fuzz targets are skipped"
+    fi
+    ;;
+  fuzz)
+    install_missing "${FUZZ_PACKAGES[@]}"
+    run_fuzzers "${1:-60}"
     ;;
   build)
     install_missing
@@ -113,10 +141,10 @@ case "$command" in
     clang-format -i $(cxx_files)
     ;;
   help|-h|--help)
-    sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
     ;;
   *)
-    echo "navint.sh: unknown command '$command' (expected demo, test, build, sanitize, format or help)" >&2
+    echo "navint.sh: unknown command '$command' (expected demo, test, build, sanitize, fuzz, format or help)" >&2
     exit 2
     ;;
 esac

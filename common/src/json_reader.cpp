@@ -9,7 +9,7 @@ namespace navint {
 namespace {
 
 // nlohmann reports a byte offset; people want a line and a column.
-std::string line_and_column(const std::string& text, std::size_t byte) {
+std::string line_and_column(std::string_view text, std::size_t byte) {
     std::size_t line = 1;
     std::size_t column = 1;
     for (std::size_t i = 0; i < text.size() && i + 1 < byte; ++i) {
@@ -37,11 +37,14 @@ nlohmann::json read_json_file(const std::filesystem::path& path) {
     if (!in) throw FileError(path.string(), "", "cannot open file");
     std::stringstream buffer;
     buffer << in.rdbuf();
-    const std::string text = buffer.str();
+    return parse_json_text(buffer.str(), path.string());
+}
+
+nlohmann::json parse_json_text(std::string_view text, const std::string& source) {
     try {
         return nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
-        throw FileError(path.string(), line_and_column(text, e.byte), short_parse_message(e.what()));
+        throw FileError(source, line_and_column(text, e.byte), short_parse_message(e.what()));
     } catch (const nlohmann::json::out_of_range& e) {
         // Number overflow ("1e999") carries no position; find the literal it quotes.
         const std::string what = e.what();
@@ -52,7 +55,7 @@ nlohmann::json read_json_file(const std::filesystem::path& path) {
             const auto at = text.find(what.substr(open + 1, close - open - 1));
             if (at != std::string::npos) where = line_and_column(text, at + 1);
         }
-        throw FileError(path.string(), where, short_parse_message(what) + " (not a finite number)");
+        throw FileError(source, where, short_parse_message(what) + " (not a finite number)");
     }
 }
 

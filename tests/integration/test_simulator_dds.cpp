@@ -15,6 +15,7 @@
 #include "navint/visibility/visibility.hpp"
 #include "navint/visibility/visibility_service.hpp"
 #include "test_ships.hpp"
+#include "worldPubSubTypes.h"
 
 #include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -23,8 +24,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <set>
@@ -776,6 +779,101 @@ TEST(RecognizerBackend, NamesResolveAndCudaFallsBackWithoutADevice) {
         kernels::make_core(kernels::CoreKind::cuda,
                            load_model_set(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json"));
     EXPECT_EQ(core->name(), kernels::cuda_available() ? "cuda" : "cpu");
+}
+
+}  // namespace navint
+
+namespace navint {
+namespace {
+/// Serialized samples written as they are, under any type name: a foreign (or malicious) writer.
+class BytesType : public eprosima::fastdds::dds::TopicDataType {
+public:
+    explicit BytesType(const std::string& name) {
+        setName(name.c_str());
+        m_typeSize = 1 << 16;
+        m_isGetKeyDefined = false;
+    }
+    bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* p) override {
+        const auto& bytes = *static_cast<std::vector<std::uint8_t>*>(data);
+        std::memcpy(p->data, bytes.data(), bytes.size());
+        p->length = static_cast<std::uint32_t>(bytes.size());
+        return true;
+    }
+    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+    std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+        const auto size = static_cast<std::uint32_t>(static_cast<std::vector<std::uint8_t>*>(data)->size());
+        return [size] { return size; };
+    }
+    void* createData() override { return new std::vector<std::uint8_t>(); }
+    void deleteData(void* data) override { delete static_cast<std::vector<std::uint8_t>*>(data); }
+    bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+std::vector<std::uint8_t> serialized(msg::WorldState s) {
+    msg::WorldStatePubSubType support;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(&s)());
+    EXPECT_TRUE(support.serialize(&s, &payload));
+    return {payload.data, payload.data + payload.length};
+}
+}  // namespace
+
+// A world state whose boolean byte is 2 (fuzz_samples found it): Fast CDR throws inside the
+// generated deserialize, which ended any navint process reading the topic. Now the sample is
+// refused and the next one arrives.
+TEST_F(SimulatorDds, AMalformedSampleIsRefusedAndTheReaderGoesOn) {
+    namespace fdds = eprosima::fastdds::dds;
+    dds::Participant participant(participant_options("navint-test"));
+    std::mutex mutex;
+    std::vector<std::uint64_t> frames;
+    auto reader = participant.reader(dds::topics::world_state, [&](const msg::WorldState& s) {
+        std::lock_guard lock(mutex);
+        frames.push_back(s.frame());
+    });
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    const auto options = participant_options("foreign");
+    auto* other =
+        factory->create_participant(options.domain_id.value(), dds::participant_qos(options, *options.domain_id));
+    ASSERT_NE(other, nullptr);
+    fdds::TypeSupport type(new BytesType("navint::msg::WorldState"));
+    ASSERT_EQ(type.register_type(other), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    auto* topic = other->create_topic(options_.topic_prefix + std::string(dds::topics::world_state.name),
+                                      "navint::msg::WorldState", fdds::TOPIC_QOS_DEFAULT);
+    auto* publisher = other->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+    wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    auto* writer = publisher->create_datawriter(topic, wq);
+    ASSERT_NE(writer, nullptr);
+    ASSERT_TRUE(reader.wait_for_matched(1, 10s));
+    ASSERT_TRUE(eventually([&] {  // and the writer its reader: a volatile reader gets what comes after
+        fdds::PublicationMatchedStatus status;
+        writer->get_publication_matched_status(status);
+        return status.current_count > 0;
+    }));
+
+    msg::WorldState s;
+    s.frame(7);
+    msg::AgentState a;
+    a.id(1);
+    a.aground(true);
+    s.agents().push_back(a);
+    std::vector<std::uint8_t> bad = serialized(s);
+    const auto flag = std::find(bad.rbegin(), bad.rend(), std::uint8_t{1});  // aground: the last field
+    ASSERT_NE(flag, bad.rend());
+    *flag = 2;
+    s.frame(8);
+    std::vector<std::uint8_t> good = serialized(s);
+    ASSERT_EQ(writer->write(&bad), true);
+    ASSERT_EQ(writer->write(&good), true);
+    EXPECT_TRUE(eventually([&] {
+        std::lock_guard lock(mutex);
+        return !frames.empty();
+    }));
+    EXPECT_TRUE(writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)) ==
+                eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    other->delete_contained_entities();
+    factory->delete_participant(other);
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(frames, std::vector<std::uint64_t>{8});
 }
 
 }  // namespace navint

@@ -45,6 +45,24 @@ TEST(SampleJson, AWorldStateDecodesFromItsWireBytes) {
     EXPECT_FALSE(navint::dds::decode_json("navint::msg::WorldState", {}).has_value());
 }
 
+TEST(SampleJson, StringsThatAreNotUtf8BecomeReplacementCharacters) {
+    // A foreign writer's name in Latin-1, a lone continuation byte, a truncated sequence, an
+    // overlong slash: the JSON (what spy echo prints) stays valid, valid text stays as it was.
+    msg::AgentInfoList list;
+    msg::AgentInfo a;
+    a.id(1);
+    a.name(
+        std::string("K\xF8"
+                    "benhavn \x80 \xE2\x82 \xC0\xAF \xE2\x82\xAC ok"));
+    list.agents().push_back(a);
+    const auto bytes = serialize<msg::AgentInfoList, msg::AgentInfoListPubSubType>(list);
+    const auto j = navint::dds::decode_json("navint::msg::AgentInfoList", bytes);
+    ASSERT_TRUE(j.has_value());
+    std::string text;
+    ASSERT_NO_THROW(text = j->dump());
+    EXPECT_EQ((*j)["agents"][0]["name"], "K\uFFFDbenhavn \uFFFD \uFFFD\uFFFD \uFFFD\uFFFD \u20AC ok");
+}
+
 TEST(SampleJson, EveryTopicTypeDecodesAndKeyedOnesHaveTheirKey) {
     EXPECT_EQ(navint::dds::navint_type_names().size(), 9U);
     msg::Command c;

@@ -38,10 +38,10 @@ std::string_view return_code_name(const eprosima::fastrtps::types::ReturnCode_t&
     }
 }
 
-void fail(std::string_view what, std::string_view why, const std::source_location& where) {
-    const std::string file = std::filesystem::path(where.file_name()).filename().string();
+void fail(std::string_view what, std::string_view why, const CallSite& where) {
+    const std::string file = std::filesystem::path(where.file).filename().string();
     throw DdsError("DDS: " + std::string(what) + " failed: " + std::string(why) + " (" + file + ":" +
-                   std::to_string(where.line()) + ")");
+                   std::to_string(where.line) + ")");
 }
 
 }  // namespace navint::dds

@@ -24,6 +24,49 @@ json list(const Seq& seq, Fn&& fn) {
     return out;
 }
 
+/// A sample's string as JSON text must be: valid UTF-8, each byte that starts no valid sequence
+/// replaced by U+FFFD (a name from a foreign writer may be Latin-1, or garbage).
+std::string utf8(const std::string& in) {
+    std::string out;
+    out.reserve(in.size());
+    const auto* p = reinterpret_cast<const unsigned char*>(in.data());
+    const std::size_t n = in.size();
+    for (std::size_t i = 0; i < n;) {
+        const unsigned char c = p[i];
+        std::size_t len = 0;
+        std::uint32_t cp = 0;
+        if (c < 0x80) {
+            len = 1;
+            cp = c;
+        } else if ((c & 0xE0) == 0xC0) {
+            len = 2;
+            cp = c & 0x1FU;
+        } else if ((c & 0xF0) == 0xE0) {
+            len = 3;
+            cp = c & 0x0FU;
+        } else if ((c & 0xF8) == 0xF0) {
+            len = 4;
+            cp = c & 0x07U;
+        }
+        bool ok = len > 0 && i + len <= n;
+        for (std::size_t k = 1; ok && k < len; ++k) {
+            ok = (p[i + k] & 0xC0) == 0x80;
+            cp = (cp << 6U) | (p[i + k] & 0x3FU);
+        }
+        // No overlong forms, surrogates or code points past U+10FFFF.
+        static constexpr std::uint32_t kMin[] = {0, 0, 0x80, 0x800, 0x10000};
+        ok = ok && cp >= kMin[len] && cp <= 0x10FFFF && (cp < 0xD800 || cp > 0xDFFF);
+        if (ok) {
+            out.append(in, i, len);
+            i += len;
+        } else {
+            out += "\xEF\xBF\xBD";
+            ++i;
+        }
+    }
+    return out;
+}
+
 const char* class_name(msg::AgentClass c) {
     static const char* names[] = {"unknown", "navy",       "merchant", "tanker",  "passenger",
                                   "fishing", "small_boat", "tug",      "pleasure"};
@@ -104,25 +147,25 @@ eprosima::fastrtps::rtps::SerializedPayload_t payload_of(std::span<const std::ui
 }  // namespace
 
 json to_json(const msg::WorldMap& m) {
-    return {{"scenario", m.scenario()},
+    return {{"scenario", utf8(m.scenario())},
             {"bounds_min", vec2(m.bounds_min())},
             {"bounds_max", vec2(m.bounds_max())},
             {"land", list(m.land(), [](const msg::LandMass& l) {
-                 return json{{"name", l.name()}, {"outline", list(l.outline(), vec2)}};
+                 return json{{"name", utf8(l.name())}, {"outline", list(l.outline(), vec2)}};
              })}};
 }
 
 json to_json(const msg::AgentInfoList& m) {
-    return {{"scenario", m.scenario()}, {"agents", list(m.agents(), [](const msg::AgentInfo& a) {
-                                             return json{{"id", a.id()},
-                                                         {"name", a.name()},
-                                                         {"class", class_name(a.agent_class())},
-                                                         {"length_m", a.length_m()},
-                                                         {"beam_m", a.beam_m()},
-                                                         {"max_speed_mps", a.max_speed_mps()},
-                                                         {"max_accel_mps2", a.max_accel_mps2()},
-                                                         {"max_turn_rate_radps", a.max_turn_rate_radps()}};
-                                         })}};
+    return {{"scenario", utf8(m.scenario())}, {"agents", list(m.agents(), [](const msg::AgentInfo& a) {
+                                                   return json{{"id", a.id()},
+                                                               {"name", utf8(a.name())},
+                                                               {"class", class_name(a.agent_class())},
+                                                               {"length_m", a.length_m()},
+                                                               {"beam_m", a.beam_m()},
+                                                               {"max_speed_mps", a.max_speed_mps()},
+                                                               {"max_accel_mps2", a.max_accel_mps2()},
+                                                               {"max_turn_rate_radps", a.max_turn_rate_radps()}};
+                                               })}};
 }
 
 json to_json(const msg::WorldState& m) {
@@ -183,13 +226,14 @@ json to_json(const msg::LowLevelIntents& m) {
 json to_json(const msg::HighLevelIntents& m) {
     return {{"frame", m.frame()},
             {"sim_time_s", m.sim_time_s()},
-            {"nodes", list(m.nodes(),
-                           [](const msg::NodeActivation& n) {
-                               return json{{"node", n.node()}, {"target", n.target()}, {"activation", n.activation()}};
-                           })},
+            {"nodes",
+             list(m.nodes(),
+                  [](const msg::NodeActivation& n) {
+                      return json{{"node", utf8(n.node())}, {"target", n.target()}, {"activation", n.activation()}};
+                  })},
             {"plans", list(m.plans(),
                            [](const msg::DetectedPlan& p) {
-                               return json{{"plan", p.plan()},
+                               return json{{"plan", utf8(p.plan())},
                                            {"target", p.target()},
                                            {"members", p.members()},
                                            {"activation", p.activation()}};
@@ -210,7 +254,7 @@ json to_json(const msg::Alert& m) {
             {"members", m.members()},
             {"distance_m", m.distance_m()},
             {"speed_mps", m.speed_mps()},
-            {"text", m.text()}};
+            {"text", utf8(m.text())}};
 }
 
 json to_json(const msg::GroundTruth& m) {
@@ -218,7 +262,7 @@ json to_json(const msg::GroundTruth& m) {
         {"frame", m.frame()}, {"sim_time_s", m.sim_time_s()}, {"labels", list(m.labels(), [](const msg::TruthLabel& l) {
                                                                    json j{{"actor", l.actor()},
                                                                           {"target", l.target()},
-                                                                          {"intention", l.intention()},
+                                                                          {"intention", utf8(l.intention())},
                                                                           {"start_sim_time_s", l.start_sim_time_s()},
                                                                           {"open", l.open()}};
                                                                    if (!l.open())
@@ -230,7 +274,7 @@ json to_json(const msg::GroundTruth& m) {
 json to_json(const msg::Command& m) {
     json j{{"agent", m.agent()},
            {"sequence_number", m.sequence_number()},
-           {"source", m.source()},
+           {"source", utf8(m.source())},
            {"waypoints", list(m.waypoints(), vec2)},
            {"loop", m.loop()}};
     if (m.has_heading()) j["heading_rad"] = m.heading_rad();

@@ -19,6 +19,8 @@ namespace navint {
 
 /// Parses a JSON file; syntax errors become FileError with "line L, column C".
 nlohmann::json read_json_file(const std::filesystem::path& path);
+/// The same for text already in memory; `source` names it in errors.
+nlohmann::json parse_json_text(std::string_view text, const std::string& source);
 
 /// A JSON object being read field by field.
 class JsonObject {

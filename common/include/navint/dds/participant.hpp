@@ -5,6 +5,7 @@
 
 #include "navint/dds/check.hpp"
 #include "navint/dds/qos.hpp"
+#include "navint/dds/safe_type.hpp"
 #include "navint/dds/topics.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -262,7 +263,7 @@ public:
 
     template <class Sample, class TypeSupport>
     Writer<Sample> writer(const TopicDef<Sample, TypeSupport>& topic, const EndpointTweaks& tweaks = {}) {
-        auto* t = core_->topic(topic.name, eprosima::fastdds::dds::TypeSupport(new TypeSupport()));
+        auto* t = core_->topic(topic.name, eprosima::fastdds::dds::TypeSupport(new SafeType<TypeSupport>()));
         auto qos = resolve_writer_qos(topic.qos, tweaks);
         auto* w = core_->publisher->create_datawriter(t, qos);
         if (w == nullptr && !core_->permissions.empty()) {
@@ -277,7 +278,7 @@ public:
     template <class Sample, class TypeSupport>
     Reader<Sample> reader(const TopicDef<Sample, TypeSupport>& topic, typename Reader<Sample>::Callback callback = {},
                           const EndpointTweaks& tweaks = {}) {
-        auto* t = core_->topic(topic.name, eprosima::fastdds::dds::TypeSupport(new TypeSupport()));
+        auto* t = core_->topic(topic.name, eprosima::fastdds::dds::TypeSupport(new SafeType<TypeSupport>()));
         auto qos = resolve_reader_qos(topic.qos, tweaks);
         std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> listener;
         if (callback) listener = std::make_unique<detail::CallbackListener<Sample>>(std::move(callback));
