@@ -1,9 +1,16 @@
 #include "navint/common/error.hpp"
+#include "navint/dds/frame_worker.hpp"
 #include "navint/dds/participant.hpp"
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
 #include <cstdlib>
+#include <limits>
+#include <mutex>
+#include <vector>
 
 namespace {
 
@@ -52,4 +59,46 @@ TEST(QosProfiles, MatchTheTopicTable) {
     // Keyed topics must hold far more than Fast DDS 2.9's default of 10 instances.
     EXPECT_GE(writer_qos(profiles::control_commands).resource_limits().max_instances, 10000);
     EXPECT_GE(reader_qos(profiles::intent_low).resource_limits().max_instances, 64);
+}
+
+// The frame worker every world-state consumer shares: non-finite poses and times, and frame numbers
+// that do not move forward, are ignored and counted; good frames still come through, newest first.
+TEST(FrameWorker, RefusesNonFiniteAndOutOfOrderFramesAndCountsThem) {
+    std::mutex mutex;
+    std::condition_variable done;
+    std::vector<std::uint64_t> processed;
+    navint::dds::FrameWorker worker("test", [&](const navint::msg::WorldState& f) {
+        std::lock_guard lock(mutex);
+        processed.push_back(f.frame());
+        done.notify_all();
+    });
+    worker.start();
+    auto frame = [](std::uint64_t n, double x, double t) {
+        navint::msg::WorldState s;
+        s.frame(n);
+        s.sim_time_s(t);
+        navint::msg::AgentState a;
+        a.id(1);
+        a.x_m(x);
+        s.agents().push_back(a);
+        return s;
+    };
+    auto offer_and_wait = [&](const navint::msg::WorldState& s, std::size_t expect) {
+        worker.offer(s);
+        std::unique_lock lock(mutex);
+        done.wait_for(lock, std::chrono::seconds(5), [&] { return processed.size() >= expect; });
+    };
+    offer_and_wait(frame(5, 1.0, 0.5), 1);
+    worker.offer(frame(6, std::nan(""), 0.6));                             // NaN pose
+    worker.offer(frame(7, 1.0, std::numeric_limits<double>::infinity()));  // infinite time
+    worker.offer(frame(8, 1.0, -1.0));                                     // negative time
+    worker.offer(frame(5, 1.0, 0.5));                                      // the same again
+    worker.offer(frame(3, 1.0, 0.3));                                      // backwards
+    offer_and_wait(frame(9, 2.0, 0.9), 2);
+    worker.stop();
+    EXPECT_EQ(processed, (std::vector<std::uint64_t>{5, 9}));
+    const auto counts = worker.counts();
+    EXPECT_EQ(counts.received, 7U);
+    EXPECT_EQ(counts.bad, 5U);
+    EXPECT_EQ(counts.dropped, 3U);  // 6, 7 and 8 never processed
 }
