@@ -220,8 +220,12 @@ struct SimulatorService::Impl {
         return false;
     }
 
+    std::chrono::milliseconds match_timeout() const {
+        return std::chrono::milliseconds(static_cast<std::int64_t>(options.match_timeout_s * 1000.0));
+    }
+
     void wait_for_peers() {
-        const auto timeout = std::chrono::milliseconds(static_cast<std::int64_t>(options.match_timeout_s * 1000.0));
+        const auto timeout = match_timeout();
         if (options.wait_for_state_readers > 0 &&
             !state_writer.wait_for_matched(options.wait_for_state_readers, timeout)) {
             spdlog::warn("simulator: only {} of {} world-state readers matched after {:.0f} s; starting anyway",
@@ -241,7 +245,7 @@ struct SimulatorService::Impl {
             // The readers awaited have the map, the agents and frame 0 before frame 1 comes: a reader
             // matched on the writer's side may not yet have matched the writer on its own, and would
             // miss the first frames (a VOLATILE KEEP_LAST 1 topic repairs only the newest).
-            const auto timeout = std::chrono::milliseconds(static_cast<std::int64_t>(options.match_timeout_s * 1000.0));
+            const auto timeout = match_timeout();
             if (!map_writer.wait_for_acknowledgments(timeout) || !agents_writer.wait_for_acknowledgments(timeout) ||
                 !state_writer.wait_for_acknowledgments(timeout)) {
                 spdlog::warn(
