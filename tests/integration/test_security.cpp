@@ -4,6 +4,7 @@
 // a clear error. Skipped where the openssl command is missing.
 
 #include "navint/dds/participant.hpp"
+#include "private_domain.hpp"
 
 #include <gtest/gtest.h>
 
@@ -40,7 +41,7 @@ protected:
     void SetUp() override {
         if (!made_) GTEST_SKIP() << "no openssl command: DDS-Security's certificates cannot be made here";
         static int counter = 0;
-        domain_ = 100 + static_cast<int>(::getpid() % 100);
+        domain_ = test::private_domain();
         prefix_ = "sec" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "/";
     }
 

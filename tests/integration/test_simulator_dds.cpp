@@ -14,6 +14,7 @@
 #include "navint/simulator/simulator_service.hpp"
 #include "navint/visibility/visibility.hpp"
 #include "navint/visibility/visibility_service.hpp"
+#include "private_domain.hpp"
 #include "test_ships.hpp"
 #include "worldPubSubTypes.h"
 
@@ -44,7 +45,7 @@ class SimulatorDds : public ::testing::Test {
 protected:
     void SetUp() override {
         static int counter = 0;
-        options_.domain_id = 100 + static_cast<int>(::getpid() % 100);
+        options_.domain_id = test::private_domain();
         options_.loopback_only = true;
         options_.topic_prefix = "test" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "/";
     }
@@ -218,7 +219,7 @@ namespace navint {
 
 TEST(QosOverride, XmlProfileReplacesTheInCodeProfile) {
     dds::ParticipantOptions o;
-    o.domain_id = 100 + static_cast<int>(::getpid() % 100);
+    o.domain_id = test::private_domain();
     o.loopback_only = true;
     o.topic_prefix = "qos" + std::to_string(::getpid()) + "/";
     o.profiles_file = NAVINT_DEPLOY_DIR "/profiles/qos_overrides.xml";

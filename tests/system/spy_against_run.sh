@@ -2,33 +2,47 @@
 # System test: `navint spy` from another process against a running `navint run`, with nothing but the
 # same NAVINT_DOMAIN: it lists the topics, echoes a frame as JSON, measures the 30 Hz frame rate
 # within 10%, and finds the planner's output.
+# Every step is bounded (the run lasts until it is stopped; each spy has its own time limit) and says
+# when it starts, so a step that fails or stalls on a loaded machine is named in the test's output.
 # usage: spy_against_run.sh BIN_DIR SCENARIO DOMAIN
 set -uo pipefail
 bin=$1 scenario=$2 domain=$3
 out=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$out"' EXIT
 export NAVINT_DOMAIN=$domain
-fail() { echo "spy_against_run.sh: $*" >&2; cat "$out"/*.log >&2; exit 1; }
+start=$SECONDS
+step() { echo "spy_against_run.sh: +$((SECONDS - start)) s: $*"; }
+fail() { echo "spy_against_run.sh: +$((SECONDS - start)) s: $*" >&2; tail -n 20 "$out"/*.log >&2; exit 1; }
 
-"$bin/navint" run "$scenario" --duration 40 --quiet-alerts > "$out/run.log" 2>&1 &
+step "navint run on domain $domain"
+"$bin/navint" run "$scenario" --duration 3600 --quiet-alerts > "$out/run.log" 2>&1 &
 run=$!
-# Wait for the system to be up: the spy sees the state topic's writer.
-for _ in $(seq 1 40); do
-  "$bin/navint" spy topics --discovery 1 --window 0.5 > "$out/topics.log" 2>&1
-  grep -q "navint/world/state" "$out/topics.log" && break
+step "waiting for the state topic's writer"
+until grep -q "navint/world/state" "$out/topics.log" 2>/dev/null; do
+  kill -0 "$run" 2>/dev/null || fail "navint run exited"
+  [ $((SECONDS - start)) -lt 60 ] || fail "no state topic listed within 60 s"
+  timeout 20 "$bin/navint" spy topics --discovery 1 --window 0.5 > "$out/topics.log" 2>&1
 done
-grep -qE "navint/world/state +navint::msg::WorldState +1 " "$out/topics.log" || fail "no state topic listed"
+grep -qE "navint/world/state +navint::msg::WorldState +1 " "$out/topics.log" || fail "the state topic has not exactly one writer"
 grep -q "navint/intent/high" "$out/topics.log" || fail "no planner output listed"
 
-"$bin/navint" spy echo navint/world/state --once --json > "$out/echo.log" 2>&1 || fail "echo failed"
+step "echo one frame as JSON"
+timeout 30 "$bin/navint" spy echo navint/world/state --once --json > "$out/echo.log" 2>&1 || fail "echo failed or took 30 s"
 python3 -c 'import json,sys; j=json.loads(open(sys.argv[1]).readline()); assert j["type"]=="navint::msg::WorldState"; assert len(j["sample"]["agents"])>0' "$out/echo.log" \
   || fail "echo did not print a WorldState as JSON"
 
-"$bin/navint" spy hz navint/world/state --window 3 --json > "$out/hz.log" 2>&1 || fail "hz failed"
+step "measure the frame rate"
+timeout 30 "$bin/navint" spy hz navint/world/state --window 3 --json > "$out/hz.log" 2>&1 || fail "hz failed or took 30 s"
 python3 -c 'import json,sys; r=json.loads(open(sys.argv[1]).readline())["rate_hz"]; sys.exit(0 if abs(r-30)<=3 else 1)' "$out/hz.log" \
   || fail "hz: $(cat "$out/hz.log") is not within 10% of 30 Hz"
 
-"$bin/navint" spy echo navint/world/agents --once --field agents.0.class > "$out/field.log" 2>&1
+step "echo one field"
+timeout 30 "$bin/navint" spy echo navint/world/agents --once --field agents.0.class > "$out/field.log" 2>&1 || fail "echo --field failed or took 30 s"
 grep -q '"navy"' "$out/field.log" || fail "--field agents.0.class: $(cat "$out/field.log")"
-kill -INT "$run"; wait "$run"
-echo "spy_against_run.sh: ok"
+
+step "stopping navint run"
+kill -INT "$run"
+for _ in $(seq 1 100); do kill -0 "$run" 2>/dev/null || break; sleep 0.2; done
+kill -0 "$run" 2>/dev/null && fail "navint run did not stop within 20 s of SIGINT"
+wait "$run" || fail "navint run exited with $? after SIGINT"
+step "ok"
