@@ -19,6 +19,7 @@ navint_strict(navint_common)
 add_library(navint_dds STATIC
   src/dds/check.cpp
   src/dds/frame_worker.cpp
+  src/dds/faults.cpp
   src/dds/participant.cpp
   src/dds/qos.cpp
   src/dds/sample_json.cpp

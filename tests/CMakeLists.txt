@@ -51,6 +51,17 @@ add_test(NAME system.spy_against_run
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/spy_against_run.sh ${CMAKE_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 195)
 set_tests_properties(system.spy_against_run PROPERTIES TIMEOUT 150 LABELS system)
+# Faults, every service its own process (tests/system/faults.sh): each killed with SIGKILL and
+# restarted; 10% and 30% of the datagrams lost; the network partitioned and healed.
+set(_faults ${CMAKE_CURRENT_SOURCE_DIR}/system/faults.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME system.faults_kill COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 189 kill)
+add_test(NAME system.faults_loss_10 COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 190 loss 10)
+add_test(NAME system.faults_loss_30 COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 197 loss 30)
+add_test(NAME system.faults_partition COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 188 partition)
+set_tests_properties(system.faults_kill system.faults_loss_10 system.faults_loss_30 system.faults_partition
+                     PROPERTIES TIMEOUT 240 LABELS "system;faults")
+add_test(NAME cli.bad_faults COMMAND ${_expect} 2 "NAVINT_FAULTS='loss=200': 'loss=200': the loss is a whole percentage"
+         -- env NAVINT_FAULTS=loss=200 $<TARGET_FILE:navint-visibility>)
 add_test(NAME cli.spy_bad_filter COMMAND ${_expect} 2 "--filter 'kind~x': expected PATH OP VALUE"
          -- $<TARGET_FILE:navint> spy echo navint/alerts --filter kind~x)
 add_test(NAME cli.spy_no_writer COMMAND ${_expect} 2 "no writer of nobody/here on domain 194 within 2 s"

@@ -3,8 +3,8 @@
 // one from another CA, matches nothing; a service writing a topic its permissions do not grant gets
 // a clear error. Skipped where the openssl command is missing.
 
+#include "dds_test.hpp"
 #include "navint/dds/participant.hpp"
-#include "private_domain.hpp"
 
 #include <gtest/gtest.h>
 

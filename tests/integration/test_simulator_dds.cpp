@@ -1,6 +1,7 @@
 // The simulator service over a private DDS domain, in one process: unique domain id and topic
 // prefix per test, loopback only. Tests wait for matching and data, never sleep and hope.
 
+#include "dds_test.hpp"
 #include "navint/common/error.hpp"
 #include "navint/common/model.hpp"
 #include "navint/common/scenario.hpp"
@@ -14,7 +15,6 @@
 #include "navint/simulator/simulator_service.hpp"
 #include "navint/visibility/visibility.hpp"
 #include "navint/visibility/visibility_service.hpp"
-#include "private_domain.hpp"
 #include "test_ships.hpp"
 #include "worldPubSubTypes.h"
 
@@ -58,12 +58,7 @@ protected:
 
     template <class Pred>
     static bool eventually(Pred pred, std::chrono::milliseconds timeout = 20s) {
-        const auto deadline = std::chrono::steady_clock::now() + timeout;
-        while (!pred()) {
-            if (std::chrono::steady_clock::now() > deadline) return false;
-            std::this_thread::sleep_for(5ms);
-        }
-        return true;
+        return test::eventually(pred, timeout);
     }
 
     dds::ParticipantOptions options_;
@@ -842,6 +837,8 @@ TEST_F(SimulatorDds, AMalformedSampleIsRefusedAndTheReaderGoesOn) {
     auto* publisher = other->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
     wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    // navint's readers of frames request a deadline: a writer matches them only by offering one.
+    wq.deadline().period = eprosima::fastrtps::Duration_t(dds::profiles::world_state.deadline_ms / 1000.0L);
     auto* writer = publisher->create_datawriter(topic, wq);
     ASSERT_NE(writer, nullptr);
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -59,6 +60,34 @@ TEST(QosProfiles, MatchTheTopicTable) {
     // Keyed topics must hold far more than Fast DDS 2.9's default of 10 instances.
     EXPECT_GE(writer_qos(profiles::control_commands).resource_limits().max_instances, 10000);
     EXPECT_GE(reader_qos(profiles::intent_low).resource_limits().max_instances, 64);
+}
+
+TEST(QosProfiles, AreFoundByTopicNameWithOrWithoutAPrefix) {
+    using namespace navint::dds;
+    EXPECT_EQ(profile_of_topic("navint/world/state"),
+              &*std::find_if(all_profiles().begin(), all_profiles().end(),
+                             [](const QosProfile& p) { return p.name == "navint/world/state"; }));
+    ASSERT_NE(profile_of_topic("test12_3/navint/intent/low"), nullptr);
+    EXPECT_EQ(profile_of_topic("test12_3/navint/intent/low")->deadline_ms, profiles::intent_low.deadline_ms);
+    EXPECT_EQ(profile_of_topic("acme/ping"), nullptr);
+    EXPECT_EQ(profile_of_topic("xnavint/world/state"), nullptr) << "a prefix ends with '/'";
+}
+
+TEST(Faults, ParseLossAndPartition) {
+    using navint::dds::parse_faults;
+    const auto both = parse_faults("loss=30,partition=/tmp/cut");
+    EXPECT_EQ(both.loss_percent, 30);
+    EXPECT_EQ(both.partition_file, "/tmp/cut");
+    EXPECT_EQ(parse_faults("loss=0").loss_percent, 0);
+    EXPECT_EQ(parse_faults("partition=x").loss_percent, 0);
+    for (const char* bad : {"loss=101", "loss=-1", "loss=1.5", "loss", "partition=", "jitter=5", "loss=10,"}) {
+        try {
+            parse_faults(bad);
+            ADD_FAILURE() << "accepted NAVINT_FAULTS=" << bad;
+        } catch (const navint::ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find("NAVINT_FAULTS"), std::string::npos) << e.what();
+        }
+    }
 }
 
 // The frame worker every world-state consumer shares: non-finite poses and times, and frame numbers

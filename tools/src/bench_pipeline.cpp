@@ -150,7 +150,7 @@ int run_bench_pipeline(const PipelineCli& c) {
     const std::filesystem::path scenario_file = dir / "scenario.json";
     const Scenario scenario = make_benchmark_scenario(c.agents, c.seed, 0);
     save_scenario(scenario, scenario_file);
-    // A domain of its own (100–149, outside the tests' ranges: tests/integration/private_domain.hpp).
+    // A domain of its own (100–149, outside the tests' ranges: tests/integration/dds_test.hpp).
     const int domain = 100 + static_cast<int>(::getpid() % 50);
     ::setenv("NAVINT_DOMAIN", std::to_string(domain).c_str(), 1);
     ::setenv("NAVINT_LOG_LEVEL", "info", 1);

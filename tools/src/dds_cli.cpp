@@ -1,8 +1,13 @@
 #include "dds_cli.hpp"
 
+#include "navint/common/error.hpp"
+#include "navint/dds/qos.hpp"
+
 #include <fnmatch.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 
 namespace navint::tools {
 
@@ -46,6 +51,22 @@ std::string recorded_type(const mcap::Contents& file, const mcap::Channel& chann
     if (const auto t = channel.metadata.find("dds_type"); t != channel.metadata.end()) return t->second;
     if (channel.schema_id != 0) return file.schemas.at(channel.schema_id).name;
     return {};
+}
+
+double recorded_deadline_s(const std::string& file_name, const mcap::Channel& channel) {
+    const auto it = channel.metadata.find("deadline_s");
+    if (it == channel.metadata.end()) {
+        const auto* profile = dds::profile_of_topic(channel.topic);
+        return profile != nullptr ? profile->deadline_ms / 1000.0 : 0.0;
+    }
+    double seconds = -1;
+    const auto& text = it->second;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seconds);
+    if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(seconds) || seconds < 0) {
+        throw FileError(file_name, "channel " + std::to_string(channel.id) + " (" + channel.topic + ")",
+                        "metadata deadline_s '" + text + "' is not a duration in seconds");
+    }
+    return seconds;
 }
 
 std::vector<const mcap::Message*> in_log_order(const mcap::Contents& file,

@@ -33,6 +33,11 @@ bool matches_any(const std::vector<std::string>& patterns, const std::string& to
 /// its schema's name, else empty.
 std::string recorded_type(const mcap::Contents& file, const mcap::Channel& channel);
 
+/// The DDS deadline (seconds, 0: none) a replayed channel's writer offers: its "deadline_s"
+/// metadata, else (recordings made before navint recorded it) navint's profile for the topic.
+/// Throws FileError naming `file_name` and the channel for a value that is not a duration.
+double recorded_deadline_s(const std::string& file_name, const mcap::Channel& channel);
+
 /// The messages of the channels `wanted` accepts (all when empty), in log-time order.
 std::vector<const mcap::Message*> in_log_order(const mcap::Contents& file,
                                                const std::function<bool(const mcap::Channel&)>& wanted = {});

@@ -69,11 +69,13 @@ int run_record(const RecordCli& c) {
             std::uint16_t channel = 0;
             {
                 std::lock_guard lock(mutex);
-                channel = writer.add_channel(schema_id, e.topic, "cdr",
-                                             {{"dds_type", e.type},
-                                              {"reliability", e.qos.reliable ? "reliable" : "best_effort"},
-                                              {"durability", e.qos.durability},
-                                              {"keyed", e.qos.keyed ? "true" : "false"}});
+                std::map<std::string, std::string> metadata{
+                    {"dds_type", e.type},
+                    {"reliability", e.qos.reliable ? "reliable" : "best_effort"},
+                    {"durability", e.qos.durability},
+                    {"keyed", e.qos.keyed ? "true" : "false"}};
+                if (e.qos.deadline_s > 0) metadata["deadline_s"] = fmt::format("{}", e.qos.deadline_s);
+                channel = writer.add_channel(schema_id, e.topic, "cdr", metadata);
             }
             const std::string topic = e.topic;
             spy.subscribe(topic, [&, channel, topic](std::span<const std::uint8_t> cdr, const dds::Spy::SampleMeta& m) {
@@ -144,6 +146,7 @@ int run_replay(const ReplayCli& c) {
         qos.reliable = meta("reliability", "reliable") == "reliable";
         qos.durability = meta("durability", "volatile");
         qos.keyed = meta("keyed", "false") == "true";
+        qos.deadline_s = recorded_deadline_s(c.file, ch);
         writers[id] = spy.advertise(ch.topic, type, qos);
     }
     if (writers.empty()) throw ConfigError(c.file + ": no channel matches the topics asked for");

@@ -53,12 +53,101 @@ fdds::Topic* Core::topic(std::string_view name, fdds::TypeSupport type) {
     return topic;
 }
 
+void ReaderWatch::on_subscription_matched(fdds::DataReader* /*reader*/, const fdds::SubscriptionMatchedStatus& status) {
+    std::lock_guard lock(mutex_);
+    health_.writers = static_cast<std::size_t>(std::max(0, status.current_count));
+    if (status.current_count_change > 0) {
+        health_.writers_joined += static_cast<std::uint64_t>(status.current_count_change);
+        spdlog::debug("DDS: {}: a writer joined ({} matched)", topic_, status.current_count);
+    } else if (status.current_count_change < 0) {
+        health_.writers_lost += static_cast<std::uint64_t>(-status.current_count_change);
+        health_.silent = false;  // a silence with no writer is not a missed deadline
+        spdlog::debug("DDS: {}: a writer left or was lost ({} matched)", topic_, status.current_count);
+    }
+}
+
+void ReaderWatch::on_requested_deadline_missed(fdds::DataReader* reader,
+                                               const fdds::RequestedDeadlineMissedStatus& /*status*/) {
+    std::lock_guard lock(mutex_);
+    if (health_.writers == 0 || health_.silent) return;
+    health_.silent = true;
+    ++health_.deadlines_missed;
+    fdds::DataReaderQos qos;
+    reader->get_qos(qos);
+    const auto period = std::chrono::nanoseconds(qos.deadline().period.to_ns());
+    silent_since_ = std::chrono::steady_clock::now() - period;
+    spdlog::warn("DDS: {}: no sample for {:.1f} s while {} writer(s) matched: stopped or stuck?", topic_,
+                 std::chrono::duration<double>(period).count(), health_.writers);
+}
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+void log_first_write(const Core& core, fdds::DataWriter* writer) {
+    spdlog::debug("DDS: {}: first sample written {:.2f} s after start", writer->get_topic()->get_name(),
+                  seconds_since(core.created));
+}
+
+void ReaderWatch::heard() {
+    std::lock_guard lock(mutex_);
+    if (!heard_) {
+        heard_ = true;
+        spdlog::debug("DDS: {}: first sample received {:.2f} s after start", topic_, seconds_since(since_));
+    }
+    if (!health_.silent) return;
+    health_.silent = false;
+    spdlog::info("DDS: {}: samples again after {:.1f} s of silence", topic_, seconds_since(silent_since_));
+}
+
+ReaderHealth ReaderWatch::health() const {
+    std::lock_guard lock(mutex_);
+    return health_;
+}
+
 }  // namespace detail
 
 namespace {
 
+/// Logs remote participants as they come and go; one not heard within its lease (killed, cut off by
+/// the network) is a warning.
+class ParticipantWatch : public fdds::DomainParticipantListener {
+public:
+    explicit ParticipantWatch(detail::Core& core) : core_(core) {}
+    void on_participant_discovery(fdds::DomainParticipant* /*participant*/,
+                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+        using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+        const std::string name = info.info.m_participantName.to_string();
+        switch (info.status) {
+            case Info::DISCOVERED_PARTICIPANT:
+                spdlog::debug("DDS: participant '{}' discovered", name);
+                break;
+            case Info::REMOVED_PARTICIPANT:
+                spdlog::debug("DDS: participant '{}' left", name);
+                break;
+            case Info::DROPPED_PARTICIPANT:
+                ++core_.participants_lost;
+                spdlog::warn("DDS: participant '{}' lost: not heard within its lease ({:.1f} s)", name,
+                             static_cast<double>(info.info.m_leaseDuration.to_ns()) * 1e-9);
+                break;
+            default:
+                break;
+        }
+    }
+
+private:
+    detail::Core& core_;
+};
+
 template <class Qos>
 void apply(const EndpointTweaks& tweaks, Qos& qos) {
+    if (tweaks.deadline_ms) {
+        qos.deadline().period = *tweaks.deadline_ms > 0
+                                    ? eprosima::fastrtps::Duration_t(*tweaks.deadline_ms / 1000.0L)
+                                    : eprosima::fastrtps::Duration_t(eprosima::fastrtps::c_TimeInfinite);
+    }
     if (!tweaks.depth) return;
     qos.history().depth = *tweaks.depth;
     qos.resource_limits().max_samples_per_instance = *tweaks.depth;
@@ -148,6 +237,13 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
     check(fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos(qos),
           "get_default_participant_qos");
     qos.name(options.name);
+    // A dead participant noticed within participant_lease_s, unless an XML profile chose a lease.
+    auto& discovery_config = qos.wire_protocol().builtin.discovery_config;
+    if (discovery_config.leaseDuration == eprosima::fastrtps::rtps::DiscoverySettings().leaseDuration) {
+        discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(static_cast<long double>(participant_lease_s));
+        discovery_config.leaseDuration_announcementperiod =
+            eprosima::fastrtps::Duration_t(static_cast<long double>(participant_announcement_s));
+    }
     if (options.loopback_only) {
         restrict_to_loopback(qos, domain_id);
     } else if (qos.transport().use_builtin_transports && qos.transport().user_transports.empty()) {
@@ -157,6 +253,8 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
         qos.transport().user_transports.push_back(shared_memory());
         qos.transport().use_builtin_transports = false;
     }
+    if (const auto faults = options.faults ? options.faults : faults_from_env())
+        inject(*faults, qos, options.loopback_only);
     // A server is never made a client of the servers the environment names.
     const std::string servers =
         options.serve_discovery ? std::string() : options.discovery_servers.value_or(discovery_servers_from_env());
@@ -211,11 +309,15 @@ Participant::Participant(const ParticipantOptions& options) : core_(std::make_sh
     }
     domain_id_ = options.domain_id.value_or(domain_from_env());
     const fdds::DomainParticipantQos qos = participant_qos(options, domain_id_);
+    if (const auto faults = options.faults ? options.faults : faults_from_env())
+        spdlog::warn("DDS: {}: {}", options.name, describe(*faults));
     core_->topic_prefix = options.topic_prefix;
     const std::string security = security_dir_of(options);
     if (!security.empty())
         core_->permissions = (std::filesystem::path(security) / security_role_of(options) / "permissions.p7s").string();
-    core_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
+    core_->listener = std::make_unique<ParticipantWatch>(*core_);
+    core_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos,
+                                                     core_->listener.get(), fdds::StatusMask::none());
     if (core_->participant == nullptr && !security.empty()) {
         throw DdsError("create_participant(domain " + std::to_string(domain_id_) + "): refused with DDS-Security on (" +
                        security + ", role '" + security_role_of(options) +

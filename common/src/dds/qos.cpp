@@ -27,11 +27,23 @@ void apply(const QosProfile& profile, Qos& qos) {
     qos.resource_limits().allocated_samples = std::min(profile.depth, 16);
     // Frame samples grow with the number of ships: let the history reallocate instead of failing.
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    if (profile.deadline_ms > 0) {
+        qos.deadline().period = eprosima::fastrtps::Duration_t(profile.deadline_ms / 1000.0L);
+    }
 }
 
 }  // namespace
 
 std::span<const QosProfile> all_profiles() { return kProfiles; }
+
+const QosProfile* profile_of_topic(std::string_view topic) {
+    for (const auto& profile : kProfiles) {
+        if (topic == profile.name ||
+            (topic.ends_with(profile.name) && topic[topic.size() - profile.name.size() - 1] == '/'))
+            return &profile;
+    }
+    return nullptr;
+}
 
 fdds::DataWriterQos writer_qos(const QosProfile& profile) {
     fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
@@ -40,6 +52,8 @@ fdds::DataWriterQos writer_qos(const QosProfile& profile) {
         // A KEEP_LAST writer replaces unacknowledged samples instead of blocking, but keep any
         // blocking bounded in case a profile file chooses KEEP_ALL.
         qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 100'000'000);
+        qos.reliable_writer_qos().times.heartbeatPeriod =
+            eprosima::fastrtps::Duration_t(static_cast<long double>(heartbeat_period_s));
     }
     return qos;
 }

@@ -2,6 +2,8 @@
 
 #include "navint/dds/sample_json.hpp"
 
+#include <fmt/format.h>
+
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
@@ -135,6 +137,10 @@ std::vector<QosMismatch> qos_mismatches(const std::vector<DiscoveredEndpoint>& e
             if (r.qos.reliable && !w.qos.reliable) add("reliable reader, best-effort writer");
             if (durability_rank(r.qos.durability) > durability_rank(w.qos.durability))
                 add("reader asks " + r.qos.durability + " durability, writer offers " + w.qos.durability);
+            if (r.qos.deadline_s > 0 && (w.qos.deadline_s == 0 || w.qos.deadline_s > r.qos.deadline_s)) {
+                add(fmt::format("reader asks a deadline of {:g} s, writer offers {}", r.qos.deadline_s,
+                                w.qos.deadline_s == 0 ? std::string("none") : fmt::format("{:g} s", w.qos.deadline_s)));
+            }
         }
     }
     return out;
@@ -192,6 +198,8 @@ struct Spy::Impl : public fdds::DomainParticipantListener {
         e.qos.reliable = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
         e.qos.durability = durability_name(data.m_qos.m_durability.kind);
         e.qos.keyed = data.topicKind() == rtps::WITH_KEY;
+        if (const auto& period = data.m_qos.m_deadline.period; period != eprosima::fastrtps::c_TimeInfinite)
+            e.qos.deadline_s = static_cast<double>(period.to_ns()) * 1e-9;
         endpoints[id] = std::move(e);
     }
 
@@ -311,6 +319,9 @@ std::unique_ptr<Spy::RawWriter> Spy::advertise(const std::string& topic_name, co
     wq.resource_limits().max_samples_per_instance = depth;
     wq.resource_limits().max_samples = 4096 * depth;
     wq.endpoint().history_memory_policy = rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+    // Readers that request a deadline match only writers that offer one as short.
+    if (qos.deadline_s > 0)
+        wq.deadline().period = eprosima::fastrtps::Duration_t(static_cast<long double>(qos.deadline_s));
     auto* w = check_created(d.publisher->create_datawriter(t, wq), "create_datawriter(" + topic_name + ")");
     return std::make_unique<FastRawWriter>(d.publisher, w);
 }

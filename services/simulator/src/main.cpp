@@ -75,8 +75,10 @@ int main(int argc, char** argv) {
         }
         simulator.stop();
         const auto stats = simulator.stats();
-        spdlog::info("navint-simulator: {} frames, {:.1f} s simulated, {} alerts, {} commands applied, {} rejected",
-                     stats.frames, stats.sim_time_s, stats.alerts, stats.commands_applied, stats.commands_rejected);
+        spdlog::info(
+            "navint-simulator: {} frames, {:.1f} s simulated, {} alerts, {} commands applied, {} rejected, {} missed",
+            stats.frames, stats.sim_time_s, stats.alerts, stats.commands_applied, stats.commands_rejected,
+            stats.commands_missed);
         return 0;
     });
 }

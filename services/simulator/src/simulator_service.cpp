@@ -7,7 +7,10 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <map>
 #include <mutex>
+#include <set>
+#include <string>
 #include <thread>
 
 namespace navint::sim {
@@ -135,6 +138,12 @@ struct SimulatorService::Impl {
     std::atomic<bool> finished{false};
     std::atomic<std::uint64_t> commands_applied{0};
     std::atomic<std::uint64_t> commands_rejected{0};
+    std::atomic<std::uint64_t> commands_missed{0};
+    struct CommandSequence {
+        std::uint64_t last = 0;
+        std::set<std::uint64_t> missing;
+    };
+    std::map<std::string, CommandSequence> command_sources;  // Fast DDS's thread only
     std::thread thread;
     bool started = false;
     bool saved = false;
@@ -155,6 +164,23 @@ struct SimulatorService::Impl {
     }
 
     void on_command(const msg::Command& c) {
+        // Sequence numbers of one source that have not arrived: lost, or replaced in the writer's
+        // history before they were delivered (those sent before the writer matched are not counted).
+        // Samples of different agents may be taken out of order: a late one fills its gap.
+        auto [it, first] = command_sources.try_emplace(c.source());
+        CommandSequence& seq = it->second;
+        const std::uint64_t n = c.sequence_number();
+        if (first) {
+            seq.last = n;
+        } else if (n > seq.last) {
+            for (std::uint64_t k = seq.last + 1; k < n && seq.missing.size() < 100000; ++k) seq.missing.insert(k);
+            seq.last = n;
+        } else {
+            seq.missing.erase(n);
+        }
+        std::size_t missing = 0;
+        for (const auto& [source, s] : command_sources) missing += s.missing.size();
+        commands_missed = missing;
         Command cmd;
         for (const auto& w : c.waypoints()) cmd.waypoints.push_back({w.x_m(), w.y_m()});
         cmd.loop = c.loop();
@@ -330,6 +356,7 @@ SimulatorStats SimulatorService::stats() const {
     SimulatorStats s = impl_->stats;
     s.commands_applied = impl_->commands_applied.load();
     s.commands_rejected = impl_->commands_rejected.load();
+    s.commands_missed = impl_->commands_missed.load();
     return s;
 }
 

@@ -4,11 +4,13 @@
 // Entities are torn down in destructors (readers and writers first: they keep the participant alive).
 
 #include "navint/dds/check.hpp"
+#include "navint/dds/faults.hpp"
 #include "navint/dds/qos.hpp"
 #include "navint/dds/safe_type.hpp"
 #include "navint/dds/topics.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -57,6 +59,8 @@ struct ParticipantOptions {
     std::optional<std::string> security_dir;
     /// The identity to use from security_dir; empty: the name without its "navint-" prefix.
     std::string security_role;
+    /// Datagrams to drop (tests of the whole system; faults.hpp). Default: faults_from_env().
+    std::optional<Faults> faults;
 };
 
 /// With security on (options or $NAVINT_SECURITY_DIR): the role whose identity a participant uses.
@@ -79,6 +83,9 @@ struct Core {
     eprosima::fastdds::dds::Subscriber* subscriber = nullptr;
     std::string topic_prefix;
     std::string permissions;  // with DDS-Security on: the permissions file in force
+    std::chrono::steady_clock::time_point created = std::chrono::steady_clock::now();
+    std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> listener;
+    std::atomic<std::uint64_t> participants_lost{0};  // not heard within their lease (killed, cut off)
     std::mutex mutex;
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics;
 
@@ -97,6 +104,43 @@ bool wait_until(Count count, std::size_t at_least, std::chrono::milliseconds tim
     return true;
 }
 
+/// Logs (debug) a writer's first sample, with the time since its participant was created.
+void log_first_write(const Core& core, eprosima::fastdds::dds::DataWriter* writer);
+
+/// What a reader has noticed about its writers, counted since it was created.
+struct ReaderHealth {
+    std::uint64_t deadlines_missed = 0;  // silences longer than the topic's deadline, while writers were matched
+    std::uint64_t writers_joined = 0;
+    std::uint64_t writers_lost = 0;  // unmatched: gone, stopped, or not heard within the participant lease
+    std::size_t writers = 0;         // matched now
+    bool silent = false;             // in a silence that has not ended yet
+};
+
+/// Every reader's listener: logs a writer that joins or is lost, a silence past the topic's deadline
+/// (while a writer is matched: a writer that left has said so) and the end of that silence.
+class ReaderWatch : public eprosima::fastdds::dds::DataReaderListener {
+public:
+    ReaderWatch(std::string topic, std::chrono::steady_clock::time_point since)
+        : topic_(std::move(topic)), since_(since) {}
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+    void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+                                      const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
+    /// Polled readers: a sample arrived (it is taken later).
+    void on_data_available(eprosima::fastdds::dds::DataReader* /*reader*/) override { heard(); }
+    /// A sample arrived: a silence, if any, has ended.
+    void heard();
+    ReaderHealth health() const;
+
+private:
+    std::string topic_;
+    std::chrono::steady_clock::time_point since_;  // the participant's creation
+    mutable std::mutex mutex_;
+    ReaderHealth health_;
+    bool heard_ = false;
+    std::chrono::steady_clock::time_point silent_since_;
+};
+
 }  // namespace detail
 
 /// A typed DataWriter. write() never blocks on slow readers for KEEP_LAST topics.
@@ -108,13 +152,15 @@ public:
     Writer(Writer&& other) noexcept
         : core_(std::move(other.core_)),
           writer_(std::exchange(other.writer_, nullptr)),
-          failed_writes_(other.failed_writes_) {}
+          failed_writes_(other.failed_writes_),
+          written_(other.written_) {}
     Writer& operator=(Writer&& other) noexcept {
         if (this != &other) {
             release();
             core_ = std::move(other.core_);
             writer_ = std::exchange(other.writer_, nullptr);
             failed_writes_ = other.failed_writes_;
+            written_ = other.written_;
         }
         return *this;
     }
@@ -127,6 +173,10 @@ public:
         // Fast DDS takes a non-const pointer but does not modify the sample.
         const bool ok = writer_->write(const_cast<Sample*>(&sample));
         if (!ok) ++failed_writes_;
+        if (ok && !written_) {
+            written_ = true;
+            detail::log_first_write(*core_, writer_);
+        }
         return ok;
     }
     std::size_t matched() const {
@@ -155,6 +205,7 @@ private:
     std::shared_ptr<detail::Core> core_;
     eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
     std::uint64_t failed_writes_ = 0;
+    bool written_ = false;
 };
 
 /// A typed DataReader, polled (take_latest / take_all) or driven by a callback on Fast DDS's thread.
@@ -164,7 +215,7 @@ public:
     using Callback = std::function<void(const Sample&)>;
 
     Reader(std::shared_ptr<detail::Core> core, eprosima::fastdds::dds::DataReader* reader,
-           std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> listener)
+           std::unique_ptr<detail::ReaderWatch> listener)
         : core_(std::move(core)), reader_(reader), listener_(std::move(listener)) {}
     Reader(Reader&& other) noexcept
         : core_(std::move(other.core_)),
@@ -205,6 +256,8 @@ public:
     bool wait_for_matched(std::size_t at_least, std::chrono::milliseconds timeout) const {
         return detail::wait_until([this] { return matched(); }, at_least, timeout);
     }
+    /// Deadlines missed and writers joined or lost so far (each is also logged as it happens).
+    detail::ReaderHealth health() const { return listener_->health(); }
     eprosima::fastdds::dds::DataReader* raw() const { return reader_; }
 
     template <class Fn>
@@ -229,16 +282,18 @@ private:
 
     std::shared_ptr<detail::Core> core_;
     eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-    std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> listener_;
+    std::unique_ptr<detail::ReaderWatch> listener_;
 };
 
 namespace detail {
 template <class Sample>
-class CallbackListener : public eprosima::fastdds::dds::DataReaderListener {
+class CallbackListener : public ReaderWatch {
 public:
-    explicit CallbackListener(typename Reader<Sample>::Callback callback) : callback_(std::move(callback)) {}
+    CallbackListener(std::string topic, std::chrono::steady_clock::time_point since,
+                     typename Reader<Sample>::Callback callback)
+        : ReaderWatch(std::move(topic), since), callback_(std::move(callback)) {}
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-        Reader<Sample>::take_all_from(reader, [this](const Sample& s) { callback_(s); });
+        if (Reader<Sample>::take_all_from(reader, [this](const Sample& s) { callback_(s); }) > 0) heard();
     }
 
 private:
@@ -248,7 +303,8 @@ private:
 
 /// QoS adjustments a caller may make on top of a named profile (tests, tools).
 struct EndpointTweaks {
-    std::optional<std::int32_t> depth;  // a deeper KEEP_LAST history, e.g. to check that no frame is lost
+    std::optional<std::int32_t> depth;        // a deeper KEEP_LAST history, e.g. to check that no frame is lost
+    std::optional<std::int32_t> deadline_ms;  // another deadline (0: none)
 };
 
 class Participant {
@@ -259,6 +315,8 @@ public:
     ~Participant();
 
     int domain_id() const { return domain_id_; }
+    /// Remote participants dropped because they were not heard within their lease (each logged).
+    std::uint64_t participants_lost() const { return core_->participants_lost.load(); }
     const std::string& topic_prefix() const { return core_->topic_prefix; }
 
     template <class Sample, class TypeSupport>
@@ -280,8 +338,13 @@ public:
                           const EndpointTweaks& tweaks = {}) {
         auto* t = core_->topic(topic.name, eprosima::fastdds::dds::TypeSupport(new SafeType<TypeSupport>()));
         auto qos = resolve_reader_qos(topic.qos, tweaks);
-        std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> listener;
-        if (callback) listener = std::make_unique<detail::CallbackListener<Sample>>(std::move(callback));
+        std::unique_ptr<detail::ReaderWatch> listener;
+        if (callback) {
+            listener =
+                std::make_unique<detail::CallbackListener<Sample>>(t->get_name(), core_->created, std::move(callback));
+        } else {
+            listener = std::make_unique<detail::ReaderWatch>(t->get_name(), core_->created);
+        }
         auto* r = check_created(core_->subscriber->create_datareader(t, qos, listener.get()),
                                 "create_datareader(" + t->get_name() + ")");
         return Reader<Sample>(core_, r, std::move(listener));

@@ -18,6 +18,9 @@ struct QosProfile {
     bool transient_local = false;
     std::int32_t depth = 1;          // KEEP_LAST depth per instance
     std::int32_t max_instances = 1;  // keyed topics raise Fast DDS 2.9's default of 10
+    /// Periodic topics: the longest silence (per instance) before readers warn that the writer has
+    /// stopped or is stuck (DDS DEADLINE, offered by writers and requested by readers); 0: none.
+    std::int32_t deadline_ms = 0;
 };
 
 namespace profiles {
@@ -25,17 +28,32 @@ namespace profiles {
 // frame and never slows the writer.
 inline constexpr QosProfile world_map{"navint/world/map", true, true, 1, 1};
 inline constexpr QosProfile world_agents{"navint/world/agents", true, true, 1, 1};
-inline constexpr QosProfile world_state{"navint/world/state", true, false, 1, 1};
-inline constexpr QosProfile visibility_views{"navint/visibility/views", true, false, 1, 1};
-inline constexpr QosProfile intent_low{"navint/intent/low", true, false, 1, 1024};  // keyed by shard
-inline constexpr QosProfile intent_high{"navint/intent/high", true, false, 1, 1};
+// Frames come at 30 Hz (3 Hz at a tenth of real time); intents every symbol step (2 s of the scenario).
+inline constexpr QosProfile world_state{"navint/world/state", true, false, 1, 1, 1000};
+inline constexpr QosProfile visibility_views{"navint/visibility/views", true, false, 1, 1, 1000};
+inline constexpr QosProfile intent_low{"navint/intent/low", true, false, 1, 1024, 5000};  // keyed by shard
+inline constexpr QosProfile intent_high{"navint/intent/high", true, false, 1, 1, 5000};
 inline constexpr QosProfile alerts{"navint/alerts", true, true, 256, 1};  // late joiners see recent alerts
 inline constexpr QosProfile truth_labels{"navint/truth/labels", true, true, 1, 1};
-inline constexpr QosProfile control_commands{"navint/control/commands", true, false, 1, 100000};  // keyed by agent
+// Keyed by agent; 64 deep, so that under loss a command waiting for its repair is not replaced by
+// the agent's next ones (a controller steering an agent every frame: 2 s of its commands; they are
+// applied in order).
+inline constexpr QosProfile control_commands{"navint/control/commands", true, false, 64, 100000};
 }  // namespace profiles
 
 /// Every profile defined in code, for tools that list them.
 std::span<const QosProfile> all_profiles();
+/// The profile of a topic name, with or without a prefix ("test1/navint/world/state"); nullptr for
+/// a topic that is not navint's.
+const QosProfile* profile_of_topic(std::string_view topic);
+
+/// How long a participant that stops announcing itself is still believed alive (DDS participant
+/// lease), and how often each participant announces itself: a killed service is noticed within
+/// the lease (Fast DDS 2.9's default, 20 s, was too slow to notice anything).
+inline constexpr double participant_lease_s = 2.0;
+inline constexpr double participant_announcement_s = 0.5;
+/// Reliable writers' heartbeat period: how soon a lost sample is asked for again (2.9's default: 3 s).
+inline constexpr double heartbeat_period_s = 0.25;
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(const QosProfile& profile);
 eprosima::fastdds::dds::DataReaderQos reader_qos(const QosProfile& profile);

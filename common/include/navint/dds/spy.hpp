@@ -20,6 +20,7 @@ struct EndpointQosInfo {
     bool reliable = false;
     std::string durability;  // volatile, transient_local, transient, persistent
     bool keyed = false;
+    double deadline_s = 0;  // DDS DEADLINE period; 0: none
 };
 
 struct DiscoveredParticipant {

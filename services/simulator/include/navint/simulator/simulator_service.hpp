@@ -41,7 +41,8 @@ struct SimulatorStats {
     std::uint64_t alerts = 0;
     std::uint64_t commands_applied = 0;
     std::uint64_t commands_rejected = 0;
-    std::uint64_t late_frames = 0;  // realtime frames that started behind schedule
+    std::uint64_t commands_missed = 0;  // sequence numbers of a source, after its first command, never received
+    std::uint64_t late_frames = 0;      // realtime frames that started behind schedule
     std::uint64_t failed_writes = 0;
     bool finished = false;  // reached its duration or frame limit
 };
