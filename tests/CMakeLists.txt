@@ -60,6 +60,11 @@ add_test(NAME system.faults_loss_30 COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/sce
 add_test(NAME system.faults_partition COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 188 partition)
 set_tests_properties(system.faults_kill system.faults_loss_10 system.faults_loss_30 system.faults_partition
                      PROPERTIES TIMEOUT 240 LABELS "system;faults")
+# Soak: the five services for 10 minutes; memory, descriptors and threads flat after warm-up, no
+# reliable sample lost. Scheduled first (COST) so that it runs beside the rest.
+add_test(NAME system.soak COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/soak.sh ${CMAKE_BINARY_DIR}/bin
+                                  ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 186 600)
+set_tests_properties(system.soak PROPERTIES TIMEOUT 900 LABELS "system;soak" COST 10000)
 add_test(NAME cli.bad_faults COMMAND ${_expect} 2 "NAVINT_FAULTS='loss=200': 'loss=200': the loss is a whole percentage"
          -- env NAVINT_FAULTS=loss=200 $<TARGET_FILE:navint-visibility>)
 add_test(NAME cli.spy_bad_filter COMMAND ${_expect} 2 "--filter 'kind~x': expected PATH OP VALUE"

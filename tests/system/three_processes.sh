@@ -29,9 +29,9 @@ sent=$(grep -oE '[0-9]+ commands sent' "$out/controller.log" | grep -oE '^[0-9]+
 seen=$(grep -oE '[0-9]+ frames seen' "$out/controller.log" | grep -oE '^[0-9]+')
 steps=$(grep -oE '[0-9]+ symbol steps' "$out/recognizer.log" | grep -oE '^[0-9]+')
 [ -n "$sent" ] && [ "$sent" -gt 100 ] || fail "the controller sent ${sent:-no} commands"
-# Across processes the first commands can be lost while the controller's writer has not yet matched
-# the simulator's reader (in one process they never are: see the integration tests); lock-step (#10)
-# will make this exact.
+# Commands are TRANSIENT_LOCAL, so those written before the controller's writer matched the
+# simulator's reader arrive when it does; the last ones can still be in flight when the simulator
+# stops (lock-step, issue 10, will make this exact).
 [ -n "$applied" ] && [ $((applied * 10)) -ge $((sent * 9)) ] || fail "the simulator applied ${applied:-no} of $sent commands"
 [ -n "$seen" ] && [ "$seen" -ge 6000 ] || fail "the controller saw ${seen:-no} of 9001 frames"
 # Matching is asymmetric: the simulator sees the recognizer's reader matched before the recognizer's

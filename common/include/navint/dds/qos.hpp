@@ -37,8 +37,9 @@ inline constexpr QosProfile alerts{"navint/alerts", true, true, 256, 1};  // lat
 inline constexpr QosProfile truth_labels{"navint/truth/labels", true, true, 1, 1};
 // Keyed by agent; 64 deep, so that under loss a command waiting for its repair is not replaced by
 // the agent's next ones (a controller steering an agent every frame: 2 s of its commands; they are
-// applied in order).
-inline constexpr QosProfile control_commands{"navint/control/commands", true, false, 64, 100000};
+// applied in order). TRANSIENT_LOCAL: commands written before the simulator's reader matched (the
+// controller can hear frames before its writer has matched) reach it when it does.
+inline constexpr QosProfile control_commands{"navint/control/commands", true, true, 64, 100000};
 }  // namespace profiles
 
 /// Every profile defined in code, for tools that list them.

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Soak (issue 10): every service as its own process for DURATION seconds of real time. After a
+# warm-up (a fifth of the run, at least 60 s) each process's resident memory grows by less than
+# 1 MB per 10 minutes, and its open file descriptors and threads stay flat; no reliable sample is
+# lost (every alert written reaches a recorder; no command goes missing). Samples /proc every 10 s.
+# usage: soak.sh BIN_DIR SCENARIO DOMAIN [DURATION_S (default 600)]
+set -uo pipefail
+bin=$1 scenario=$2 domain=$3 duration=${4:-600}
+out=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$out"' EXIT
+export NAVINT_DOMAIN=$domain NAVINT_LOG_LEVEL=info
+start=$SECONDS
+say() { echo "soak.sh: +$((SECONDS - start)) s: $*"; }
+fail() { echo "soak.sh: +$((SECONDS - start)) s: FAIL: $*" >&2; tail -n 15 "$out"/*.log >&2; exit 1; }
+
+declare -A pid
+"$bin/navint" record -o "$out/alerts.mcap" navint/alerts > "$out/record.log" 2>&1 &
+recorder=$!
+"$bin/navint-controller" "$scenario" > "$out/controller.log" 2>&1 &
+pid[controller]=$!
+"$bin/navint-visibility" > "$out/visibility.log" 2>&1 &
+pid[visibility]=$!
+"$bin/navint-recognizer" --backend cpu > "$out/recognizer.log" 2>&1 &
+pid[recognizer]=$!
+"$bin/navint-planner" > "$out/planner.log" 2>&1 &
+pid[planner]=$!
+"$bin/navint-simulator" "$scenario" --mode realtime --duration "$duration" --wait-for-controller \
+  --wait-for-readers 4 > "$out/simulator.log" 2>&1 &
+pid[simulator]=$!
+say "$duration s of $(basename "$scenario") in real time, five processes"
+
+# One line per sample: SECONDS NAME RSS_KB FDS THREADS
+sample() {
+  for name in "${!pid[@]}"; do
+    local p=${pid[$name]} rss threads fds
+    [ -r "/proc/$p/status" ] || continue
+    rss=$(awk '/^VmRSS:/ {print $2}' "/proc/$p/status")
+    threads=$(awk '/^Threads:/ {print $2}' "/proc/$p/status")
+    fds=$(ls "/proc/$p/fd" 2>/dev/null | wc -l)
+    echo "$((SECONDS - start)) $name $rss $fds $threads" >> "$out/samples.txt"
+  done
+}
+while kill -0 "${pid[simulator]}" 2>/dev/null; do
+  sample
+  for s in controller visibility recognizer planner; do
+    kill -0 "${pid[$s]}" 2>/dev/null || fail "the $s died"
+  done
+  sleep 10
+done
+wait "${pid[simulator]}" || fail "the simulator exited with $?"
+for s in controller visibility recognizer planner; do kill -INT "${pid[$s]}"; done
+for s in controller visibility recognizer planner; do wait "${pid[$s]}" || fail "the $s exited with $?"; done
+kill -INT "$recorder"; wait "$recorder"
+
+python3 - "$out/samples.txt" "$duration" <<'PY' || fail "a resource grew"
+import collections, sys
+rows = [line.split() for line in open(sys.argv[1])]
+duration = float(sys.argv[2])
+warm = max(60.0, duration / 5)
+by = collections.defaultdict(list)
+for t, name, rss, fds, threads in rows:
+    by[name].append((float(t), int(rss), int(fds), int(threads)))
+ok = True
+print(f"soak.sh: after {warm:.0f} s of warm-up, per process: RSS (kB) first→last, growth per 10 min; fds; threads")
+for name, s in sorted(by.items()):
+    s = [x for x in s if x[0] >= warm]
+    if len(s) < 2:
+        print(f"soak.sh: {name}: too few samples"); ok = False; continue
+    (t0, r0, f0, h0), (t1, r1, f1, h1) = s[0], s[-1]
+    per10 = (r1 - r0) * 600.0 / max(t1 - t0, 1.0)
+    fds = sorted({x[2] for x in s}); threads = sorted({x[3] for x in s})
+    bad = per10 >= 1024 or len(fds) > 1 or len(threads) > 1
+    ok = ok and not bad
+    print(f"soak.sh: {name:11s} RSS {r0}→{r1} ({per10:+.0f} kB/10 min); fds {fds}; threads {threads}{'  <-- FAIL' if bad else ''}")
+sys.exit(0 if ok else 1)
+PY
+sim_alerts=$(grep -oE '[0-9]+ alerts, [0-9]+ commands applied' "$out/simulator.log" | grep -oE '^[0-9]+')
+plan_alerts=$(grep -oE '[0-9]+ alerts$' "$out/planner.log" | grep -oE '^[0-9]+')
+recorded=$("$bin/navint" mcap cat "$out/alerts.mcap" --topics navint/alerts | wc -l)
+missed=$(grep -oE 'rejected, [0-9]+ missed' "$out/simulator.log" | grep -oE '[0-9]+')
+say "alerts: ${sim_alerts:-?} + ${plan_alerts:-?} written, $recorded recorded; ${missed:-?} commands missed"
+[ -n "$sim_alerts" ] && [ -n "$plan_alerts" ] && [ "$recorded" -eq $((sim_alerts + plan_alerts)) ] || fail "an alert was lost"
+[ "${missed:-1}" -eq 0 ] || fail "commands went missing"
+say "ok"
