@@ -63,9 +63,9 @@ struct PlannerService::Impl {
     bool have_agents = false;
 
     std::map<std::tuple<int, std::uint32_t, std::uint32_t>, LawViolation> violations;
-    std::optional<Gathering> gathering;  // the newest frame, still gathering shards
-    std::optional<Gathering> ready;      // a frame to process
-    std::optional<std::uint64_t> last_frame;
+    std::optional<Gathering> gathering;      // the newest frame, still gathering shards
+    std::optional<Gathering> ready;          // a frame to process
+    std::optional<std::uint64_t> last_done;  // the newest frame handed over
 
     // Worker-only. State and views have no callback: they arrive 30 times a second and the planner
     // needs them once a recognition frame, so the worker takes the newest (KEEP_LAST 1) when it steps.
@@ -86,7 +86,7 @@ struct PlannerService::Impl {
         std::lock_guard lock(mutex);
         ++stats.intent_samples;
         const bool sane = std::isfinite(s.sim_time_s()) && s.shard_count() >= 1 && s.shard() < s.shard_count();
-        if (!sane || (last_frame && s.frame() < *last_frame)) {
+        if (!sane || (last_done && s.frame() < *last_done)) {
             const auto bad = ++stats.bad_samples;
             if ((bad & (bad - 1)) == 0)
                 spdlog::warn(
@@ -95,14 +95,17 @@ struct PlannerService::Impl {
                     bad, s.frame(), s.shard(), s.shard_count());
             return;
         }
-        if (gathering && s.frame() > gathering->frame) {
-            // A newer frame starts: process what the older one has.
+        // The shards of one symbol step need not report the same frame: a busy shard that skipped the
+        // step's first frame steps on a later one. A gathering closes when every shard has reported,
+        // or, incomplete, when one shard reports again (its next step) before the others did.
+        if (gathering && gathering->shards.contains(s.shard())) {
             ++stats.frames_incomplete;
             hand_over(std::move(*gathering));
             gathering.reset();
         }
         if (!gathering) gathering = Gathering{s.frame(), s.sim_time_s(), s.shard_count(), {}};
-        last_frame = s.frame();
+        gathering->frame = std::max(gathering->frame, s.frame());
+        gathering->sim_time_s = std::max(gathering->sim_time_s, s.sim_time_s());
         gathering->shard_count = std::max(gathering->shard_count, s.shard_count());
         gathering->shards[s.shard()] = s;
         if (gathering->complete()) {
@@ -114,6 +117,7 @@ struct PlannerService::Impl {
     /// Under the lock.
     void hand_over(Gathering g) {
         if (ready) ++stats.frames_dropped;
+        last_done = g.frame;
         ready = std::move(g);
         wake.notify_one();
     }
