@@ -838,7 +838,7 @@ TEST_F(SimulatorDds, AMalformedSampleIsRefusedAndTheReaderGoesOn) {
     fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
     wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     // navint's readers of frames request a deadline: a writer matches them only by offering one.
-    wq.deadline().period = eprosima::fastrtps::Duration_t(dds::profiles::world_state.deadline_ms / 1000.0L);
+    wq.deadline().period = dds::deadline_period(dds::profiles::world_state.deadline_ms);
     auto* writer = publisher->create_datawriter(topic, wq);
     ASSERT_NE(writer, nullptr);
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));

@@ -16,9 +16,8 @@ bin=$1 scenario=$2 domain=$3 mode=$4 pct=${5:-0}
 out=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$out"' EXIT
 export NAVINT_DOMAIN=$domain NAVINT_LOG_LEVEL=debug
-start=$SECONDS
-say() { echo "faults.sh $mode: +$((SECONDS - start)) s: $*"; }
-fail() { echo "faults.sh $mode: +$((SECONDS - start)) s: FAIL: $*" >&2; tail -n 15 "$out"/*.log >&2; exit 1; }
+test_name="faults.sh $mode"
+source "$(dirname "$0")/lib.sh"
 now() { date +%s.%N; }
 # The epoch time of the first line of FILE matching PATTERN at or after EPOCH, or nothing. navint's
 # log lines start "[HH:MM:SS.mmm L]" (local time, common/src/logging.cpp): the day is EPOCH's.
@@ -42,6 +41,16 @@ PY
 # The seconds in "<topic>: first sample received S s after start" of a log, or nothing.
 first_received() { grep -oE "$2: first sample received [0-9.]+ s" "$1" | head -1 | grep -oE '[0-9]+\.[0-9]+'; }
 lt() { python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) <= float(sys.argv[2]) else 1)" "$1" "$2"; }
+# within FILE PATTERN SINCE BAR WHAT: the first line of FILE matching PATTERN after SINCE came within
+# BAR seconds; says after how long, or fails naming WHAT.
+within() {
+  local at delay
+  at=$(log_time "$1" "$2" "$3")
+  [ -n "$at" ] || fail "$5: not seen"
+  delay=$(python3 -c "print(f'{$at - $3:.2f}')")
+  lt "$delay" "$4" || fail "$5: after $delay s (bar: $4 s)"
+  say "  $5: after $delay s"
+}
 alive() { kill -0 "$1" 2>/dev/null; }
 
 case $mode in
@@ -82,9 +91,7 @@ kill)
     killed=$(now)
     say "killed the $s (pid ${pid[$s]})"
     sleep 3
-    lost=$(log_time "$out/simulator.log" "participant 'navint-$s' lost" "$killed")
-    [ -n "$lost" ] || fail "the simulator did not notice the $s's death within 3 s"
-    say "  the simulator noticed it after $(python3 -c "print(f'{$lost - $killed:.2f}')") s (lease 2 s)"
+    within "$out/simulator.log" "participant 'navint-$s' lost" "$killed" 3.0 "the simulator noticed the death (lease 2 s)"
     alive "$sim" || fail "the simulator stopped after the $s was killed"
     for o in "${services[@]}"; do [ "$o" = "$s" ] || alive "${pid[$o]}" || fail "the $o stopped after the $s was killed"; done
     launch "$s" "$s.restarted"
@@ -119,10 +126,7 @@ partition)
   sleep 6
   alive "$sim" || fail "the simulator stopped during the partition"
   for s in "${services[@]}"; do
-    lost=$(log_time "$out/simulator.log" "participant 'navint-$s' lost" "$cut")
-    [ -n "$lost" ] || fail "the simulator did not lose the $s during 6 s of partition"
-    lt "$(python3 -c "print($lost - $cut)")" 3.0 || fail "the $s was lost $(python3 -c "print(f'{$lost - $cut:.2f}')") s after the cut (lease 2 s)"
-    say "  the $s lost after $(python3 -c "print(f'{$lost - $cut:.2f}')") s"
+    within "$out/simulator.log" "participant 'navint-$s' lost" "$cut" 3.0 "the simulator lost the $s (lease 2 s)"
   done
   # Before the lease ran out, the readers of frames had warned of the silence (DDS deadline, 1 s).
   for s in visibility recognizer planner; do
@@ -133,10 +137,7 @@ partition)
   say "healed"
   sleep 7
   for s in "${services[@]}"; do
-    back=$(log_time "$out/$s.log" "navint/world/state: a writer joined" "$healed")
-    [ -n "$back" ] || fail "the $s did not rematch the simulator's frames within 7 s of the heal"
-    lt "$(python3 -c "print($back - $healed)")" 5.0 || fail "the $s rematched $(python3 -c "print(f'{$back - $healed:.2f}')") s after the heal (bar: 5 s)"
-    say "  the $s rematched after $(python3 -c "print(f'{$back - $healed:.2f}')") s"
+    within "$out/$s.log" "navint/world/state: a writer joined" "$healed" 5.0 "the $s rematched the simulator's frames"
   done
   ;;
 esac
@@ -162,15 +163,10 @@ if [ "$mode" = loss ]; then
     grep -q "navint/world/agents: first sample received" "$out/$s.log" || fail "the $s never received the agent info"
   done
   grep -q "navint/world/map: first sample received" "$out/visibility.log" || fail "the visibility service never received the map"
-  sim_alerts=$(grep -oE '[0-9]+ alerts, [0-9]+ commands applied' "$out/simulator.log" | grep -oE '^[0-9]+')
-  plan_alerts=$(grep -oE '[0-9]+ alerts$' "$out/planner.log" | grep -oE '^[0-9]+')
-  recorded=$("$bin/navint" mcap cat "$out/alerts.mcap" --topics navint/alerts | wc -l)
-  say "alerts: simulator ${sim_alerts:-?} + planner ${plan_alerts:-?} written, $recorded recorded"
-  [ -n "$sim_alerts" ] && [ -n "$plan_alerts" ] && [ "$recorded" -eq $((sim_alerts + plan_alerts)) ] \
-    || fail "an alert was lost: ${sim_alerts:-?} + ${plan_alerts:-?} written, $recorded recorded"
-  [ $((sim_alerts + plan_alerts)) -gt 0 ] || fail "no alerts at all: nothing was tested"
+  check_alerts_recorded
+  [ "$alerts_written" -gt 0 ] || fail "no alerts at all: nothing was tested"
   applied=$(grep -oE '[0-9]+ commands applied' "$out/simulator.log" | grep -oE '^[0-9]+')
-  missed=$(grep -oE 'rejected, [0-9]+ missed' "$out/simulator.log" | grep -oE '[0-9]+')
+  missed=$(commands_missed)
   sent=$(grep -oE '[0-9]+ commands sent' "$out/controller.log" | grep -oE '^[0-9]+')
   say "commands: $sent sent, $applied applied, ${missed:-?} missed after the first that arrived (the rest were sent before the writer matched)"
   [ "${applied:-0}" -gt 0 ] || fail "no command applied: nothing was tested"

@@ -9,9 +9,8 @@ bin=$1 scenario=$2 domain=$3 duration=${4:-600}
 out=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$out"' EXIT
 export NAVINT_DOMAIN=$domain NAVINT_LOG_LEVEL=info
-start=$SECONDS
-say() { echo "soak.sh: +$((SECONDS - start)) s: $*"; }
-fail() { echo "soak.sh: +$((SECONDS - start)) s: FAIL: $*" >&2; tail -n 15 "$out"/*.log >&2; exit 1; }
+test_name=soak.sh
+source "$(dirname "$0")/lib.sh"
 
 declare -A pid
 "$bin/navint" record -o "$out/alerts.mcap" navint/alerts > "$out/record.log" 2>&1 &
@@ -74,11 +73,8 @@ for name, s in sorted(by.items()):
     print(f"soak.sh: {name:11s} RSS {r0}→{r1} ({per10:+.0f} kB/10 min); fds {fds}; threads {threads}{'  <-- FAIL' if bad else ''}")
 sys.exit(0 if ok else 1)
 PY
-sim_alerts=$(grep -oE '[0-9]+ alerts, [0-9]+ commands applied' "$out/simulator.log" | grep -oE '^[0-9]+')
-plan_alerts=$(grep -oE '[0-9]+ alerts$' "$out/planner.log" | grep -oE '^[0-9]+')
-recorded=$("$bin/navint" mcap cat "$out/alerts.mcap" --topics navint/alerts | wc -l)
-missed=$(grep -oE 'rejected, [0-9]+ missed' "$out/simulator.log" | grep -oE '[0-9]+')
-say "alerts: ${sim_alerts:-?} + ${plan_alerts:-?} written, $recorded recorded; ${missed:-?} commands missed"
-[ -n "$sim_alerts" ] && [ -n "$plan_alerts" ] && [ "$recorded" -eq $((sim_alerts + plan_alerts)) ] || fail "an alert was lost"
+check_alerts_recorded
+missed=$(commands_missed)
+say "${missed:-?} commands missed"
 [ "${missed:-1}" -eq 0 ] || fail "commands went missing"
 say "ok"

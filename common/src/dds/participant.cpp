@@ -143,11 +143,7 @@ private:
 
 template <class Qos>
 void apply(const EndpointTweaks& tweaks, Qos& qos) {
-    if (tweaks.deadline_ms) {
-        qos.deadline().period = *tweaks.deadline_ms > 0
-                                    ? eprosima::fastrtps::Duration_t(*tweaks.deadline_ms / 1000.0L)
-                                    : eprosima::fastrtps::Duration_t(eprosima::fastrtps::c_TimeInfinite);
-    }
+    if (tweaks.deadline_ms) qos.deadline().period = deadline_period(*tweaks.deadline_ms);
     if (!tweaks.depth) return;
     qos.history().depth = *tweaks.depth;
     qos.resource_limits().max_samples_per_instance = *tweaks.depth;
@@ -253,8 +249,10 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
         qos.transport().user_transports.push_back(shared_memory());
         qos.transport().use_builtin_transports = false;
     }
-    if (const auto faults = options.faults ? options.faults : faults_from_env())
+    if (const auto faults = options.faults ? options.faults : faults_from_env()) {
         inject(*faults, qos, options.loopback_only);
+        spdlog::warn("DDS: {}: {}", options.name, describe(*faults));
+    }
     // A server is never made a client of the servers the environment names.
     const std::string servers =
         options.serve_discovery ? std::string() : options.discovery_servers.value_or(discovery_servers_from_env());
@@ -309,8 +307,6 @@ Participant::Participant(const ParticipantOptions& options) : core_(std::make_sh
     }
     domain_id_ = options.domain_id.value_or(domain_from_env());
     const fdds::DomainParticipantQos qos = participant_qos(options, domain_id_);
-    if (const auto faults = options.faults ? options.faults : faults_from_env())
-        spdlog::warn("DDS: {}: {}", options.name, describe(*faults));
     core_->topic_prefix = options.topic_prefix;
     const std::string security = security_dir_of(options);
     if (!security.empty())

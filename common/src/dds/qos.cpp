@@ -27,14 +27,16 @@ void apply(const QosProfile& profile, Qos& qos) {
     qos.resource_limits().allocated_samples = std::min(profile.depth, 16);
     // Frame samples grow with the number of ships: let the history reallocate instead of failing.
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-    if (profile.deadline_ms > 0) {
-        qos.deadline().period = eprosima::fastrtps::Duration_t(profile.deadline_ms / 1000.0L);
-    }
+    qos.deadline().period = deadline_period(profile.deadline_ms);
 }
 
 }  // namespace
 
 std::span<const QosProfile> all_profiles() { return kProfiles; }
+
+eprosima::fastrtps::Duration_t deadline_period(std::int32_t deadline_ms) {
+    return deadline_ms > 0 ? eprosima::fastrtps::Duration_t(deadline_ms / 1000.0L) : eprosima::fastrtps::c_TimeInfinite;
+}
 
 const QosProfile* profile_of_topic(std::string_view topic) {
     for (const auto& profile : kProfiles) {

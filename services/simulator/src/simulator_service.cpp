@@ -173,14 +173,14 @@ struct SimulatorService::Impl {
         if (first) {
             seq.last = n;
         } else if (n > seq.last) {
-            for (std::uint64_t k = seq.last + 1; k < n && seq.missing.size() < 100000; ++k) seq.missing.insert(k);
+            for (std::uint64_t k = seq.last + 1; k < n && seq.missing.size() < 100000; ++k) {
+                seq.missing.insert(k);
+                ++commands_missed;
+            }
             seq.last = n;
-        } else {
-            seq.missing.erase(n);
+        } else if (seq.missing.erase(n) > 0) {
+            --commands_missed;
         }
-        std::size_t missing = 0;
-        for (const auto& [source, s] : command_sources) missing += s.missing.size();
-        commands_missed = missing;
         Command cmd;
         for (const auto& w : c.waypoints()) cmd.waypoints.push_back({w.x_m(), w.y_m()});
         cmd.loop = c.loop();

@@ -56,6 +56,9 @@ inline constexpr double participant_announcement_s = 0.5;
 /// Reliable writers' heartbeat period: how soon a lost sample is asked for again (2.9's default: 3 s).
 inline constexpr double heartbeat_period_s = 0.25;
 
+/// A deadline in milliseconds as Fast DDS's period; 0 (none) is infinite.
+eprosima::fastrtps::Duration_t deadline_period(std::int32_t deadline_ms);
+
 eprosima::fastdds::dds::DataWriterQos writer_qos(const QosProfile& profile);
 eprosima::fastdds::dds::DataReaderQos reader_qos(const QosProfile& profile);
 

@@ -1,0 +1,21 @@
+# Sourced by the system tests of whole-system runs (faults.sh, soak.sh). Expects $test_name (the prefix of
+# every line), $out (the folder of the services' logs) and $bin.
+start=$SECONDS
+say() { echo "$test_name: +$((SECONDS - start)) s: $*"; }
+fail() { echo "$test_name: +$((SECONDS - start)) s: FAIL: $*" >&2; tail -n 15 "$out"/*.log >&2; exit 1; }
+
+# Fails unless every alert the simulator and the planner wrote (their closing counts) is in
+# $out/alerts.mcap, a recorder's; sets alerts_written.
+check_alerts_recorded() {
+  local sim plan recorded
+  sim=$(grep -oE '[0-9]+ alerts, [0-9]+ commands applied' "$out/simulator.log" | grep -oE '^[0-9]+')
+  plan=$(grep -oE '[0-9]+ alerts$' "$out/planner.log" | grep -oE '^[0-9]+')
+  recorded=$("$bin/navint" mcap cat "$out/alerts.mcap" --topics navint/alerts | wc -l)
+  say "alerts: simulator ${sim:-?} + planner ${plan:-?} written, $recorded recorded"
+  [ -n "$sim" ] && [ -n "$plan" ] && [ "$recorded" -eq $((sim + plan)) ] \
+    || fail "an alert was lost: ${sim:-?} + ${plan:-?} written, $recorded recorded"
+  alerts_written=$((sim + plan))
+}
+
+# The simulator's closing count of commands that never arrived (after each source's first).
+commands_missed() { grep -oE 'rejected, [0-9]+ missed' "$out/simulator.log" | grep -oE '[0-9]+'; }
