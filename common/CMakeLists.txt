@@ -20,6 +20,7 @@ add_library(navint_dds STATIC
   src/dds/check.cpp
   src/dds/frame_worker.cpp
   src/dds/faults.cpp
+  src/dds/lockstep.cpp
   src/dds/participant.cpp
   src/dds/qos.cpp
   src/dds/sample_json.cpp

@@ -60,6 +60,18 @@ add_test(NAME system.faults_loss_30 COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/sce
 add_test(NAME system.faults_partition COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 188 partition)
 set_tests_properties(system.faults_kill system.faults_loss_10 system.faults_loss_30 system.faults_partition
                      PROPERTIES TIMEOUT 240 LABELS "system;faults")
+# Lock-step across processes (tests/system/lockstep.sh): the blockade twice, with one recognizer and
+# with two shards, publishes step for step what `navint eval intents` computes in-process; a
+# recognizer killed mid-run releases the barrier after the timeout, with a warning.
+add_test(NAME system.lockstep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/lockstep.sh ${CMAKE_BINARY_DIR}/bin
+                                      ${PROJECT_SOURCE_DIR}/scenarios/blockade.json 187)
+set_tests_properties(system.lockstep PROPERTIES TIMEOUT 420 LABELS system)
+add_test(NAME cli.run_harbour_lockstep COMMAND ${_expect} 0 "lockstep: 0 frames stepped without a service"
+         -- env NAVINT_DOMAIN=192 $<TARGET_FILE:navint> run --mode lockstep --duration 300 --quiet-alerts
+            ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
+set_tests_properties(cli.run_harbour_lockstep PROPERTIES TIMEOUT 120 LABELS system)
+add_test(NAME cli.eval_intents COMMAND ${_expect} 0 "frame.:60,.pairs.:..+actor.:3,.intention.:.overtake"
+         -- $<TARGET_FILE:navint> eval intents hide)
 # Soak: the five services for 10 minutes; memory, descriptors and threads flat after warm-up, no
 # reliable sample lost. Scheduled first (COST) so that it runs beside the rest.
 add_test(NAME system.soak COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/soak.sh ${CMAKE_BINARY_DIR}/bin

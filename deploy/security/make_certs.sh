@@ -32,10 +32,10 @@ cd "$out"
 # What each role publishes (subscribe: every navint topic).
 declare -A publishes=(
   [simulator]="navint/world/map navint/world/agents navint/world/state navint/truth/labels navint/alerts"
-  [controller]="navint/control/commands"
-  [visibility]="navint/visibility/views"
-  [recognizer]="navint/intent/low"
-  [planner]="navint/intent/high navint/alerts"
+  [controller]="navint/control/commands navint/control/acks"
+  [visibility]="navint/visibility/views navint/control/acks"
+  [recognizer]="navint/intent/low navint/control/acks"
+  [planner]="navint/intent/high navint/alerts navint/control/acks"
   [viewer]=""
   [run]="navint/*"
 )

@@ -15,7 +15,9 @@ if [ "$code" -ne "$want_code" ]; then
   exit 1
 fi
 for regex in "${regexes[@]}"; do
-  if ! printf '%s\n' "$output" | grep -Eq -- "$regex"; then
+  # A here-string, not a pipe: grep -q stops at the first match, and printf into a closed pipe
+  # would fail the test under pipefail.
+  if ! grep -Eq -- "$regex" <<< "$output"; then
     echo "expect.sh: output does not match /$regex/" >&2
     exit 1
   fi

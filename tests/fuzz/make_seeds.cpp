@@ -5,6 +5,7 @@
 #include "navint/dds/sample_json.hpp"
 
 #include "alertsPubSubTypes.h"
+#include "controlPubSubTypes.h"
 #include "intentPubSubTypes.h"
 #include "visibilityPubSubTypes.h"
 #include "worldPubSubTypes.h"
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
     msg::WorldState state;
     state.frame(7);
     state.sim_time_s(0.2);
+    state.lockstep(true);
     for (std::uint32_t id = 1; id <= 3; ++id) {
         msg::AgentState a;
         a.id(id);
@@ -92,5 +94,10 @@ int main(int argc, char** argv) {
     alert.text("Skiff within 80 m of NV Guardian");
     alert.members({2, 1});
     write<msg::AlertPubSubType>(dir, "navint::msg::Alert", alert);
+    msg::FrameAck ack;
+    ack.service("recognizer 0/2");
+    ack.frame(7);
+    ack.intents_frame(6);
+    write<msg::FrameAckPubSubType>(dir, "navint::msg::FrameAck", ack);
     return 0;
 }

@@ -64,7 +64,7 @@ TEST(SampleJson, StringsThatAreNotUtf8BecomeReplacementCharacters) {
 }
 
 TEST(SampleJson, EveryTopicTypeDecodesAndKeyedOnesHaveTheirKey) {
-    EXPECT_EQ(navint::dds::navint_type_names().size(), 9U);
+    EXPECT_EQ(navint::dds::navint_type_names().size(), 10U);
     msg::Command c;
     c.agent(12);
     c.source("test");
@@ -81,6 +81,15 @@ TEST(SampleJson, EveryTopicTypeDecodesAndKeyedOnesHaveTheirKey) {
     msg::Alert alert;
     alert.kind(msg::ALERT_HIDING);
     EXPECT_EQ(navint::dds::to_json(alert)["kind"], "hiding");
+    msg::FrameAck ack;
+    ack.service("recognizer 1/2");
+    ack.frame(41);
+    ack.intents_frame(-1);
+    const auto a =
+        navint::dds::decode_json("navint::msg::FrameAck", serialize<msg::FrameAck, msg::FrameAckPubSubType>(ack));
+    ASSERT_TRUE(a.has_value());
+    EXPECT_EQ(*a, nlohmann::json::parse(R"({"service": "recognizer 1/2", "frame": 41})"))
+        << "no intentions: no intents_frame";
 }
 
 TEST(SpyPath, SelectsFieldsAndEveryElementWithAStar) {

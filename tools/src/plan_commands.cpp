@@ -1,5 +1,5 @@
-// `navint eval complex` (Table 4.2) and `navint eval highlevel` (Table 5.1, Figures 5.3 and 5.4):
-// the complex scenarios through the whole pipeline in-process.
+// `navint eval complex` (Table 4.2), `navint eval highlevel` (Table 5.1, Figures 5.3 and 5.4) and
+// `navint eval intents` (every step's output): the scenarios through the whole pipeline in-process.
 
 #include "commands.hpp"
 #include "highlevel.hpp"
@@ -265,6 +265,35 @@ int run_highlevel(const PlanEvalCli& c) {
     return 0;
 }
 
+/// Every recognition step as one JSON line: what a lock-step run over DDS publishes, step for step.
+int run_intents(const PlanEvalCli& c) {
+    logging::setup("warn");
+    const Loaded l = load_inputs(c);
+    if (c.scenarios.size() != 1) throw ConfigError("navint eval intents: give one scenario");
+    const Scenario s = load_named(c.scenarios.front());
+    run_pipeline(s, l.models, l.networks, l.options, [](const PipelineStep& step) {
+        nlohmann::json pairs = nlohmann::json::array();
+        auto recognized = step.recognized;
+        std::sort(recognized.begin(), recognized.end(), [](const auto& a, const auto& b) {
+            return std::pair(a.actor, a.target) < std::pair(b.actor, b.target);
+        });
+        for (const auto& r : recognized)
+            pairs.push_back({{"actor", r.actor}, {"target", r.target}, {"intention", to_string(r.intention)}});
+        nlohmann::json plans = nlohmann::json::array();
+        for (const auto& p : step.planner.plans)
+            plans.push_back({{"plan", p.plan}, {"target", p.target}, {"members", p.members}});
+        nlohmann::json threats = nlohmann::json::array();
+        for (const auto& t : step.planner.threats) threats.push_back({{"vessel", t.vessel}, {"level", t.level}});
+        const nlohmann::json line{{"frame", step.planner.frame},
+                                  {"sim_time_s", step.time_s},
+                                  {"pairs", pairs},
+                                  {"plans", plans},
+                                  {"threats", threats}};
+        std::printf("%s\n", line.dump().c_str());
+    });
+    return 0;
+}
+
 void common_options(CLI::App* cmd, PlanEvalCli& c) {
     cmd->add_option("--models", c.models, "model file (default: scenarios/models/default.json)");
     cmd->add_option("--networks", c.networks, "directory of activation networks (default: scenarios/networks)");
@@ -294,6 +323,19 @@ void add_plan_eval_commands(CLI::App& eval) {
                      "directory for the plots of activation and threat over time (thesis Figures 5.3 and 5.4)");
     high->callback(
         [h] { command_result() = app::guarded_main("navint eval highlevel", [&] { return run_highlevel(*h); }); });
+
+    auto i = std::make_shared<PlanEvalCli>();
+    auto* intents = eval.add_subcommand(
+        "intents",
+        "one scenario through the pipeline in-process: every recognition step's intentions per pair, plans and "
+        "threat levels as JSON lines (what a lock-step run publishes on navint/intent/low and navint/intent/high)");
+    intents->add_option("scenario", i->scenarios, "scenario name or file")->required()->expected(1);
+    intents->add_option("--models", i->models, "model file (default: scenarios/models/default.json)");
+    intents->add_option("--networks", i->networks, "directory of activation networks (default: scenarios/networks)");
+    intents->add_flag("--no-visibility", i->no_visibility,
+                      "recognize every pair (global knowledge) instead of the pairs in each target's view");
+    intents->callback(
+        [i] { command_result() = app::guarded_main("navint eval intents", [&] { return run_intents(*i); }); });
 }
 
 }  // namespace navint::tools

@@ -90,6 +90,7 @@ int run_record(const RecordCli& c) {
                 }
             });
             subscribed.insert(topic);
+            status.print_above("recording " + topic + " (" + e.type + ")");
         }
         const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
         if (c.duration_s && elapsed >= *c.duration_s) break;

@@ -293,6 +293,8 @@ int run_system(const RunOptions& o) {
     controller.start();
     sim_options.wait_for_state_readers = 2 + (o.no_recognizer ? 0 : 1) + (o.no_visibility ? 0 : 1);
     sim_options.wait_for_command_writers = 1;
+    // Lock-step: the controller, and each recognizing service that runs.
+    sim_options.lockstep_services = 1 + (recognizer ? 1 : 0) + (visibility ? 1 : 0) + (planner ? 1 : 0);
     sim::SimulatorService simulator(participant, std::move(scenario), sim_options);
     if (!controller.wait_for_simulator(std::chrono::seconds(10))) {
         spdlog::warn("navint run: the controller did not match the simulator within 10 s; behaviours may start late");
@@ -359,6 +361,10 @@ int run_system(const RunOptions& o) {
                  static_cast<unsigned long long>(monitor.snapshot().alerts_active),
                  static_cast<unsigned long long>(stats.commands_applied),
                  static_cast<unsigned long long>(stats.commands_rejected));
+    if (sim_options.mode == sim::PacingMode::lockstep) {
+        std::fprintf(stderr, "  lockstep: %llu frames stepped without a service after a timeout\n",
+                     static_cast<unsigned long long>(stats.lockstep_releases));
+    }
     if (recognizer_stats) {
         std::fprintf(stderr,
                      "  recognizer: %llu frames processed, %llu skipped (newest first), %llu symbol steps (%llu "
@@ -394,8 +400,10 @@ int run_system(const RunOptions& o) {
 }
 
 void add_common_run_options(CLI::App& cmd, RunOptions& o) {
-    cmd.add_option("--mode", o.mode, "realtime (wall-clock paced) or fast (as fast as possible)")
-        ->check(CLI::IsMember({"realtime", "fast"}))
+    cmd.add_option("--mode", o.mode,
+                   "realtime (wall-clock paced), fast (as fast as possible) or lockstep (each frame once every "
+                   "service has finished the one before: the same intentions every run, and as navint eval's)")
+        ->check(CLI::IsMember({"realtime", "fast", "lockstep"}))
         ->capture_default_str();
     cmd.add_option("--time-scale", o.time_scale, "realtime mode: simulated seconds per wall second")
         ->check(navint::cli::positive)

@@ -8,10 +8,10 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
-constexpr std::array<QosProfile, 9> kProfiles{
-    profiles::truth_labels, profiles::world_map,        profiles::world_agents,
-    profiles::world_state,  profiles::visibility_views, profiles::intent_low,
-    profiles::intent_high,  profiles::alerts,           profiles::control_commands};
+constexpr std::array<QosProfile, 10> kProfiles{
+    profiles::truth_labels,     profiles::world_map,    profiles::world_agents, profiles::world_state,
+    profiles::visibility_views, profiles::intent_low,   profiles::intent_high,  profiles::alerts,
+    profiles::control_commands, profiles::lockstep_acks};
 
 template <class Qos>
 void apply(const QosProfile& profile, Qos& qos) {

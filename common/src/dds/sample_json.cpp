@@ -133,6 +133,7 @@ const std::map<std::string, Codec>& codecs() {
         {"navint::msg::Alert", codec<m::Alert, m::AlertPubSubType>()},
         {"navint::msg::GroundTruth", codec<m::GroundTruth, m::GroundTruthPubSubType>()},
         {"navint::msg::Command", codec<m::Command, m::CommandPubSubType>()},
+        {"navint::msg::FrameAck", codec<m::FrameAck, m::FrameAckPubSubType>()},
     };
     return table;
 }
@@ -169,7 +170,7 @@ json to_json(const msg::AgentInfoList& m) {
 }
 
 json to_json(const msg::WorldState& m) {
-    return {
+    json j{
         {"frame", m.frame()}, {"sim_time_s", m.sim_time_s()}, {"agents", list(m.agents(), [](const msg::AgentState& a) {
                                                                    return json{{"id", a.id()},
                                                                                {"x_m", a.x_m()},
@@ -179,6 +180,8 @@ json to_json(const msg::WorldState& m) {
                                                                                {"turn_rate_radps", a.turn_rate_radps()},
                                                                                {"aground", a.aground()}};
                                                                })}};
+    if (m.lockstep()) j["lockstep"] = true;
+    return j;
 }
 
 json to_json(const msg::Views& m) {
@@ -282,13 +285,21 @@ json to_json(const msg::Command& m) {
     return j;
 }
 
+json to_json(const msg::FrameAck& m) {
+    json j{{"service", utf8(m.service())}, {"frame", m.frame()}};
+    if (m.intents_frame() >= 0) j["intents_frame"] = m.intents_frame();
+    if (m.follows_intents()) j["follows_intents"] = true;
+    if (m.commands() > 0) j["commands"] = m.commands();
+    return j;
+}
+
 std::string idl_schema(const std::string& type_name) {
     static const std::map<std::string, std::string> file_of{
         {"navint::msg::WorldMap", "world.idl"},         {"navint::msg::AgentInfoList", "world.idl"},
         {"navint::msg::WorldState", "world.idl"},       {"navint::msg::Views", "visibility.idl"},
         {"navint::msg::LowLevelIntents", "intent.idl"}, {"navint::msg::HighLevelIntents", "intent.idl"},
         {"navint::msg::Alert", "alerts.idl"},           {"navint::msg::GroundTruth", "truth.idl"},
-        {"navint::msg::Command", "control.idl"}};
+        {"navint::msg::Command", "control.idl"},        {"navint::msg::FrameAck", "control.idl"}};
     const auto f = file_of.find(type_name);
     if (f == file_of.end()) return {};
     const auto& sources = msg::idl_sources();

@@ -1,6 +1,7 @@
 #include "navint/controller/controller_service.hpp"
 
 #include "navint/behaviours/behaviours.hpp"
+#include "navint/dds/lockstep.hpp"
 #include "navint/dds/participant.hpp"
 
 #include <spdlog/spdlog.h>
@@ -30,12 +31,15 @@ struct Reaction {
 
 }  // namespace
 
+constexpr const char* kSource = "controller";  // of its commands
+
 struct ControllerService::Impl {
     Scenario scenario;
     ControllerOptions options;
     behaviours::Director director;
     dds::Writer<msg::Command> command_writer;
     dds::Writer<msg::GroundTruth> truth_writer;
+    dds::FrameAcker acker;  // named as its commands' source: the simulator waits for the commands it names
     std::optional<dds::Reader<msg::WorldState>> state_reader;
     dds::Participant& participant;
 
@@ -58,6 +62,7 @@ struct ControllerService::Impl {
           director(std::move(s)),
           command_writer(p.writer(dds::topics::control_commands)),
           truth_writer(p.writer(dds::topics::truth_labels)),
+          acker(p, kSource),
           participant(p) {}
 
     bool rule_applies(const ReactionRule& rule, std::uint32_t vessel) const {
@@ -183,12 +188,13 @@ struct ControllerService::Impl {
             send(command);
         }
         if (director.labels_changed()) publish_truth(state.frame(), state.sim_time_s());
+        if (state.lockstep()) acker.done(state.frame(), std::nullopt, sequence);
     }
 
     void send(const behaviours::AgentCommand& command) {
         command_msg.agent(command.agent);
         command_msg.sequence_number(++sequence);
-        command_msg.source("controller");
+        command_msg.source(kSource);
         command_msg.waypoints().clear();
         for (Vec2 w : command.steer.waypoints) {
             msg::Vec2 v;
@@ -235,6 +241,7 @@ void ControllerService::start() {
         std::lock_guard lock(impl_->mutex);
         impl_->publish_truth(0, 0.0);
     }
+    impl_->acker.announce();
     impl_->state_reader.emplace(
         impl_->participant.reader(dds::topics::world_state, [this](const msg::WorldState& s) { impl_->on_state(s); }));
     if (!impl_->options.policy.rules.empty()) {

@@ -2,6 +2,7 @@
 
 #include "navint/dds/convert.hpp"
 #include "navint/dds/frame_worker.hpp"
+#include "navint/dds/lockstep.hpp"
 #include "navint/dds/participant.hpp"
 
 #include <spdlog/spdlog.h>
@@ -47,6 +48,7 @@ struct PlannerService::Impl {
     Planner planner;
     dds::Writer<msg::HighLevelIntents> high_writer;
     dds::Writer<msg::Alert> alert_writer;
+    dds::FrameAcker acker;
     std::optional<dds::Reader<msg::AgentInfoList>> agents_reader;
     std::optional<dds::Reader<msg::WorldState>> state_reader;
     std::optional<dds::Reader<msg::Views>> views_reader;
@@ -80,7 +82,8 @@ struct PlannerService::Impl {
         : participant(p),
           planner(std::move(n), o),
           high_writer(p.writer(dds::topics::intent_high)),
-          alert_writer(p.writer(dds::topics::alerts)) {}
+          alert_writer(p.writer(dds::topics::alerts)),
+          acker(p, "planner", true) {}
 
     void on_intents(const msg::LowLevelIntents& s) {
         std::lock_guard lock(mutex);
@@ -122,13 +125,24 @@ struct PlannerService::Impl {
         wake.notify_one();
     }
 
-    /// The newest state and views (worker thread); a state that is not valid leaves the last one.
-    void take_newest() {
-        msg::WorldState s;
-        if (state_reader->take_latest(s) && dds::valid_frame(s))
-            state = std::move(s);  // the recognizers count bad ones
-        msg::Views v;
-        if (views_reader->take_latest(v)) views = std::move(v);
+    /// The newest state and views (worker thread), those of `frame` or newer: they may still be on
+    /// their way (waited for, briefly, while their writers are there). A state that is not valid
+    /// leaves the last one.
+    void take_newest(std::uint64_t frame) {
+        const auto until = std::chrono::steady_clock::now() + dds::lockstep_input_wait;
+        const auto take = [&](auto& reader, auto& latest, auto&& valid) {
+            while (true) {
+                if (std::decay_t<decltype(*latest)> s; reader->take_latest(s) && valid(s)) latest = std::move(s);
+                if ((latest && latest->frame() >= frame) || reader->matched() == 0) return;
+                const auto left =
+                    std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+                if (left.count() <= 0) return;
+                reader->wait_for_data(left);
+            }
+        };
+        take(state_reader, state,
+             [](const msg::WorldState& s) { return dds::valid_frame(s); });  // recognizers count bad ones
+        take(views_reader, views, [](const msg::Views&) { return true; });
     }
 
     static std::map<std::uint32_t, Pose> poses_of(const msg::WorldState& s) {
@@ -177,6 +191,9 @@ struct PlannerService::Impl {
                 if (stopping) return;
                 g = std::move(*ready);
                 ready.reset();
+                // The ships (TRANSIENT_LOCAL) may still be on their way when the first intentions come.
+                wake.wait_for(lock, dds::lockstep_input_wait, [this] { return stopping || have_agents; });
+                if (stopping) return;
                 if (!have_agents) {
                     ++stats.frames_before_agents;
                     continue;
@@ -184,7 +201,7 @@ struct PlannerService::Impl {
                 agents.swap(new_agents);
                 for (const auto& [key, v] : violations) frame.violations.push_back(v);
             }
-            take_newest();
+            take_newest(g.frame);
             if (agents) apply_agents(*agents);  // first: the views kept are those of its vessels
             if (state) frame.poses = poses_of(*state);
             if (views) frame.views = vessel_views_of(*views);
@@ -205,6 +222,7 @@ struct PlannerService::Impl {
             }
             const PlannerOutput& result = planner.step(frame);
             publish(result);
+            if (state && state->lockstep()) acker.done(g.frame);
             std::lock_guard lock(mutex);
             ++stats.frames_processed;
             ++stats.publications;
@@ -282,11 +300,13 @@ void PlannerService::start() {
         std::lock_guard lock(d.mutex);
         d.stopping = false;
     }
+    d.acker.announce();
     d.worker = std::thread([&d] { d.run(); });
     d.agents_reader.emplace(d.participant.reader(dds::topics::world_agents, [&d](const msg::AgentInfoList& a) {
         std::lock_guard lock(d.mutex);
         d.new_agents = a;
         d.have_agents = true;
+        d.wake.notify_all();
     }));
     d.state_reader.emplace(d.participant.reader(dds::topics::world_state));
     d.views_reader.emplace(d.participant.reader(dds::topics::visibility_views));

@@ -3,6 +3,7 @@
 #include "navint/common/error.hpp"
 #include "navint/dds/convert.hpp"
 #include "navint/dds/frame_worker.hpp"
+#include "navint/dds/lockstep.hpp"
 #include "navint/dds/participant.hpp"
 #include "navint/kernels/frame_recognizer.hpp"
 
@@ -46,9 +47,14 @@ struct RecognizerService::Impl {
     std::string backend;  // the implementation in use (cuda falls back to cpu without a device)
     dds::Participant& participant;
     dds::Writer<msg::LowLevelIntents> writer;
+    dds::FrameAcker acker;
+    std::optional<std::uint64_t> published_frame;  // worker-only: the frame of the newest intentions
     std::optional<dds::Reader<msg::WorldState>> reader;
     std::optional<dds::Reader<msg::Views>> views_reader;
-    dds::FrameWorker frames{"recognizer", [this](const msg::WorldState& f) { process(f); }};
+    dds::FrameWorker frames{"recognizer", [this](const msg::WorldState& f) {
+                                process(f);
+                                if (f.lockstep()) acker.done(f.frame(), published_frame);
+                            }};
 
     mutable std::mutex mutex;
     // Worker-only: who sees whom in the latest views ((actor, target): the target sees the actor) and when.
@@ -65,8 +71,29 @@ struct RecognizerService::Impl {
           recognizer(models, resolve_backend(options.backend)),
           backend(recognizer.core_name()),
           participant(p),
-          writer(p.writer(dds::topics::intent_low)) {
+          writer(p.writer(dds::topics::intent_low)),
+          acker(p, options.shard_count > 1 ? fmt::format("recognizer {}/{}", options.shard_index, options.shard_count)
+                                           : std::string("recognizer")) {
         recognizer.set_shard(options.shard_index, options.shard_count);
+    }
+
+    /// The newest views; in a lock-step frame, those of this very frame (waited for while the
+    /// visibility service is there). False when there are none.
+    bool take_views(const msg::WorldState& frame, msg::Views& views) {
+        bool got = views_reader->take_latest(views);
+        if (!frame.lockstep() || views_reader->matched() == 0) return got;
+        const auto until = std::chrono::steady_clock::now() + dds::lockstep_input_wait;
+        while (!got || views.frame() < frame.frame()) {
+            const auto left =
+                std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+            if (left.count() <= 0) break;
+            views_reader->wait_for_data(left);
+            if (msg::Views newer; views_reader->take_latest(newer)) {
+                views = std::move(newer);
+                got = true;
+            }
+        }
+        return got;
     }
 
     void process(const msg::WorldState& frame) {
@@ -78,7 +105,7 @@ struct RecognizerService::Impl {
         // The views are needed on symbol steps only: the newest then (KEEP_LAST 1, taken, not
         // copied out of every sample in Fast DDS's callback).
         msg::Views views;
-        if (recognizer.steps_at(frame.sim_time_s()) && views_reader->take_latest(views)) {
+        if (recognizer.steps_at(frame.sim_time_s()) && take_views(frame, views)) {
             in_view.clear();
             for (const auto& v : views.views()) {
                 for (const auto& c : v.visible()) in_view.emplace_back(c.id(), v.observer());
@@ -123,6 +150,7 @@ struct RecognizerService::Impl {
             out.pairs().push_back(std::move(p));
         }
         writer.write(out);
+        published_frame = frame.frame();
         ++stats.publications;
     }
 };
@@ -134,6 +162,7 @@ RecognizerService::~RecognizerService() { stop(); }
 
 void RecognizerService::start() {
     if (impl_->reader) return;
+    impl_->acker.announce();
     impl_->frames.start();
     impl_->views_reader.emplace(impl_->participant.reader(dds::topics::visibility_views));
     impl_->reader.emplace(impl_->participant.reader(dds::topics::world_state,

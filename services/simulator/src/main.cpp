@@ -24,8 +24,19 @@ int main(int argc, char** argv) {
     bool wait_for_controller = false;
     std::size_t wait_for_readers = 0;
     cli.add_option("scenario", scenario_path, "scenario file (JSON)")->required();
-    cli.add_option("--mode", mode, "realtime (wall-clock paced) or fast (as fast as possible)")
-        ->check(CLI::IsMember({"realtime", "fast"}))
+    std::size_t lockstep_services = 0;
+    double lockstep_timeout_s = 2.0;
+    cli.add_option("--mode", mode,
+                   "realtime (wall-clock paced), fast (as fast as possible) or lockstep (each frame once every "
+                   "service has finished the one before: reproducible across processes)")
+        ->check(CLI::IsMember({"realtime", "fast", "lockstep"}))
+        ->capture_default_str();
+    cli.add_option("--lockstep-services", lockstep_services,
+                   "lockstep: before the first step, wait (up to 60 s) for this many services to announce themselves "
+                   "(visibility, each recognizer shard, planner, controller)");
+    cli.add_option("--lockstep-timeout", lockstep_timeout_s,
+                   "lockstep: seconds a frame waits for a service before stepping on without it (with a warning)")
+        ->check(navint::cli::positive)
         ->capture_default_str();
     cli.add_option("--time-scale", time_scale, "realtime mode: simulated seconds per wall second")
         ->check(navint::cli::positive)
@@ -62,6 +73,8 @@ int main(int argc, char** argv) {
         }
         options.wait_for_state_readers = std::max(options.wait_for_state_readers, wait_for_readers);
         options.match_timeout_s = 60.0;
+        options.lockstep_services = lockstep_services;
+        options.lockstep_timeout_s = lockstep_timeout_s;
 
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-simulator";
@@ -76,9 +89,12 @@ int main(int argc, char** argv) {
         simulator.stop();
         const auto stats = simulator.stats();
         spdlog::info(
-            "navint-simulator: {} frames, {:.1f} s simulated, {} alerts, {} commands applied, {} rejected, {} missed",
+            "navint-simulator: {} frames, {:.1f} s simulated, {} alerts, {} commands applied, {} rejected, {} missed{}",
             stats.frames, stats.sim_time_s, stats.alerts, stats.commands_applied, stats.commands_rejected,
-            stats.commands_missed);
+            stats.commands_missed,
+            options.mode == navint::sim::PacingMode::lockstep
+                ? fmt::format(", lockstep released {} frames after a timeout", stats.lockstep_releases)
+                : std::string());
         return 0;
     });
 }

@@ -1,6 +1,7 @@
 #include "navint/simulator/simulator_service.hpp"
 
 #include "navint/common/error.hpp"
+#include "navint/dds/lockstep.hpp"
 #include "navint/dds/participant.hpp"
 #include "navint/simulator/world.hpp"
 
@@ -120,7 +121,20 @@ std::string describe(const Event& e, const Scenario& s) {
 PacingMode pacing_mode_from_string(std::string_view name) {
     if (name == "realtime") return PacingMode::realtime;
     if (name == "fast") return PacingMode::fast;
-    throw ConfigError("unknown mode '" + std::string(name) + "' (expected realtime or fast)");
+    if (name == "lockstep") return PacingMode::lockstep;
+    throw ConfigError("unknown mode '" + std::string(name) + "' (expected realtime, fast or lockstep)");
+}
+
+const char* to_string(PacingMode mode) {
+    switch (mode) {
+        case PacingMode::realtime:
+            return "realtime";
+        case PacingMode::fast:
+            return "fast";
+        case PacingMode::lockstep:
+            return "lockstep";
+    }
+    return "realtime";
 }
 
 struct SimulatorService::Impl {
@@ -143,7 +157,9 @@ struct SimulatorService::Impl {
         std::uint64_t last = 0;
         std::set<std::uint64_t> missing;
     };
-    std::map<std::string, CommandSequence> command_sources;  // Fast DDS's thread only
+    std::mutex command_mutex;  // command_sources: written on Fast DDS's thread, read by the barrier
+    std::map<std::string, CommandSequence> command_sources;
+    std::optional<dds::FrameBarrier> barrier;  // lock-step only
     std::thread thread;
     bool started = false;
     bool saved = false;
@@ -159,14 +175,38 @@ struct SimulatorService::Impl {
           state_writer(p.writer(dds::topics::world_state)),
           alert_writer(p.writer(dds::topics::alerts)) {
         if (!options.duration_s && world.scenario().duration_s > 0.0) options.duration_s = world.scenario().duration_s;
+        if (options.mode == PacingMode::lockstep) {
+            dds::BarrierOptions b;
+            b.services = options.lockstep_services;
+            b.join_timeout_s = options.match_timeout_s;
+            b.timeout_s = options.lockstep_timeout_s;
+            barrier.emplace(p, b, [this](const std::string& source, std::uint64_t sequence) {
+                return commands_arrived(source, sequence);
+            });
+        }
         command_reader.emplace(
             p.reader(dds::topics::control_commands, [this](const msg::Command& c) { on_command(c); }));
     }
 
+    /// Every command of `source` up to `sequence` has arrived (and so is queued for the next step).
+    bool commands_arrived(const std::string& source, std::uint64_t sequence) {
+        std::lock_guard lock(command_mutex);
+        const auto it = command_sources.find(source);
+        return it != command_sources.end() && it->second.last >= sequence &&
+               (it->second.missing.empty() || *it->second.missing.begin() > sequence);
+    }
+
     void on_command(const msg::Command& c) {
+        count_sequence(c);
+        apply(c);
+        if (barrier) barrier->notify();
+    }
+
+    void count_sequence(const msg::Command& c) {
         // Sequence numbers of one source that have not arrived: lost, or replaced in the writer's
         // history before they were delivered (those sent before the writer matched are not counted).
         // Samples of different agents may be taken out of order: a late one fills its gap.
+        std::lock_guard lock(command_mutex);
         auto [it, first] = command_sources.try_emplace(c.source());
         CommandSequence& seq = it->second;
         const std::uint64_t n = c.sequence_number();
@@ -181,6 +221,9 @@ struct SimulatorService::Impl {
         } else if (seq.missing.erase(n) > 0) {
             --commands_missed;
         }
+    }
+
+    void apply(const msg::Command& c) {
         Command cmd;
         for (const auto& w : c.waypoints()) cmd.waypoints.push_back({w.x_m(), w.y_m()});
         cmd.loop = c.loop();
@@ -204,6 +247,7 @@ struct SimulatorService::Impl {
         const auto& agents = world.scenario().agents;
         state_msg.frame(world.frame());
         state_msg.sim_time_s(world.sim_time_s());
+        state_msg.lockstep(barrier.has_value());
         auto& out = state_msg.agents();
         out.resize(states.size());
         for (std::size_t i = 0; i < states.size(); ++i) {
@@ -265,6 +309,11 @@ struct SimulatorService::Impl {
     }
 
     void run() {
+        if (barrier) {
+            barrier->wait_for_services();
+            // Every service taking part reads the state: frame 0 must reach each of them.
+            options.wait_for_state_readers = std::max(options.wait_for_state_readers, options.lockstep_services);
+        }
         wait_for_peers();
         publish_state();  // frame 0: the start states, so behaviours steer from the first step
         if (options.wait_for_state_readers > 0) {
@@ -287,6 +336,7 @@ struct SimulatorService::Impl {
         std::uint64_t alerts = 0;
         std::uint64_t late = 0;
         while (!stop_requested.load(std::memory_order_relaxed)) {
+            if (barrier) barrier->wait(world.frame());  // the last frame too: finished means handled by all
             if (limit_reached()) {
                 finished = true;
                 break;
@@ -304,8 +354,9 @@ struct SimulatorService::Impl {
                 next += step;
             }
             world.step();
-            publish_state();
+            // The frame's alerts before its state: a service that handles the state has them.
             publish_events();
+            publish_state();
             alerts += world.events().size();
             std::lock_guard lock(stats_mutex);
             stats.frames = world.frame();
@@ -313,9 +364,11 @@ struct SimulatorService::Impl {
             stats.alerts = alerts;
             stats.late_frames = late;
             stats.failed_writes = state_writer.failed_writes() + alert_writer.failed_writes();
+            if (barrier) stats.lockstep_releases = barrier->releases();
         }
         std::lock_guard lock(stats_mutex);
         stats.finished = finished;
+        if (barrier) stats.lockstep_releases = barrier->releases();
     }
 };
 
@@ -334,7 +387,7 @@ void SimulatorService::start() {
     impl_->agents_writer.write(make_agents(impl_->world.scenario()));
     spdlog::info("simulator: '{}' with {} agents, {} land masses, {:.0f} Hz, {} mode", impl_->world.scenario().name,
                  impl_->world.scenario().agents.size(), impl_->world.scenario().land.size(),
-                 1.0 / impl_->world.time_step_s(), impl_->options.mode == PacingMode::realtime ? "realtime" : "fast");
+                 1.0 / impl_->world.time_step_s(), to_string(impl_->options.mode));
     impl_->thread = std::thread([this] { impl_->run(); });
 }
 

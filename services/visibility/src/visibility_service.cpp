@@ -1,11 +1,13 @@
 #include "navint/visibility/visibility_service.hpp"
 
 #include "navint/dds/frame_worker.hpp"
+#include "navint/dds/lockstep.hpp"
 #include "navint/dds/participant.hpp"
 #include "navint/visibility/visibility.hpp"
 
 #include <spdlog/spdlog.h>
 
+#include <condition_variable>
 #include <mutex>
 #include <optional>
 
@@ -44,12 +46,14 @@ struct VisibilityService::Impl {
     dds::Participant& participant;
     VisibilityOptions options;
     dds::Writer<msg::Views> writer;
+    dds::FrameAcker acker;
     std::optional<dds::Reader<msg::WorldMap>> map_reader;
     std::optional<dds::Reader<msg::AgentInfoList>> agents_reader;
     std::optional<dds::Reader<msg::WorldState>> state_reader;
     dds::FrameWorker frames{"visibility", [this](const msg::WorldState& f) { on_frame(f); }};
 
     mutable std::mutex mutex;
+    std::condition_variable world_arrived;
     std::optional<msg::WorldMap> map;              // latest, not yet applied
     std::optional<msg::AgentInfoList> agent_list;  // latest, not yet applied
     bool have_map = false, have_agents = false;
@@ -63,13 +67,21 @@ struct VisibilityService::Impl {
     msg::Views out;
 
     Impl(dds::Participant& p, VisibilityOptions o)
-        : participant(p), options(o), writer(p.writer(dds::topics::visibility_views)) {}
+        : participant(p), options(o), writer(p.writer(dds::topics::visibility_views)), acker(p, "visibility") {}
 
     void on_frame(const msg::WorldState& frame) {
+        handle(frame);
+        if (frame.lockstep()) acker.done(frame.frame());
+    }
+
+    void handle(const msg::WorldState& frame) {
         std::optional<msg::WorldMap> new_map;
         std::optional<msg::AgentInfoList> new_agents;
         {
-            std::lock_guard lock(mutex);
+            std::unique_lock lock(mutex);
+            // Lock-step: every frame's views, the first ones included (map and agents are on their way).
+            if (frame.lockstep())
+                world_arrived.wait_for(lock, dds::lockstep_input_wait, [this] { return have_map && have_agents; });
             if (!have_map || !have_agents) {
                 ++stats.frames_before_world;
                 return;
@@ -137,15 +149,18 @@ void VisibilityService::start() {
         std::lock_guard lock(impl_->mutex);
         impl_->map = m;
         impl_->have_map = true;
+        impl_->world_arrived.notify_all();
     }));
     impl_->agents_reader.emplace(
         impl_->participant.reader(dds::topics::world_agents, [this](const msg::AgentInfoList& a) {
             std::lock_guard lock(impl_->mutex);
             impl_->agent_list = a;
             impl_->have_agents = true;
+            impl_->world_arrived.notify_all();
         }));
     impl_->state_reader.emplace(impl_->participant.reader(
         dds::topics::world_state, [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
+    impl_->acker.announce();
     spdlog::info("visibility: line of sight against land and hulls, per-class heights and sensor ranges");
 }
 

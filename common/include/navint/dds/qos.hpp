@@ -40,6 +40,9 @@ inline constexpr QosProfile truth_labels{"navint/truth/labels", true, true, 1, 1
 // applied in order). TRANSIENT_LOCAL: commands written before the simulator's reader matched (the
 // controller can hear frames before its writer has matched) reach it when it does.
 inline constexpr QosProfile control_commands{"navint/control/commands", true, true, 64, 100000};
+// Lock-step acknowledgements, keyed by service: the newest per service is all a simulator needs;
+// TRANSIENT_LOCAL, so a service's announcement reaches a simulator that starts after it.
+inline constexpr QosProfile lockstep_acks{"navint/control/acks", true, true, 1, 4096};
 }  // namespace profiles
 
 /// Every profile defined in code, for tools that list them.

@@ -24,6 +24,7 @@ nlohmann::json to_json(const msg::HighLevelIntents& m);
 nlohmann::json to_json(const msg::Alert& m);
 nlohmann::json to_json(const msg::GroundTruth& m);
 nlohmann::json to_json(const msg::Command& m);
+nlohmann::json to_json(const msg::FrameAck& m);
 
 /// The type names of navint's topic types ("navint::msg::WorldState", ...).
 std::vector<std::string> navint_type_names();

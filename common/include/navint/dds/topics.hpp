@@ -47,6 +47,8 @@ inline constexpr TopicDef<m::GroundTruth, m::GroundTruthPubSubType> truth_labels
                                                                                  profiles::truth_labels};
 inline constexpr TopicDef<m::Command, m::CommandPubSubType> control_commands{"navint/control/commands",
                                                                              profiles::control_commands};
+inline constexpr TopicDef<m::FrameAck, m::FrameAckPubSubType> lockstep_acks{"navint/control/acks",
+                                                                            profiles::lockstep_acks};
 }  // namespace topics
 
 }  // namespace navint::dds

@@ -17,10 +17,13 @@ class Participant;
 
 namespace navint::sim {
 
-enum class PacingMode : std::uint8_t { realtime, fast };
+/// realtime: paced by the wall clock; fast: as fast as it can; lockstep: as fast as every service
+/// finishes each frame (navint/dds/lockstep.hpp), so that runs across processes are reproducible.
+enum class PacingMode : std::uint8_t { realtime, fast, lockstep };
 
-/// Parses "realtime" or "fast"; throws ConfigError otherwise.
+/// Parses "realtime", "fast" or "lockstep"; throws ConfigError otherwise.
 PacingMode pacing_mode_from_string(std::string_view name);
+const char* to_string(PacingMode mode);
 
 struct SimulatorOptions {
     PacingMode mode = PacingMode::realtime;
@@ -33,6 +36,10 @@ struct SimulatorOptions {
     std::size_t wait_for_state_readers = 0;
     std::size_t wait_for_command_writers = 0;
     double match_timeout_s = 10.0;
+    // Lock-step: before frame 0, wait (up to `match_timeout_s`) for this many services to announce
+    // themselves; a service that has not finished a frame `lockstep_timeout_s` after it is left out.
+    std::size_t lockstep_services = 0;
+    double lockstep_timeout_s = 2.0;
 };
 
 struct SimulatorStats {
@@ -44,7 +51,8 @@ struct SimulatorStats {
     std::uint64_t commands_missed = 0;  // sequence numbers of a source, after its first command, never received
     std::uint64_t late_frames = 0;      // realtime frames that started behind schedule
     std::uint64_t failed_writes = 0;
-    bool finished = false;  // reached its duration or frame limit
+    std::uint64_t lockstep_releases = 0;  // lock-step frames stepped without a service that had not finished
+    bool finished = false;                // reached its duration or frame limit
 };
 
 class SimulatorService {

@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# Lock-step reproducibility across processes (issue 10): the scenario run twice with every service
+# its own process and the simulator in lock-step mode (once with one recognizer, once with two
+# shards) publishes, step for step, the same intentions per pair, plans and threat levels, and the
+# same as `navint eval intents` computes in-process without DDS. Then a service killed during a
+# lock-step run releases the barrier after the timeout, with a warning, and the run goes on.
+# usage: lockstep.sh BIN_DIR SCENARIO DOMAIN
+set -uo pipefail
+bin=$1 scenario=$2 domain=$3
+out=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$out"' EXIT
+export NAVINT_DOMAIN=$domain
+test_name="lockstep.sh"
+source "$(dirname "$0")/lib.sh"
+
+say "in-process: navint eval intents $(basename "$scenario")"
+"$bin/navint" eval intents "$scenario" > "$out/eval.jsonl" 2> "$out/eval.log" || fail "navint eval intents failed"
+say "  $(wc -l < "$out/eval.jsonl") recognition steps"
+
+# run NAME SHARDS [SIMULATOR ARGS...]: the services, a recorder of the intentions, then the simulator.
+run() {
+  local name=$1 shards=$2; shift 2
+  local pids=() k
+  "$bin/navint" record -o "$out/$name.mcap" navint/intent/low navint/intent/high > "$out/$name.record.log" 2>&1 &
+  local recorder=$!
+  "$bin/navint-controller" "$scenario" > "$out/$name.controller.log" 2>&1 & pids+=($!)
+  "$bin/navint-visibility" > "$out/$name.visibility.log" 2>&1 & pids+=($!)
+  for ((k = 0; k < shards; k++)); do
+    "$bin/navint-recognizer" --backend cpu --shard "$k/$shards" > "$out/$name.recognizer$k.log" 2>&1 & pids+=($!)
+  done
+  "$bin/navint-planner" > "$out/$name.planner.log" 2>&1 & pids+=($!)
+  # The recorder subscribes once it has discovered the writers: before the first frame.
+  for _ in $(seq 1 300); do
+    grep -q "recording navint/intent/low" "$out/$name.record.log" && grep -q "recording navint/intent/high" "$out/$name.record.log" && break
+    sleep 0.1
+  done
+  grep -q "recording navint/intent/high" "$out/$name.record.log" || fail "$name: the recorder did not see the intent writers in 30 s"
+  local began=$SECONDS
+  timeout 600 "$bin/navint-simulator" "$scenario" --mode lockstep --lockstep-services $((3 + shards)) \
+    --wait-for-controller "$@" > "$out/$name.simulator.log" 2>&1 &
+  sim_pid=$!
+  service_pids=("${pids[@]}")
+  if [ -z "${KILL_AFTER:-}" ]; then
+    wait "$sim_pid" || fail "$name: the simulator failed"
+    say "$name: $(grep -oE '[0-9]+ frames, [0-9.]+ s simulated' "$out/$name.simulator.log") in $((SECONDS - began)) s wall"
+  fi
+  # Services keep going after the simulator: give the last frame's samples to the recorder, then stop.
+  if [ -z "${KILL_AFTER:-}" ]; then
+    kill -INT "$recorder"; wait "$recorder" 2>/dev/null
+    kill "${pids[@]}" 2>/dev/null; wait "${pids[@]}" 2>/dev/null
+  fi
+  recorder_pid=$recorder
+}
+
+# The steps a recording holds, normalized like eval's lines (the shards of a frame merged).
+normalize() {
+  "$bin/navint" mcap cat "$out/$1.mcap" > "$out/$1.jsonl" || fail "$1: mcap cat failed"
+  python3 - "$out/$1.jsonl" > "$out/$1.steps" <<'PY'
+import json, sys
+low, high = {}, {}
+for line in open(sys.argv[1]):
+    m = json.loads(line)
+    s = m["sample"]
+    if m["topic"].endswith("navint/intent/low"):
+        step = low.setdefault(s["frame"], {"sim_time_s": s["sim_time_s"], "pairs": []})
+        step["pairs"] += [[p["actor"], p["target"], p["intention"]] for p in s["pairs"] if p["intention"] != "none"]
+    else:
+        high[s["frame"]] = s
+for frame in sorted(low):
+    h = high.get(frame, {"plans": [], "threats": []})
+    print(json.dumps({"frame": frame, "sim_time_s": low[frame]["sim_time_s"], "pairs": sorted(low[frame]["pairs"]),
+                      "plans": sorted([p["plan"], p["target"], sorted(p["members"])] for p in h["plans"]),
+                      "threats": [[t["vessel"], round(t["level"], 3)] for t in h["threats"]]}))
+PY
+}
+
+python3 - "$out/eval.jsonl" > "$out/eval.steps" <<'PY'
+import json, sys
+for line in open(sys.argv[1]):
+    s = json.loads(line)
+    print(json.dumps({"frame": s["frame"], "sim_time_s": s["sim_time_s"],
+                      "pairs": sorted([p["actor"], p["target"], p["intention"]] for p in s["pairs"]),
+                      "plans": sorted([p["plan"], p["target"], sorted(p["members"])] for p in s["plans"]),
+                      "threats": [[t["vessel"], round(t["level"], 3)] for t in s["threats"]]}))
+PY
+
+# Reports the first difference of two normalized files; fails if they differ.
+same() {
+  python3 - "$out/$1.steps" "$out/$2.steps" <<'PY' || fail "$1 and $2 differ"
+import json, sys
+a = [json.loads(l) for l in open(sys.argv[1])]
+b = [json.loads(l) for l in open(sys.argv[2])]
+for x, y in zip(a, b):
+    if x != y:
+        for key in x:
+            if x[key] != y.get(key):
+                print(f"first difference at frame {x['frame']} / {y['frame']}, {key}:\n  {x[key]}\n  {y[key]}")
+                break
+        sys.exit(1)
+if len(a) != len(b):
+    print(f"{len(a)} steps against {len(b)}")
+    sys.exit(1)
+pairs = sum(len(s["pairs"]) for s in a)
+plans = sum(len(s["plans"]) for s in a)
+print(f"{len(a)} steps, {pairs} recognized pairs, {plans} plan detections: identical")
+PY
+}
+
+run one 1
+normalize one
+say "one recognizer against in-process: $(same one eval)"
+grep -q "lockstep released 0 frames" "$out/one.simulator.log" || fail "one: the barrier was released by a timeout"
+
+run two 2
+normalize two
+say "two shards against in-process: $(same two eval)"
+grep -q "lockstep released 0 frames" "$out/two.simulator.log" || fail "two: the barrier was released by a timeout"
+
+# A service that dies releases the barrier after the timeout, with a warning; the run goes on.
+KILL_AFTER=1 run killed 1 --lockstep-timeout 1
+for _ in $(seq 1 300); do [ "$(grep -c 'takes part' "$out/killed.simulator.log")" -ge 4 ] && break; sleep 0.1; done
+sleep 3  # a few seconds into the run (the whole scenario takes 15-30 s)
+alive() { kill -0 "$1" 2>/dev/null; }
+alive "$sim_pid" || fail "killed: the run ended before the recognizer was killed"
+kill -9 "${service_pids[2]}"  # the recognizer
+say "killed the recognizer during a lock-step run"
+for _ in $(seq 1 100); do grep -q "did not finish it within" "$out/killed.simulator.log" && break; sleep 0.1; done
+grep -q "'recognizer' did not finish it within 1.0 s; stepping on without it" "$out/killed.simulator.log" \
+  || fail "no warning of the barrier's release after the recognizer died"
+say "  $(grep -m1 -oE "lockstep: frame [0-9]+: 'recognizer' did not finish it within 1.0 s" "$out/killed.simulator.log") (warned)"
+wait "$sim_pid" || fail "killed: the simulator failed"
+released=$(grep -oE 'lockstep released [0-9]+ frames' "$out/killed.simulator.log" | grep -oE '[0-9]+')
+[ "${released:-0}" -eq 1 ] || fail "killed: $released releases (expected 1: the recognizer is left out after the first)"
+say "  the run went on to its end: $(grep -oE '[0-9]+ frames, [0-9.]+ s simulated' "$out/killed.simulator.log"), one release"
+kill -INT "$recorder_pid"
+echo "$test_name: PASS"
