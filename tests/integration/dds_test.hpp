@@ -2,9 +2,13 @@
 // condition (tests wait for matching and data, never sleep and hope).
 #pragma once
 
+#include "navint/dds/participant.hpp"
+
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <string>
 #include <thread>
 
 namespace navint::test {
@@ -13,6 +17,17 @@ namespace navint::test {
 /// domains elsewhere stay out of this range: the system tests use 186–199 (tests/CMakeLists.txt),
 /// `navint bench pipeline` 100–149, the user's own 0.
 inline int private_domain() { return 10 + static_cast<int>(::getpid() % 80); }
+
+/// A loopback participant on the private domain, with topics of the running test's own.
+inline dds::ParticipantOptions participant_options(const std::string& name) {
+    dds::ParticipantOptions o;
+    o.domain_id = private_domain();
+    o.loopback_only = true;
+    o.name = name;
+    o.topic_prefix =
+        std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "/";
+    return o;
+}
 
 /// Polls `pred` until it holds (true) or `timeout` passes (false).
 template <class Pred>

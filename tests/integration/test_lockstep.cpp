@@ -18,16 +18,6 @@ using namespace std::chrono_literals;
 namespace navint {
 namespace {
 
-dds::ParticipantOptions options(const std::string& name) {
-    dds::ParticipantOptions o;
-    o.domain_id = test::private_domain();
-    o.loopback_only = true;
-    o.name = name;
-    o.topic_prefix =
-        std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "/";
-    return o;
-}
-
 dds::BarrierOptions barrier_options(std::size_t services, double timeout_s) {
     dds::BarrierOptions b;
     b.services = services;
@@ -47,8 +37,8 @@ bool heard(const dds::FrameBarrier& barrier, const std::string& service, std::in
 }
 
 TEST(Lockstep, EveryAnnouncedServiceFinishesAFrameBeforeTheNext) {
-    dds::Participant sim(options("simulator"));
-    dds::Participant services(options("services"));
+    dds::Participant sim(test::participant_options("simulator"));
+    dds::Participant services(test::participant_options("services"));
     dds::FrameBarrier barrier(sim, barrier_options(2, 0.5), [](const std::string&, std::uint64_t) { return true; });
     dds::FrameAcker a(services, "a");
     dds::FrameAcker b(services, "b");
@@ -84,8 +74,8 @@ TEST(Lockstep, EveryAnnouncedServiceFinishesAFrameBeforeTheNext) {
 }
 
 TEST(Lockstep, ThePlannerFollowsTheRecognizersNewestIntentions) {
-    dds::Participant sim(options("simulator"));
-    dds::Participant services(options("services"));
+    dds::Participant sim(test::participant_options("simulator"));
+    dds::Participant services(test::participant_options("services"));
     dds::FrameBarrier barrier(sim, barrier_options(2, 0.5), [](const std::string&, std::uint64_t) { return true; });
     dds::FrameAcker recognizer(services, "recognizer");
     dds::FrameAcker planner(services, "planner", true);
@@ -113,8 +103,8 @@ TEST(Lockstep, ThePlannerFollowsTheRecognizersNewestIntentions) {
 }
 
 TEST(Lockstep, AControllersFrameIsDoneWhenItsCommandsHaveArrived) {
-    dds::Participant sim(options("simulator"));
-    dds::Participant services(options("services"));
+    dds::Participant sim(test::participant_options("simulator"));
+    dds::Participant services(test::participant_options("services"));
     std::atomic<std::uint64_t> arrived{0};
     dds::FrameBarrier barrier(sim, barrier_options(1, 10.0), [&](const std::string& source, std::uint64_t sequence) {
         return source == "controller" && arrived.load() >= sequence;
@@ -135,8 +125,8 @@ TEST(Lockstep, AControllersFrameIsDoneWhenItsCommandsHaveArrived) {
 }
 
 TEST(Lockstep, AServiceRestartedDuringTheRunTakesPartFromTheFirstFrameItFinishes) {
-    dds::Participant sim(options("simulator"));
-    dds::Participant services(options("services"));
+    dds::Participant sim(test::participant_options("simulator"));
+    dds::Participant services(test::participant_options("services"));
     dds::FrameBarrier barrier(sim, barrier_options(1, 0.5), [](const std::string&, std::uint64_t) { return true; });
     dds::FrameAcker a(services, "a");
     a.announce();
@@ -145,7 +135,7 @@ TEST(Lockstep, AServiceRestartedDuringTheRunTakesPartFromTheFirstFrameItFinishes
     barrier.wait(0);
     EXPECT_EQ(barrier.releases(), 0U);
     {
-        dds::Participant later(options("late"));
+        dds::Participant later(test::participant_options("late"));
         dds::FrameAcker b(later, "b");
         b.announce();
         ASSERT_TRUE(heard(barrier, "b", -1));

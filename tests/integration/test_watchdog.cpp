@@ -18,17 +18,6 @@ using namespace std::chrono_literals;
 namespace navint {
 namespace {
 
-/// A participant on the private domain, with topics of this test's own.
-dds::ParticipantOptions options(const std::string& name) {
-    dds::ParticipantOptions o;
-    o.domain_id = test::private_domain();
-    o.loopback_only = true;
-    o.name = name;
-    o.topic_prefix =
-        std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "/";
-    return o;
-}
-
 msg::WorldState frame(std::uint64_t n) {
     msg::WorldState s;
     s.frame(n);
@@ -37,8 +26,8 @@ msg::WorldState frame(std::uint64_t n) {
 }
 
 TEST(Watchdog, AStoppedWriterMissesItsDeadlineOnceAndItsReturnEndsTheSilence) {
-    dds::Participant out(options("writer"));
-    dds::Participant in(options("reader"));
+    dds::Participant out(test::participant_options("writer"));
+    dds::Participant in(test::participant_options("reader"));
     const dds::EndpointTweaks fast{.depth = std::nullopt, .deadline_ms = 200};
     auto writer = out.writer(dds::topics::world_state, fast);
     std::atomic<int> received{0};
@@ -66,8 +55,8 @@ TEST(Watchdog, AStoppedWriterMissesItsDeadlineOnceAndItsReturnEndsTheSilence) {
 }
 
 TEST(Watchdog, APolledReaderNoticesTheSilenceToo) {
-    dds::Participant out(options("writer"));
-    dds::Participant in(options("reader"));
+    dds::Participant out(test::participant_options("writer"));
+    dds::Participant in(test::participant_options("reader"));
     const dds::EndpointTweaks fast{.depth = std::nullopt, .deadline_ms = 200};
     auto writer = out.writer(dds::topics::visibility_views, fast);
     auto reader = in.reader(dds::topics::visibility_views, {}, fast);
@@ -83,8 +72,8 @@ TEST(Watchdog, APolledReaderNoticesTheSilenceToo) {
 }
 
 TEST(Watchdog, AWriterThatLeavesIsNotAMissedDeadline) {
-    dds::Participant out(options("writer"));
-    dds::Participant in(options("reader"));
+    dds::Participant out(test::participant_options("writer"));
+    dds::Participant in(test::participant_options("reader"));
     const dds::EndpointTweaks fast{.depth = std::nullopt, .deadline_ms = 100};
     auto reader = in.reader(
         dds::topics::world_state, [](const msg::WorldState&) {}, fast);
@@ -102,7 +91,7 @@ TEST(Watchdog, AWriterThatLeavesIsNotAMissedDeadline) {
 }
 
 TEST(Watchdog, EveryParticipantAndEndpointGetsTheShortLeaseDeadlinesAndHeartbeat) {
-    const auto qos = dds::participant_qos(options("p"), test::private_domain());
+    const auto qos = dds::participant_qos(test::participant_options("p"), test::private_domain());
     const auto& discovery = qos.wire_protocol().builtin.discovery_config;
     EXPECT_DOUBLE_EQ(static_cast<double>(discovery.leaseDuration.to_ns()) * 1e-9, dds::participant_lease_s);
     EXPECT_LE(dds::participant_lease_s, 2.0) << "a dead service must be noticed within 2 s (issue 10)";
