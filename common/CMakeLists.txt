@@ -8,7 +8,8 @@ add_library(navint_common STATIC
   src/logging.cpp
   src/mcap.cpp
   src/model.cpp
-  src/scenario.cpp)
+  src/scenario.cpp
+  src/ais.cpp)
 add_library(navint::common ALIAS navint_common)
 target_include_directories(navint_common PUBLIC include)
 target_link_libraries(navint_common PUBLIC nlohmann_json::nlohmann_json spdlog::spdlog)

@@ -15,11 +15,13 @@ add_executable(navint_unit_tests
   test_spy.cpp
   test_mcap.cpp
   test_run_report.cpp
-  test_shards.cpp)
+  test_shards.cpp
+  test_ais.cpp)
 target_link_libraries(navint_unit_tests PRIVATE navint::planner_engine navint::visibility_engine navint::kernels navint::controller navint::common navint::sim_engine navint::dds navint_tools GTest::gtest_main)
 target_compile_definitions(navint_unit_tests PRIVATE
   NAVINT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-  NAVINT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  NAVINT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  NAVINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(navint_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 navint_strict(navint_unit_tests)
 # A watchdog per test: a hung test fails instead of stalling CI. Sanitized Debug builds run the
