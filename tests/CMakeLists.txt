@@ -72,6 +72,16 @@ add_test(NAME cli.run_harbour_lockstep COMMAND ${_expect} 0 "lockstep: 0 frames 
 set_tests_properties(cli.run_harbour_lockstep PROPERTIES TIMEOUT 120 LABELS system)
 add_test(NAME cli.eval_intents COMMAND ${_expect} 0 "frame.:60,.pairs.:..+actor.:3,.intention.:.overtake"
          -- $<TARGET_FILE:navint> eval intents hide)
+# AIS: the Solent recording through the recognizers in-process and as a live world over DDS.
+add_test(NAME cli.eval_ais COMMAND ${_expect} 0 "\"vessels\":91" "\"close_passes\":[1-9]" "\"pair_steps\":.*\"pass\":[1-9]"
+         -- $<TARGET_FILE:navint> eval ais --duration 900 --json)
+add_test(NAME cli.run_solent COMMAND ${_expect} 0 "replaying AIS from .*solent_2016-01-12.csv: 18623 reports of 91 vessels, 0 bad rows skipped, 1 outliers dropped"
+         "recognizer: [0-9]+ frames processed, [0-9]+ skipped \\(newest first\\), [1-9][0-9]* symbol steps"
+         -- env NAVINT_DOMAIN=198 $<TARGET_FILE:navint> run --mode lockstep --duration 600 --quiet-alerts
+            ${PROJECT_SOURCE_DIR}/scenarios/solent.json)
+set_tests_properties(cli.eval_ais cli.run_solent PROPERTIES TIMEOUT 180)
+add_test(NAME cli.ais_missing_file COMMAND ${_expect} 1 "/ais/file: no such file: .*nowhere.csv"
+         -- $<TARGET_FILE:navint> scenarios check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/ais_missing_file.json)
 # Soak: the five services for 10 minutes; memory, descriptors and threads flat after warm-up, no
 # reliable sample lost. Scheduled first (COST) so that it runs beside the rest.
 add_test(NAME system.soak COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/soak.sh ${CMAKE_BINARY_DIR}/bin

@@ -1,5 +1,7 @@
 # The `navint` launcher and its subcommands (tools may depend on common, kernels and services).
 add_library(navint_tools STATIC
+  src/ais_eval.cpp
+  src/ais_truth.cpp
   src/bench_pipeline.cpp
   src/bench_recognize.cpp
   src/bench_sim.cpp

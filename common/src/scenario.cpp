@@ -1,5 +1,7 @@
 #include "navint/common/scenario.hpp"
 
+#include "navint/common/ais.hpp"
+
 #include "navint/common/json_reader.hpp"
 
 #include <algorithm>
@@ -40,22 +42,30 @@ double positive(JsonObject& o, std::string_view key) {
     return v;
 }
 
-LandMass parse_land(const nlohmann::json& value, const std::string& ptr, const std::string& file, std::size_t index) {
+/// `geo`: where the outline may be given in degrees ("outline_deg": [longitude, latitude] pairs).
+LandMass parse_land(const nlohmann::json& value, const std::string& ptr, const std::string& file, std::size_t index,
+                    const ais::Projection* geo) {
     JsonObject o(value, ptr, file);
     LandMass land;
     land.name = o.string_or("name", "land " + std::to_string(index));
-    const auto& outline = o.array("outline");
+    const bool degrees = o.has("outline_deg");
+    if (degrees && geo == nullptr) o.fail("outline_deg", "needs an \"ais\" section with an origin");
+    const std::string key = degrees ? "outline_deg" : "outline";
+    const auto& outline = o.array(key);
     for (std::size_t i = 0; i < outline.size(); ++i) {
-        land.outline.push_back(json_point(outline[i], o.pointer("outline") + "/" + std::to_string(i), file));
+        const Vec2 p = json_point(outline[i], o.pointer(key) + "/" + std::to_string(i), file);
+        if (degrees && !(std::abs(p.x_m) <= 180.0 && std::abs(p.y_m) <= 90.0))
+            o.fail(key, "point " + std::to_string(i) + " is not a longitude and latitude");
+        land.outline.push_back(degrees ? geo->to_local(p.y_m, p.x_m) : p);
     }
     if (land.outline.size() < 3) {
-        o.fail("outline", "a polygon needs at least 3 points, got " + std::to_string(land.outline.size()));
+        o.fail(key, "a polygon needs at least 3 points, got " + std::to_string(land.outline.size()));
     }
     if (const auto hit = find_self_intersection(land.outline)) {
-        o.fail("outline", "polygon intersects itself: edge " + std::to_string(hit->first) + " crosses edge " +
-                              std::to_string(hit->second));
+        o.fail(key, "polygon intersects itself: edge " + std::to_string(hit->first) + " crosses edge " +
+                        std::to_string(hit->second));
     }
-    if (std::abs(signed_area(land.outline)) <= 0.0) o.fail("outline", "polygon has zero area");
+    if (std::abs(signed_area(land.outline)) <= 0.0) o.fail(key, "polygon has zero area");
     o.finish();
     return land;
 }
@@ -222,13 +232,50 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
     if (s.duration_s < 0.0) root.fail("duration_s", "must be >= 0, got " + fmt_number(s.duration_s));
     s.seed = root.unsigned_integer_or("seed", 0);
 
-    JsonObject bounds = root.object("bounds");
-    s.bounds_min = bounds.point("min");
-    s.bounds_max = bounds.point("max");
-    if (!(s.bounds_min.x_m < s.bounds_max.x_m && s.bounds_min.y_m < s.bounds_max.y_m)) {
-        bounds.fail("max", "must be greater than min in both x and y");
+    if (root.has("ais")) {
+        JsonObject ais = root.object("ais");
+        AisSource a;
+        a.file = ais.string("file");
+        a.path = std::filesystem::path(a.file).is_absolute() ? std::filesystem::path(a.file)
+                                                             : std::filesystem::path(source).parent_path() / a.file;
+        if (!std::filesystem::exists(a.path)) ais.fail("file", "no such file: " + a.path.string());
+        if (ais.has("origin")) {
+            JsonObject origin = ais.object("origin");
+            a.origin_lat_deg = origin.number("lat_deg");
+            a.origin_lon_deg = origin.number("lon_deg");
+            if (!(std::abs(*a.origin_lat_deg) < 85.0)) origin.fail("lat_deg", "must be within (-85, 85)");
+            if (!(std::abs(*a.origin_lon_deg) <= 180.0)) origin.fail("lon_deg", "must be within [-180, 180]");
+            origin.finish();
+        }
+        if (ais.has("region_deg")) {
+            if (!a.origin_lat_deg) ais.fail("region_deg", "needs an origin");
+            JsonObject region = ais.object("region_deg");
+            const Vec2 lo = region.point("min"), hi = region.point("max");  // [longitude, latitude]
+            if (!(lo.x_m < hi.x_m && lo.y_m < hi.y_m)) region.fail("max", "must be east and north of min");
+            region.finish();
+            const ais::Projection projection(*a.origin_lat_deg, *a.origin_lon_deg);
+            const Vec2 sw = projection.to_local(lo.y_m, lo.x_m), ne = projection.to_local(hi.y_m, hi.x_m);
+            const Vec2 nw = projection.to_local(hi.y_m, lo.x_m), se = projection.to_local(lo.y_m, hi.x_m);
+            s.bounds_min = {std::min(sw.x_m, nw.x_m), std::min(sw.y_m, se.y_m)};
+            s.bounds_max = {std::max(ne.x_m, se.x_m), std::max(ne.y_m, nw.y_m)};
+        }
+        a.start_s = ais.number_or("start_s", 0.0);
+        if (a.start_s < 0.0) ais.fail("start_s", "must be >= 0");
+        ais.finish();
+        s.ais = std::move(a);
     }
-    bounds.finish();
+
+    if (root.has("bounds") || !s.ais || s.bounds_min == s.bounds_max) {
+        JsonObject bounds = root.object("bounds");
+        s.bounds_min = bounds.point("min");
+        s.bounds_max = bounds.point("max");
+        if (!(s.bounds_min.x_m < s.bounds_max.x_m && s.bounds_min.y_m < s.bounds_max.y_m)) {
+            bounds.fail("max", "must be greater than min in both x and y");
+        }
+        bounds.finish();
+    }
+    std::optional<ais::Projection> geo;
+    if (s.ais && s.ais->origin_lat_deg) geo.emplace(*s.ais->origin_lat_deg, *s.ais->origin_lon_deg);
 
     if (root.has("rules")) {
         JsonObject rules = root.object("rules");
@@ -244,11 +291,12 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
     if (const nlohmann::json* land = root.find("land")) {
         if (!land->is_array()) root.fail("land", "expected an array, got " + json_type_name(*land));
         for (std::size_t i = 0; i < land->size(); ++i) {
-            s.land.push_back(parse_land((*land)[i], "/land/" + std::to_string(i), source, i));
+            s.land.push_back(parse_land((*land)[i], "/land/" + std::to_string(i), source, i, geo ? &*geo : nullptr));
         }
     }
 
     const auto& agents = root.array("agents");
+    if (s.ais && !agents.empty()) root.fail("agents", "a scenario replaying AIS takes its ships from the recording");
     std::map<std::uint32_t, std::size_t> index_of;
     for (std::size_t i = 0; i < agents.size(); ++i) {
         const std::string ptr = "/agents/" + std::to_string(i);
@@ -394,6 +442,13 @@ nlohmann::json scenario_to_json(const Scenario& s) {
                             {"speed_mps", a.start_speed_mps}}}});
     }
     doc["agents"] = agents;
+    if (s.ais) {
+        json ais = {{"file", s.ais->file}};
+        if (s.ais->origin_lat_deg && s.ais->origin_lon_deg)
+            ais["origin"] = {{"lat_deg", *s.ais->origin_lat_deg}, {"lon_deg", *s.ais->origin_lon_deg}};
+        if (s.ais->start_s > 0.0) ais["start_s"] = s.ais->start_s;
+        doc["ais"] = ais;
+    }
     json plans = json::array();
     for (const AgentPlan& p : s.plans) {
         json orders = json::array();

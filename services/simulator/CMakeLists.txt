@@ -1,5 +1,5 @@
 # The simulation engine, without DDS (used by the service, the benchmark and evaluation).
-add_library(navint_sim_engine STATIC src/runner.cpp src/world.cpp)
+add_library(navint_sim_engine STATIC src/ais_world.cpp src/runner.cpp src/world.cpp)
 add_library(navint::sim_engine ALIAS navint_sim_engine)
 target_include_directories(navint_sim_engine PUBLIC include)
 target_link_libraries(navint_sim_engine PUBLIC navint::common navint::behaviours PRIVATE PkgConfig::BULLET)

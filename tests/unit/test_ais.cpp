@@ -3,11 +3,14 @@
 // multi-sentence messages, bad input counted; the projection's round trip; interpolation and
 // outlier rejection; the Solent recording.
 
+#include "ais_truth.hpp"
 #include "navint/common/ais.hpp"
 #include "navint/common/error.hpp"
+#include "navint/simulator/ais_world.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -226,6 +229,49 @@ TEST(Ais, TheSolentRecordingReads) {
     EXPECT_EQ(tracks.outliers(), 1U) << "the one report at 54.8° east";
     EXPECT_EQ(tracks.duplicates(), 3U) << "three reports received twice";
     EXPECT_NEAR(tracks.end_s() - tracks.start_s(), 84.5 * 60.0, 1.0);
+}
+
+}  // namespace
+}  // namespace navint
+
+namespace navint {
+namespace {
+
+// Two encounters of the Solent recording checked by hand against its rows.
+TEST(AisEval, HandCheckedEncountersOfTheSolent) {
+    const Scenario s = load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "solent.json");
+    const sim::AisWorld world(s);
+    const double t0 = world.tracks().start_s();
+    const auto passes = tools::find_close_passes(world.tracks(), t0, t0 + 1500.0);
+    std::vector<ais::Sample> before;
+    auto judge = [&](const tools::ClosePass& p, bool a_acts) {
+        world.tracks().sample(t0 + p.time_s - 60.0, before);
+        const auto at = [&](std::uint32_t id) {
+            return *std::find_if(before.begin(), before.end(), [id](const ais::Sample& x) { return x.mmsi == id; });
+        };
+        const ais::Sample a = at(p.a), b = at(p.b);
+        return a_acts ? tools::geometric_truth(p.state_a, p.state_b, a.position, b.position, b.heading_rad)
+                      : tools::geometric_truth(p.state_b, p.state_a, b.position, a.position, a.heading_rad);
+    };
+    auto find = [&](std::uint32_t a, std::uint32_t b, double near_s) -> const tools::ClosePass* {
+        for (const auto& p : passes) {
+            if (p.a == a && p.b == b && std::abs(p.time_s - near_s) < 30.0) return &p;
+        }
+        return nullptr;
+    };
+    // 13:04:35 UTC: a fast ferry northbound (course 329°, 20.9 kn) meets a ship southbound (158°,
+    // 5.5 kn) off Portsmouth, 61 m apart: each passes the other.
+    const tools::ClosePass* head_on = find(235061621U, 235070762U, 144.0);
+    ASSERT_NE(head_on, nullptr);
+    EXPECT_LT(head_on->distance_m, 100.0);
+    EXPECT_EQ(judge(*head_on, true), Intention::pass);
+    EXPECT_EQ(judge(*head_on, false), Intention::pass);
+    // 13:24:31: both north-west into Portsmouth Harbour (320° at 7.3 kn, 318° at 6.3 kn), 235070762
+    // astern of 235072757: it follows; the one ahead does nothing to the one behind.
+    const tools::ClosePass* in_line = find(235070762U, 235072757U, 1340.0);
+    ASSERT_NE(in_line, nullptr);
+    EXPECT_EQ(judge(*in_line, true), Intention::follow);
+    EXPECT_EQ(judge(*in_line, false), std::nullopt);
 }
 
 }  // namespace

@@ -14,7 +14,8 @@ void add_bench_visibility_command(CLI::App& bench);
 void add_bench_pipeline_command(CLI::App& bench);
 void add_scenario_commands(CLI::App& app);     // scenarios check
 void add_recognition_commands(CLI::App& app);  // train, eval lowlevel|trace
-void add_plan_eval_commands(CLI::App& eval);   // eval complex|highlevel
+void add_plan_eval_commands(CLI::App& eval);   // eval complex|highlevel|intents
+void add_ais_eval_command(CLI::App& eval);     // eval ais
 void add_record_commands(CLI::App& app);       // record, replay, mcap info|cat
 void add_view_command(CLI::App& app);          // view
 void add_discovery_command(CLI::App& app);     // discovery

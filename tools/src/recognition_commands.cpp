@@ -397,6 +397,7 @@ void add_recognition_commands(CLI::App& app) {
     auto* eval = app.add_subcommand("eval", "evaluate the recognizers in-process");
     eval->require_subcommand(1);
     add_plan_eval_commands(*eval);
+    add_ais_eval_command(*eval);
     auto* low =
         eval->add_subcommand("lowlevel", "Table 4.1: accuracy, early detection and correct duration per intention");
     low->add_option("--models", e->models, "model file (default: scenarios/models/default.json)");

@@ -3,6 +3,7 @@
 #include "navint/common/error.hpp"
 #include "navint/dds/lockstep.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/simulator/ais_world.hpp"
 #include "navint/simulator/world.hpp"
 
 #include <spdlog/spdlog.h>
@@ -77,10 +78,10 @@ msg::WorldMap make_map(const Scenario& s) {
     return map;
 }
 
-msg::AgentInfoList make_agents(const Scenario& s) {
+msg::AgentInfoList make_agents(const Scenario& s, const std::vector<AgentSpec>& agents) {
     msg::AgentInfoList list;
     list.scenario(s.name);
-    for (const AgentSpec& a : s.agents) {
+    for (const AgentSpec& a : agents) {
         msg::AgentInfo info;
         info.id(a.id);
         info.name(a.name);
@@ -138,6 +139,7 @@ const char* to_string(PacingMode mode) {
 }
 
 struct SimulatorService::Impl {
+    std::optional<AisWorld> ais;  // a scenario replaying AIS: the ships come from it, the World has none
     World world;
     SimulatorOptions options;
     dds::Writer<msg::WorldMap> map_writer;
@@ -168,13 +170,23 @@ struct SimulatorService::Impl {
     std::uint64_t alert_sequence = 0;
 
     Impl(dds::Participant& p, Scenario scenario, SimulatorOptions opts)
-        : world(std::move(scenario)),
+        : ais(scenario.ais ? std::optional<AisWorld>(std::in_place, scenario) : std::nullopt),
+          world(std::move(scenario)),
           options(std::move(opts)),
           map_writer(p.writer(dds::topics::world_map)),
           agents_writer(p.writer(dds::topics::world_agents)),
           state_writer(p.writer(dds::topics::world_state)),
           alert_writer(p.writer(dds::topics::alerts)) {
         if (!options.duration_s && world.scenario().duration_s > 0.0) options.duration_s = world.scenario().duration_s;
+        if (!options.duration_s && ais) options.duration_s = ais->duration_s();
+        if (ais) {
+            const auto& read = ais->read_stats();
+            spdlog::info(
+                "simulator: replaying AIS from {}: {} reports of {} vessels, {} bad rows skipped, {} outliers dropped",
+                world.scenario().ais->path.string(), read.reports, ais->agents().size(), read.bad,
+                ais->tracks().outliers());
+            for (const std::string& e : read.first_errors) spdlog::warn("simulator: {}", e);
+        }
         if (options.mode == PacingMode::lockstep) {
             dds::BarrierOptions b;
             b.services = options.lockstep_services;
@@ -242,7 +254,15 @@ struct SimulatorService::Impl {
         }
     }
 
+    std::uint64_t frame() const { return ais ? ais->frame() : world.frame(); }
+    double sim_time_s() const { return ais ? ais->sim_time_s() : world.sim_time_s(); }
+    const std::vector<AgentSpec>& agents() const { return ais ? ais->agents() : world.scenario().agents; }
+
     void publish_state() {
+        if (ais) {
+            publish_ais_state();
+            return;
+        }
         const auto states = world.states();
         const auto& agents = world.scenario().agents;
         state_msg.frame(world.frame());
@@ -259,6 +279,26 @@ struct SimulatorService::Impl {
             out[i].speed_mps(s.speed_mps);
             out[i].turn_rate_radps(s.turn_rate_radps);
             out[i].aground(s.aground);
+        }
+        state_writer.write(state_msg);
+    }
+
+    /// The vessels reporting now; heading and speed over ground as they reported them.
+    void publish_ais_state() {
+        state_msg.frame(ais->frame());
+        state_msg.sim_time_s(ais->sim_time_s());
+        state_msg.lockstep(barrier.has_value());
+        auto& out = state_msg.agents();
+        out.resize(ais->present().size());
+        for (std::size_t i = 0; i < out.size(); ++i) {
+            const ais::Sample& v = ais->present()[i];
+            out[i].id(v.mmsi);
+            out[i].x_m(v.position.x_m);
+            out[i].y_m(v.position.y_m);
+            out[i].heading_rad(v.heading_rad);
+            out[i].speed_mps(v.speed_mps);
+            out[i].turn_rate_radps(0.0);
+            out[i].aground(false);
         }
         state_writer.write(state_msg);
     }
@@ -281,10 +321,10 @@ struct SimulatorService::Impl {
     }
 
     bool limit_reached() const {
-        if (options.max_frames && world.frame() >= *options.max_frames) return true;
+        if (options.max_frames && frame() >= *options.max_frames) return true;
         // Compare in frames so that a duration that is a multiple of the step ends exactly there.
         if (options.duration_s &&
-            static_cast<double>(world.frame()) >= std::round(*options.duration_s / world.time_step_s())) {
+            static_cast<double>(frame()) >= std::round(*options.duration_s / world.time_step_s())) {
             return true;
         }
         return false;
@@ -336,7 +376,7 @@ struct SimulatorService::Impl {
         std::uint64_t alerts = 0;
         std::uint64_t late = 0;
         while (!stop_requested.load(std::memory_order_relaxed)) {
-            if (barrier) barrier->wait(world.frame());  // the last frame too: finished means handled by all
+            if (barrier) barrier->wait(frame());  // the last frame too: finished means handled by all
             if (limit_reached()) {
                 finished = true;
                 break;
@@ -353,14 +393,18 @@ struct SimulatorService::Impl {
                 }
                 next += step;
             }
-            world.step();
+            if (ais) {
+                ais->step();
+            } else {
+                world.step();
+            }
             // The frame's alerts before its state: a service that handles the state has them.
             publish_events();
             publish_state();
             alerts += world.events().size();
             std::lock_guard lock(stats_mutex);
-            stats.frames = world.frame();
-            stats.sim_time_s = world.sim_time_s();
+            stats.frames = frame();
+            stats.sim_time_s = sim_time_s();
             stats.alerts = alerts;
             stats.late_frames = late;
             stats.failed_writes = state_writer.failed_writes() + alert_writer.failed_writes();
@@ -384,16 +428,20 @@ void SimulatorService::start() {
     if (impl_->started) return;
     impl_->started = true;
     impl_->map_writer.write(make_map(impl_->world.scenario()));
-    impl_->agents_writer.write(make_agents(impl_->world.scenario()));
+    impl_->agents_writer.write(make_agents(impl_->world.scenario(), impl_->agents()));
     spdlog::info("simulator: '{}' with {} agents, {} land masses, {:.0f} Hz, {} mode", impl_->world.scenario().name,
-                 impl_->world.scenario().agents.size(), impl_->world.scenario().land.size(),
-                 1.0 / impl_->world.time_step_s(), to_string(impl_->options.mode));
+                 impl_->agents().size(), impl_->world.scenario().land.size(), 1.0 / impl_->world.time_step_s(),
+                 to_string(impl_->options.mode));
     impl_->thread = std::thread([this] { impl_->run(); });
 }
 
 void SimulatorService::stop() {
     impl_->stop_requested = true;
     if (impl_->thread.joinable()) impl_->thread.join();
+    if (impl_->options.save_path && impl_->ais && !impl_->saved) {
+        impl_->saved = true;
+        spdlog::warn("simulator: --save: a replayed AIS recording is not saved as a scenario (it is one already)");
+    }
     if (impl_->options.save_path && impl_->started && !impl_->saved) {
         impl_->saved = true;
         save_scenario(impl_->world.snapshot(), *impl_->options.save_path);

@@ -92,6 +92,17 @@ struct Rules {
     friend bool operator==(const Rules&, const Rules&) = default;
 };
 
+/// A scenario whose ships are recorded AIS traffic (navint/common/ais.hpp) rather than simulated.
+struct AisSource {
+    std::string file;                      // as written: relative to the scenario file's folder, or absolute
+    std::filesystem::path path;            // resolved
+    std::optional<double> origin_lat_deg;  // the local frame's origin (default: the recording's centre)
+    std::optional<double> origin_lon_deg;
+    double start_s = 0.0;  // skip this much of the recording
+
+    friend bool operator==(const AisSource&, const AisSource&) = default;
+};
+
 struct Scenario {
     std::string name;
     std::string description;
@@ -107,6 +118,8 @@ struct Scenario {
     /// Ground truth that the file states: for generated scenarios the labels the behaviours produced,
     /// for the complex scenarios the key intentions of the story, with the interval they must cover.
     std::vector<TruthLabel> truth;
+    /// Recorded traffic: the ships are the recording's vessels (no agents or plans in the file).
+    std::optional<AisSource> ais;
 
     double time_step_s() const { return 1.0 / physics_hz; }
     const AgentSpec* find_agent(std::uint32_t id) const;

@@ -1,0 +1,206 @@
+// `navint eval ais`: recorded AIS traffic (a scenario with an "ais" section, default the Solent)
+// through visibility and the low-level recognizer in-process, as `navint run` wires them, and the
+// recognizer's calls at every close pass against a geometric truth from the tracks.
+//
+// Close pass: two vessels, both under way (> 1 kn), within 0.25 nm; its closest point of approach
+// (CPA) is the moment of least distance while they are that close (one encounter until they have
+// not been that close for two minutes). Geometric truth for the ordered
+// pair (A, B) at the CPA, from their courses over ground and speeds:
+//   courses 45° or more apart                               A passes B (head-on or crossing);
+//   within 45°, A faster by more than 1 kn, A astern of B a minute before    A overtakes B;
+//   within 45°, speeds within 1 kn, A astern of B a minute before            A follows B;
+// (astern: more than 50 m behind along B's course).
+//   otherwise (A slower, or ahead)                           no truth for (A, B) (B's pair has it).
+// The recognizer's call for (A, B): the intention it recognized most often at the symbol steps of
+// the minute before the CPA ("none" when it recognized nothing).
+
+#include "ais_truth.hpp"
+#include "commands.hpp"
+
+#include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
+#include "navint/common/logging.hpp"
+#include "navint/kernels/frame_recognizer.hpp"
+#include "navint/simulator/ais_world.hpp"
+#include "navint/visibility/visibility.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace navint::tools {
+
+namespace {
+
+struct AisEvalCli {
+    std::string scenario;
+    std::string models;
+    std::optional<double> duration_s;
+    bool json = false;
+    bool no_visibility = false;
+};
+
+const char* name_of(std::optional<Intention> i) { return i ? to_string(*i).data() : "none"; }
+
+int run_ais(const AisEvalCli& c) {
+    logging::setup("warn");
+    const Scenario scenario =
+        load_scenario(c.scenario.empty() ? scenarios_dir() / "solent.json" : std::filesystem::path(c.scenario));
+    if (!scenario.ais) throw ConfigError("navint eval ais: " + scenario.name + " replays no AIS (no \"ais\" section)");
+    const ModelSet models = load_model_set(c.models.empty() ? scenarios_dir() / "models" / "default.json"
+                                                            : std::filesystem::path(c.models));
+    sim::AisWorld world(scenario);
+    double duration = scenario.duration_s > 0 ? std::min(scenario.duration_s, world.duration_s()) : world.duration_s();
+    if (c.duration_s) duration = std::min(duration, *c.duration_s);
+    const auto frames = static_cast<std::uint64_t>(std::floor(duration / world.time_step_s()));
+    kernels::FrameRecognizer recognizer(models, kernels::CoreKind::cpu);
+    std::optional<visibility::Visibility> sight;
+    if (!c.no_visibility) sight.emplace(scenario.land, world.agents());
+
+    // Per ordered pair, the symbol steps' calls.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::pair<double, Intention>>> calls;
+    std::map<Intention, std::uint64_t> pair_steps;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> pairs_recognized;
+    std::vector<kernels::AgentSample> agents;
+    std::vector<visibility::ShipState> ships;
+    std::uint64_t steps = 0;
+    app::StatusLine status(stderr, std::chrono::seconds(2));
+    const auto started = std::chrono::steady_clock::now();
+    for (std::uint64_t f = 0; f <= frames; ++f) {
+        if (f > 0) world.step();
+        const double t = world.sim_time_s();
+        agents.clear();
+        ships.clear();
+        for (const ais::Sample& s : world.present()) {
+            agents.push_back({s.mmsi, {s.position, s.heading_rad, s.speed_mps}});
+            ships.push_back({s.mmsi, s.position, s.heading_rad, s.speed_mps});
+        }
+        bool stepped = false;
+        if (sight) {
+            sight->update(t, ships);
+            stepped = recognizer.observe(
+                t, agents, [&](std::uint32_t actor, std::uint32_t target) { return sight->sees(target, actor); });
+        } else {
+            stepped = recognizer.observe(t, agents);
+        }
+        if (!stepped) continue;
+        ++steps;
+        for (const auto& r : recognizer.recognitions()) {
+            const Intention i = models.models[static_cast<std::size_t>(r.result.model)].intention;
+            calls[{r.actor, r.target}].emplace_back(t, i);
+            ++pair_steps[i];
+            pairs_recognized.insert({r.actor, r.target});
+        }
+        if (f % 500 == 0) status.update(fmt::format("{}: t={:.0f} s", scenario.name, t), t / duration);
+    }
+    status.finish();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+    const double t0 = world.tracks().start_s() + scenario.ais->start_s;
+    const auto passes = find_close_passes(world.tracks(), t0, t0 + duration);
+    // The call of (actor, target) in the minute before the CPA.
+    auto call_before = [&](std::uint32_t actor, std::uint32_t target, double cpa_s) -> std::optional<Intention> {
+        const auto it = calls.find({actor, target});
+        if (it == calls.end()) return std::nullopt;
+        std::map<Intention, int> votes;
+        for (const auto& [t, i] : it->second) {
+            if (t >= cpa_s - 60.0 && t <= cpa_s) ++votes[i];
+        }
+        if (votes.empty()) return std::nullopt;
+        return std::max_element(votes.begin(), votes.end(), [](auto& x, auto& y) { return x.second < y.second; })
+            ->first;
+    };
+    nlohmann::json encounters = nlohmann::json::array();
+    std::map<std::string, std::map<std::string, int>> confusion;  // truth → recognized → count
+    int judged = 0, agreed = 0;
+    std::vector<ais::Sample> before;
+    for (const ClosePass& p : passes) {
+        world.tracks().sample(t0 + p.time_s - 60.0, before);
+        auto find = [&](std::uint32_t id) -> const ais::Sample* {
+            for (const auto& s : before)
+                if (s.mmsi == id) return &s;
+            return nullptr;
+        };
+        const ais::Sample* a_before = find(p.a);
+        const ais::Sample* b_before = find(p.b);
+        nlohmann::json e{{"a", p.a}, {"b", p.b}, {"cpa_s", p.time_s}, {"cpa_m", std::round(p.distance_m)}};
+        for (const auto& [actor, target, sa, sb, pa, pb] :
+             {std::tuple(p.a, p.b, p.state_a, p.state_b, a_before, b_before),
+              std::tuple(p.b, p.a, p.state_b, p.state_a, b_before, a_before)}) {
+            std::optional<Intention> truth;
+            if (pa != nullptr && pb != nullptr)
+                truth = geometric_truth(sa, sb, pa->position, pb->position, pb->heading_rad);
+            const auto call = call_before(actor, target, p.time_s);
+            const std::string key = fmt::format("{}_to_{}", actor == p.a ? "a" : "b", actor == p.a ? "b" : "a");
+            e[key] = {{"truth", name_of(truth)}, {"recognized", name_of(call)}};
+            if (!truth) continue;
+            ++judged;
+            if (call == truth) ++agreed;
+            ++confusion[name_of(truth)][name_of(call)];
+        }
+        encounters.push_back(e);
+    }
+    nlohmann::json recognized = nlohmann::json::object();
+    for (const auto& [i, n] : pair_steps) recognized[std::string(to_string(i))] = n;
+    const nlohmann::json out{{"scenario", scenario.name},
+                             {"vessels", world.agents().size()},
+                             {"bad_rows", world.read_stats().bad},
+                             {"outliers", world.tracks().outliers()},
+                             {"duration_s", duration},
+                             {"frames", frames + 1},
+                             {"symbol_steps", steps},
+                             {"frames_per_s", std::round(static_cast<double>(frames + 1) / wall)},
+                             {"visibility", sight.has_value()},
+                             {"pairs_recognized", pairs_recognized.size()},
+                             {"pair_steps", recognized},
+                             {"close_passes", passes.size()},
+                             {"judged", judged},
+                             {"agreement", judged > 0 ? std::round(1000.0 * agreed / judged) / 10.0 : 0.0},
+                             {"confusion", confusion},
+                             {"encounters", encounters}};
+    if (c.json) {
+        std::printf("%s\n", out.dump().c_str());
+        return 0;
+    }
+    std::printf("%s: %zu vessels, %.0f s of recording, %llu frames at %.0f Hz (%.0f frames/s in-process, %s)\n",
+                scenario.name.c_str(), world.agents().size(), duration, static_cast<unsigned long long>(frames + 1),
+                1.0 / world.time_step_s(), static_cast<double>(frames + 1) / wall,
+                sight ? "local views" : "global knowledge");
+    std::printf("recognized: %zu ordered pairs;", pairs_recognized.size());
+    for (const auto& [i, n] : pair_steps)
+        std::printf(" %s %llu", to_string(i).data(), static_cast<unsigned long long>(n));
+    std::printf(" pair-steps\n");
+    std::printf(
+        "close passes (under way, within 0.25 nm): %zu; ordered pairs with a geometric truth: %d, the recognizer "
+        "agreed on %d (%.1f%%)\n",
+        passes.size(), judged, agreed, judged > 0 ? 100.0 * agreed / judged : 0.0);
+    std::printf("%-10s | %s\n", "truth", "recognized in the minute before the closest approach");
+    for (const auto& [truth, row] : confusion) {
+        std::printf("%-10s |", truth.c_str());
+        for (const auto& [call, n] : row) std::printf(" %s %d", call.c_str(), n);
+        std::printf("\n");
+    }
+    return 0;
+}
+
+}  // namespace
+
+void add_ais_eval_command(CLI::App& eval) {
+    auto c = std::make_shared<AisEvalCli>();
+    auto* cmd = eval.add_subcommand(
+        "ais",
+        "recorded AIS traffic (default: the Solent) through the recognizers in-process: intentions per pair, "
+        "close passes, the recognizer's calls against a geometric truth, frame rate");
+    cmd->add_option("scenario", c->scenario, "a scenario with an \"ais\" section (default: scenarios/solent.json)");
+    cmd->add_option("--models", c->models, "model file (default: scenarios/models/default.json)");
+    cmd->add_option("--duration", c->duration_s, "only this many seconds of the recording")->check(CLI::PositiveNumber);
+    cmd->add_flag("--json", c->json, "one JSON object (every encounter included) instead of the summary");
+    cmd->add_flag("--no-visibility", c->no_visibility, "recognize every pair (global knowledge)");
+    cmd->callback([c] { command_result() = app::guarded_main("navint eval ais", [&] { return run_ais(*c); }); });
+}
+
+}  // namespace navint::tools
