@@ -128,6 +128,28 @@ TEST(Ais, NmeaBadChecksumsAndBrokenSequencesAreCounted) {
         << r.stats.first_errors[0];
 }
 
+TEST(Ais, AnNmeaFileIsRecognizedByItsContentAndBadLinesAreNamed) {
+    const auto path =
+        write_file("c.nmea",
+                   "\\c:1452603731*00\\!AIVDM,1,1,,A,15RTgt0PAso;90TKcjM8h6g208CQ,0*4A\n"
+                   "2016-01-12 13:02:12 " +
+                       sentence("AIVDM,2,1,3,B,55?MbV02;H;s<HtKR20EHE:0@T4@Dn2222222216L961O5Gf0NSQEp6ClRp8,0") +
+                       "\n"
+                       "2016-01-12 13:02:12 " +
+                       sentence("AIVDM,2,2,3,B,88888888880,2") +
+                       "\n"
+                       "1452603733 !AIVDM,1,1,,A,16SteH0P00Jt63hHaa6SagvJ087r,0*43\n");
+    const ais::Recording r = ais::read_file(path);
+    ASSERT_EQ(r.reports.size(), 1U);
+    EXPECT_EQ(r.reports[0].mmsi, 371798000U);
+    EXPECT_EQ(r.vessels.at(351759000U).name, "EVER DIADEM");
+    EXPECT_EQ(r.stats.lines, 4U);
+    ASSERT_EQ(r.stats.bad, 1U);
+    EXPECT_NE(r.stats.first_errors[0].find(path.string() + ":4: bad checksum"), std::string::npos)
+        << r.stats.first_errors[0];
+    std::filesystem::remove(path);
+}
+
 TEST(Ais, MultiSentenceStaticDataGivesTheNameAndClass) {
     ais::Recording r;
     ais::NmeaDecoder d;

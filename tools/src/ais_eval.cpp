@@ -144,6 +144,21 @@ int run_ais(const AisEvalCli& c) {
         }
         encounters.push_back(e);
     }
+    // Per ordered pair, its calls over time as runs of one intention: [from s, to s, intention].
+    nlohmann::json timeline = nlohmann::json::object();
+    const double period = models.symbol_period_s;
+    for (const auto& [pair, list] : calls) {
+        nlohmann::json runs = nlohmann::json::array();
+        for (std::size_t i = 0; i < list.size();) {
+            std::size_t j = i;
+            while (j + 1 < list.size() && list[j + 1].second == list[i].second &&
+                   list[j + 1].first - list[j].first <= period * 1.5)
+                ++j;
+            runs.push_back({list[i].first, list[j].first, to_string(list[i].second)});
+            i = j + 1;
+        }
+        timeline[fmt::format("{}>{}", pair.first, pair.second)] = runs;
+    }
     nlohmann::json recognized = nlohmann::json::object();
     for (const auto& [i, n] : pair_steps) recognized[std::string(to_string(i))] = n;
     const nlohmann::json out{{"scenario", scenario.name},
@@ -161,7 +176,8 @@ int run_ais(const AisEvalCli& c) {
                              {"judged", judged},
                              {"agreement", judged > 0 ? std::round(1000.0 * agreed / judged) / 10.0 : 0.0},
                              {"confusion", confusion},
-                             {"encounters", encounters}};
+                             {"encounters", encounters},
+                             {"timeline", timeline}};
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
         return 0;
@@ -198,7 +214,9 @@ void add_ais_eval_command(CLI::App& eval) {
     cmd->add_option("scenario", c->scenario, "a scenario with an \"ais\" section (default: scenarios/solent.json)");
     cmd->add_option("--models", c->models, "model file (default: scenarios/models/default.json)");
     cmd->add_option("--duration", c->duration_s, "only this many seconds of the recording")->check(CLI::PositiveNumber);
-    cmd->add_flag("--json", c->json, "one JSON object (every encounter included) instead of the summary");
+    cmd->add_flag("--json", c->json,
+                  "one JSON object instead of the summary: every encounter, and every ordered pair's intentions "
+                  "over time (\"timeline\": \"actor>target\": [[from s, to s, intention], ...])");
     cmd->add_flag("--no-visibility", c->no_visibility, "recognize every pair (global knowledge)");
     cmd->callback([c] { command_result() = app::guarded_main("navint eval ais", [&] { return run_ais(*c); }); });
 }

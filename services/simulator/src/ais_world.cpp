@@ -11,6 +11,42 @@ ais::Recording read(const Scenario& s) {
 }
 }  // namespace
 
+Scenario scenario_of_recording(const std::filesystem::path& file, double physics_hz) {
+    const ais::Recording recording = ais::read_file(file);
+    if (recording.reports.empty()) throw Error(file.string() + ": no vessel positions in the recording");
+    Scenario s;
+    s.name = file.stem().string();
+    s.description = "AIS recording " + file.string();
+    s.physics_hz = physics_hz;
+    AisSource a;
+    a.file = file.string();
+    a.path = file;
+    const auto [lat, lon] = ais::centre_of(recording);
+    a.origin_lat_deg = lat;
+    a.origin_lon_deg = lon;
+    s.ais = a;
+    const ais::Projection projection(lat, lon);
+    const ais::Tracks tracks(recording, projection);
+    std::vector<ais::Sample> present;
+    bool first = true;
+    for (double t = tracks.start_s(); t <= tracks.end_s(); t += 10.0) {
+        tracks.sample(t, present);
+        for (const auto& v : present) {
+            s.bounds_min =
+                first ? v.position
+                      : Vec2{std::min(s.bounds_min.x_m, v.position.x_m), std::min(s.bounds_min.y_m, v.position.y_m)};
+            s.bounds_max =
+                first ? v.position
+                      : Vec2{std::max(s.bounds_max.x_m, v.position.x_m), std::max(s.bounds_max.y_m, v.position.y_m)};
+            first = false;
+        }
+    }
+    s.bounds_min = s.bounds_min - Vec2{1000.0, 1000.0};
+    s.bounds_max = s.bounds_max + Vec2{1000.0, 1000.0};
+    s.duration_s = tracks.end_s() - tracks.start_s();
+    return s;
+}
+
 ais::Projection AisWorld::projection_of(const Scenario& s, const ais::Recording& recording) {
     if (s.ais->origin_lat_deg && s.ais->origin_lon_deg) return {*s.ais->origin_lat_deg, *s.ais->origin_lon_deg};
     const auto [lat, lon] = ais::centre_of(recording);

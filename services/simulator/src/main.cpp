@@ -2,9 +2,11 @@
 // navint/alerts, takes navint/control/commands. Domain from NAVINT_DOMAIN.
 
 #include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
 #include "navint/common/scenario.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/simulator/ais_world.hpp"
 #include "navint/simulator/simulator_service.hpp"
 
 #include "navint/common/cli.hpp"
@@ -23,7 +25,13 @@ int main(int argc, char** argv) {
     std::string log_level;
     bool wait_for_controller = false;
     std::size_t wait_for_readers = 0;
-    cli.add_option("scenario", scenario_path, "scenario file (JSON)")->required();
+    std::string ais_path;
+    auto* scenario_opt = cli.add_option("scenario", scenario_path, "scenario file (JSON)");
+    cli.add_option("--ais", ais_path,
+                   "replay this AIS recording (decoded CSV or NMEA) as the world, without a scenario file: no land, "
+                   "5 Hz, the whole recording")
+        ->check(CLI::ExistingFile)
+        ->excludes(scenario_opt);
     std::size_t lockstep_services = 0;
     double lockstep_timeout_s = 2.0;
     cli.add_option("--mode", mode,
@@ -60,7 +68,10 @@ int main(int argc, char** argv) {
     return navint::app::guarded_main("navint-simulator", [&] {
         navint::logging::setup(log_level);
         navint::app::install_signal_handlers();
-        navint::Scenario scenario = navint::load_scenario(scenario_path);
+        if (scenario_path.empty() && ais_path.empty())
+            throw navint::ConfigError("give a scenario file, or --ais FILE (see --help)");
+        navint::Scenario scenario =
+            ais_path.empty() ? navint::load_scenario(scenario_path) : navint::sim::scenario_of_recording(ais_path);
         navint::sim::SimulatorOptions options;
         options.mode = navint::sim::pacing_mode_from_string(mode);
         options.time_scale = time_scale;

@@ -8,9 +8,15 @@
 #include "navint/common/scenario.hpp"
 
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 namespace navint::sim {
+
+/// A scenario of nothing but a recording (no land): origin at its centre, bounds around its
+/// positions with a kilometre to spare, the whole recording at `physics_hz`. Throws FileError when
+/// the file cannot be read, Error when it has no positions.
+Scenario scenario_of_recording(const std::filesystem::path& file, double physics_hz = 5.0);
 
 class AisWorld {
 public:
