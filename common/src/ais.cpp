@@ -76,7 +76,7 @@ public:
             if (v > 40) v -= 8;
             for (int b = 5; b >= 0; --b) bits_.push_back(((v >> b) & 1) != 0);
         }
-        bits_.resize(bits_.size() - static_cast<std::size_t>(std::clamp(fill, 0, 5)));
+        bits_.resize(bits_.size() - std::min(bits_.size(), static_cast<std::size_t>(std::clamp(fill, 0, 5))));
     }
     static bool valid_char(char c) { return (c >= '0' && c <= 'W') || (c >= '`' && c <= 'w'); }
     std::size_t size() const { return bits_.size(); }
@@ -144,9 +144,13 @@ std::optional<double> parse_time(std::string_view text) {
 Recording read_csv(const std::filesystem::path& path) {
     std::ifstream in(path);
     if (!in) throw FileError(path.string(), "", "cannot open file");
+    return read_csv(in, path.string());
+}
+
+Recording read_csv(std::istream& in, const std::string& name) {
     Recording out;
     std::string line;
-    if (!std::getline(in, line)) throw FileError(path.string(), "header", "empty file");
+    if (!std::getline(in, line)) throw FileError(name, "header", "empty file");
     ++out.stats.lines;
     const auto header = split(line, ',');
     std::optional<std::size_t> time, mmsi, lat, lon, cog, sog, heading, type;
@@ -164,15 +168,15 @@ Recording read_csv(const std::filesystem::path& path) {
         take(heading, h.starts_with("heading") || h.starts_with("true_heading") || h.starts_with("hdg"));
         take(type, h == "vesseltype" || h == "shiptype" || h == "ship_type" || h == "vessel_type");
     }
-    for (const auto& [col, name] :
+    for (const auto& [col, what] :
          {std::pair{time, "a time (Time, Timestamp or BaseDateTime)"}, std::pair{mmsi, "MMSI"},
           std::pair{lat, "latitude (Lat…)"}, std::pair{lon, "longitude (Lon…)"}}) {
-        if (!col) throw FileError(path.string(), "header", std::string("no column for ") + name + " in '" + line + "'");
+        if (!col) throw FileError(name, "header", std::string("no column for ") + what + " in '" + line + "'");
     }
     while (std::getline(in, line)) {
         ++out.stats.lines;
         if (trim(line).empty()) continue;
-        const std::string where = fmt::format("{}:{}", path.string(), out.stats.lines);
+        const std::string where = fmt::format("{}:{}", name, out.stats.lines);
         const auto f = split(line, ',');
         if (f.size() != header.size()) {
             out.stats.skip(where, "wrong number of fields", fmt::format("{} (header: {})", f.size(), header.size()));
@@ -349,12 +353,16 @@ void NmeaDecoder::feed(std::string_view line, const std::string& where, Recordin
 Recording read_nmea(const std::filesystem::path& path) {
     std::ifstream in(path);
     if (!in) throw FileError(path.string(), "", "cannot open file");
+    return read_nmea(in, path.string());
+}
+
+Recording read_nmea(std::istream& in, const std::string& name) {
     Recording out;
     NmeaDecoder decoder;
     std::string line;
     while (std::getline(in, line)) {
         ++out.stats.lines;
-        decoder.feed(line, fmt::format("{}:{}", path.string(), out.stats.lines), out);
+        decoder.feed(line, fmt::format("{}:{}", name, out.stats.lines), out);
     }
     return out;
 }
@@ -419,7 +427,9 @@ Tracks::Tracks(const Recording& recording, const Projection& projection, TrackOp
     std::map<std::uint32_t, std::vector<const Report*>> by_vessel;
     for (const Report& r : recording.reports) by_vessel[r.mmsi].push_back(&r);
     bool first = true;
-    for (auto& [mmsi, reports] : by_vessel) {
+    for (auto& entry : by_vessel) {  // no structured binding: a lambda below uses `reports`
+        const std::uint32_t mmsi = entry.first;
+        std::vector<const Report*>& reports = entry.second;
         std::stable_sort(reports.begin(), reports.end(),
                          [](const Report* a, const Report* b) { return a->time_s < b->time_s; });
         // Accept each report unless it implies an impossible speed from the last accepted one; a

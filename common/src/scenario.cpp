@@ -238,7 +238,8 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
         a.file = ais.string("file");
         a.path = std::filesystem::path(a.file).is_absolute() ? std::filesystem::path(a.file)
                                                              : std::filesystem::path(source).parent_path() / a.file;
-        if (!std::filesystem::exists(a.path)) ais.fail("file", "no such file: " + a.path.string());
+        std::error_code error;  // the non-throwing overload: a name too long for the system is just not there
+        if (!std::filesystem::is_regular_file(a.path, error)) ais.fail("file", "no such file: " + a.path.string());
         if (ais.has("origin")) {
             JsonObject origin = ais.object("origin");
             a.origin_lat_deg = origin.number("lat_deg");

@@ -26,6 +26,7 @@ target_compile_definitions(fuzz_models PRIVATE NAVINT_FUZZ_TARGET=2)
 navint_fuzzer(fuzz_networks fuzz_json_loaders.cpp navint::planner_engine)
 target_compile_definitions(fuzz_networks PRIVATE NAVINT_FUZZ_TARGET=3)
 navint_fuzzer(fuzz_samples fuzz_samples.cpp navint::dds)
+navint_fuzzer(fuzz_ais fuzz_ais.cpp navint::common)
 
 # The seed maker for fuzz_samples (not part of the tests; see make_seeds.cpp).
 add_executable(navint_make_fuzz_seeds EXCLUDE_FROM_ALL make_seeds.cpp)

@@ -16,6 +16,7 @@
 
 #include "ais_truth.hpp"
 #include "commands.hpp"
+#include "highlevel.hpp"
 
 #include "navint/common/app.hpp"
 #include "navint/common/error.hpp"
@@ -79,15 +80,7 @@ int run_ais(const AisEvalCli& c) {
             agents.push_back({s.mmsi, {s.position, s.heading_rad, s.speed_mps}});
             ships.push_back({s.mmsi, s.position, s.heading_rad, s.speed_mps});
         }
-        bool stepped = false;
-        if (sight) {
-            sight->update(t, ships);
-            stepped = recognizer.observe(
-                t, agents, [&](std::uint32_t actor, std::uint32_t target) { return sight->sees(target, actor); });
-        } else {
-            stepped = recognizer.observe(t, agents);
-        }
-        if (!stepped) continue;
+        if (!observe_frame(recognizer, sight ? &*sight : nullptr, t, agents, ships)) continue;
         ++steps;
         for (const auto& r : recognizer.recognitions()) {
             const Intention i = models.models[static_cast<std::size_t>(r.result.model)].intention;

@@ -9,6 +9,14 @@
 
 namespace navint::tools {
 
+bool observe_frame(kernels::FrameRecognizer& recognizer, visibility::Visibility* sight, double sim_time_s,
+                   std::span<const kernels::AgentSample> agents, std::span<const visibility::ShipState> ships) {
+    if (sight == nullptr) return recognizer.observe(sim_time_s, agents);
+    sight->update(sim_time_s, ships);
+    return recognizer.observe(
+        sim_time_s, agents, [sight](std::uint32_t actor, std::uint32_t target) { return sight->sees(target, actor); });
+}
+
 std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet& models,
                                        const planner::NetworkSet& networks, const PipelineOptions& options,
                                        const std::function<void(const PipelineStep&)>& on_step) {
@@ -51,15 +59,7 @@ std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet&
             agents[i] = {id, {states[i].position, states[i].heading_rad, states[i].speed_mps}};
             ships[i] = {id, states[i].position, states[i].heading_rad, states[i].speed_mps};
         }
-        bool stepped = false;
-        if (sight) {
-            sight->update(t, ships);
-            stepped = recognizer.observe(
-                t, agents, [&](std::uint32_t actor, std::uint32_t target) { return sight->sees(target, actor); });
-        } else {
-            stepped = recognizer.observe(t, agents);
-        }
-        if (!stepped) continue;
+        if (!observe_frame(recognizer, sight ? &*sight : nullptr, t, agents, ships)) continue;
 
         planner::PlannerFrame frame;
         frame.frame = world.frame();

@@ -8,12 +8,15 @@
 
 #include "navint/common/model.hpp"
 #include "navint/common/scenario.hpp"
+#include "navint/kernels/frame_recognizer.hpp"
 #include "navint/planner/planner.hpp"
+#include "navint/visibility/visibility.hpp"
 
 #include <functional>
 #include <map>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,11 @@ namespace navint::tools {
 struct PipelineOptions {
     bool visibility = true;  // false: the recognizer sees every pair, no hiding evidence
 };
+
+/// One frame into the recognizer as `navint run` wires it: with `sight`, the views updated and only
+/// the pairs whose target sees the actor recognized; without, every pair. True on a symbol step.
+bool observe_frame(kernels::FrameRecognizer& recognizer, visibility::Visibility* sight, double sim_time_s,
+                   std::span<const kernels::AgentSample> agents, std::span<const visibility::ShipState> ships);
 
 /// One recognition step of the pipeline.
 struct PipelineStep {

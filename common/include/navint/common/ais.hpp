@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <istream>
 #include <map>
 #include <optional>
 #include <string>
@@ -64,6 +65,8 @@ std::optional<double> parse_time(std::string_view text);
 /// Heading…, and a ship type column VesselType|ShipType). Throws FileError when the file cannot be
 /// read or the header lacks a required column.
 Recording read_csv(const std::filesystem::path& path);
+/// The same from a stream; `name` is the file in messages.
+Recording read_csv(std::istream& in, const std::string& name);
 
 /// Raw NMEA, one sentence per line, each with its time: a tag block (\c:EPOCH*hh\!AIVDM…) or a
 /// leading time (epoch seconds, or a date as parse_time takes) before the '!'.
@@ -85,6 +88,7 @@ private:
 
 /// Throws FileError when the file cannot be read.
 Recording read_nmea(const std::filesystem::path& path);
+Recording read_nmea(std::istream& in, const std::string& name);
 /// By content: a line starting with '!' or '\' (after an optional time) is NMEA, otherwise CSV.
 Recording read_file(const std::filesystem::path& path);
 
