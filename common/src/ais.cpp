@@ -441,7 +441,10 @@ Tracks::Tracks(const Recording& recording, const Projection& projection, TrackOp
             p.t = r.time_s;
             p.p = projection.to_local(r.lat_deg, r.lon_deg);
             p.speed_mps = r.sog_kn.value_or(0.0) * kKnot;
-            const auto course = r.heading_deg ? r.heading_deg : r.cog_deg;
+            // Where it goes: the course over ground while under way (what the recognizer's
+            // kinematics mean); the true heading at rest or where no course came.
+            const bool under_way = r.sog_kn && *r.sog_kn >= 0.5;
+            const auto course = r.cog_deg && (under_way || !r.heading_deg) ? r.cog_deg : r.heading_deg;
             p.heading_rad =
                 course ? wrap_two_pi(deg_to_rad(*course)) : (points.empty() ? 0.0 : points.back().heading_rad);
             const auto plausible = [&](const Point& a, const Point& b) {

@@ -1,4 +1,4 @@
-add_executable(navint_integration_tests test_simulator_dds.cpp test_security.cpp test_watchdog.cpp test_lockstep.cpp)
+add_executable(navint_integration_tests test_simulator_dds.cpp test_security.cpp test_watchdog.cpp test_lockstep.cpp test_profiles.cpp)
 target_link_libraries(navint_integration_tests PRIVATE navint::planner navint::visibility navint::recognizer navint::controller navint::simulator navint::dds GTest::gtest_main)
 target_compile_definitions(navint_integration_tests PRIVATE NAVINT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   NAVINT_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")

@@ -199,9 +199,13 @@ struct PlannerService::Impl {
                     continue;
                 }
                 agents.swap(new_agents);
-                for (const auto& [key, v] : violations) frame.violations.push_back(v);
             }
             take_newest(g.frame);
+            {
+                // After the state of the frame: the simulator writes a frame's alerts before its state.
+                std::lock_guard lock(mutex);
+                for (const auto& [key, v] : violations) frame.violations.push_back(v);
+            }
             if (agents) apply_agents(*agents);  // first: the views kept are those of its vessels
             if (state) frame.poses = poses_of(*state);
             if (views) frame.views = vessel_views_of(*views);

@@ -112,7 +112,7 @@ private:
 struct Sample {
     std::uint32_t mmsi = 0;
     Vec2 position;
-    double heading_rad = 0.0;  // nautical (course over ground where no heading was reported)
+    double heading_rad = 0.0;  // nautical: course over ground under way (≥ 0.5 kn), else the true heading if reported
     double speed_mps = 0.0;
 };
 
