@@ -141,9 +141,16 @@ std::optional<double> parse_time(std::string_view text) {
     return static_cast<double>(days) * 86400.0 + *h * 3600.0 + *mi * 60.0 + *s;
 }
 
-Recording read_csv(const std::filesystem::path& path) {
+namespace {
+std::ifstream open(const std::filesystem::path& path) {
     std::ifstream in(path);
     if (!in) throw FileError(path.string(), "", "cannot open file");
+    return in;
+}
+}  // namespace
+
+Recording read_csv(const std::filesystem::path& path) {
+    std::ifstream in = open(path);
     return read_csv(in, path.string());
 }
 
@@ -351,8 +358,7 @@ void NmeaDecoder::feed(std::string_view line, const std::string& where, Recordin
 }
 
 Recording read_nmea(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) throw FileError(path.string(), "", "cannot open file");
+    std::ifstream in = open(path);
     return read_nmea(in, path.string());
 }
 
@@ -368,12 +374,13 @@ Recording read_nmea(std::istream& in, const std::string& name) {
 }
 
 Recording read_file(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) throw FileError(path.string(), "", "cannot open file");
+    std::ifstream in = open(path);
     std::string first;
     std::getline(in, first);
     const bool nmea = first.find("!AIVD") != std::string::npos;
-    return nmea ? read_nmea(path) : read_csv(path);
+    in.clear();
+    in.seekg(0);
+    return nmea ? read_nmea(in, path.string()) : read_csv(in, path.string());
 }
 
 namespace {

@@ -232,6 +232,8 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
     if (s.duration_s < 0.0) root.fail("duration_s", "must be >= 0, got " + fmt_number(s.duration_s));
     s.seed = root.unsigned_integer_or("seed", 0);
 
+    std::optional<ais::Projection> geo;  // an AIS scenario's frame: its region and land may be in degrees
+    bool bounds_from_region = false;
     if (root.has("ais")) {
         JsonObject ais = root.object("ais");
         AisSource a;
@@ -247,6 +249,7 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
             if (!(std::abs(*a.origin_lat_deg) < 85.0)) origin.fail("lat_deg", "must be within (-85, 85)");
             if (!(std::abs(*a.origin_lon_deg) <= 180.0)) origin.fail("lon_deg", "must be within [-180, 180]");
             origin.finish();
+            geo.emplace(*a.origin_lat_deg, *a.origin_lon_deg);
         }
         if (ais.has("region_deg")) {
             if (!a.origin_lat_deg) ais.fail("region_deg", "needs an origin");
@@ -254,11 +257,11 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
             const Vec2 lo = region.point("min"), hi = region.point("max");  // [longitude, latitude]
             if (!(lo.x_m < hi.x_m && lo.y_m < hi.y_m)) region.fail("max", "must be east and north of min");
             region.finish();
-            const ais::Projection projection(*a.origin_lat_deg, *a.origin_lon_deg);
-            const Vec2 sw = projection.to_local(lo.y_m, lo.x_m), ne = projection.to_local(hi.y_m, hi.x_m);
-            const Vec2 nw = projection.to_local(hi.y_m, lo.x_m), se = projection.to_local(lo.y_m, hi.x_m);
+            const Vec2 sw = geo->to_local(lo.y_m, lo.x_m), ne = geo->to_local(hi.y_m, hi.x_m);
+            const Vec2 nw = geo->to_local(hi.y_m, lo.x_m), se = geo->to_local(lo.y_m, hi.x_m);
             s.bounds_min = {std::min(sw.x_m, nw.x_m), std::min(sw.y_m, se.y_m)};
             s.bounds_max = {std::max(ne.x_m, se.x_m), std::max(ne.y_m, nw.y_m)};
+            bounds_from_region = true;
         }
         a.start_s = ais.number_or("start_s", 0.0);
         if (a.start_s < 0.0) ais.fail("start_s", "must be >= 0");
@@ -266,7 +269,7 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
         s.ais = std::move(a);
     }
 
-    if (root.has("bounds") || !s.ais || s.bounds_min == s.bounds_max) {
+    if (root.has("bounds") || !bounds_from_region) {
         JsonObject bounds = root.object("bounds");
         s.bounds_min = bounds.point("min");
         s.bounds_max = bounds.point("max");
@@ -275,8 +278,6 @@ Scenario scenario_from_json(const nlohmann::json& document, const std::string& s
         }
         bounds.finish();
     }
-    std::optional<ais::Projection> geo;
-    if (s.ais && s.ais->origin_lat_deg) geo.emplace(*s.ais->origin_lat_deg, *s.ais->origin_lon_deg);
 
     if (root.has("rules")) {
         JsonObject rules = root.object("rules");

@@ -65,7 +65,6 @@ int run_ais(const AisEvalCli& c) {
     // Per ordered pair, the symbol steps' calls.
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::pair<double, Intention>>> calls;
     std::map<Intention, std::uint64_t> pair_steps;
-    std::set<std::pair<std::uint32_t, std::uint32_t>> pairs_recognized;
     std::vector<kernels::AgentSample> agents;
     std::vector<visibility::ShipState> ships;
     std::uint64_t steps = 0;
@@ -86,7 +85,6 @@ int run_ais(const AisEvalCli& c) {
             const Intention i = models.models[static_cast<std::size_t>(r.result.model)].intention;
             calls[{r.actor, r.target}].emplace_back(t, i);
             ++pair_steps[i];
-            pairs_recognized.insert({r.actor, r.target});
         }
         if (f % 500 == 0) status.update(fmt::format("{}: t={:.0f} s", scenario.name, t), t / duration);
     }
@@ -163,7 +161,7 @@ int run_ais(const AisEvalCli& c) {
                              {"symbol_steps", steps},
                              {"frames_per_s", std::round(static_cast<double>(frames + 1) / wall)},
                              {"visibility", sight.has_value()},
-                             {"pairs_recognized", pairs_recognized.size()},
+                             {"pairs_recognized", calls.size()},
                              {"pair_steps", recognized},
                              {"close_passes", passes.size()},
                              {"judged", judged},
@@ -179,7 +177,7 @@ int run_ais(const AisEvalCli& c) {
                 scenario.name.c_str(), world.agents().size(), duration, static_cast<unsigned long long>(frames + 1),
                 1.0 / world.time_step_s(), static_cast<double>(frames + 1) / wall,
                 sight ? "local views" : "global knowledge");
-    std::printf("recognized: %zu ordered pairs;", pairs_recognized.size());
+    std::printf("recognized: %zu ordered pairs;", calls.size());
     for (const auto& [i, n] : pair_steps)
         std::printf(" %s %llu", to_string(i).data(), static_cast<unsigned long long>(n));
     std::printf(" pair-steps\n");

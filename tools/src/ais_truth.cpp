@@ -39,23 +39,20 @@ std::vector<ClosePass> find_close_passes(const ais::Tracks& tracks, double start
     };
     for (double t = start_s; t <= end_s; t += 1.0) {
         tracks.sample(t, now);
-        std::set<std::pair<std::uint32_t, std::uint32_t>> close;
         for (std::size_t i = 0; i < now.size(); ++i) {
             for (std::size_t j = i + 1; j < now.size(); ++j) {
                 const ais::Sample &a = now[i], &b = now[j];
                 if (a.speed_mps <= kUnderWayMps || b.speed_mps <= kUnderWayMps) continue;
                 const double d = distance(a.position, b.position);
                 if (d > kCloseM) continue;
-                const auto key = std::pair(a.mmsi, b.mmsi);
-                close.insert(key);
-                auto [it, fresh] = open.try_emplace(key);
+                auto [it, fresh] = open.try_emplace(std::pair(a.mmsi, b.mmsi));
                 if (fresh || d < it->second.best.distance_m) it->second.best = {a.mmsi, b.mmsi, t - start_s, d, a, b};
                 it->second.last_close_s = t;
             }
         }
         // One encounter, unless apart (or one of them stopped) for more than two minutes.
         for (auto it = open.begin(); it != open.end();)
-            it = close.contains(it->first) || t - it->second.last_close_s <= 120.0 ? std::next(it) : close_out(it);
+            it = t - it->second.last_close_s <= 120.0 ? std::next(it) : close_out(it);
     }
     for (auto it = open.begin(); it != open.end();) it = close_out(it);
     std::sort(out.begin(), out.end(), [](const ClosePass& x, const ClosePass& y) { return x.time_s < y.time_s; });

@@ -129,20 +129,11 @@ struct PlannerService::Impl {
     /// their way (waited for, briefly, while their writers are there). A state that is not valid
     /// leaves the last one.
     void take_newest(std::uint64_t frame) {
-        const auto until = std::chrono::steady_clock::now() + dds::lockstep_input_wait;
-        const auto take = [&](auto& reader, auto& latest, auto&& valid) {
-            while (true) {
-                if (std::decay_t<decltype(*latest)> s; reader->take_latest(s) && valid(s)) latest = std::move(s);
-                if ((latest && latest->frame() >= frame) || reader->matched() == 0) return;
-                const auto left =
-                    std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
-                if (left.count() <= 0) return;
-                reader->wait_for_data(left);
-            }
-        };
-        take(state_reader, state,
-             [](const msg::WorldState& s) { return dds::valid_frame(s); });  // recognizers count bad ones
-        take(views_reader, views, [](const msg::Views&) { return true; });
+        dds::take_newest_of_frame(*state_reader, state, frame, dds::lockstep_input_wait, [](const msg::WorldState& s) {
+            return dds::valid_frame(s);
+        });  // recognizers count bad ones
+        dds::take_newest_of_frame(*views_reader, views, frame, dds::lockstep_input_wait,
+                                  [](const msg::Views&) { return true; });
     }
 
     static std::map<std::uint32_t, Pose> poses_of(const msg::WorldState& s) {

@@ -77,25 +77,6 @@ struct RecognizerService::Impl {
         recognizer.set_shard(options.shard_index, options.shard_count);
     }
 
-    /// The newest views; in a lock-step frame, those of this very frame (waited for while the
-    /// visibility service is there). False when there are none.
-    bool take_views(const msg::WorldState& frame, msg::Views& views) {
-        bool got = views_reader->take_latest(views);
-        if (!frame.lockstep() || views_reader->matched() == 0) return got;
-        const auto until = std::chrono::steady_clock::now() + dds::lockstep_input_wait;
-        while (!got || views.frame() < frame.frame()) {
-            const auto left =
-                std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
-            if (left.count() <= 0) break;
-            views_reader->wait_for_data(left);
-            if (msg::Views newer; views_reader->take_latest(newer)) {
-                views = std::move(newer);
-                got = true;
-            }
-        }
-        return got;
-    }
-
     void process(const msg::WorldState& frame) {
         agents.resize(frame.agents().size());
         for (std::size_t i = 0; i < agents.size(); ++i) {
@@ -104,13 +85,19 @@ struct RecognizerService::Impl {
         }
         // The views are needed on symbol steps only: the newest then (KEEP_LAST 1, taken, not
         // copied out of every sample in Fast DDS's callback).
-        msg::Views views;
-        if (recognizer.steps_at(frame.sim_time_s()) && take_views(frame, views)) {
+        // In a lock-step frame, those of this very frame (waited for while the visibility service is there).
+        std::optional<msg::Views> views;
+        if (recognizer.steps_at(frame.sim_time_s())) {
+            dds::take_newest_of_frame(*views_reader, views, frame.frame(),
+                                      frame.lockstep() ? dds::lockstep_input_wait : std::chrono::milliseconds(0),
+                                      [](const msg::Views&) { return true; });
+        }
+        if (views) {
             in_view.clear();
-            for (const auto& v : views.views()) {
+            for (const auto& v : views->views()) {
                 for (const auto& c : v.visible()) in_view.emplace_back(c.id(), v.observer());
             }
-            views_time_s = views.sim_time_s();
+            views_time_s = views->sim_time_s();
         }
         // Local views when the visibility service is running (views no older than two symbol
         // periods): a pair is recognized only while the target sees the actor. Otherwise every pair.

@@ -57,7 +57,6 @@ AisWorld::AisWorld(const Scenario& scenario)
     : recording_(read(scenario)),
       projection_(projection_of(scenario, recording_)),
       tracks_(recording_, projection_),
-      read_stats_(recording_.stats),
       dt_s_(scenario.time_step_s()) {
     if (tracks_.vessels().empty()) throw Error(scenario.ais->path.string() + ": no vessel positions in the recording");
     t0_s_ = tracks_.start_s() + scenario.ais->start_s;

@@ -259,15 +259,20 @@ struct SimulatorService::Impl {
     const std::vector<AgentSpec>& agents() const { return ais ? ais->agents() : world.scenario().agents; }
 
     void publish_state() {
+        state_msg.frame(frame());
+        state_msg.sim_time_s(sim_time_s());
+        state_msg.lockstep(barrier.has_value());
         if (ais) {
-            publish_ais_state();
-            return;
+            fill_ais_agents();
+        } else {
+            fill_agents();
         }
+        state_writer.write(state_msg);
+    }
+
+    void fill_agents() {
         const auto states = world.states();
         const auto& agents = world.scenario().agents;
-        state_msg.frame(world.frame());
-        state_msg.sim_time_s(world.sim_time_s());
-        state_msg.lockstep(barrier.has_value());
         auto& out = state_msg.agents();
         out.resize(states.size());
         for (std::size_t i = 0; i < states.size(); ++i) {
@@ -280,14 +285,10 @@ struct SimulatorService::Impl {
             out[i].turn_rate_radps(s.turn_rate_radps);
             out[i].aground(s.aground);
         }
-        state_writer.write(state_msg);
     }
 
     /// The vessels reporting now; heading and speed over ground as they reported them.
-    void publish_ais_state() {
-        state_msg.frame(ais->frame());
-        state_msg.sim_time_s(ais->sim_time_s());
-        state_msg.lockstep(barrier.has_value());
+    void fill_ais_agents() {
         auto& out = state_msg.agents();
         out.resize(ais->present().size());
         for (std::size_t i = 0; i < out.size(); ++i) {
@@ -300,7 +301,6 @@ struct SimulatorService::Impl {
             out[i].turn_rate_radps(0.0);
             out[i].aground(false);
         }
-        state_writer.write(state_msg);
     }
 
     void publish_events() {

@@ -35,6 +35,23 @@ namespace navint::dds {
 /// of a frame, the state of the planner's frame) before going on without it.
 inline constexpr std::chrono::milliseconds lockstep_input_wait{1000};
 
+/// Takes the newest valid sample of `reader` into `latest` (kept when none newer comes), waiting up
+/// to `wait` for one of `frame` or later while the reader has a writer: a frame's other inputs may
+/// still be on their way when a service starts on it.
+template <class Sample, class Valid>
+void take_newest_of_frame(Reader<Sample>& reader, std::optional<Sample>& latest, std::uint64_t frame,
+                          std::chrono::milliseconds wait, Valid valid) {
+    const auto until = std::chrono::steady_clock::now() + wait;
+    while (true) {
+        if (Sample s; reader.take_latest(s) && valid(s)) latest = std::move(s);
+        if ((latest && latest->frame() >= frame) || reader.matched() == 0) return;
+        const auto left =
+            std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+        if (left.count() <= 0) return;
+        reader.wait_for_data(left);
+    }
+}
+
 /// A service's side.
 class FrameAcker {
 public:

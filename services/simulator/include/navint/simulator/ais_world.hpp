@@ -33,7 +33,7 @@ public:
     const std::vector<AgentSpec>& agents() const { return agents_; }
     /// The vessels reporting at this frame, by MMSI.
     const std::vector<ais::Sample>& present() const { return present_; }
-    const ais::ReadStats& read_stats() const { return read_stats_; }
+    const ais::ReadStats& read_stats() const { return recording_.stats; }
     const ais::Tracks& tracks() const { return tracks_; }
     const ais::Projection& projection() const { return projection_; }
 
@@ -43,7 +43,6 @@ private:
     ais::Recording recording_;
     ais::Projection projection_;
     ais::Tracks tracks_;
-    ais::ReadStats read_stats_;
     std::vector<AgentSpec> agents_;
     std::vector<ais::Sample> present_;
     double dt_s_ = 1.0;
