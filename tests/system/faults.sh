@@ -33,7 +33,7 @@ for line in open(path, errors="replace"):
     t = datetime.datetime(day.year, day.month, day.day, int(m.group(1)), int(m.group(2))).timestamp() + float(m.group(3))
     if t < after - 43200:
         t += 86400  # past midnight
-    if t >= after:
+    if t >= after - 0.001:  # the log's milliseconds are truncated
         print(f"{t:.3f}")
         break
 PY
@@ -120,8 +120,8 @@ loss)
   ;;
 partition)
   sleep 8
+  cut=$(now) # taken before the cut and the heal: what they cause cannot come before the time
   touch "$out/cut"
-  cut=$(now)
   say "partitioned every process"
   sleep 6
   alive "$sim" || fail "the simulator stopped during the partition"
@@ -132,8 +132,8 @@ partition)
   for s in visibility recognizer planner; do
     grep -q "navint/world/state: no sample for 1.0 s" "$out/$s.log" || fail "the $s did not warn of the frames' silence"
   done
-  rm -f "$out/cut"
   healed=$(now)
+  rm -f "$out/cut"
   say "healed"
   sleep 7
   for s in "${services[@]}"; do

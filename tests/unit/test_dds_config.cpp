@@ -58,7 +58,9 @@ TEST(QosProfiles, MatchTheTopicTable) {
         EXPECT_EQ(r.resource_limits().max_instances, p.max_instances) << p.name;
     }
     // Keyed topics must hold far more than Fast DDS 2.9's default of 10 instances.
-    EXPECT_GE(writer_qos(profiles::control_commands).resource_limits().max_instances, 10000);
+    EXPECT_GE(reader_qos(profiles::lockstep_acks).resource_limits().max_instances, 1000);
+    // The commands topic is one stream: deep enough that a command waiting for repair is not replaced.
+    EXPECT_GE(writer_qos(profiles::control_commands).history().depth, 1000);
     EXPECT_GE(reader_qos(profiles::intent_low).resource_limits().max_instances, 64);
 }
 

@@ -158,6 +158,7 @@ struct SimulatorService::Impl {
     struct CommandSequence {
         std::uint64_t last = 0;
         std::set<std::uint64_t> missing;
+        bool reported = false;
     };
     std::mutex command_mutex;  // command_sources: written on Fast DDS's thread, read by the barrier
     std::map<std::string, CommandSequence> command_sources;
@@ -217,7 +218,7 @@ struct SimulatorService::Impl {
     void count_sequence(const msg::Command& c) {
         // Sequence numbers of one source that have not arrived: lost, or replaced in the writer's
         // history before they were delivered (those sent before the writer matched are not counted).
-        // Samples of different agents may be taken out of order: a late one fills its gap.
+        // One writer delivers in order; writers sharing a source name may interleave: a late one fills its gap.
         std::lock_guard lock(command_mutex);
         auto [it, first] = command_sources.try_emplace(c.source());
         CommandSequence& seq = it->second;
@@ -232,6 +233,23 @@ struct SimulatorService::Impl {
             seq.last = n;
         } else if (seq.missing.erase(n) > 0) {
             --commands_missed;
+        }
+    }
+
+    /// Once, at the stop: which sequence numbers never arrived, so a loss can be told from one in flight.
+    void report_missing_commands() {
+        std::lock_guard lock(command_mutex);
+        for (auto& [source, seq] : command_sources) {
+            if (seq.missing.empty() || seq.reported) continue;
+            seq.reported = true;
+            std::string first;
+            int n = 0;
+            for (std::uint64_t k : seq.missing) {
+                if (n++ == 8) break;
+                first += fmt::format("{}{}", first.empty() ? "" : ", ", k);
+            }
+            spdlog::warn("simulator: {} command(s) of '{}' never arrived (sequence numbers {}{}; last arrived {})",
+                         seq.missing.size(), source, first, seq.missing.size() > 8 ? ", ..." : "", seq.last);
         }
     }
 
@@ -438,6 +456,7 @@ void SimulatorService::start() {
 void SimulatorService::stop() {
     impl_->stop_requested = true;
     if (impl_->thread.joinable()) impl_->thread.join();
+    impl_->report_missing_commands();
     if (impl_->options.save_path && impl_->ais && !impl_->saved) {
         impl_->saved = true;
         spdlog::warn("simulator: --save: a replayed AIS recording is not saved as a scenario (it is one already)");

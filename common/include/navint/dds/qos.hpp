@@ -35,11 +35,13 @@ inline constexpr QosProfile intent_low{"navint/intent/low", true, false, 1, 1024
 inline constexpr QosProfile intent_high{"navint/intent/high", true, false, 1, 1, 5000};
 inline constexpr QosProfile alerts{"navint/alerts", true, true, 256, 1};  // late joiners see recent alerts
 inline constexpr QosProfile truth_labels{"navint/truth/labels", true, true, 1, 1};
-// Keyed by agent; 64 deep, so that under loss a command waiting for its repair is not replaced by
-// the agent's next ones (a controller steering an agent every frame: 2 s of its commands; they are
-// applied in order). TRANSIENT_LOCAL: commands written before the simulator's reader matched (the
-// controller can hear frames before its writer has matched) reach it when it does.
-inline constexpr QosProfile control_commands{"navint/control/commands", true, true, 64, 100000};
+// Not keyed: one stream per controller, delivered in the order sent (a keyed topic lost about one
+// command in a thousand under 30% loss in Fast DDS 2.9.1, samples of different instances taken out of
+// order while one was being repaired: README, "Topics"). 1024 deep, so that under loss a command
+// waiting for its repair is not replaced (a minute of a controller's commands). TRANSIENT_LOCAL:
+// commands written before the simulator's reader matched (the controller can hear frames before its
+// writer has matched) reach it when it does.
+inline constexpr QosProfile control_commands{"navint/control/commands", true, true, 1024, 1};
 // Lock-step acknowledgements, keyed by service: the newest per service is all a simulator needs;
 // TRANSIENT_LOCAL, so a service's announcement reaches a simulator that starts after it.
 inline constexpr QosProfile lockstep_acks{"navint/control/acks", true, true, 1, 4096};
