@@ -1,58 +1,44 @@
 # The navint demo, one container per service on one network, discovery through a discovery server:
 #   docker compose -f deploy/docker-compose.yml up      (or docker-compose -f … up)
 # then open http://localhost:8080/ for the live map. `docker compose … down` stops it.
-# Every container runs the same image (deploy/Dockerfile, built from the repository root).
-# NAVINT_SCENARIO picks the scenario (default: the harbour); the simulator restarts it when it ends.
+# Every container runs the same image (deploy/Dockerfile, built from the repository root); the
+# services are those of deploy/compose.services.yml. NAVINT_SCENARIO picks the scenario (default:
+# the harbour); the simulator restarts it when it ends. The same demo secured:
+# deploy/docker-compose.secure.yml.
 version: "2.4"
 
-x-navint: &navint
-  image: navint:latest
-  build:
-    context: ..
-    dockerfile: deploy/Dockerfile
+x-client: &client
   environment:
     NAVINT_DISCOVERY_SERVER: 198.19.42.2:11811
-    NAVINT_LOG_LEVEL: info
   depends_on: [discovery]
   networks: [navint]
-  init: true
 
 services:
   discovery:
-    <<: *navint
-    depends_on: []
+    extends: {file: compose.services.yml, service: visibility}  # the image; its own command
     command: navint discovery --id 0 --listen 198.19.42.2:11811
     networks:
       navint:
         ipv4_address: 198.19.42.2
 
   simulator:
-    <<: *navint
-    command: >-
-      sh -c 'exec navint-simulator scenarios/${NAVINT_SCENARIO:-harbour}.json --mode realtime
-      --wait-for-controller --wait-for-readers 4'
-    restart: unless-stopped
-
+    extends: {file: compose.services.yml, service: simulator}
+    <<: *client
   controller:
-    <<: *navint
-    command: sh -c 'exec navint-controller scenarios/${NAVINT_SCENARIO:-harbour}.json'
-
+    extends: {file: compose.services.yml, service: controller}
+    <<: *client
   visibility:
-    <<: *navint
-    command: navint-visibility
-
+    extends: {file: compose.services.yml, service: visibility}
+    <<: *client
   recognizer:
-    <<: *navint
-    command: navint-recognizer --backend cpu
-
+    extends: {file: compose.services.yml, service: recognizer}
+    <<: *client
   planner:
-    <<: *navint
-    command: navint-planner
-
+    extends: {file: compose.services.yml, service: planner}
+    <<: *client
   viewer:
-    <<: *navint
-    command: navint view --bind 0.0.0.0 --port 8080
-    ports: ["${NAVINT_VIEW_PORT:-8080}:8080"]
+    extends: {file: compose.services.yml, service: viewer}
+    <<: *client
 
 networks:
   navint:

@@ -150,5 +150,12 @@ set_tests_properties(system.compose_demo PROPERTIES TIMEOUT 2400 LABELS system S
 add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"dropped_frames\":[0-9]+,.*\"stages\":"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 4 --json)
 set_tests_properties(cli.bench_pipeline_small PROPERTIES TIMEOUT 120)
+# The same across network namespaces (a host per service, UDP, a discovery server); skipped where
+# they cannot be made (not root).
+add_test(NAME cli.bench_pipeline_netns COMMAND ${_expect} 0
+         "\"hosts\":\"a network namespace per service[^\"]*\",.*\"recognition_steps\":[1-9]"
+         -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 6 --netns --json)
+set_tests_properties(cli.bench_pipeline_netns PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
+                     SKIP_REGULAR_EXPRESSION "network namespaces need root")
 add_test(NAME cli.run_report_unwritable COMMAND ${_expect} 1 "/nonexistent/x.html: cannot open for writing"
          -- $<TARGET_FILE:navint> run ${PROJECT_SOURCE_DIR}/scenarios/blockade.json --mode fast --report /nonexistent/x.html)

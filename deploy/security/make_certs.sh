@@ -31,8 +31,8 @@ cd "$out"
 
 # What each role publishes (subscribe: every navint topic).
 declare -A publishes=(
-  [simulator]="navint/world/map navint/world/agents navint/world/state navint/truth/labels navint/alerts"
-  [controller]="navint/control/commands navint/control/acks"
+  [simulator]="navint/world/map navint/world/agents navint/world/state navint/alerts"
+  [controller]="navint/control/commands navint/control/acks navint/truth/labels"
   [visibility]="navint/visibility/views navint/control/acks"
   [recognizer]="navint/intent/low navint/control/acks"
   [planner]="navint/intent/high navint/alerts navint/control/acks"

@@ -4,7 +4,14 @@
 // a clear error. Skipped where the openssl command is missing.
 
 #include "dds_test.hpp"
+#include "navint/common/model.hpp"
+#include "navint/common/scenario.hpp"
+#include "navint/controller/controller_service.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/planner/planner_service.hpp"
+#include "navint/recognizer/recognizer_service.hpp"
+#include "navint/simulator/simulator_service.hpp"
+#include "navint/visibility/visibility_service.hpp"
 
 #include <gtest/gtest.h>
 
@@ -113,6 +120,34 @@ TEST_F(Security, WritingATopicThePermissionsDoNotGrantIsAClearError) {
     } catch (const dds::DdsError& e) {
         EXPECT_NE(std::string(e.what()).find("do not let this participant publish it"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("recognizer/permissions.p7s"), std::string::npos) << e.what();
+    }
+}
+
+// Each service's own writers are granted by its role's permissions (the controller's truth labels
+// were not, and the secured compose demo's controller stopped at start).
+TEST_F(Security, EveryServiceStartsUnderItsOwnRole) {
+    const std::filesystem::path scenarios(NAVINT_SCENARIOS_DIR);
+    const Scenario harbour = load_scenario(scenarios / "harbour.json");
+    dds::Participant simulator_p(options("simulator"));
+    dds::Participant controller_p(options("controller"));
+    dds::Participant visibility_p(options("visibility"));
+    dds::Participant recognizer_p(options("recognizer"));
+    dds::Participant planner_p(options("planner"));
+    try {
+        sim::SimulatorService simulator(simulator_p, harbour, {});
+        controller::ControllerService controller(controller_p, harbour);
+        controller.start();
+        visibility::VisibilityService visibility(visibility_p);
+        visibility.start();
+        recognizer::RecognizerOptions ro;
+        ro.backend = "cpu";
+        recognizer::RecognizerService recognizer(recognizer_p, load_model_set(scenarios / "models" / "default.json"),
+                                                 ro);
+        recognizer.start();
+        planner::PlannerService planner(planner_p, planner::load_networks(scenarios / "networks"));
+        planner.start();
+    } catch (const std::exception& e) {
+        FAIL() << e.what();
     }
 }
 

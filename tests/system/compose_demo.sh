@@ -3,7 +3,9 @@
 # if none runs (as root, address pools in 198.18.0.0/15), makes the debian:bookworm base image itself
 # when there is none (debootstrap --variant=minbase, then docker import: no registry is needed),
 # builds the navint image from the sources, brings the demo up, checks with the sniffer that
-# intentions and plans flow and that the viewer serves the scene on its port, and takes it down.
+# intentions and plans flow and that the viewer serves the scene on its port, and takes it down; then
+# the same with the secured demo (deploy/docker-compose.secure.yml), where a sniffer without a
+# certificate must see no writer at all.
 # usage: compose_demo.sh SOURCE_DIR
 # Exits 77 (skipped) only where no docker engine can start.
 set -uo pipefail
@@ -14,7 +16,9 @@ out=$(mktemp -d)
 compose=(docker-compose -f "$src/deploy/docker-compose.yml" -p "$project")
 started_dockerd=""
 cleanup() {
-  NAVINT_VIEW_PORT=$port "${compose[@]}" down -v > /dev/null 2>&1
+  for f in docker-compose.yml docker-compose.secure.yml; do
+    NAVINT_VIEW_PORT=$port docker-compose -f "$src/deploy/$f" -p "$project" down -v > /dev/null 2>&1
+  done
   [ -n "$started_dockerd" ] && kill "$started_dockerd" 2>/dev/null
   rm -rf "$out"
 }
@@ -46,20 +50,35 @@ fi
 
 echo "compose_demo.sh: building the image (the sources, compiled inside; minutes)"
 NAVINT_VIEW_PORT=$port "${compose[@]}" build > "$out/build.log" 2>&1 || { tail -n 30 "$out/build.log" >&2; fail "docker-compose build failed"; }
-NAVINT_VIEW_PORT=$port "${compose[@]}" up -d > "$out/up.log" 2>&1 || { cat "$out/up.log" >&2; fail "docker-compose up failed"; }
-
 spy() { NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout 60 navint spy "$@"; }
-spy echo navint/intent/low --once --json --timeout 45 > "$out/low.json" 2> "$out/spy.log" || fail "no intentions on navint/intent/low"
-python3 -c 'import json,sys; s=json.loads(open(sys.argv[1]).readline())["sample"]; assert s["pairs"], s' "$out/low.json" \
-  || fail "the recognizer's sample holds no pairs"
-spy echo navint/intent/high --once --json --timeout 30 > "$out/high.json" 2>> "$out/spy.log" || fail "no planner output on navint/intent/high"
-for _ in $(seq 1 30); do
-  curl -sf "http://127.0.0.1:$port/snapshot" > "$out/snapshot.json" && \
-    python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["state"] and s["state"]["agents"] and s["map"]' "$out/snapshot.json" 2>/dev/null && break
-  sleep 1
-done
-python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["state"]["agents"]' "$out/snapshot.json" 2>/dev/null \
-  || fail "the viewer at port $port shows no ships"
-ships=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["state"]["agents"]))' "$out/snapshot.json")
-NAVINT_VIEW_PORT=$port "${compose[@]}" down -v > /dev/null 2>&1 || fail "docker-compose down failed"
-echo "compose_demo.sh: ok: 7 containers, intentions and plans on the wire, the viewer on port $port showed $ships ships"
+# demo FILE WHAT: brings the demo of deploy/FILE up, checks it, takes it down.
+demo() {
+  compose=(docker-compose -f "$src/deploy/$1" -p "$project")
+  NAVINT_VIEW_PORT=$port "${compose[@]}" up -d --no-build > "$out/up.log" 2>&1 || { cat "$out/up.log" >&2; fail "$2: docker-compose up failed"; }
+  spy echo navint/intent/low --once --json --timeout 45 > "$out/low.json" 2> "$out/spy.log" || fail "$2: no intentions on navint/intent/low"
+  python3 -c 'import json,sys; s=json.loads(open(sys.argv[1]).readline())["sample"]; assert s["pairs"], s' "$out/low.json" \
+    || fail "$2: the recognizer's sample holds no pairs"
+  spy echo navint/intent/high --once --json --timeout 30 > "$out/high.json" 2>> "$out/spy.log" || fail "$2: no planner output on navint/intent/high"
+  for _ in $(seq 1 30); do
+    curl -sf "http://127.0.0.1:$port/snapshot" > "$out/snapshot.json" && \
+      python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["state"] and s["state"]["agents"] and s["map"]' "$out/snapshot.json" 2>/dev/null && break
+    sleep 1
+  done
+  python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["state"]["agents"]' "$out/snapshot.json" 2>/dev/null \
+    || fail "$2: the viewer at port $port shows no ships"
+  ships=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["state"]["agents"]))' "$out/snapshot.json")
+  containers=$(NAVINT_VIEW_PORT=$port "${compose[@]}" ps -q | wc -l)
+  if [ "$1" = docker-compose.secure.yml ]; then
+    # Without a certificate, on the same network: no writer is discovered (nothing unencrypted either).
+    if NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T -e NAVINT_SECURITY_DIR= viewer timeout 60 \
+      navint spy echo navint/world/state --once --json --timeout 10 > "$out/intruder.json" 2> "$out/intruder.log"; then
+      fail "$2: a sniffer without a certificate received frames: $(head -c 300 "$out/intruder.json")"
+    fi
+    grep -q "no writer of navint/world/state" "$out/intruder.log" \
+      || fail "$2: the sniffer without a certificate failed otherwise: $(tail -n 3 "$out/intruder.log")"
+  fi
+  NAVINT_VIEW_PORT=$port "${compose[@]}" down -v > /dev/null 2>&1 || fail "$2: docker-compose down failed"
+  echo "compose_demo.sh: ok: $2: $containers containers, intentions and plans on the wire, the viewer on port $port showed $ships ships"
+}
+demo docker-compose.yml "the demo"
+demo docker-compose.secure.yml "the secured demo (a sniffer without a certificate saw no writer)"

@@ -4,6 +4,9 @@
 // low-level intentions (on the recognizer's symbol steps) and the planner's output arrived. Stage
 // latencies are differences of arrival times at the monitor (the state's own publication is not
 // seen, so "e2e" starts at the state's arrival, which on one host is within a fraction of a ms).
+// With --netns each service runs on a "host" of its own: a network namespace joined to the others
+// by a bridge, UDP only, discovery through `navint discovery` in another namespace, the monitor in
+// this one over a veth of its own (as tests/system/multi_host.sh, for timing).
 
 #include "commands.hpp"
 
@@ -30,6 +33,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 extern char** environ;
@@ -50,6 +54,83 @@ struct PipelineCli {
     std::string backend = "cpu";
     unsigned threads = 1;        // per service: the visibility's and the cpu recognizer's
     std::filesystem::path logs;  // keep the services' logs here (empty: a temporary folder, removed)
+    bool netns = false;          // each service in its own network namespace
+};
+
+/// Runs a shell command of the namespace set-up; Error with the command and its output otherwise.
+void sh(const std::string& command) {
+    const std::string full = command + " 2>&1";
+    FILE* pipe = ::popen(full.c_str(), "r");
+    if (pipe == nullptr) throw Error("bench pipeline --netns: cannot run '" + command + "'");
+    std::string output;
+    char buffer[256];
+    while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+    if (::pclose(pipe) != 0) throw Error("bench pipeline --netns: '" + command + "' failed: " + output);
+}
+
+/// Network namespaces, one per host, on a bridge in one more; this process's namespace joins the
+/// bridge over a veth at .254. Addresses from 198.19.250.0/24 (RFC 2544's range, away from the
+/// docker pools and the tests' subnets). Removed when it goes out of scope.
+class Hosts {
+public:
+    static constexpr const char* kSubnet = "198.19.250";
+    explicit Hosts(const std::vector<std::string>& hosts) : tag_("nvb" + std::to_string(::getpid() % 100000)) {
+        if (::geteuid() != 0) throw Error("bench pipeline --netns: network namespaces need root (CAP_NET_ADMIN)");
+        if (std::system("command -v ip > /dev/null") != 0)
+            throw Error("bench pipeline --netns: needs the ip command (Debian: iproute2)");
+        if (std::system(("ip -4 addr | grep -q ' " + std::string(kSubnet) + ".'").c_str()) == 0)
+            throw Error("bench pipeline --netns: " + std::string(kSubnet) + ".0/24 is in use on this host");
+        try {
+            sh("ip netns add " + tag_ + "-sw");
+            made_.push_back(tag_ + "-sw");
+            const std::string sw = "ip netns exec " + tag_ + "-sw ";
+            sh(sw + "ip link add br0 type bridge && " + sw + "ip link set br0 up");
+            for (std::size_t i = 0; i < hosts.size(); ++i) {
+                const std::string ns = tag_ + "-" + hosts[i], veth = tag_ + std::to_string(i + 1);
+                sh("ip netns add " + ns);
+                made_.push_back(ns);
+                sh("ip link add " + veth + " type veth peer name p" + veth + " && ip link set " + veth + " netns " +
+                   ns + " && ip link set p" + veth + " netns " + tag_ + "-sw && " + sw + "ip link set p" + veth +
+                   " master br0 up");
+                const std::string in = "ip netns exec " + ns + " ";
+                sh(in + "ip addr add " + address(i) + "/24 dev " + veth + " && " + in + "ip link set " + veth +
+                   " up && " + in + "ip link set lo up");
+            }
+            const std::string veth = tag_ + "m";
+            monitor_veth_ = veth;
+            sh("ip link add " + veth + " type veth peer name p" + veth + " && ip link set p" + veth + " netns " + tag_ +
+               "-sw && " + sw + "ip link set p" + veth + " master br0 up && ip addr add " + kSubnet + ".254/24 dev " +
+               veth + " && ip link set " + veth + " up");
+        } catch (...) {
+            remove();
+            throw;
+        }
+    }
+    Hosts(const Hosts&) = delete;
+    Hosts& operator=(const Hosts&) = delete;
+    ~Hosts() { remove(); }
+    /// The address of the i-th host.
+    static std::string address(std::size_t i) { return std::string(kSubnet) + "." + std::to_string(i + 1); }
+    /// The command prefix that runs a program on `host`.
+    std::vector<std::string> on(const std::string& host) const { return {"ip", "netns", "exec", tag_ + "-" + host}; }
+
+private:
+    void remove() {
+        for (const auto& ns : made_) {
+            // What still runs in a namespace is killed with it (a child the benchmark lost).
+            [[maybe_unused]] const int killed =
+                std::system(("ip netns pids " + ns + " 2>/dev/null | xargs -r kill -9").c_str());
+            [[maybe_unused]] const int removed = std::system(("ip netns del " + ns + " 2>/dev/null").c_str());
+        }
+        made_.clear();
+        if (!monitor_veth_.empty()) {
+            [[maybe_unused]] const int removed = std::system(("ip link del " + monitor_veth_ + " 2>/dev/null").c_str());
+            monitor_veth_.clear();
+        }
+    }
+    std::string tag_;
+    std::vector<std::string> made_;
+    std::string monitor_veth_;
 };
 
 /// Arrival times per frame of each stage's output.
@@ -62,8 +143,11 @@ struct Arrivals {
 /// A child process; SIGINT and a wait when it goes out of scope.
 class Child {
 public:
-    Child(const std::filesystem::path& program, const std::vector<std::string>& args, const std::string& log) {
-        std::vector<std::string> all{program.string()};
+    /// `program args`, or `prefix… program args` (a namespace's `ip netns exec NS`), found on PATH.
+    Child(const std::filesystem::path& program, const std::vector<std::string>& args, const std::string& log,
+          const std::vector<std::string>& prefix = {}) {
+        std::vector<std::string> all = prefix;
+        all.push_back(program.string());
         all.insert(all.end(), args.begin(), args.end());
         std::vector<char*> argv;
         for (auto& a : all) argv.push_back(a.data());
@@ -72,7 +156,7 @@ public:
         posix_spawn_file_actions_init(&actions);
         posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-        const int rc = posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv.data(), environ);
+        const int rc = posix_spawnp(&pid_, all.front().c_str(), &actions, nullptr, argv.data(), environ);
         posix_spawn_file_actions_destroy(&actions);
         if (rc != 0) throw Error("cannot start " + program.string() + ": " + std::strerror(rc));
     }
@@ -155,6 +239,24 @@ int run_bench_pipeline(const PipelineCli& c) {
     ::setenv("NAVINT_DOMAIN", std::to_string(domain).c_str(), 1);
     ::setenv("NAVINT_LOG_LEVEL", "info", 1);
 
+    // --netns: a host per service and one for the discovery server; UDP only (shared memory would
+    // cross the namespaces), for the services and this monitor alike.
+    std::optional<Hosts> hosts;
+    std::optional<Child> discovery;
+    auto on = [&hosts](const std::string& host) { return hosts ? hosts->on(host) : std::vector<std::string>{}; };
+    if (c.netns) {
+        const std::filesystem::path udp_only =
+            std::filesystem::path(NAVINT_SOURCE_DEPLOY_DIR) / "profiles" / "udp_only.xml";
+        if (!std::filesystem::exists(udp_only))
+            throw Error("bench pipeline --netns: " + udp_only.string() + " is missing");
+        hosts.emplace(std::vector<std::string>{"ds", "sim", "vis", "rec", "plan"});
+        const std::string server = Hosts::address(0) + ":11811";
+        ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", udp_only.c_str(), 1);
+        ::setenv("NAVINT_DISCOVERY_SERVER", server.c_str(), 1);
+        discovery.emplace(bin / "navint", std::vector<std::string>{"discovery", "--id", "0", "--listen", server},
+                          dir.string() + "/discovery.log", on("ds"));
+    }
+
     dds::ParticipantOptions o;
     o.name = "navint-bench-pipeline";
     o.domain_id = domain;
@@ -179,15 +281,15 @@ int run_bench_pipeline(const PipelineCli& c) {
 
     const std::string logs = dir.string() + "/";
     const std::string threads = std::to_string(c.threads);
-    Child visibility(bin / "navint-visibility", {"--threads", threads}, logs + "visibility.log");
-    Child recognizer(bin / "navint-recognizer", {"--backend", c.backend, "--threads", threads},
-                     logs + "recognizer.log");
-    Child planner(bin / "navint-planner", {}, logs + "planner.log");
+    Child visibility(bin / "navint-visibility", {"--threads", threads}, logs + "visibility.log", on("vis"));
+    Child recognizer(bin / "navint-recognizer", {"--backend", c.backend, "--threads", threads}, logs + "recognizer.log",
+                     on("rec"));
+    Child planner(bin / "navint-planner", {}, logs + "planner.log", on("plan"));
     // Waits for the three services and this monitor before its first frame.
     Child simulator(bin / "navint-simulator",
                     {scenario_file.string(), "--mode", "realtime", "--duration", std::to_string(c.duration_s),
                      "--wait-for-readers", "4"},
-                    logs + "simulator.log");
+                    logs + "simulator.log", on("sim"));
     app::StatusLine status(stderr, std::chrono::seconds(1));
     const double hz = scenario.physics_hz;
     const auto expected_frames = static_cast<std::uint64_t>(std::llround(c.duration_s * hz));
@@ -212,6 +314,7 @@ int run_bench_pipeline(const PipelineCli& c) {
     planner.stop();
     recognizer.stop();
     visibility.stop();
+    if (discovery) discovery->stop();
 
     std::lock_guard lock(arrivals.mutex);
     // A frame is dropped when the stage that handles every frame (visibility) never answered it
@@ -251,12 +354,15 @@ int run_bench_pipeline(const PipelineCli& c) {
                                   {"state_to_intent_high", stage(e2e_ms)}}},
                                 {"backend", c.backend},
                                 {"threads_per_service", c.threads},
-                                {"processes", 4}};
+                                {"processes", 4},
+                                {"hosts", c.netns ? "a network namespace per service, UDP, a discovery server"
+                                                  : "one (shared memory and UDP)"}};
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
-        std::printf("%zu ships at %.0f Hz for %.0f s, services as 4 processes: %llu frames, %llu dropped%s\n", c.agents,
-                    hz, c.duration_s, static_cast<unsigned long long>(arrivals.last_state_frame),
+        std::printf("%zu ships at %.0f Hz for %.0f s, services as 4 processes%s: %llu frames, %llu dropped%s\n",
+                    c.agents, hz, c.duration_s, c.netns ? " on 4 network namespaces" : "",
+                    static_cast<unsigned long long>(arrivals.last_state_frame),
                     static_cast<unsigned long long>(dropped),
                     unheard > 0 ? fmt::format(" ({} states not heard by the monitor)", unheard).c_str() : "");
         if (!dropped_first.empty())
@@ -296,6 +402,9 @@ void add_bench_pipeline_command(CLI::App& bench) {
                     "than one on a thread of its own)")
         ->capture_default_str();
     cmd->add_option("--logs", c->logs, "keep each service's log in this folder (default: a temporary one, removed)");
+    cmd->add_flag("--netns", c->netns,
+                  "each service on a host of its own: a network namespace, UDP only, discovery through a server "
+                  "(needs root and iproute2)");
     cmd->add_flag("--json", c->json, "one JSON object");
     cmd->callback(
         [c] { command_result() = app::guarded_main("navint bench pipeline", [&] { return run_bench_pipeline(*c); }); });

@@ -1,0 +1,42 @@
+# The services of the navint demo, shared by deploy/docker-compose.yml (discovery through a discovery
+# server) and deploy/docker-compose.secure.yml (DDS-Security on): each of those extends these and
+# adds how the services find each other. Not a demo by itself: run one of those two files.
+version: "2.4"
+
+x-navint: &navint
+  image: navint:latest
+  build:
+    context: ..
+    dockerfile: deploy/Dockerfile
+  environment:
+    NAVINT_LOG_LEVEL: info
+  init: true
+
+services:
+  simulator:
+    <<: *navint
+    command: >-
+      sh -c 'exec navint-simulator scenarios/${NAVINT_SCENARIO:-harbour}.json --mode realtime
+      --wait-for-controller --wait-for-readers 4'
+    restart: unless-stopped
+
+  controller:
+    <<: *navint
+    command: sh -c 'exec navint-controller scenarios/${NAVINT_SCENARIO:-harbour}.json'
+
+  visibility:
+    <<: *navint
+    command: navint-visibility
+
+  recognizer:
+    <<: *navint
+    command: navint-recognizer --backend cpu
+
+  planner:
+    <<: *navint
+    command: navint-planner
+
+  viewer:
+    <<: *navint
+    command: navint view --bind 0.0.0.0 --port 8080
+    ports: ["${NAVINT_VIEW_PORT:-8080}:8080"]
