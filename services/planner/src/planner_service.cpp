@@ -125,14 +125,19 @@ struct PlannerService::Impl {
         wake.notify_one();
     }
 
-    /// The newest state and views (worker thread), those of `frame` or newer: they may still be on
-    /// their way (waited for, briefly, while their writers are there). A state that is not valid
-    /// leaves the last one.
+    /// The newest state (worker thread), that of `frame` or newer: it may still be on its way
+    /// (waited for, briefly, while its writer is there); a state that is not valid leaves the last
+    /// one. The newest views: in lock-step those of `frame` (waited for as the state is: a run gives
+    /// the same plans every time); in real time those there are, as the recognizer takes them (the
+    /// frame before's, while the visibility service is still on this one): waiting would add the
+    /// visibility's time to every plan's latency (bench pipeline, 200 ships: p50 18.7 ms end to end
+    /// waiting, 7–8 ms not).
     void take_newest(std::uint64_t frame) {
         dds::take_newest_of_frame(*state_reader, state, frame, dds::lockstep_input_wait, [](const msg::WorldState& s) {
             return dds::valid_frame(s);
         });  // recognizers count bad ones
-        dds::take_newest_of_frame(*views_reader, views, frame, dds::lockstep_input_wait,
+        dds::take_newest_of_frame(*views_reader, views, frame,
+                                  state && state->lockstep() ? dds::lockstep_input_wait : std::chrono::milliseconds(0),
                                   [](const msg::Views&) { return true; });
     }
 
