@@ -73,11 +73,17 @@ TEST(SampleJson, EveryTopicTypeDecodesAndKeyedOnesHaveTheirKey) {
     ASSERT_TRUE(j.has_value());
     EXPECT_EQ((*j)["agent"], 12);
     std::uint8_t k1[16], k2[16];
-    ASSERT_TRUE(navint::dds::instance_key("navint::msg::Command", bytes, k1));
-    c.agent(13);
-    ASSERT_TRUE(
-        navint::dds::instance_key("navint::msg::Command", serialize<msg::Command, msg::CommandPubSubType>(c), k2));
-    EXPECT_NE(std::memcmp(k1, k2, 16), 0) << "two agents, one key";
+    // Commands are one stream, not keyed (README, "Topics"); acknowledgements are keyed by service.
+    EXPECT_FALSE(navint::dds::instance_key("navint::msg::Command", bytes, k1));
+    msg::FrameAck planner;
+    planner.service("planner");
+    msg::FrameAck shard;
+    shard.service("recognizer 1/2");
+    ASSERT_TRUE(navint::dds::instance_key("navint::msg::FrameAck",
+                                          serialize<msg::FrameAck, msg::FrameAckPubSubType>(planner), k1));
+    ASSERT_TRUE(navint::dds::instance_key("navint::msg::FrameAck",
+                                          serialize<msg::FrameAck, msg::FrameAckPubSubType>(shard), k2));
+    EXPECT_NE(std::memcmp(k1, k2, 16), 0) << "two services, one key";
     msg::Alert alert;
     alert.kind(msg::ALERT_HIDING);
     EXPECT_EQ(navint::dds::to_json(alert)["kind"], "hiding");
