@@ -50,15 +50,20 @@ fi
 
 echo "compose_demo.sh: building the image (the sources, compiled inside; minutes)"
 NAVINT_VIEW_PORT=$port "${compose[@]}" build > "$out/build.log" 2>&1 || { tail -n 30 "$out/build.log" >&2; fail "docker-compose build failed"; }
-spy() { NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout 60 navint spy "$@"; }
+# The sniffer inside the viewer's container; `spy_wait` seconds for discovery and a sample (a secured
+# sniffer first authenticates with every participant).
+spy() { NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout $((spy_wait + 30)) navint spy "$@" --timeout "$spy_wait"; }
+spy_failed() { fail "$1 ($(tail -n 3 "$out/spy.log" | tr '\n' ' '))"; }
 # demo FILE WHAT: brings the demo of deploy/FILE up, checks it, takes it down.
 demo() {
   compose=(docker-compose -f "$src/deploy/$1" -p "$project")
+  spy_wait=45
+  [ "$1" = docker-compose.secure.yml ] && spy_wait=90
   NAVINT_VIEW_PORT=$port "${compose[@]}" up -d --no-build > "$out/up.log" 2>&1 || { cat "$out/up.log" >&2; fail "$2: docker-compose up failed"; }
-  spy echo navint/intent/low --once --json --timeout 45 > "$out/low.json" 2> "$out/spy.log" || fail "$2: no intentions on navint/intent/low"
+  spy echo navint/intent/low --once --json > "$out/low.json" 2> "$out/spy.log" || spy_failed "$2: no intentions on navint/intent/low"
   python3 -c 'import json,sys; s=json.loads(open(sys.argv[1]).readline())["sample"]; assert s["pairs"], s' "$out/low.json" \
     || fail "$2: the recognizer's sample holds no pairs"
-  spy echo navint/intent/high --once --json --timeout 30 > "$out/high.json" 2>> "$out/spy.log" || fail "$2: no planner output on navint/intent/high"
+  spy echo navint/intent/high --once --json > "$out/high.json" 2> "$out/spy.log" || spy_failed "$2: no planner output on navint/intent/high"
   for _ in $(seq 1 30); do
     curl -sf "http://127.0.0.1:$port/snapshot" > "$out/snapshot.json" && \
       python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["state"] and s["state"]["agents"] and s["map"]' "$out/snapshot.json" 2>/dev/null && break
