@@ -25,7 +25,17 @@ timeout 90 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_k
     --gtest_filter='CudaCore.*' >"$OUT/sanitizer.log" 2>&1
 echo "compute-sanitizer exit $?"; tail -3 "$OUT/sanitizer.log"
 echo "== bench recognize"
+FLEETS=$(mktemp -d)
 .devbin/navint bench recognize --backends serial,cpu,cuda --agents "$AGENTS" --seconds "${SECS:-0.5}" --json \
-    --plot "$OUT/fig43.svg" | tee "$OUT/bench.jsonl"
-echo "== torch peer"
-PYTHONUNBUFFERED=1 python3 tools/torch_peer.py --agents "$AGENTS" --seconds "${SECS:-0.5}" | tee "$OUT/torch.jsonl"
+    --plot "$OUT/fig43.svg" --fleets "$FLEETS" | tee "$OUT/bench.jsonl"
+echo "== torch peer (the same fleets; its pairs recognized per step compared with navint's)"
+PYTHONUNBUFFERED=1 python3 tools/torch_peer.py --agents "$AGENTS" --seconds "${SECS:-0.5}" --fleets "$FLEETS" \
+    --navint "$OUT/bench.jsonl" | tee "$OUT/torch.jsonl"
+rm -rf "$FLEETS"
+if [[ -n "${PROFILE:-}" ]]; then
+    echo "== ncu: two frames' kernels at ${PROFILE} ships (clocks left alone)"
+    timeout 240 ncu --clock-control none --launch-skip 60 --launch-count 8 --section SpeedOfLight \
+        .devbin/navint bench recognize --backends cuda --agents "$PROFILE" --seconds 0.05 >"$OUT/ncu.txt" 2>&1
+    echo "ncu exit $?"
+    grep -E "step_kernel|hand_out|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput" "$OUT/ncu.txt" | head -60
+fi

@@ -21,6 +21,9 @@ add_test(NAME cli.bench_recognize_small COMMAND ${_expect} 0 "\"backend\":\"cpu\
          -- $<TARGET_FILE:navint> bench recognize --backends cpu --agents 10 --seconds 0.05 --json)
 add_test(NAME cli.bench_recognize_bad_backend COMMAND ${_expect} 2 "--backends: unknown backend 'gpu'"
          -- $<TARGET_FILE:navint> bench recognize --backends gpu --agents 10 --seconds 0.05)
+add_test(NAME cli.torch_peer_agrees COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/torch_peer_agrees.sh
+         $<TARGET_FILE:navint> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.torch_peer_agrees PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 add_test(NAME cli.bench_visibility_small COMMAND ${_expect} 0 "\"agents\":20,\"frames\":[0-9]+,\"land_polygons\":5"
          -- $<TARGET_FILE:navint> bench visibility --agents 20 --seconds 0.05 --json)
 add_test(NAME cli.navint_help_lists_subcommands COMMAND ${_expect} 0 "run.*demo|demo.*run" -- $<TARGET_FILE:navint> --help)

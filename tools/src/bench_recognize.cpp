@@ -24,9 +24,11 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <sstream>
 
@@ -44,9 +46,11 @@ struct BenchRecognizeOptions {
     std::uint64_t seed = 1;
     bool json = false;
     std::string plot;
+    std::string fleets;  // write each size's frames here (for tools/torch_peer.py)
 };
 
 constexpr int kFrames = 16;
+constexpr std::size_t kCountedSteps = 64;  // steps whose recognized counts a --fleets run reports
 
 std::string filter_name(const ModelSet& m) {
     std::ostringstream s;
@@ -89,12 +93,14 @@ struct Measurement {
     double ms_per_frame = 0.0;  // median
     int warm_steps = 0;         // symbol steps before timing (a window fills after W)
     int frames = 0;
-    double recognized = 0.0;  // mean pairs with an intention per frame
+    double recognized = 0.0;                      // mean pairs with an intention per frame
+    std::vector<std::size_t> recognized_by_step;  // the first kCountedSteps steps, warm-up included
     std::size_t device_bytes = 0;
 };
 
-Measurement measure(kernels::RecognitionCore& core, std::size_t agents, double range_m, std::uint64_t seed,
-                    double seconds, int warm_steps) {
+/// The frames of a fleet as `measure` replays them.
+std::vector<std::vector<kernels::pair_math::Ship>> fleet_frames(std::size_t agents, double range_m,
+                                                                std::uint64_t seed) {
     const double side = std::max(100.0, (range_m - 600.0) / std::sqrt(2.0));
     kernels::RandomFleet fleet(agents, side, seed);
     std::vector<std::vector<kernels::pair_math::Ship>> frames;
@@ -102,7 +108,28 @@ Measurement measure(kernels::RecognitionCore& core, std::size_t agents, double r
         frames.emplace_back(fleet.ships().begin(), fleet.ships().end());
         fleet.advance(2.0);
     }
-    core.resize(agents);
+    return frames;
+}
+
+/// Writes the frames as raw little-endian float64, [frame][ship][x, y, hx, hy, speed], to
+/// DIR/fleet_N.f64, so that the PyTorch peer recognizes the very same states.
+void write_fleet(const std::filesystem::path& dir, const std::vector<std::vector<kernels::pair_math::Ship>>& frames) {
+    static_assert(sizeof(kernels::pair_math::Ship) == 5 * sizeof(double));
+    std::filesystem::create_directories(dir);
+    const auto path = dir / ("fleet_" + std::to_string(frames.front().size()) + ".f64");
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (f == nullptr) throw ConfigError(path.string() + ": cannot write: " + std::strerror(errno));
+    bool ok = true;
+    for (const auto& frame : frames)
+        ok = ok && std::fwrite(frame.data(), sizeof(frame[0]), frame.size(), f) == frame.size();
+    ok = std::fclose(f) == 0 && ok;
+    if (!ok) throw ConfigError(path.string() + ": write failed");
+}
+
+Measurement measure(kernels::RecognitionCore& core, const std::vector<std::vector<kernels::pair_math::Ship>>& frames,
+                    double seconds, int warm_steps) {
+    core.resize(frames.front().size());
+    Measurement m;
     using clock = std::chrono::steady_clock;
     int k = 0;
     auto one = [&] {
@@ -112,11 +139,11 @@ Measurement measure(kernels::RecognitionCore& core, std::size_t agents, double r
         const auto t0 = clock::now();
         const auto intents = core.step(before, now);
         const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+        if (m.recognized_by_step.size() < kCountedSteps) m.recognized_by_step.push_back(intents.size());
         return std::pair{ms, intents.size()};
     };
     // Warm-up: allocations, caches, module load, and the histories filled (a sliding window costs
     // W forward steps only once it holds W symbols), within a budget of 20 × --seconds.
-    Measurement m;
     double warm_ms = 0.0;
     while (m.warm_steps < std::max(3, warm_steps) && warm_ms < 20000.0 * seconds) {
         warm_ms += one().first;
@@ -234,7 +261,9 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
                 continue;
             }
             const int window = m.filter.mode == FilterConfig::Mode::window ? m.filter.window_symbols : 0;
-            const Measurement r = measure(*core, agents, range_m, o.seed, o.seconds, window + 1);
+            const auto frames = fleet_frames(agents, range_m, o.seed);
+            if (!o.fleets.empty()) write_fleet(o.fleets, frames);
+            const Measurement r = measure(*core, frames, o.seconds, window + 1);
             last_ms = r.ms_per_frame;
             last_pairs = pairs;
             const double fps = 1000.0 / r.ms_per_frame;
@@ -244,6 +273,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             row["recognized"] = std::round(r.recognized);
             row["frames"] = r.frames;
             row["warm_steps"] = r.warm_steps;
+            if (!o.fleets.empty()) row["recognized_by_step"] = r.recognized_by_step;
             if (*kind == kernels::CoreKind::cpu) row["threads"] = omp_get_max_threads();
             std::string note;
             if (window > 0 && r.warm_steps < window + 1) note = "window not yet full (warm-up budget)";
@@ -306,6 +336,9 @@ void add_bench_recognize_command(CLI::App& bench) {
     cmd->add_option("--seed", o->seed, "seed of the generated fleets")->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line (the first describes the machine)");
     cmd->add_option("--plot", o->plot, "write frames/s against ships as an SVG plot");
+    cmd->add_option("--fleets", o->fleets,
+                    "write each size's frames to DIR/fleet_N.f64 and report the pairs recognized at each of the "
+                    "first 64 steps (what tools/torch_peer.py --fleets reads and checks)");
     cmd->callback([o] {
         command_result() = app::guarded_main("navint bench recognize", [&] { return run_bench_recognize(*o); });
     });
