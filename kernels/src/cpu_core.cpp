@@ -75,17 +75,35 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
     const auto k = static_cast<std::size_t>(p.symbols);
     const int window = p.window ? p.window_symbols : 0;
     float c[32];
-    for (std::size_t pair = begin; pair < end; ++pair) {
-        const auto [ai, ti] = pair_agents(v.agents, pair);
+    // The actor and target of `begin`, then stepped along (no division per pair).
+    auto [ai, ti] = pair_agents(v.agents, begin);
+    for (std::size_t pair = begin; pair < end; ++pair, ti = ti + 1 == ai ? ti + 2 : ti + 1) {
+        if (ti >= v.agents) {  // the next actor's row
+            ++ai;
+            ti = ai == 0 ? 1 : 0;
+        }
         const pair_math::Ship& a = v.now[ai];
         const pair_math::Ship& t = v.now[ti];
         float* score = v.score + pair * nm;
         int& n = v.count[pair];
         int symbol = -1;
+        // A pair whose history does not change keeps the result selected from it (a pair that
+        // never had one has none, unless the model set recognizes from zero symbols).
+        const bool settled = n > 0 || p.select.min_symbols > 0;
         if (!in_range(a, t, p.max_range_m)) {
-            if (n > 0) std::fill_n(score, nm, 0.0F);  // forget: the next step starts from π
+            if (n == 0 && settled) {  // nothing to forget
+                v.symbol[pair] = -1;
+                continue;
+            }
+            std::fill_n(score, nm, 0.0F);  // forget: the next step starts from π
             n = 0;
-        } else if (a.speed >= p.min_actor_speed_mps && (v.observe.empty() || v.observe[pair] != 0)) {
+        } else if (a.speed < p.min_actor_speed_mps || (!v.observe.empty() && v.observe[pair] == 0)) {
+            if (settled) {  // not observed: the history stands
+                v.symbol[pair] = -1;
+                if (v.results[pair].model >= 0) out.push_back(v.results[pair]);
+                continue;
+            }
+        } else {
             symbol = pair_math::symbol(p.features.data(), static_cast<int>(p.features.size()), v.before[ai],
                                        v.before[ti], a, t);
             const auto s = static_cast<std::size_t>(symbol);
