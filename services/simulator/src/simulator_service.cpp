@@ -158,10 +158,10 @@ struct SimulatorService::Impl {
     struct CommandSequence {
         std::uint64_t last = 0;
         std::set<std::uint64_t> missing;
-        bool reported = false;
     };
     std::mutex command_mutex;  // command_sources: written on Fast DDS's thread, read by the barrier
     std::map<std::string, CommandSequence> command_sources;
+    bool missing_reported = false;             // report_missing_commands has run (under command_mutex)
     std::optional<dds::FrameBarrier> barrier;  // lock-step only
     std::thread thread;
     bool started = false;
@@ -239,9 +239,10 @@ struct SimulatorService::Impl {
     /// Once, at the stop: which sequence numbers never arrived, so a loss can be told from one in flight.
     void report_missing_commands() {
         std::lock_guard lock(command_mutex);
-        for (auto& [source, seq] : command_sources) {
-            if (seq.missing.empty() || seq.reported) continue;
-            seq.reported = true;
+        if (missing_reported) return;
+        missing_reported = true;
+        for (const auto& [source, seq] : command_sources) {
+            if (seq.missing.empty()) continue;
             std::string first;
             int n = 0;
             for (std::uint64_t k : seq.missing) {
