@@ -55,6 +55,8 @@ struct PipelineCli {
     unsigned threads = 1;        // per service: the visibility's and the cpu recognizer's
     std::filesystem::path logs;  // keep the services' logs here (empty: a temporary folder, removed)
     bool netns = false;          // each service in its own network namespace
+    unsigned shards = 1;         // recognizer processes, each the actors of id ≡ k mod shards
+    unsigned gpus = 0;           // shard k sees GPU k mod gpus only (CUDA_VISIBLE_DEVICES); 0: all
 };
 
 /// Runs a shell command of the namespace set-up; Error with the command and its output otherwise.
@@ -136,7 +138,8 @@ private:
 /// Arrival times per frame of each stage's output.
 struct Arrivals {
     std::mutex mutex;
-    std::map<std::uint64_t, Clock::time_point> state, views, low, high;
+    std::map<std::uint64_t, Clock::time_point> state, views, low, high;  // low: once every shard's is in
+    std::map<std::uint64_t, unsigned> low_shards;                        // shards heard per frame
     std::uint64_t last_state_frame = 0;
 };
 
@@ -274,21 +277,36 @@ int run_bench_pipeline(const PipelineCli& c) {
     });
     auto views_reader =
         monitor.reader(dds::topics::visibility_views, [&](const msg::Views& v) { stamp(arrivals.views, v.frame()); });
-    auto low_reader =
-        monitor.reader(dds::topics::intent_low, [&](const msg::LowLevelIntents& l) { stamp(arrivals.low, l.frame()); });
+    auto low_reader = monitor.reader(dds::topics::intent_low, [&](const msg::LowLevelIntents& l) {
+        {
+            std::lock_guard lock(arrivals.mutex);
+            if (++arrivals.low_shards[l.frame()] < c.shards) return;
+        }
+        stamp(arrivals.low, l.frame());
+    });
     auto high_reader = monitor.reader(dds::topics::intent_high,
                                       [&](const msg::HighLevelIntents& h) { stamp(arrivals.high, h.frame()); });
 
     const std::string logs = dir.string() + "/";
     const std::string threads = std::to_string(c.threads);
     Child visibility(bin / "navint-visibility", {"--threads", threads}, logs + "visibility.log", on("vis"));
-    Child recognizer(bin / "navint-recognizer", {"--backend", c.backend, "--threads", threads}, logs + "recognizer.log",
-                     on("rec"));
+    std::vector<std::unique_ptr<Child>> recognizers;
+    for (unsigned k = 0; k < c.shards; ++k) {
+        std::vector<std::string> args{"--backend", c.backend, "--threads", threads};
+        std::vector<std::string> prefix = on("rec");
+        std::string log = logs + "recognizer.log";
+        if (c.shards > 1) {
+            args.insert(args.end(), {"--shard", fmt::format("{}/{}", k, c.shards)});
+            log = logs + fmt::format("recognizer_{}.log", k);
+        }
+        if (c.gpus > 0) prefix.insert(prefix.end(), {"env", fmt::format("CUDA_VISIBLE_DEVICES={}", k % c.gpus)});
+        recognizers.push_back(std::make_unique<Child>(bin / "navint-recognizer", args, log, prefix));
+    }
     Child planner(bin / "navint-planner", {}, logs + "planner.log", on("plan"));
-    // Waits for the three services and this monitor before its first frame.
+    // Waits for the services and this monitor before its first frame.
     Child simulator(bin / "navint-simulator",
                     {scenario_file.string(), "--mode", "realtime", "--duration", std::to_string(c.duration_s),
-                     "--wait-for-readers", "4"},
+                     "--wait-for-readers", std::to_string(3 + c.shards)},
                     logs + "simulator.log", on("sim"));
     app::StatusLine status(stderr, std::chrono::seconds(1));
     const double hz = scenario.physics_hz;
@@ -312,7 +330,7 @@ int run_bench_pipeline(const PipelineCli& c) {
     status.finish();
     simulator.stop();
     planner.stop();
-    recognizer.stop();
+    for (auto& r : recognizers) r->stop();
     visibility.stop();
     if (discovery) discovery->stop();
 
@@ -354,15 +372,17 @@ int run_bench_pipeline(const PipelineCli& c) {
                                   {"state_to_intent_high", stage(e2e_ms)}}},
                                 {"backend", c.backend},
                                 {"threads_per_service", c.threads},
-                                {"processes", 4},
+                                {"shards", c.shards},
+                                {"processes", 3 + c.shards},
                                 {"hosts", c.netns ? "a network namespace per service, UDP, a discovery server"
                                                   : "one (shared memory and UDP)"}};
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
-        std::printf("%zu ships at %.0f Hz for %.0f s, services as 4 processes%s: %llu frames, %llu dropped%s\n",
-                    c.agents, hz, c.duration_s, c.netns ? " on 4 network namespaces" : "",
-                    static_cast<unsigned long long>(arrivals.last_state_frame),
+        std::printf("%zu ships at %.0f Hz for %.0f s, services as %u processes%s%s: %llu frames, %llu dropped%s\n",
+                    c.agents, hz, c.duration_s, 3 + c.shards,
+                    c.shards > 1 ? fmt::format(" ({} recognizer shards)", c.shards).c_str() : "",
+                    c.netns ? " on network namespaces" : "", static_cast<unsigned long long>(arrivals.last_state_frame),
                     static_cast<unsigned long long>(dropped),
                     unheard > 0 ? fmt::format(" ({} states not heard by the monitor)", unheard).c_str() : "");
         if (!dropped_first.empty())
@@ -405,6 +425,16 @@ void add_bench_pipeline_command(CLI::App& bench) {
     cmd->add_flag("--netns", c->netns,
                   "each service on a host of its own: a network namespace, UDP only, discovery through a server "
                   "(needs root and iproute2)");
+    cmd->add_option("--shards", c->shards,
+                    "recognizer processes, shard k of N taking the actors whose id is k mod N (the planner merges "
+                    "them); state -> intent/low is timed to the last shard's")
+        ->check(CLI::Range(1U, 64U))
+        ->capture_default_str();
+    cmd->add_option("--gpus", c->gpus,
+                    "spread the shards over this many GPUs: shard k sees GPU k mod N only (CUDA_VISIBLE_DEVICES); "
+                    "0: each sees them all")
+        ->check(CLI::Range(0U, 64U))
+        ->capture_default_str();
     cmd->add_flag("--json", c->json, "one JSON object");
     cmd->callback(
         [c] { command_result() = app::guarded_main("navint bench pipeline", [&] { return run_bench_pipeline(*c); }); });
