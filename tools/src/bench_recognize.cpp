@@ -127,7 +127,7 @@ void write_fleet(const std::filesystem::path& dir, const std::vector<std::vector
 }
 
 Measurement measure(kernels::RecognitionCore& core, const std::vector<std::vector<kernels::pair_math::Ship>>& frames,
-                    double seconds, int warm_steps) {
+                    double seconds, int warm_steps, std::size_t counted_steps) {
     core.resize(frames.front().size());
     Measurement m;
     using clock = std::chrono::steady_clock;
@@ -152,7 +152,11 @@ Measurement measure(kernels::RecognitionCore& core, const std::vector<std::vecto
     std::vector<double> times;
     double total_ms = 0.0;
     double recognized = 0.0;
-    while (times.size() < 3 || total_ms < 1000.0 * seconds) {
+    // With --fleets, at least the steps whose counts are reported (within the warm-up's budget).
+    auto more_to_count = [&] {
+        return m.recognized_by_step.size() < counted_steps && warm_ms + total_ms < 20000.0 * seconds;
+    };
+    while (times.size() < 3 || total_ms < 1000.0 * seconds || more_to_count()) {
         const auto [ms, found] = one();
         times.push_back(ms);
         total_ms += ms;
@@ -263,7 +267,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             const int window = m.filter.mode == FilterConfig::Mode::window ? m.filter.window_symbols : 0;
             const auto frames = fleet_frames(agents, range_m, o.seed);
             if (!o.fleets.empty()) write_fleet(o.fleets, frames);
-            const Measurement r = measure(*core, frames, o.seconds, window + 1);
+            const Measurement r = measure(*core, frames, o.seconds, window + 1, o.fleets.empty() ? 0 : kCountedSteps);
             last_ms = r.ms_per_frame;
             last_pairs = pairs;
             const double fps = 1000.0 / r.ms_per_frame;
