@@ -158,6 +158,11 @@ add_test(NAME cli.bench_pipeline_shards COMMAND ${_expect} 0
          "\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,\"shards\":2"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 6 --shards 2 --json)
 set_tests_properties(cli.bench_pipeline_shards PROPERTIES TIMEOUT 120)
+# Without the visibility service: every pair recognized, drops counted by the recognizer.
+add_test(NAME cli.bench_pipeline_no_visibility COMMAND ${_expect} 0
+         "\"dropped_by\":\"recognizer.*\"processes\":3,.*\"recognition_steps\":[1-9][0-9]*,.*\"visibility\":false"
+         -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 5 --no-visibility --json)
+set_tests_properties(cli.bench_pipeline_no_visibility PROPERTIES TIMEOUT 120)
 # The same across network namespaces (a host per service, UDP, a discovery server); skipped where
 # they cannot be made (not root).
 add_test(NAME cli.bench_pipeline_netns COMMAND ${_expect} 0

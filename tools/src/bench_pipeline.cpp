@@ -57,6 +57,7 @@ struct PipelineCli {
     bool netns = false;          // each service in its own network namespace
     unsigned shards = 1;         // recognizer processes, each the actors of id ≡ k mod shards
     unsigned gpus = 0;           // shard k sees GPU k mod gpus only (CUDA_VISIBLE_DEVICES); 0: all
+    bool visibility = true;      // false: no visibility service, every pair recognized
 };
 
 /// Runs a shell command of the namespace set-up; Error with the command and its output otherwise.
@@ -140,6 +141,7 @@ struct Arrivals {
     std::mutex mutex;
     std::map<std::uint64_t, Clock::time_point> state, views, low, high;  // low: once every shard's is in
     std::map<std::uint64_t, unsigned> low_shards;                        // shards heard per frame
+    std::map<std::uint16_t, std::uint64_t> recognizer_dropped;           // per shard, as it last reported
     std::uint64_t last_state_frame = 0;
 };
 
@@ -280,6 +282,8 @@ int run_bench_pipeline(const PipelineCli& c) {
     auto low_reader = monitor.reader(dds::topics::intent_low, [&](const msg::LowLevelIntents& l) {
         {
             std::lock_guard lock(arrivals.mutex);
+            auto& dropped = arrivals.recognizer_dropped[l.shard()];
+            dropped = std::max(dropped, l.dropped_frames());
             if (++arrivals.low_shards[l.frame()] < c.shards) return;
         }
         stamp(arrivals.low, l.frame());
@@ -289,7 +293,10 @@ int run_bench_pipeline(const PipelineCli& c) {
 
     const std::string logs = dir.string() + "/";
     const std::string threads = std::to_string(c.threads);
-    Child visibility(bin / "navint-visibility", {"--threads", threads}, logs + "visibility.log", on("vis"));
+    std::optional<Child> visibility;
+    if (c.visibility)
+        visibility.emplace(bin / "navint-visibility", std::vector<std::string>{"--threads", threads},
+                           logs + "visibility.log", on("vis"));
     std::vector<std::unique_ptr<Child>> recognizers;
     for (unsigned k = 0; k < c.shards; ++k) {
         std::vector<std::string> args{"--backend", c.backend, "--threads", threads};
@@ -306,7 +313,7 @@ int run_bench_pipeline(const PipelineCli& c) {
     // Waits for the services and this monitor before its first frame.
     Child simulator(bin / "navint-simulator",
                     {scenario_file.string(), "--mode", "realtime", "--duration", std::to_string(c.duration_s),
-                     "--wait-for-readers", std::to_string(3 + c.shards)},
+                     "--wait-for-readers", std::to_string((c.visibility ? 3 : 2) + c.shards)},
                     logs + "simulator.log", on("sim"));
     app::StatusLine status(stderr, std::chrono::seconds(1));
     const double hz = scenario.physics_hz;
@@ -331,21 +338,25 @@ int run_bench_pipeline(const PipelineCli& c) {
     simulator.stop();
     planner.stop();
     for (auto& r : recognizers) r->stop();
-    visibility.stop();
+    if (visibility) visibility->stop();
     if (discovery) discovery->stop();
 
     std::lock_guard lock(arrivals.mutex);
     // A frame is dropped when the stage that handles every frame (visibility) never answered it
-    // (the recognizer and planner answer on symbol steps only); a state the monitor itself never
-    // heard is counted apart.
+    // (the recognizer and planner answer on symbol steps only); without it, when a recognizer
+    // shard's worker skipped it (each counts those in every sample: the most any shard skipped).
+    // A state the monitor itself never heard is counted apart.
     std::uint64_t dropped = 0, unheard = 0;
     std::vector<std::uint64_t> dropped_first;  // the first few, to tell start-up from load
     for (std::uint64_t f = 1; f <= arrivals.last_state_frame; ++f) {
         if (!arrivals.state.count(f)) ++unheard;
-        if (!arrivals.views.count(f)) {
+        if (c.visibility && !arrivals.views.count(f)) {
             ++dropped;
             if (dropped_first.size() < 10) dropped_first.push_back(f);
         }
+    }
+    if (!c.visibility) {
+        for (const auto& [shard, n] : arrivals.recognizer_dropped) dropped = std::max(dropped, n);
     }
     const auto visibility_ms = percentiles(between(arrivals.state, arrivals.views));
     const auto recognizer_ms = percentiles(between(arrivals.state, arrivals.low));
@@ -355,32 +366,36 @@ int run_bench_pipeline(const PipelineCli& c) {
         return nlohmann::json{
             {"samples", p.samples}, {"p50_ms", round3(p.p50)}, {"p99_ms", round3(p.p99)}, {"max_ms", round3(p.max)}};
     };
-    const nlohmann::json out = {{"agents", c.agents},
-                                {"rate_hz", hz},
-                                {"duration_s", c.duration_s},
-                                {"frames", arrivals.last_state_frame},
-                                {"dropped_frames", dropped},
-                                {"dropped_frame_numbers", dropped_first},
-                                {"states_unheard_by_monitor", unheard},
-                                {"recognition_steps", arrivals.low.size()},
-                                {"e2e_p50_ms", round3(e2e_ms.p50)},
-                                {"e2e_p99_ms", round3(e2e_ms.p99)},
-                                {"stages",
-                                 {{"state_to_views", stage(visibility_ms)},
-                                  {"state_to_intent_low", stage(recognizer_ms)},
-                                  {"intent_low_to_intent_high", stage(planner_ms)},
-                                  {"state_to_intent_high", stage(e2e_ms)}}},
-                                {"backend", c.backend},
-                                {"threads_per_service", c.threads},
-                                {"shards", c.shards},
-                                {"processes", 3 + c.shards},
-                                {"hosts", c.netns ? "a network namespace per service, UDP, a discovery server"
-                                                  : "one (shared memory and UDP)"}};
+    nlohmann::json out = {
+        {"agents", c.agents},
+        {"rate_hz", hz},
+        {"duration_s", c.duration_s},
+        {"frames", arrivals.last_state_frame},
+        {"dropped_frames", dropped},
+        {"dropped_frame_numbers", dropped_first},
+        {"states_unheard_by_monitor", unheard},
+        {"recognition_steps", arrivals.low.size()},
+        {"e2e_p50_ms", round3(e2e_ms.p50)},
+        {"e2e_p99_ms", round3(e2e_ms.p99)},
+        {"stages",
+         {{"state_to_views", stage(visibility_ms)},
+          {"state_to_intent_low", stage(recognizer_ms)},
+          {"intent_low_to_intent_high", stage(planner_ms)},
+          {"state_to_intent_high", stage(e2e_ms)}}},
+        {"backend", c.backend},
+        {"threads_per_service", c.threads},
+        {"shards", c.shards},
+        {"processes", (c.visibility ? 3 : 2) + c.shards},
+        {"visibility", c.visibility},
+        {"dropped_by", c.visibility ? "visibility (no views for the frame)" : "recognizer (frames its worker skipped)"},
+        {"hosts",
+         c.netns ? "a network namespace per service, UDP, a discovery server" : "one (shared memory and UDP)"}};
+    if (!c.visibility) out["stages"].erase("state_to_views");
     if (c.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
         std::printf("%zu ships at %.0f Hz for %.0f s, services as %u processes%s%s: %llu frames, %llu dropped%s\n",
-                    c.agents, hz, c.duration_s, 3 + c.shards,
+                    c.agents, hz, c.duration_s, (c.visibility ? 3 : 2) + c.shards,
                     c.shards > 1 ? fmt::format(" ({} recognizer shards)", c.shards).c_str() : "",
                     c.netns ? " on network namespaces" : "", static_cast<unsigned long long>(arrivals.last_state_frame),
                     static_cast<unsigned long long>(dropped),
@@ -391,7 +406,7 @@ int run_bench_pipeline(const PipelineCli& c) {
             std::printf("  %-34s %6zu samples  p50 %7.2f ms  p99 %7.2f ms  max %7.2f ms\n", what, p.samples, p.p50,
                         p.p99, p.max);
         };
-        line("state -> views (visibility)", visibility_ms);
+        if (c.visibility) line("state -> views (visibility)", visibility_ms);
         line("state -> intent/low (recognizer)", recognizer_ms);
         line("intent/low -> intent/high (planner)", planner_ms);
         line("state -> intent/high (end to end)", e2e_ms);
@@ -435,6 +450,9 @@ void add_bench_pipeline_command(CLI::App& bench) {
                     "0: each sees them all")
         ->check(CLI::Range(0U, 64U))
         ->capture_default_str();
+    cmd->add_flag("!--no-visibility", c->visibility,
+                  "without the visibility service: every pair is recognized (global knowledge), and a frame is "
+                  "dropped when a recognizer's worker skipped it");
     cmd->add_flag("--json", c->json, "one JSON object");
     cmd->callback(
         [c] { command_result() = app::guarded_main("navint bench pipeline", [&] { return run_bench_pipeline(*c); }); });
