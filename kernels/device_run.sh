@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # One call on a GPU host (see kernels/PERF.md): the CUDA parity tests, compute-sanitizer over
 # them, `navint bench recognize` for every backend and size with the Figure 4.3 plot, and the
-# PyTorch peer on the same card. Expects the binaries and their shared libraries in .devbin/
+# PyTorch peer on the same card; with PIPELINE=N, the services as processes at N ships (one and two
+# recognizer shards on the GPU, no visibility service). Expects the binaries and their shared libraries in .devbin/
 # (made on the build machine: `kernels/device_run.sh --pack`), writes logs and results to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == "--pack" ]]; then
     rm -rf .devbin && mkdir -p .devbin/lib
-    for b in navint navint_kernel_tests; do strip -o ".devbin/$b" "build/bin/$b"; done
-    for l in $(ldd build/bin/navint build/bin/navint_kernel_tests | awk '/=>/{print $3}' | sort -u |
+    bins=(navint navint_kernel_tests navint-simulator navint-visibility navint-recognizer navint-planner)
+    for b in "${bins[@]}"; do strip -o ".devbin/$b" "build/bin/$b"; done
+    for l in $(cd build/bin && ldd "${bins[@]}" | awk '/=>/{print $3}' | sort -u |
                grep -v 'libc.so\|libm.so\|libgcc_s'); do cp -L "$l" .devbin/lib/; done
     du -sh .devbin
     exit 0
@@ -16,7 +18,8 @@ fi
 OUT=${OUT:-/tmp/navint-device}
 mkdir -p "$OUT"
 export LD_LIBRARY_PATH="$PWD/.devbin/lib"
-AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}
+export NAVINT_SCENARIOS="$PWD/scenarios"
+AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}  # BACKENDS (serial,cpu,cuda), SECS, PROFILE=N (ncu at N ships) also
 nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.mem --format=csv | tee "$OUT/gpu.txt"
 echo "== parity tests"
 .devbin/navint_kernel_tests 2>&1 | tee "$OUT/tests.log" | tail -5
@@ -26,7 +29,7 @@ timeout 90 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_k
 echo "compute-sanitizer exit $?"; tail -3 "$OUT/sanitizer.log"
 echo "== bench recognize"
 FLEETS=$(mktemp -d)
-.devbin/navint bench recognize --backends serial,cpu,cuda --agents "$AGENTS" --seconds "${SECS:-0.5}" --json \
+.devbin/navint bench recognize --backends "${BACKENDS:-serial,cpu,cuda}" --agents "$AGENTS" --seconds "${SECS:-0.5}" --json \
     --plot "$OUT/fig43.svg" --fleets "$FLEETS" | tee "$OUT/bench.jsonl"
 echo "== torch peer (the same fleets; its pairs recognized per step compared with navint's)"
 PYTHONUNBUFFERED=1 python3 tools/torch_peer.py --agents "$AGENTS" --seconds "${SECS:-0.5}" --fleets "$FLEETS" \
@@ -38,4 +41,12 @@ if [[ -n "${PROFILE:-}" ]]; then
         .devbin/navint bench recognize --backends cuda --agents "$PROFILE" --seconds 0.05 >"$OUT/ncu.txt" 2>&1
     echo "ncu exit $?"
     grep -E "step_kernel|hand_out|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput" "$OUT/ncu.txt" | head -60
+fi
+if [[ -n "${PIPELINE:-}" ]]; then
+    for shards in 1 2; do
+        echo "== bench pipeline: ${PIPELINE} ships, cuda, ${shards} shard(s) on the one GPU, no visibility"
+        timeout 120 .devbin/navint bench pipeline --agents "$PIPELINE" --duration 20 --backend cuda --no-visibility \
+            --shards "$shards" --json 2>"$OUT/pipeline_$shards.err" | tee "$OUT/pipeline_$shards.json"
+        echo "exit $?"
+    done
 fi
