@@ -446,7 +446,7 @@ void add_bench_pipeline_command(CLI::App& bench) {
         ->check(CLI::Range(1U, 64U))
         ->capture_default_str();
     cmd->add_option("--gpus", c->gpus,
-                    "spread the shards over this many GPUs: shard k sees GPU k mod N only (CUDA_VISIBLE_DEVICES); "
+                    "spread the shards over G GPUs: shard k sees GPU k mod G only (CUDA_VISIBLE_DEVICES); "
                     "0: each sees them all")
         ->check(CLI::Range(0U, 64U))
         ->capture_default_str();
