@@ -19,14 +19,16 @@ OUT=${OUT:-/tmp/navint-device}
 mkdir -p "$OUT"
 export LD_LIBRARY_PATH="$PWD/.devbin/lib"
 export NAVINT_SCENARIOS="$PWD/scenarios"
-AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}  # BACKENDS (serial,cpu,cuda), SECS, PROFILE=N (ncu at N ships) also
+AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}  # BACKENDS (serial,cpu,cuda), SECS, SANITIZE=0, PROFILE=N (ncu at N ships) also
 nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.mem --format=csv | tee "$OUT/gpu.txt"
 echo "== parity tests"
 .devbin/navint_kernel_tests 2>&1 | tee "$OUT/tests.log" | tail -5
-echo "== compute-sanitizer (memcheck) over the parity test"
-timeout 90 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
-    --gtest_filter='CudaCore.*' >"$OUT/sanitizer.log" 2>&1
-echo "compute-sanitizer exit $?"; tail -3 "$OUT/sanitizer.log"
+if [[ "${SANITIZE:-1}" != 0 ]]; then
+    echo "== compute-sanitizer (memcheck) over the parity test"
+    timeout 90 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
+        --gtest_filter='CudaCore.*' >"$OUT/sanitizer.log" 2>&1
+    echo "compute-sanitizer exit $?"; tail -3 "$OUT/sanitizer.log"
+fi
 echo "== bench recognize"
 FLEETS=$(mktemp -d)
 .devbin/navint bench recognize --backends "${BACKENDS:-serial,cpu,cuda}" --agents "$AGENTS" --seconds "${SECS:-0.5}" --json \
