@@ -52,13 +52,25 @@ echo "compose_demo.sh: building the image (the sources, compiled inside; minutes
 NAVINT_VIEW_PORT=$port "${compose[@]}" build > "$out/build.log" 2>&1 || { tail -n 30 "$out/build.log" >&2; fail "docker-compose build failed"; }
 # The sniffer inside the viewer's container; `spy_wait` seconds for discovery and a sample (a secured
 # sniffer first authenticates with every participant).
-spy() { NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout $((spy_wait + 30)) navint spy "$@" --timeout "$spy_wait"; }
+# Secured, a second sniffer is tried when the first finds nothing: in two clean-clone runs of six
+# the second sniffer found no planner writer (within 30 s, then 90 s) while the first had met the
+# recognizer. The cause is not established; the likeliest is a DDS-Security handshake between the
+# new participant and one service that stalls (2.9.1 has no settings for the handshake's resends;
+# they came in Fast DDS 2.14). A new participant starts its handshakes anew.
+exec 9>&2  # the test's own stderr, for notes from inside redirected calls
+spy_once() { NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout $((spy_wait + 30)) navint spy "$@" --timeout "$spy_wait"; }
+spy() {
+  spy_once "$@" && return 0
+  [ "$secured" = 1 ] || return 1
+  echo "compose_demo.sh: the secured sniffer found nothing ($(tail -n 1 "$out/spy.log")); a second one" >&9
+  spy_once "$@"
+}
 spy_failed() { fail "$1 ($(tail -n 3 "$out/spy.log" | tr '\n' ' '))"; }
 # demo FILE WHAT: brings the demo of deploy/FILE up, checks it, takes it down.
 demo() {
   compose=(docker-compose -f "$src/deploy/$1" -p "$project")
-  spy_wait=45
-  [ "$1" = docker-compose.secure.yml ] && spy_wait=90
+  spy_wait=45 secured=0
+  [ "$1" = docker-compose.secure.yml ] && spy_wait=90 secured=1
   NAVINT_VIEW_PORT=$port "${compose[@]}" up -d --no-build > "$out/up.log" 2>&1 || { cat "$out/up.log" >&2; fail "$2: docker-compose up failed"; }
   spy echo navint/intent/low --once --json > "$out/low.json" 2> "$out/spy.log" || spy_failed "$2: no intentions on navint/intent/low"
   python3 -c 'import json,sys; s=json.loads(open(sys.argv[1]).readline())["sample"]; assert s["pairs"], s' "$out/low.json" \
