@@ -63,6 +63,10 @@ add_test(NAME system.faults_loss_30 COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/sce
 add_test(NAME system.faults_partition COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 188 partition)
 set_tests_properties(system.faults_kill system.faults_loss_10 system.faults_loss_30 system.faults_partition
                      PROPERTIES TIMEOUT 240 LABELS "system;faults")
+# Alone: its bars are times from a restart (frames within 2 s, output within 4 s), and with another
+# test beside it on two cores a restarted planner's first intentions once took over 5 s (with a
+# docker build beside it, 3 runs of 3; alone, 2 of 2 passed).
+set_tests_properties(system.faults_kill PROPERTIES RUN_SERIAL TRUE)
 # Lock-step across processes (tests/system/lockstep.sh): the blockade twice, with one recognizer and
 # with two shards, publishes step for step what `navint eval intents` computes in-process; a
 # recognizer killed mid-run releases the barrier after the timeout, with a warning.
