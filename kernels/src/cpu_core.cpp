@@ -80,7 +80,7 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
     for (std::size_t pair = begin; pair < end; ++pair, ti = ti + 1 == ai ? ti + 2 : ti + 1) {
         if (ti >= v.agents) {  // the next actor's row
             ++ai;
-            ti = ai == 0 ? 1 : 0;
+            ti = 0;  // ai ≥ 1 here: target 0 is never the actor
         }
         const pair_math::Ship& a = v.now[ai];
         const pair_math::Ship& t = v.now[ti];

@@ -293,6 +293,7 @@ int run_bench_pipeline(const PipelineCli& c) {
 
     const std::string logs = dir.string() + "/";
     const std::string threads = std::to_string(c.threads);
+    const unsigned processes = (c.visibility ? 3 : 2) + c.shards;  // the services, the simulator included
     std::optional<Child> visibility;
     if (c.visibility)
         visibility.emplace(bin / "navint-visibility", std::vector<std::string>{"--threads", threads},
@@ -310,10 +311,11 @@ int run_bench_pipeline(const PipelineCli& c) {
         recognizers.push_back(std::make_unique<Child>(bin / "navint-recognizer", args, log, prefix));
     }
     Child planner(bin / "navint-planner", {}, logs + "planner.log", on("plan"));
-    // Waits for the services and this monitor before its first frame.
+    // Waits for the services and this monitor before its first frame: as many readers as there are
+    // processes (the monitor in the simulator's place).
     Child simulator(bin / "navint-simulator",
                     {scenario_file.string(), "--mode", "realtime", "--duration", std::to_string(c.duration_s),
-                     "--wait-for-readers", std::to_string((c.visibility ? 3 : 2) + c.shards)},
+                     "--wait-for-readers", std::to_string(processes)},
                     logs + "simulator.log", on("sim"));
     app::StatusLine status(stderr, std::chrono::seconds(1));
     const double hz = scenario.physics_hz;
@@ -385,7 +387,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         {"backend", c.backend},
         {"threads_per_service", c.threads},
         {"shards", c.shards},
-        {"processes", (c.visibility ? 3 : 2) + c.shards},
+        {"processes", processes},
         {"visibility", c.visibility},
         {"dropped_by", c.visibility ? "visibility (no views for the frame)" : "recognizer (frames its worker skipped)"},
         {"hosts",
@@ -395,7 +397,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         std::printf("%s\n", out.dump().c_str());
     } else {
         std::printf("%zu ships at %.0f Hz for %.0f s, services as %u processes%s%s: %llu frames, %llu dropped%s\n",
-                    c.agents, hz, c.duration_s, (c.visibility ? 3 : 2) + c.shards,
+                    c.agents, hz, c.duration_s, processes,
                     c.shards > 1 ? fmt::format(" ({} recognizer shards)", c.shards).c_str() : "",
                     c.netns ? " on network namespaces" : "", static_cast<unsigned long long>(arrivals.last_state_frame),
                     static_cast<unsigned long long>(dropped),

@@ -30,6 +30,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace navint::tools {
@@ -223,6 +224,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
         }
     }
     std::map<std::string, PlotSeries> series;
+    std::set<std::size_t> fleets_written;  // --fleets: each size once, whatever the backends
     for (const std::string& backend : o.backends) {
         const auto kind = kernels::core_kind_from_string(backend);
         if (*kind == kernels::CoreKind::cuda && !device) {
@@ -266,7 +268,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             }
             const int window = m.filter.mode == FilterConfig::Mode::window ? m.filter.window_symbols : 0;
             const auto frames = fleet_frames(agents, range_m, o.seed);
-            if (!o.fleets.empty()) write_fleet(o.fleets, frames);
+            if (!o.fleets.empty() && fleets_written.insert(agents).second) write_fleet(o.fleets, frames);
             const Measurement r = measure(*core, frames, o.seconds, window + 1, o.fleets.empty() ? 0 : kCountedSteps);
             last_ms = r.ms_per_frame;
             last_pairs = pairs;
