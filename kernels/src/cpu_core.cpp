@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,10 @@
 namespace navint::kernels {
 
 namespace {
+
+// The process's setting, not OpenMP's: omp_set_num_threads() sets the calling thread's count only,
+// and the services step on a worker thread of their own (which would use one thread per core).
+std::atomic<int> g_cpu_threads{0};  // 0: one per core
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define NAVINT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
@@ -174,7 +179,7 @@ public:
         const StepView v{&p_,          agents_,        before,         now,
                          observe,      alpha_.data(),  score_.data(),  count_.data(),
                          ring_.data(), symbol_.data(), results_.data()};
-        const int threads = std::max(1, std::min(omp_get_max_threads(), static_cast<int>(n / 512) + 1));
+        const int threads = std::max(1, std::min(cpu_threads(), static_cast<int>(n / 512) + 1));
         // A few contiguous chunks per thread, taken in turn: a thread that shares its core with
         // another process takes fewer, instead of holding the step up with an equal share.
         const std::size_t chunks = threads == 1 ? 1 : static_cast<std::size_t>(threads) * 8;
@@ -228,6 +233,11 @@ private:
 
 std::unique_ptr<RecognitionCore> make_cpu_core(const ModelSet& models) { return std::make_unique<CpuCore>(models); }
 
-void set_cpu_threads(int n) { omp_set_num_threads(n > 0 ? n : omp_get_num_procs()); }
+int cpu_threads() {
+    const int n = g_cpu_threads.load(std::memory_order_relaxed);
+    return n > 0 ? n : omp_get_num_procs();
+}
+
+void set_cpu_threads(int n) { g_cpu_threads.store(n > 0 ? n : 0, std::memory_order_relaxed); }
 
 }  // namespace navint::kernels

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
 using namespace navint;
 using namespace navint::kernels;
@@ -223,6 +224,22 @@ TEST(Cores, PairIndexingRoundTrips) {
             }
         }
     }
+}
+
+// The services step the core on a worker thread of their own; OpenMP's omp_set_num_threads() would
+// have set the count of the thread that called it only (the worker used one thread per core).
+TEST(Cores, ThreadCountHoldsOnEveryThread) {
+    set_cpu_threads(1);
+    int seen = 0;
+    std::thread([&seen] { seen = cpu_threads(); }).join();
+    EXPECT_EQ(seen, 1);
+    set_cpu_threads(3);
+    std::thread([&seen] { seen = cpu_threads(); }).join();
+    EXPECT_EQ(seen, 3);
+    set_cpu_threads(0);  // one per core
+    std::thread([&seen] { seen = cpu_threads(); }).join();
+    EXPECT_GE(seen, 1);
+    EXPECT_EQ(seen, cpu_threads());
 }
 
 TEST(Selection, PicksTheMostLikelyOrNone) {

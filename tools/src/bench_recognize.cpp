@@ -19,7 +19,6 @@
 #include "navint/kernels/random_fleet.hpp"
 #include "navint/kernels/recognizer.hpp"
 
-#include <omp.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
@@ -201,7 +200,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
         nlohmann::json header = {{"models", models_path.string()},
                                  {"symbols", models.symbols()},
                                  {"hmms", models.models.size()},
-                                 {"threads", omp_get_max_threads()}};
+                                 {"threads", kernels::cpu_threads()}};
         if (device) {
             header["device"] = device->name;
             header["device_memory_gb"] = round_to(static_cast<double>(device->memory_bytes) / 1e9, 1);
@@ -214,7 +213,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             std::printf("%s\n", header.dump().c_str());
         } else {
             std::printf("%zu HMMs over %d symbols, %d CPU threads%s\n", models.models.size(), models.symbols(),
-                        omp_get_max_threads(),
+                        kernels::cpu_threads(),
                         device ? (", " + device->name + ", " + std::to_string(static_cast<int>(device->copy_gb_per_s)) +
                                   " GB/s device copy")
                                      .c_str()
@@ -280,7 +279,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             row["frames"] = r.frames;
             row["warm_steps"] = r.warm_steps;
             if (!o.fleets.empty()) row["recognized_by_step"] = r.recognized_by_step;
-            if (*kind == kernels::CoreKind::cpu) row["threads"] = omp_get_max_threads();
+            if (*kind == kernels::CoreKind::cpu) row["threads"] = kernels::cpu_threads();
             std::string note;
             if (window > 0 && r.warm_steps < window + 1) note = "window not yet full (warm-up budget)";
             if (*kind == kernels::CoreKind::cuda) {

@@ -107,8 +107,11 @@ struct CudaDeviceInfo {
 /// The device, its copy bandwidth measured; nullopt where cuda_available() is false.
 std::optional<CudaDeviceInfo> cuda_device_info();
 
-/// Threads of the cpu implementation (OpenMP) in this process: at most n (0: one per core).
+/// Threads of the cpu implementation (OpenMP) in this process, whichever thread steps it: at most
+/// n (0: one per core).
 void set_cpu_threads(int n);
+/// What set_cpu_threads() gave, one per core resolved.
+int cpu_threads();
 
 /// The implementation asked for. `cuda` where no device answers (or the build has no CUDA) falls
 /// back to `cpu` with one log line saying so.
