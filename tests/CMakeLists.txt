@@ -159,7 +159,7 @@ add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"d
 set_tests_properties(cli.bench_pipeline_small PROPERTIES TIMEOUT 120)
 # Two recognizer shards: every symbol step's intentions counted only once both shards' are in.
 add_test(NAME cli.bench_pipeline_shards COMMAND ${_expect} 0
-         "\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,\"shards\":2"
+         "\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,.*\"shards\":2"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 6 --shards 2 --json)
 set_tests_properties(cli.bench_pipeline_shards PROPERTIES TIMEOUT 120)
 # Without the visibility service: every pair recognized, drops counted by the recognizer.
@@ -167,6 +167,12 @@ add_test(NAME cli.bench_pipeline_no_visibility COMMAND ${_expect} 0
          "\"dropped_by\":\"recognizer.*\"processes\":3,.*\"recognition_steps\":[1-9][0-9]*,.*\"visibility\":false"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 5 --no-visibility --json)
 set_tests_properties(cli.bench_pipeline_no_visibility PROPERTIES TIMEOUT 120)
+# Recognition on every frame (the models' symbol period set to the frame's): 4 s at 30 Hz is 120
+# frames, of which at least half recognized even on a loaded 2-core machine at 20 ships.
+add_test(NAME cli.bench_pipeline_every_frame COMMAND ${_expect} 0
+         "\"recognition_every_frame\":true,\"recognition_steps\":([6-9][0-9]|1[0-9][0-9]),"
+         -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 4 --every-frame --no-visibility --json)
+set_tests_properties(cli.bench_pipeline_every_frame PROPERTIES TIMEOUT 120)
 # The same across network namespaces (a host per service, UDP, a discovery server); skipped where
 # they cannot be made (not root).
 add_test(NAME cli.bench_pipeline_netns COMMAND ${_expect} 0

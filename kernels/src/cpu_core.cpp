@@ -39,15 +39,17 @@ int padded_states(const ModelSet& m) {
 /// What one chunk of pairs needs, read-only during a step.
 struct StepView {
     const PackedModels* p;  // states padded to the template's SP
+    const float* emission;  // symbols × models × SP: a symbol's rows side by side (p->bt is models × symbols × SP)
     std::size_t agents;
     std::span<const pair_math::Ship> before, now;
     std::span<const std::uint8_t> observe;
-    float* alpha;         // pairs × models × SP
-    float* score;         // pairs × models
-    int* count;           // pairs
-    std::uint16_t* ring;  // pairs × W
-    int* symbol;          // pairs
-    PairIntent* results;  // pairs
+    const std::uint8_t* actors;  // per agent (nullptr: all observed)
+    float* alpha;                // pairs × models × SP
+    float* score;                // pairs × models
+    int* count;                  // pairs
+    std::uint16_t* ring;         // pairs × W
+    int* symbol;                 // pairs
+    PairIntent* results;         // pairs
 };
 
 /// α ← normalise((α A or π) ∘ B[:, s]); returns the normaliser.
@@ -77,7 +79,6 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
     const PackedModels& p = *v.p;
     const int models = p.models;
     const auto nm = static_cast<std::size_t>(models);
-    const auto k = static_cast<std::size_t>(p.symbols);
     const int window = p.window ? p.window_symbols : 0;
     float c[32];
     // The actor and target of `begin`, then stepped along (no division per pair).
@@ -102,7 +103,8 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
             }
             std::fill_n(score, nm, 0.0F);  // forget: the next step starts from π
             n = 0;
-        } else if (a.speed < p.min_actor_speed_mps || (!v.observe.empty() && v.observe[pair] == 0)) {
+        } else if (a.speed < p.min_actor_speed_mps || (!v.observe.empty() && v.observe[pair] == 0) ||
+                   (v.actors != nullptr && v.actors[ai] == 0)) {
             if (settled) {  // not observed: the history stands
                 v.symbol[pair] = -1;
                 if (v.results[pair].model >= 0) out.push_back(v.results[pair]);
@@ -123,7 +125,7 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
                     for (int i = 0; i < length; ++i) {
                         const auto si = static_cast<std::size_t>(ring[(n - length + i) % window]);
                         ll += std::log(advance<SP>(p.pi.data() + m * SP, p.a.data() + m * SP * SP,
-                                                   p.bt.data() + (m * k + si) * SP, alpha, i == 0));
+                                                   v.emission + (si * nm + m) * SP, alpha, i == 0));
                     }
                     score[m] = ll;
                 }
@@ -131,7 +133,7 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
                 const bool first = n == 0;
                 float* alpha = v.alpha + pair * nm * SP;
                 for (std::size_t m = 0; m < nm; ++m) {
-                    c[m] = advance<SP>(p.pi.data() + m * SP, p.a.data() + m * SP * SP, p.bt.data() + (m * k + s) * SP,
+                    c[m] = advance<SP>(p.pi.data() + m * SP, p.a.data() + m * SP * SP, v.emission + (s * nm + m) * SP,
                                        alpha + m * SP, first);
                 }
                 for (std::size_t m = 0; m < nm; ++m)
@@ -151,6 +153,15 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
 class CpuCore final : public RecognitionCore {
 public:
     explicit CpuCore(const ModelSet& m) : p_(pack(m, padded_states(m))) {
+        const auto nm = static_cast<std::size_t>(p_.models), k = static_cast<std::size_t>(p_.symbols),
+                   sp = static_cast<std::size_t>(p_.states);
+        emission_.resize(p_.bt.size());
+        for (std::size_t mi = 0; mi < nm; ++mi) {
+            for (std::size_t si = 0; si < k; ++si) {
+                std::copy_n(p_.bt.begin() + static_cast<std::ptrdiff_t>((mi * k + si) * sp), sp,
+                            emission_.begin() + static_cast<std::ptrdiff_t>((si * nm + mi) * sp));
+            }
+        }
         if (p_.states > 16) throw std::invalid_argument("the CPU implementation takes models of at most 16 states");
         if (p_.models > 32) throw std::invalid_argument("the CPU implementation takes at most 32 models");
         if (p_.window && p_.symbols > 65535) throw std::invalid_argument("window mode takes at most 65535 symbols");
@@ -167,8 +178,14 @@ public:
         symbol_.assign(n, -1);
         results_.assign(n, {});
         for (std::size_t i = 0; i < n; ++i) results_[i].pair = static_cast<std::uint32_t>(i);
+        actors_.clear();
     }
     std::size_t agents() const override { return agents_; }
+    void set_actors(std::span<const std::uint8_t> actors) override {
+        if (!actors.empty() && actors.size() != agents_)
+            throw std::invalid_argument("recognition core: the actor flags do not match the layout");
+        actors_.assign(actors.begin(), actors.end());
+    }
 
     std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
                                      std::span<const std::uint8_t> observe) override {
@@ -176,9 +193,19 @@ public:
         if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != n)) {
             throw std::invalid_argument("recognition step: states or mask do not match the layout");
         }
-        const StepView v{&p_,          agents_,        before,         now,
-                         observe,      alpha_.data(),  score_.data(),  count_.data(),
-                         ring_.data(), symbol_.data(), results_.data()};
+        const StepView v{&p_,
+                         emission_.data(),
+                         agents_,
+                         before,
+                         now,
+                         observe,
+                         actors_.empty() ? nullptr : actors_.data(),
+                         alpha_.data(),
+                         score_.data(),
+                         count_.data(),
+                         ring_.data(),
+                         symbol_.data(),
+                         results_.data()};
         const int threads = std::max(1, std::min(cpu_threads(), static_cast<int>(n / 512) + 1));
         // A few contiguous chunks per thread, taken in turn: a thread that shares its core with
         // another process takes fewer, instead of holding the step up with an equal share.
@@ -218,6 +245,8 @@ public:
 
 private:
     PackedModels p_;
+    std::vector<float> emission_;       // StepView::emission
+    std::vector<std::uint8_t> actors_;  // set_actors(); empty: all
     std::size_t agents_ = 0;
     std::vector<float> alpha_;
     std::vector<float> score_;

@@ -28,8 +28,19 @@ bool FrameRecognizer::rebuild(std::span<const AgentSample> agents) {
     now_.assign(ids_.size(), {});
     have_previous_ = false;
     core_->resize(ids_.size());
+    apply_shard();
     recognitions_.clear();
     return true;
+}
+
+void FrameRecognizer::apply_shard() {
+    if (shard_count_ == 1) {
+        core_->set_actors({});
+        return;
+    }
+    std::vector<std::uint8_t> actors(ids_.size());
+    for (std::size_t i = 0; i < ids_.size(); ++i) actors[i] = ids_[i] % shard_count_ == shard_index_ ? 1 : 0;
+    core_->set_actors(actors);
 }
 
 void FrameRecognizer::gather(std::span<const AgentSample> agents) {
@@ -93,20 +104,17 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
                               const std::function<bool(std::uint32_t, std::uint32_t)>& pair_filter) {
     if (const Due due = begin_step(sim_time_s, agents); due != Due::recognize) return due == Due::new_layout;
     const std::size_t n = ids_.size();
-    const bool masked = pair_filter || shard_count_ > 1;
+    // The shard's actors are the core's already (apply_shard): a mask only for a pair filter, and
+    // only over the shard's rows (the core does not observe the others').
+    const bool masked = static_cast<bool>(pair_filter);
     if (masked && n > 1) {
         // Actor-major: row ai is the N−1 pairs of actor ai.
         mask_.resize(core_->pairs());
         for (std::size_t ai = 0; ai < n; ++ai) {
             std::uint8_t* row = mask_.data() + ai * (n - 1);
-            if (ids_[ai] % shard_count_ != shard_index_) {
-                std::fill(row, row + (n - 1), std::uint8_t{0});
-            } else if (!pair_filter) {
-                std::fill(row, row + (n - 1), std::uint8_t{1});
-            } else {
-                for (std::size_t ti = 0; ti < n; ++ti) {
-                    if (ti != ai) row[ti > ai ? ti - 1 : ti] = pair_filter(ids_[ai], ids_[ti]) ? 1 : 0;
-                }
+            if (ids_[ai] % shard_count_ != shard_index_) continue;
+            for (std::size_t ti = 0; ti < n; ++ti) {
+                if (ti != ai) row[ti > ai ? ti - 1 : ti] = pair_filter(ids_[ai], ids_[ti]) ? 1 : 0;
             }
         }
     }
@@ -152,6 +160,7 @@ void FrameRecognizer::set_shard(std::uint32_t index, std::uint32_t count) {
     }
     shard_index_ = index;
     shard_count_ = count;
+    if (!ids_.empty()) apply_shard();
 }
 
 std::optional<std::size_t> FrameRecognizer::pair_of(std::uint32_t actor, std::uint32_t target) const {

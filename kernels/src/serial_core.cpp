@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace navint::kernels {
 
@@ -30,6 +31,12 @@ public:
         for (auto& a : alpha_) reset_alpha(a);
         results_.assign(p, {});
         for (std::size_t i = 0; i < p; ++i) results_[i].pair = static_cast<std::uint32_t>(i);
+        actors_.clear();
+    }
+    void set_actors(std::span<const std::uint8_t> actors) override {
+        if (!actors.empty() && actors.size() != agents_)
+            throw std::invalid_argument("recognition core: the actor flags do not match the layout");
+        actors_.assign(actors.begin(), actors.end());
     }
     std::size_t agents() const override { return agents_; }
     std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
@@ -44,7 +51,8 @@ public:
             symbol_[p] = -1;
             if (!in_range(a, t, models_.max_range_m)) {
                 if (count_[p] > 0) reset(p);
-            } else if (a.speed >= models_.min_actor_speed_mps && (observe.empty() || observe[p] != 0)) {
+            } else if (a.speed >= models_.min_actor_speed_mps && (observe.empty() || observe[p] != 0) &&
+                       (actors_.empty() || actors_[ai] != 0)) {
                 const int s = pair_math::symbol(features_.data(), static_cast<int>(features_.size()), before[ai],
                                                 before[ti], a, t);
                 symbol_[p] = s;
@@ -117,6 +125,7 @@ private:
     std::vector<pair_math::FeatureParams> features_;
     int window_;
     std::size_t agents_ = 0;
+    std::vector<std::uint8_t> actors_;       // set_actors(); empty: all
     std::vector<std::vector<int>> history_;  // per pair: the last W symbols
     std::vector<int> count_;
     std::vector<int> symbol_;

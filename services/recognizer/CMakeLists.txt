@@ -7,5 +7,5 @@ navint_strict(navint_recognizer)
 
 add_executable(navint-recognizer src/main.cpp)
 target_link_libraries(navint-recognizer PRIVATE navint::recognizer navint::dds CLI11::CLI11)
-target_compile_definitions(navint-recognizer PRIVATE NAVINT_DEFAULT_MODELS="${PROJECT_SOURCE_DIR}/scenarios/models/default.json")
+target_compile_definitions(navint-recognizer PRIVATE NAVINT_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 navint_strict(navint-recognizer)

@@ -72,6 +72,12 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                 for (std::size_t p = 0; p < mask.size(); ++p)
                     mask[p] = (p * 7 + static_cast<std::size_t>(step)) % 11 != 0;
                 const bool masked = step % 2 == 1;
+                if (step == 8 && agents > 2) {  // a shard's actors from here on: every third one left out
+                    std::vector<std::uint8_t> actors(agents);
+                    for (std::size_t i = 0; i < agents; ++i) actors[i] = i % 3 != 1;
+                    cpu->set_actors(actors);
+                    cuda->set_actors(actors);
+                }
                 const auto a = cpu->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
                 const std::vector<PairIntent> expected(a.begin(), a.end());
                 const auto b = cuda->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());

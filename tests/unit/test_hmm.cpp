@@ -180,6 +180,12 @@ TEST(Cores, BatchedAndSerialAgree) {
             const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
             fleet.advance(2.0);
             for (std::size_t p = 0; p < mask.size(); ++p) mask[p] = (p + static_cast<std::size_t>(t)) % 7 != 0;
+            if (t == 25) {  // a shard's actors from here on
+                std::vector<std::uint8_t> actors(kAgents);
+                for (std::size_t i = 0; i < kAgents; ++i) actors[i] = i % 3 != 1;
+                serial->set_actors(actors);
+                cpu->set_actors(actors);
+            }
             const auto a = serial->step(before, fleet.ships(), mask);
             const std::vector<PairIntent> a_copy(a.begin(), a.end());
             const auto b = cpu->step(before, fleet.ships(), mask);
@@ -223,6 +229,52 @@ TEST(Cores, PairIndexingRoundTrips) {
                 ++expected;
             }
         }
+    }
+}
+
+// A shard's actor flags are a mask of whole rows, handed over once instead of every step; resize
+// clears them.
+TEST(Cores, ActorFlagsAreARowMask) {
+    for (const CoreKind kind : {CoreKind::serial, CoreKind::cpu}) {
+        FilterConfig filter;
+        filter.forgetting = 0.9;
+        const ModelSet set = random_set(0, filter, 91);
+        auto flagged = make_core(kind, set);
+        auto masked = make_core(kind, set);
+        constexpr std::size_t kAgents = 19;
+        flagged->resize(kAgents);
+        masked->resize(kAgents);
+        std::vector<std::uint8_t> actors(kAgents);
+        for (std::size_t i = 0; i < kAgents; ++i) actors[i] = i % 4 == 2;
+        flagged->set_actors(actors);
+        EXPECT_THROW(flagged->set_actors(std::vector<std::uint8_t>(kAgents + 1, 1)), std::invalid_argument);
+        std::vector<std::uint8_t> rows(masked->pairs());
+        for (std::size_t p = 0; p < rows.size(); ++p) rows[p] = actors[pair_agents(kAgents, p).first];
+        RandomFleet fleet(kAgents, 3000.0, 9);
+        std::size_t recognized = 0;
+        for (int t = 0; t < 20; ++t) {
+            const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+            fleet.advance(2.0);
+            const auto a = flagged->step(before, fleet.ships());
+            const std::vector<PairIntent> a_copy(a.begin(), a.end());
+            const auto b = masked->step(before, fleet.ships(), rows);
+            ASSERT_EQ(a_copy.size(), b.size()) << to_string(kind) << " step " << t;
+            for (std::size_t i = 0; i < b.size(); ++i) {
+                ASSERT_EQ(a_copy[i].pair, b[i].pair);
+                ASSERT_EQ(a_copy[i].model, b[i].model);
+                EXPECT_TRUE(actors[pair_agents(kAgents, b[i].pair).first]) << "an actor left out was recognized";
+            }
+            ASSERT_EQ(flagged->all_symbols(), masked->all_symbols());
+            recognized += b.size();
+        }
+        EXPECT_GT(recognized, 0U) << to_string(kind);
+        flagged->resize(kAgents);  // the flags go with the layout
+        masked->resize(kAgents);
+        const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+        fleet.advance(2.0);
+        flagged->step(before, fleet.ships());
+        masked->step(before, fleet.ships());
+        EXPECT_EQ(flagged->all_symbols(), masked->all_symbols()) << to_string(kind) << ": flags kept after resize";
     }
 }
 

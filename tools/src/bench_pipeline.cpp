@@ -13,6 +13,7 @@
 #include "navint/common/app.hpp"
 #include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
+#include "navint/common/model.hpp"
 #include "navint/common/scenario.hpp"
 #include "navint/dds/participant.hpp"
 
@@ -58,6 +59,7 @@ struct PipelineCli {
     unsigned shards = 1;         // recognizer processes, each the actors of id ≡ k mod shards
     unsigned gpus = 0;           // shard k sees GPU k mod gpus only (CUDA_VISIBLE_DEVICES); 0: all
     bool visibility = true;      // false: no visibility service, every pair recognized
+    bool every_frame = false;    // the models' symbol period set to the frame period: recognition every frame
 };
 
 /// Runs a shell command of the namespace set-up; Error with the command and its output otherwise.
@@ -293,6 +295,16 @@ int run_bench_pipeline(const PipelineCli& c) {
 
     const std::string logs = dir.string() + "/";
     const std::string threads = std::to_string(c.threads);
+    // --every-frame: the default models with their symbol period set to the frame period, so the
+    // recognizers step on every frame (a measure of throughput: the models were trained on their own period).
+    std::vector<std::string> model_args;
+    if (c.every_frame) {
+        ModelSet models = load_model_set(scenarios_dir() / "models" / "default.json");
+        models.symbol_period_s = 1.0 / scenario.physics_hz;
+        const std::filesystem::path every = dir / "models_every_frame.json";
+        save_model_set(models, every);
+        model_args = {"--models", every.string()};
+    }
     const unsigned processes = (c.visibility ? 3 : 2) + c.shards;  // the services, the simulator included
     std::optional<Child> visibility;
     if (c.visibility)
@@ -301,6 +313,7 @@ int run_bench_pipeline(const PipelineCli& c) {
     std::vector<std::unique_ptr<Child>> recognizers;
     for (unsigned k = 0; k < c.shards; ++k) {
         std::vector<std::string> args{"--backend", c.backend, "--threads", threads};
+        args.insert(args.end(), model_args.begin(), model_args.end());
         std::vector<std::string> prefix = on("rec");
         std::string log = logs + "recognizer.log";
         if (c.shards > 1) {
@@ -357,7 +370,8 @@ int run_bench_pipeline(const PipelineCli& c) {
             if (dropped_first.size() < 10) dropped_first.push_back(f);
         }
     }
-    if (!c.visibility) {
+    // With recognition on every frame, a frame a recognizer skipped is dropped too.
+    if (!c.visibility || c.every_frame) {
         for (const auto& [shard, n] : arrivals.recognizer_dropped) dropped = std::max(dropped, n);
     }
     const auto visibility_ms = percentiles(between(arrivals.state, arrivals.views));
@@ -377,6 +391,8 @@ int run_bench_pipeline(const PipelineCli& c) {
         {"dropped_frame_numbers", dropped_first},
         {"states_unheard_by_monitor", unheard},
         {"recognition_steps", arrivals.low.size()},
+        {"recognition_steps_per_s", round3(static_cast<double>(arrivals.low.size()) / c.duration_s)},
+        {"recognition_every_frame", c.every_frame},
         {"e2e_p50_ms", round3(e2e_ms.p50)},
         {"e2e_p99_ms", round3(e2e_ms.p99)},
         {"stages",
@@ -389,7 +405,9 @@ int run_bench_pipeline(const PipelineCli& c) {
         {"shards", c.shards},
         {"processes", processes},
         {"visibility", c.visibility},
-        {"dropped_by", c.visibility ? "visibility (no views for the frame)" : "recognizer (frames its worker skipped)"},
+        {"dropped_by", !c.visibility   ? "recognizer (frames its worker skipped)"
+                       : c.every_frame ? "visibility (no views for the frame) or recognizer (frames it skipped)"
+                                       : "visibility (no views for the frame)"},
         {"hosts",
          c.netns ? "a network namespace per service, UDP, a discovery server" : "one (shared memory and UDP)"}};
     if (!c.visibility) out["stages"].erase("state_to_views");
@@ -408,6 +426,9 @@ int run_bench_pipeline(const PipelineCli& c) {
             std::printf("  %-34s %6zu samples  p50 %7.2f ms  p99 %7.2f ms  max %7.2f ms\n", what, p.samples, p.p50,
                         p.p99, p.max);
         };
+        std::printf("  recognition steps: %zu (%.1f per s%s)\n", arrivals.low.size(),
+                    static_cast<double>(arrivals.low.size()) / c.duration_s,
+                    c.every_frame ? ", every frame asked" : ", one per symbol period");
         if (c.visibility) line("state -> views (visibility)", visibility_ms);
         line("state -> intent/low (recognizer)", recognizer_ms);
         line("intent/low -> intent/high (planner)", planner_ms);
@@ -455,6 +476,10 @@ void add_bench_pipeline_command(CLI::App& bench) {
     cmd->add_flag("!--no-visibility", c->visibility,
                   "without the visibility service: every pair is recognized (global knowledge), and a frame is "
                   "dropped when a recognizer's worker skipped it");
+    cmd->add_flag("--every-frame", c->every_frame,
+                  "recognize on every frame: the recognizers get the default models with their symbol period set "
+                  "to the frame period (throughput, not the trained models' behaviour); without visibility, a frame "
+                  "a recognizer could not keep up with counts as dropped");
     cmd->add_flag("--json", c->json, "one JSON object");
     cmd->callback(
         [c] { command_result() = app::guarded_main("navint bench pipeline", [&] { return run_bench_pipeline(*c); }); });

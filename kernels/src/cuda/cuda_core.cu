@@ -102,9 +102,9 @@ template <int S>
 __global__ void __launch_bounds__(kBlock)
     step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
                 const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
-                const float* __restrict__ bt, float* __restrict__ alpha, float* __restrict__ score,
-                int* __restrict__ count, std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out,
-                PairIntent* __restrict__ results, const double* __restrict__ weights) {
+                const std::uint8_t* __restrict__ actors, const float* __restrict__ bt, float* __restrict__ alpha,
+                float* __restrict__ score, int* __restrict__ count, std::uint16_t* __restrict__ ring,
+                int* __restrict__ symbol_out, PairIntent* __restrict__ results, const double* __restrict__ weights) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= prm.pairs) return;
     const std::size_t P = prm.pairs;
@@ -122,7 +122,8 @@ __global__ void __launch_bounds__(kBlock)
             count[p] = 0;
         }
         n = 0;
-    } else if (a1.speed >= prm.min_actor_speed_mps && (observe == nullptr || observe[p] != 0)) {
+    } else if (a1.speed >= prm.min_actor_speed_mps && (observe == nullptr || observe[p] != 0) &&
+               (actors == nullptr || actors[actor] != 0)) {
         symbol = pair_math::symbol(prm.feature, prm.features, before[actor], before[target], a1, t1);
         if (prm.window > 0) {
             ring[static_cast<std::size_t>(n % prm.window) * P + p] = static_cast<std::uint16_t>(symbol);
@@ -301,8 +302,18 @@ public:
         }
         NAVINT_CUDA(cudaStreamSynchronize(stream_));
         intents_.clear();
+        actors_set_ = false;
     }
     std::size_t agents() const override { return agents_; }
+    void set_actors(std::span<const std::uint8_t> actors) override {
+        if (!actors.empty() && actors.size() != agents_)
+            throw std::invalid_argument("recognition core: the actor flags do not match the layout");
+        actors_set_ = !actors.empty();
+        if (!actors_set_) return;
+        actors_.resize(agents_);
+        NAVINT_CUDA(cudaMemcpyAsync(actors_.data(), actors.data(), agents_, cudaMemcpyHostToDevice, stream_));
+        NAVINT_CUDA(cudaStreamSynchronize(stream_));
+    }
 
     std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
                                      std::span<const std::uint8_t> observe) override {
@@ -367,7 +378,7 @@ public:
     std::size_t device_bytes() const override {
         return bt_.bytes() + weights_.bytes() + alpha_.bytes() + score_.bytes() + count_.bytes() + ring_.bytes() +
                symbol_.bytes() + results_.bytes() + compact_.bytes() + found_device_.bytes() + ships_.bytes() +
-               mask_.bytes() + temp_.bytes();
+               mask_.bytes() + actors_.bytes() + temp_.bytes();
     }
 
 private:
@@ -380,9 +391,10 @@ private:
     void launch(unsigned blocks, const std::uint8_t* mask) {
         const pair_math::Ship* before = ships_.data();
         const pair_math::Ship* now = ships_.data() + agents_;
+        const std::uint8_t* actors = actors_set_ ? actors_.data() : nullptr;
 #define NAVINT_STEP(S)                                                                                             \
     case S:                                                                                                        \
-        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, bt_.data(), alpha_.data(),         \
+        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, actors, bt_.data(), alpha_.data(), \
                                                        score_.data(), count_.data(), ring_.data(), symbol_.data(), \
                                                        results_.data(), weights_.data());                          \
         break;
@@ -418,6 +430,8 @@ private:
     DeviceArray<int> found_device_;
     DeviceArray<pair_math::Ship> ships_;  // before, then now
     DeviceArray<std::uint8_t> mask_;
+    DeviceArray<std::uint8_t> actors_;  // set_actors(), while actors_set_
+    bool actors_set_ = false;
     DeviceArray<std::uint8_t> temp_;  // CUB's scratch
     PinnedArray<pair_math::Ship> staging_;
     PinnedArray<PairIntent> out_;

@@ -10,14 +10,19 @@
 
 #include "navint/common/cli.hpp"
 
+#include <cstdlib>
+#include <filesystem>
+
 int main(int argc, char** argv) {
     CLI::App cli{
         "navint-recognizer: recognizes approach, pass, overtake, follow and intercept between every pair of ships"};
-    std::string models_path = NAVINT_DEFAULT_MODELS;
+    std::string models_path;
     navint::recognizer::RecognizerOptions options;
     std::string profiles;
     std::string log_level;
-    cli.add_option("--models", models_path, "model file (navint train writes one)")->capture_default_str();
+    cli.add_option("--models", models_path,
+                   "model file (navint train writes one; default: $NAVINT_SCENARIOS/models/default.json, else the "
+                   "source tree's)");
     cli.add_option("--backend", options.backend, "cpu, serial (the thesis's baseline), cuda, or auto")
         ->check(CLI::IsMember({"cpu", "serial", "cuda", "auto"}))
         ->capture_default_str();
@@ -42,6 +47,12 @@ int main(int argc, char** argv) {
         navint::app::install_signal_handlers();
         if (!shard.empty()) std::tie(options.shard_index, options.shard_count) = navint::recognizer::parse_shard(shard);
         navint::kernels::set_cpu_threads(threads);
+        if (models_path.empty()) {
+            const char* env = std::getenv("NAVINT_SCENARIOS");
+            models_path = (std::filesystem::path(env != nullptr && *env != '\0' ? env : NAVINT_SOURCE_SCENARIOS_DIR) /
+                           "models" / "default.json")
+                              .string();
+        }
         navint::ModelSet models = navint::load_model_set(models_path);
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-recognizer";

@@ -51,8 +51,9 @@ public:
 
     /// Recognize only the pairs whose actor's id ≡ index (mod count): one shard of N, so that N
     /// recognizers (processes, GPUs, hosts) together recognize every pair exactly once, each as the
-    /// unsharded recognizer would. (The core still holds every pair's state; the others are never
-    /// observed.) Throws std::invalid_argument unless index < count.
+    /// unsharded recognizer would. (The core still holds every pair's state; the other shards'
+    /// actors are never observed: RecognitionCore::set_actors, once per layout.) Throws
+    /// std::invalid_argument unless index < count.
     void set_shard(std::uint32_t index, std::uint32_t count);
     std::pair<std::uint32_t, std::uint32_t> shard() const { return {shard_index_, shard_count_}; }
 
@@ -84,6 +85,8 @@ private:
     Due begin_step(double sim_time_s, std::span<const AgentSample> agents);
     /// The recognition of a due step, over mask_ when `masked`.
     bool recognize(bool masked);
+    /// The shard's actors to the core (none to set while unsharded).
+    void apply_shard();
 
     ModelSet models_;
     std::unique_ptr<RecognitionCore> core_;

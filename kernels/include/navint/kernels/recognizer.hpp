@@ -73,6 +73,11 @@ public:
     virtual std::span<const PairIntent> step(std::span<const pair_math::Ship> before,
                                              std::span<const pair_math::Ship> now,
                                              std::span<const std::uint8_t> observe = {}) = 0;
+    /// The actors whose pairs this core observes (a recognizer shard's): one byte per agent, 0 for
+    /// an actor whose pairs are never observed, as if masked out at every step. Empty: every actor.
+    /// Holds for the following steps, until the next call or resize() (which clears it). A shard
+    /// hands over N bytes once per layout instead of an N·(N−1) mask every step.
+    virtual void set_actors(std::span<const std::uint8_t> actors) = 0;
     /// Every pair's result after the latest step (model -1 where none), in pair order. The CUDA
     /// implementation copies it from the device: for inspection, not for every frame.
     virtual std::vector<PairIntent> all_results() const = 0;
