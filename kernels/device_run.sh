@@ -2,7 +2,8 @@
 # One call on a GPU host (see kernels/PERF.md): the CUDA parity tests, compute-sanitizer over
 # them, `navint bench recognize` for every backend and size with the Figure 4.3 plot, and the
 # PyTorch peer on the same card; with PIPELINE=N, the services as processes at N ships (one and two
-# recognizer shards on the GPU, no visibility service). Expects the binaries and their shared libraries in .devbin/
+# recognizer shards on the GPU, no visibility service); with EVERY=N,M,… the same at each size with
+# recognition on every frame (bench pipeline --every-frame: recognition throughput). Expects the binaries and their shared libraries in .devbin/
 # (made on the build machine: `kernels/device_run.sh --pack`), writes logs and results to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -50,5 +51,16 @@ if [[ -n "${PIPELINE:-}" ]]; then
         timeout 120 .devbin/navint bench pipeline --agents "$PIPELINE" --duration 20 --backend cuda --no-visibility \
             --shards "$shards" --json 2>"$OUT/pipeline_$shards.err" | tee "$OUT/pipeline_$shards.json"
         echo "exit $?"
+    done
+fi
+if [[ -n "${EVERY:-}" ]]; then
+    for agents in ${EVERY//,/ }; do
+        for shards in 1 2; do
+            echo "== bench pipeline --every-frame: ${agents} ships, cuda, ${shards} shard(s) on the one GPU, no visibility"
+            timeout 150 .devbin/navint bench pipeline --agents "$agents" --duration "${EVERY_SECS:-15}" --backend cuda \
+                --no-visibility --every-frame --shards "$shards" --json 2>"$OUT/every_${agents}_$shards.err" |
+                tee "$OUT/every_${agents}_$shards.json"
+            echo "exit $?"
+        done
     done
 fi
