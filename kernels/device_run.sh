@@ -22,6 +22,7 @@ export LD_LIBRARY_PATH="$PWD/.devbin/lib"
 export NAVINT_SCENARIOS="$PWD/scenarios"
 AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}  # BACKENDS (serial,cpu,cuda), SECS, SANITIZE=0, PROFILE=N (ncu at N ships) also
 nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.mem --format=csv | tee "$OUT/gpu.txt"
+if [[ "${ONLY:-}" != pipelines ]]; then  # ONLY=pipelines: the PIPELINE and EVERY runs alone (a second call)
 echo "== parity tests"
 .devbin/navint_kernel_tests 2>&1 | tee "$OUT/tests.log" | tail -5
 if [[ "${SANITIZE:-1}" != 0 ]]; then
@@ -44,6 +45,7 @@ if [[ -n "${PROFILE:-}" ]]; then
         .devbin/navint bench recognize --backends cuda --agents "$PROFILE" --seconds 0.05 >"$OUT/ncu.txt" 2>&1
     echo "ncu exit $?"
     grep -E "step_kernel|hand_out|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput" "$OUT/ncu.txt" | head -60
+fi
 fi
 if [[ -n "${PIPELINE:-}" ]]; then
     for shards in 1 2; do
