@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <random>
 
 using namespace navint;
 using sim::EventKind;
@@ -184,6 +186,61 @@ TEST_F(LawAlerts, ClearedWhenTheShipLeaves) {
     const auto events = step_collecting(w, 30 * 10);
     EXPECT_TRUE(has(events, EventKind::restricted_zone, true, 2));
     EXPECT_TRUE(has(events, EventKind::restricted_zone, false, 2));
+}
+
+// Many naval vessels among many others: the zone events are exactly what the rule gives pair by pair
+// (every naval vessel × every other ship, in that order), entries and exits, however the world
+// finds the pairs that are near.
+TEST_F(LawAlerts, ManyShipsGiveThePairByPairEventsInOrder) {
+    std::mt19937_64 rng(42);
+    auto uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    std::vector<AgentSpec> ships;
+    for (std::uint32_t id = 1; id <= 90; ++id) {
+        ships.push_back(ship(id, id % 6 == 0 ? AgentClass::navy : AgentClass::fishing,
+                             {uniform(-1500.0, 1500.0), uniform(-1500.0, 1500.0)}, uniform(0.0, 360.0),
+                             uniform(0.0, 6.0)));
+    }
+    const Scenario scenario = open_sea(ships);
+    const Rules& r = scenario.rules;
+    World w(scenario);
+    std::map<std::pair<std::size_t, std::size_t>, std::pair<bool, bool>> inside;  // (navy, other): restricted, wake
+    std::size_t entries = 0, exits = 0;
+    for (int step = 0; step < 30 * 60; ++step) {
+        w.step();
+        std::vector<sim::Event> expected;
+        const auto states = w.states();
+        for (std::size_t n = 0; n < ships.size(); ++n) {
+            if (ships[n].agent_class != AgentClass::navy) continue;
+            for (std::size_t o = 0; o < ships.size(); ++o) {
+                if (ships[o].agent_class == AgentClass::navy) continue;
+                const double d = norm(states[o].position - states[n].position);
+                const double v = states[o].speed_mps;
+                auto& [in_r, in_w] = inside[{n, o}];
+                const bool now_r = d <= r.restricted_range_m;
+                const bool now_w = d <= r.wake_range_m && v > r.wake_speed_mps;
+                if (now_r != in_r)
+                    expected.push_back({EventKind::restricted_zone, now_r, ships[o].id, ships[n].id, d, v});
+                if (now_w != in_w) expected.push_back({EventKind::wake_zone, now_w, ships[o].id, ships[n].id, d, v});
+                in_r = now_r;
+                in_w = now_w;
+            }
+        }
+        std::vector<sim::Event> got;
+        for (const auto& e : w.events()) {
+            if (e.kind == EventKind::restricted_zone || e.kind == EventKind::wake_zone) got.push_back(e);
+        }
+        ASSERT_EQ(got.size(), expected.size()) << "step " << step;
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            ASSERT_EQ(got[i].kind, expected[i].kind) << "step " << step << ", event " << i;
+            ASSERT_EQ(got[i].active, expected[i].active) << "step " << step << ", event " << i;
+            ASSERT_EQ(got[i].subject, expected[i].subject) << "step " << step << ", event " << i;
+            ASSERT_EQ(got[i].other, expected[i].other) << "step " << step << ", event " << i;
+            ASSERT_DOUBLE_EQ(got[i].distance_m, expected[i].distance_m);
+            (got[i].active ? entries : exits) += 1;
+        }
+    }
+    EXPECT_GT(entries, 20U) << "too few zone entries to tell";
+    EXPECT_GT(exits, 10U) << "too few zone exits to tell";
 }
 
 TEST(Determinism, SameScenarioSameTrajectoriesBitForBit) {

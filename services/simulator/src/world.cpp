@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <set>
@@ -77,6 +78,8 @@ struct World::Impl {
     // Per agent, the naval vessels (indices) whose restricted / wake zone it is in now: tiny lists,
     // so the per-pair check is a distance and, only near a naval vessel, a short scan.
     std::vector<std::vector<std::size_t>> in_restricted, in_wake;
+    std::vector<std::pair<std::int64_t, std::size_t>> navy_cells;  // check_rules(): (cell, naval vessel), sorted
+    std::vector<std::pair<std::size_t, std::size_t>> zone_pairs;   // check_rules(): (naval vessel, civilian)
     std::set<std::pair<std::uint32_t, std::uint32_t>> colliding;
 
     // Bullet collision world.
@@ -305,20 +308,46 @@ struct World::Impl {
         colliding = std::move(now_colliding);
     }
 
+    /// Zone entries and exits for every naval vessel × civilian pair that is near (within the outer
+    /// range on both axes) or was inside a zone: naval vessels found through a grid of cells as large
+    /// as the outer range (at 10,000 ships the pair loop was most of a step), the pairs then taken
+    /// in the order of the full loop (naval vessel, then civilian), so the events come in the same order.
     void check_rules() {
         const Rules& r = scenario.rules;
         const double outer_m = std::max(r.restricted_range_m, r.wake_range_m);
-        for (const std::size_t n : navy) {
-            const Vec2 navy_position = states[n].position;
-            for (const std::size_t o : civilian) {
-                const Vec2 d_vec = states[o].position - navy_position;
-                const bool near = std::abs(d_vec.x_m) <= outer_m && std::abs(d_vec.y_m) <= outer_m;
-                if (!near && in_restricted[o].empty() && in_wake[o].empty()) continue;
-                const double d = norm(d_vec);
-                const double v = states[o].speed_mps;
-                update_zone(in_restricted[o], EventKind::restricted_zone, d <= r.restricted_range_m, o, n, d, v);
-                update_zone(in_wake[o], EventKind::wake_zone, d <= r.wake_range_m && v > r.wake_speed_mps, o, n, d, v);
+        if (navy.empty() || civilian.empty()) return;
+        const double cell_m = outer_m > 0.0 ? outer_m : 1.0;
+        const auto cell_of = [cell_m](double v) { return static_cast<std::int64_t>(std::floor(v / cell_m)); };
+        const auto key = [](std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xFFFFFFFF); };
+        navy_cells.clear();
+        for (const std::size_t n : navy)
+            navy_cells.emplace_back(key(cell_of(states[n].position.x_m), cell_of(states[n].position.y_m)), n);
+        std::sort(navy_cells.begin(), navy_cells.end());
+        zone_pairs.clear();
+        for (const std::size_t o : civilian) {
+            const Vec2 p = states[o].position;
+            const std::int64_t cx = cell_of(p.x_m), cy = cell_of(p.y_m);
+            for (std::int64_t dx = -1; dx <= 1; ++dx) {
+                for (std::int64_t dy = -1; dy <= 1; ++dy) {
+                    const std::int64_t k = key(cx + dx, cy + dy);
+                    auto it = std::lower_bound(navy_cells.begin(), navy_cells.end(), std::pair{k, std::size_t{0}});
+                    for (; it != navy_cells.end() && it->first == k; ++it) {
+                        const Vec2 d_vec = p - states[it->second].position;
+                        if (std::abs(d_vec.x_m) <= outer_m && std::abs(d_vec.y_m) <= outer_m)
+                            zone_pairs.emplace_back(it->second, o);
+                    }
+                }
             }
+            for (const std::size_t n : in_restricted[o]) zone_pairs.emplace_back(n, o);
+            for (const std::size_t n : in_wake[o]) zone_pairs.emplace_back(n, o);
+        }
+        std::sort(zone_pairs.begin(), zone_pairs.end());
+        zone_pairs.erase(std::unique(zone_pairs.begin(), zone_pairs.end()), zone_pairs.end());
+        for (const auto& [n, o] : zone_pairs) {
+            const double d = norm(states[o].position - states[n].position);
+            const double v = states[o].speed_mps;
+            update_zone(in_restricted[o], EventKind::restricted_zone, d <= r.restricted_range_m, o, n, d, v);
+            update_zone(in_wake[o], EventKind::wake_zone, d <= r.wake_range_m && v > r.wake_speed_mps, o, n, d, v);
         }
     }
 
