@@ -143,6 +143,7 @@ struct Arrivals {
     std::mutex mutex;
     std::map<std::uint64_t, Clock::time_point> state, views, low, high;  // low: once every shard's is in
     std::map<std::uint64_t, unsigned> low_shards;                        // shards heard per frame
+    std::map<std::uint64_t, std::size_t> low_pairs;                      // pairs in them, per frame
     std::map<std::uint16_t, std::uint64_t> recognizer_dropped;           // per shard, as it last reported
     std::uint64_t last_state_frame = 0;
 };
@@ -286,6 +287,7 @@ int run_bench_pipeline(const PipelineCli& c) {
             std::lock_guard lock(arrivals.mutex);
             auto& dropped = arrivals.recognizer_dropped[l.shard()];
             dropped = std::max(dropped, l.dropped_frames());
+            arrivals.low_pairs[l.frame()] += l.pairs().size();
             if (++arrivals.low_shards[l.frame()] < c.shards) return;
         }
         stamp(arrivals.low, l.frame());
@@ -374,6 +376,9 @@ int run_bench_pipeline(const PipelineCli& c) {
     if (!c.visibility || c.every_frame) {
         for (const auto& [shard, n] : arrivals.recognizer_dropped) dropped = std::max(dropped, n);
     }
+    double mean_pairs = 0.0;  // pairs with an intention per recognition step, every shard's together
+    for (const auto& [frame, n] : arrivals.low_pairs) mean_pairs += static_cast<double>(n);
+    if (!arrivals.low_pairs.empty()) mean_pairs /= static_cast<double>(arrivals.low_pairs.size());
     const auto visibility_ms = percentiles(between(arrivals.state, arrivals.views));
     const auto recognizer_ms = percentiles(between(arrivals.state, arrivals.low));
     const auto planner_ms = percentiles(between(arrivals.low, arrivals.high));
@@ -393,6 +398,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         {"recognition_steps", arrivals.low.size()},
         {"recognition_steps_per_s", round3(static_cast<double>(arrivals.low.size()) / c.duration_s)},
         {"recognition_every_frame", c.every_frame},
+        {"intent_pairs_per_step", round3(mean_pairs)},
         {"e2e_p50_ms", round3(e2e_ms.p50)},
         {"e2e_p99_ms", round3(e2e_ms.p99)},
         {"stages",
@@ -426,9 +432,9 @@ int run_bench_pipeline(const PipelineCli& c) {
             std::printf("  %-34s %6zu samples  p50 %7.2f ms  p99 %7.2f ms  max %7.2f ms\n", what, p.samples, p.p50,
                         p.p99, p.max);
         };
-        std::printf("  recognition steps: %zu (%.1f per s%s)\n", arrivals.low.size(),
-                    static_cast<double>(arrivals.low.size()) / c.duration_s,
-                    c.every_frame ? ", every frame asked" : ", one per symbol period");
+        std::printf("  recognition steps: %zu (%.1f per s%s), %.0f pairs with an intention per step\n",
+                    arrivals.low.size(), static_cast<double>(arrivals.low.size()) / c.duration_s,
+                    c.every_frame ? ", every frame asked" : ", one per symbol period", mean_pairs);
         if (c.visibility) line("state -> views (visibility)", visibility_ms);
         line("state -> intent/low (recognizer)", recognizer_ms);
         line("intent/low -> intent/high (planner)", planner_ms);

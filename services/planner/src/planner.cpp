@@ -96,9 +96,11 @@ struct Planner::Impl {
     PlannerOptions options;
     std::vector<Template> templates;
     std::map<std::uint32_t, std::string> names;
-    std::map<std::uint32_t, std::vector<Instance>> instances;                    // per naval vessel
-    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;                    // (vessel, ship)
-    std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, int> streaks;  // frames in a row recognized
+    std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
+    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;  // (vessel, ship)
+    // Frames in a row recognized, per (actor, target, intention), sorted by that key: a sorted
+    // vector, not a map (hundreds of thousands of pairs a frame at thousands of ships).
+    std::vector<std::pair<std::tuple<std::uint32_t, std::uint32_t, Intention>, int>> streaks;
     GroupTracker groups;
     PlannerOutput out;
 
@@ -185,14 +187,28 @@ struct Planner::Impl {
         }
     }
 
+    static std::uint32_t target_of(const Recognized& r) { return r.target; }
+    static std::uint32_t target_of(std::uint32_t target) { return target; }
+
     void step_instances(const PlannerFrame& f, std::span<const Recognized> recognized,
                         const std::vector<Abnormal>& abnormal) {
         std::vector<std::vector<std::uint32_t>> actors;
+        // The intentions toward naval vessels, by vessel: each vessel's evidence is one run of them.
+        std::vector<Recognized> toward_vessels;
+        for (const Recognized& r : recognized) {
+            if (instances.count(r.target)) toward_vessels.push_back(r);
+        }
+        std::stable_sort(toward_vessels.begin(), toward_vessels.end(),
+                         [](const Recognized& a, const Recognized& b) { return a.target < b.target; });
         for (auto& [vessel, list] : instances) {
+            const auto toward =
+                std::equal_range(toward_vessels.begin(), toward_vessels.end(), vessel,
+                                 [](const auto& a, const auto& b) { return target_of(a) < target_of(b); });
+            const std::span<const Recognized> theirs(toward.first, toward.second);
             for (Instance& inst : list) {
                 const Template& t = *inst.tmpl;
                 const NetworkSpec& spec = *t.spec;
-                const auto inputs = origin_inputs(spec, vessel, recognized, abnormal, f.poses, &actors);
+                const auto inputs = origin_inputs(spec, vessel, theirs, abnormal, f.poses, &actors);
                 inst.network.step(inputs);
                 for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
                     if (inputs[n] > 0.0) {
@@ -253,13 +269,21 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
 const PlannerOutput& Planner::step(const PlannerFrame& f) {
     auto& d = *impl_;
     // How long each intention has held (the frame's own held_steps are ignored: the planner counts).
+    // In key order (a recognizer publishes its pairs actor-major, so one shard's already are): the
+    // streaks are found by walking this and the last frame's sorted list side by side.
     std::vector<Recognized> recognized = f.recognized;
-    std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, int> streaks;
+    const auto key_of = [](const Recognized& r) { return std::tuple(r.actor, r.target, r.intention); };
+    const auto by_key = [&key_of](const Recognized& a, const Recognized& b) { return key_of(a) < key_of(b); };
+    if (!std::is_sorted(recognized.begin(), recognized.end(), by_key))
+        std::sort(recognized.begin(), recognized.end(), by_key);
+    decltype(d.streaks) streaks;
+    streaks.reserve(recognized.size());
+    auto before = d.streaks.begin();
     for (Recognized& r : recognized) {
-        const auto key = std::tuple(r.actor, r.target, r.intention);
-        const auto it = d.streaks.find(key);
-        r.held_steps = (it == d.streaks.end() ? 0 : it->second) + 1;
-        streaks[key] = r.held_steps;
+        const auto key = key_of(r);
+        while (before != d.streaks.end() && before->first < key) ++before;
+        r.held_steps = (before != d.streaks.end() && before->first == key ? before->second : 0) + 1;
+        if (streaks.empty() || streaks.back().first != key) streaks.emplace_back(key, r.held_steps);
     }
     d.streaks = std::move(streaks);
     d.out = PlannerOutput{};
