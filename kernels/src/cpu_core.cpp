@@ -9,9 +9,12 @@
 
 #include <omp.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -22,6 +25,15 @@ namespace {
 // The process's setting, not OpenMP's: omp_set_num_threads() sets the calling thread's count only,
 // and the services step on a worker thread of their own (which would use one thread per core).
 std::atomic<int> g_cpu_threads{0};  // 0: one per core
+
+/// MemAvailable from /proc/meminfo, bytes (0 where it cannot be read).
+double available_memory_bytes() {
+    std::ifstream meminfo("/proc/meminfo");
+    for (std::string line; std::getline(meminfo, line);) {
+        if (line.rfind("MemAvailable:", 0) == 0) return std::stod(line.substr(13)) * 1024.0;  // kB
+    }
+    return 0.0;
+}
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define NAVINT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
@@ -168,9 +180,22 @@ public:
     }
     std::string_view name() const override { return "cpu"; }
     void resize(std::size_t agents) override {
-        agents_ = agents;
-        const std::size_t n = pairs();
+        const std::size_t n = agents < 2 ? 0 : agents * (agents - 1);
         const auto nm = static_cast<std::size_t>(p_.models);
+        // Refused up front, with the sizes, rather than killed by the kernel half-way through.
+        const double bytes =
+            static_cast<double>(n) *
+            static_cast<double>((p_.window ? 0 : nm * static_cast<std::size_t>(p_.states) * sizeof(float)) +
+                                nm * sizeof(float) + sizeof(int) +
+                                (p_.window ? static_cast<std::size_t>(p_.window_symbols) * 2 : 0) + sizeof(int) +
+                                sizeof(PairIntent));
+        if (const double available = available_memory_bytes(); available > 0.0 && bytes > 0.9 * available) {
+            throw std::runtime_error(fmt::format(
+                "the cpu recognition core needs {:.1f} GB for the {} pairs of {} ships, more than the {:.1f} GB "
+                "of memory available here: fewer ships, or --backend cuda on a GPU host",
+                bytes / 1e9, n, agents, available / 1e9));
+        }
+        agents_ = agents;
         alpha_.assign(p_.window ? 0 : n * nm * static_cast<std::size_t>(p_.states), 0.0F);
         score_.assign(n * nm, 0.0F);
         count_.assign(n, 0);

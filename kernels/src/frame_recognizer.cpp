@@ -27,7 +27,12 @@ bool FrameRecognizer::rebuild(std::span<const AgentSample> agents) {
     previous_.assign(ids_.size(), {});
     now_.assign(ids_.size(), {});
     have_previous_ = false;
-    core_->resize(ids_.size());
+    try {
+        core_->resize(ids_.size());
+    } catch (...) {
+        ids_.clear();  // no layout: the next frame tries again
+        throw;
+    }
     apply_shard();
     recognitions_.clear();
     return true;

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <thread>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -132,4 +135,39 @@ TEST(FrameWorker, RefusesNonFiniteAndOutOfOrderFramesAndCountsThem) {
     EXPECT_EQ(counts.received, 7U);
     EXPECT_EQ(counts.bad, 5U);
     EXPECT_EQ(counts.dropped, 3U);  // 6, 7 and 8 never processed
+}
+
+// A frame the service cannot process (it throws: a layout too large for the memory, say) is counted
+// and the worker goes on with the next.
+TEST(FrameWorker, AFrameThatThrowsIsCountedAndTheNextIsProcessed) {
+    std::mutex mutex;
+    std::condition_variable done;
+    std::vector<std::uint64_t> processed;
+    navint::dds::FrameWorker worker("test", [&](const navint::msg::WorldState& f) {
+        if (f.frame() == 2) throw std::runtime_error("too large");
+        std::lock_guard lock(mutex);
+        processed.push_back(f.frame());
+        done.notify_all();
+    });
+    worker.start();
+    auto offer = [&worker](std::uint64_t n) {
+        navint::msg::WorldState s;
+        s.frame(n);
+        s.sim_time_s(0.1 * static_cast<double>(n));
+        worker.offer(s);
+    };
+    auto wait_processed = [&](std::size_t count) {
+        std::unique_lock lock(mutex);
+        done.wait_for(lock, std::chrono::seconds(5), [&] { return processed.size() >= count; });
+    };
+    offer(1);
+    wait_processed(1);
+    offer(2);
+    for (int i = 0; i < 500 && worker.counts().failed == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    offer(3);
+    wait_processed(2);
+    worker.stop();
+    EXPECT_EQ(processed, (std::vector<std::uint64_t>{1, 3}));
+    EXPECT_EQ(worker.counts().failed, 1U);
 }

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <exception>
 
 namespace navint::dds {
 
@@ -71,7 +72,20 @@ void FrameWorker::run() {
             if (last_done_ && frame.frame() > *last_done_ + 1) counts_.dropped += frame.frame() - *last_done_ - 1;
             last_done_ = frame.frame();
         }
-        process_(frame);
+        // A frame the service cannot process (a layout too large for the memory there is, say)
+        // is counted and logged, and the worker goes on with the next: it may fit again.
+        try {
+            process_(frame);
+        } catch (const std::exception& e) {
+            std::uint64_t failed = 0;
+            {
+                std::lock_guard lock(mutex_);
+                failed = ++counts_.failed;
+            }
+            if ((failed & (failed - 1)) == 0)
+                spdlog::error("{}: could not process frame {} (failure #{}): {}", name_, frame.frame(), failed,
+                              e.what());
+        }
     }
 }
 

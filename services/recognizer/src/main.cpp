@@ -66,9 +66,10 @@ int main(int argc, char** argv) {
         recognizer.stop();
         const auto s = recognizer.stats();
         spdlog::info(
-            "navint-recognizer: {} frames received, {} processed, {} dropped, {} bad, {} symbol steps ({} "
-            "from local views)",
-            s.frames_received, s.frames_processed, s.frames_dropped, s.bad_samples, s.symbol_steps, s.steps_with_views);
+            "navint-recognizer: {} frames received, {} processed, {} dropped, {} bad, {} failed, {} symbol steps "
+            "({} from local views)",
+            s.frames_received, s.frames_processed, s.frames_dropped, s.bad_samples, s.frames_failed, s.symbol_steps,
+            s.steps_with_views);
         return 0;
     });
 }

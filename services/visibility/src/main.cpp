@@ -35,8 +35,10 @@ int main(int argc, char** argv) {
         }
         service.stop();
         const auto s = service.stats();
-        spdlog::info("navint-visibility: {} frames received, {} processed, {} dropped, {} before the map, {} bad",
-                     s.frames_received, s.frames_processed, s.frames_dropped, s.frames_before_world, s.bad_samples);
+        spdlog::info(
+            "navint-visibility: {} frames received, {} processed, {} dropped, {} before the map, {} bad, {} failed",
+            s.frames_received, s.frames_processed, s.frames_dropped, s.frames_before_world, s.bad_samples,
+            s.frames_failed);
         return 0;
     });
 }

@@ -23,6 +23,7 @@ struct FrameCounts {
     std::uint64_t received = 0;
     std::uint64_t dropped = 0;  // never processed: replaced by a newer one, or never received
     std::uint64_t bad = 0;      // non-finite, or out of order (ignored)
+    std::uint64_t failed = 0;   // processing threw (logged: the first, then at powers of two); the service goes on
 };
 
 /// A service's statistics (frames_received, frames_dropped, bad_samples) from its worker's counts.
@@ -31,6 +32,7 @@ void set_frame_counts(Stats& stats, const FrameCounts& counts) {
     stats.frames_received = counts.received;
     stats.frames_dropped = counts.dropped;
     stats.bad_samples = counts.bad;
+    stats.frames_failed = counts.failed;
 }
 
 class FrameWorker {
