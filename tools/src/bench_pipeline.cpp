@@ -399,6 +399,13 @@ int run_bench_pipeline(const PipelineCli& c) {
         {"recognition_steps_per_s", round3(static_cast<double>(arrivals.low.size()) / c.duration_s)},
         {"recognition_every_frame", c.every_frame},
         {"intent_pairs_per_step", round3(mean_pairs)},
+        // Every frame asked: the frames the recognizers kept up with, from their own count of those
+        // they skipped (in every sample), so a monitor too slow to hear every sample still gives it.
+        {"frames_recognized_per_s",
+         c.every_frame ? nlohmann::json(round3(static_cast<double>(arrivals.last_state_frame -
+                                                                   std::min(dropped, arrivals.last_state_frame)) /
+                                               c.duration_s))
+                       : nlohmann::json(nullptr)},
         {"e2e_p50_ms", round3(e2e_ms.p50)},
         {"e2e_p99_ms", round3(e2e_ms.p99)},
         {"stages",
