@@ -73,7 +73,12 @@ struct PlannerService::Impl {
     // needs them once a recognition frame, so the worker takes the newest (KEEP_LAST 1) when it steps.
     std::optional<msg::WorldState> state;
     std::optional<msg::Views> views;
-    std::vector<std::uint32_t> known;  // sorted agent ids
+    std::vector<std::uint32_t> known;       // sorted agent ids
+    std::vector<std::uint8_t> known_by_id;  // known[id] as a flag, while the ids are small enough
+    bool is_known(std::uint32_t id) const {
+        if (!known_by_id.empty()) return id < known_by_id.size() && known_by_id[id] != 0;
+        return std::binary_search(known.begin(), known.end(), id);
+    }
     msg::HighLevelIntents out;
     msg::Alert alert_msg;
     std::uint64_t alert_sequence = 0;
@@ -85,7 +90,8 @@ struct PlannerService::Impl {
           alert_writer(p.writer(dds::topics::alerts)),
           acker(p, "planner", true) {}
 
-    void on_intents(const msg::LowLevelIntents& s) {
+    /// Moves from `s` (the reader's: a sample of hundreds of thousands of pairs is not copied).
+    void on_intents(msg::LowLevelIntents& s) {
         std::lock_guard lock(mutex);
         ++stats.intent_samples;
         const bool sane = std::isfinite(s.sim_time_s()) && s.shard_count() >= 1 && s.shard() < s.shard_count();
@@ -110,7 +116,7 @@ struct PlannerService::Impl {
         gathering->frame = std::max(gathering->frame, s.frame());
         gathering->sim_time_s = std::max(gathering->sim_time_s, s.sim_time_s());
         gathering->shard_count = std::max(gathering->shard_count, s.shard_count());
-        gathering->shards[s.shard()] = s;
+        gathering->shards[s.shard()] = std::move(s);
         if (gathering->complete()) {
             hand_over(std::move(*gathering));
             gathering.reset();
@@ -208,12 +214,14 @@ struct PlannerService::Impl {
             frame.frame = g.frame;
             frame.sim_time_s = g.sim_time_s;
             std::uint64_t unknown = 0;
+            std::size_t pairs = 0;
+            for (const auto& [shard, sample] : g.shards) pairs += sample.pairs().size();
+            frame.recognized.reserve(pairs);
             for (const auto& [shard, sample] : g.shards) {
                 for (const auto& p : sample.pairs()) {
                     const auto intention = dds::from_msg(p.intention());
                     if (!intention) continue;
-                    if (!std::binary_search(known.begin(), known.end(), p.actor()) ||
-                        !std::binary_search(known.begin(), known.end(), p.target())) {
+                    if (!is_known(p.actor()) || !is_known(p.target())) {
                         ++unknown;
                         continue;
                     }
@@ -243,6 +251,11 @@ struct PlannerService::Impl {
             known.push_back(a.id());
         }
         std::sort(known.begin(), known.end());
+        known_by_id.clear();
+        if (!known.empty() && known.back() < (1U << 24)) {  // at most 16 MB of flags
+            known_by_id.assign(known.back() + 1, 0);
+            for (const std::uint32_t id : known) known_by_id[id] = 1;
+        }
         planner.set_agents(specs);
         spdlog::info("planner: {} ships, {} naval vessels with {} networks each", specs.size(),
                      planner.vessels().size(), planner.networks().plans.size() + (planner.networks().threat ? 1 : 0));
@@ -312,7 +325,7 @@ void PlannerService::start() {
     d.views_reader.emplace(d.participant.reader(dds::topics::visibility_views));
     d.alerts_reader.emplace(d.participant.reader(dds::topics::alerts, [&d](const msg::Alert& a) { d.on_alert(a); }));
     d.intents_reader.emplace(
-        d.participant.reader(dds::topics::intent_low, [&d](const msg::LowLevelIntents& s) { d.on_intents(s); }));
+        d.participant.reader(dds::topics::intent_low, [&d](msg::LowLevelIntents& s) { d.on_intents(s); }));
     spdlog::info("planner: {} plan networks{}", d.planner.networks().plans.size(),
                  d.planner.networks().threat ? " and a threat network" : "");
 }

@@ -212,7 +212,8 @@ private:
 template <class Sample>
 class Reader {
 public:
-    using Callback = std::function<void(const Sample&)>;
+    /// The sample is the reader's, reused for the next one: a callback may move from it.
+    using Callback = std::function<void(Sample&)>;
 
     Reader(std::shared_ptr<detail::Core> core, eprosima::fastdds::dds::DataReader* reader,
            std::unique_ptr<detail::ReaderWatch> listener)
@@ -293,7 +294,7 @@ public:
                      typename Reader<Sample>::Callback callback)
         : ReaderWatch(std::move(topic), since), callback_(std::move(callback)) {}
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-        if (Reader<Sample>::take_all_from(reader, [this](const Sample& s) { callback_(s); }) > 0) heard();
+        if (Reader<Sample>::take_all_from(reader, [this](Sample& s) { callback_(s); }) > 0) heard();
     }
 
 private:
