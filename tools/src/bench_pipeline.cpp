@@ -376,6 +376,14 @@ int run_bench_pipeline(const PipelineCli& c) {
     if (!c.visibility || c.every_frame) {
         for (const auto& [shard, n] : arrivals.recognizer_dropped) dropped = std::max(dropped, n);
     }
+    // The wall time the states took to arrive (a simulator slower than real time takes longer than
+    // --duration): rates are per second of it.
+    double wall_s = c.duration_s;
+    if (arrivals.state.size() >= 2) {
+        wall_s =
+            std::chrono::duration<double>(arrivals.state.rbegin()->second - arrivals.state.begin()->second).count() *
+            static_cast<double>(arrivals.state.size()) / static_cast<double>(arrivals.state.size() - 1);
+    }
     double mean_pairs = 0.0;  // pairs with an intention per recognition step, every shard's together
     for (const auto& [frame, n] : arrivals.low_pairs) mean_pairs += static_cast<double>(n);
     if (!arrivals.low_pairs.empty()) mean_pairs /= static_cast<double>(arrivals.low_pairs.size());
@@ -396,7 +404,8 @@ int run_bench_pipeline(const PipelineCli& c) {
         {"dropped_frame_numbers", dropped_first},
         {"states_unheard_by_monitor", unheard},
         {"recognition_steps", arrivals.low.size()},
-        {"recognition_steps_per_s", round3(static_cast<double>(arrivals.low.size()) / c.duration_s)},
+        {"recognition_steps_per_s", round3(static_cast<double>(arrivals.low.size()) / wall_s)},
+        {"state_frames_per_s", round3(static_cast<double>(arrivals.state.size()) / wall_s)},
         {"recognition_every_frame", c.every_frame},
         {"intent_pairs_per_step", round3(mean_pairs)},
         // Every frame asked: the frames the recognizers kept up with, from their own count of those
@@ -404,7 +413,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         {"frames_recognized_per_s",
          c.every_frame ? nlohmann::json(round3(static_cast<double>(arrivals.last_state_frame -
                                                                    std::min(dropped, arrivals.last_state_frame)) /
-                                               c.duration_s))
+                                               wall_s))
                        : nlohmann::json(nullptr)},
         {"e2e_p50_ms", round3(e2e_ms.p50)},
         {"e2e_p99_ms", round3(e2e_ms.p99)},
@@ -440,7 +449,7 @@ int run_bench_pipeline(const PipelineCli& c) {
                         p.p99, p.max);
         };
         std::printf("  recognition steps: %zu (%.1f per s%s), %.0f pairs with an intention per step\n",
-                    arrivals.low.size(), static_cast<double>(arrivals.low.size()) / c.duration_s,
+                    arrivals.low.size(), static_cast<double>(arrivals.low.size()) / wall_s,
                     c.every_frame ? ", every frame asked" : ", one per symbol period", mean_pairs);
         if (c.visibility) line("state -> views (visibility)", visibility_ms);
         line("state -> intent/low (recognizer)", recognizer_ms);
