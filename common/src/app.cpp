@@ -8,6 +8,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <thread>
 
@@ -39,6 +40,11 @@ bool wait_for_shutdown(std::chrono::milliseconds timeout) {
             std::min<std::chrono::steady_clock::duration>(deadline - now, std::chrono::milliseconds(20)));
     }
     return true;
+}
+
+std::filesystem::path scenarios_dir(const std::filesystem::path& built_in) {
+    if (const char* env = std::getenv("NAVINT_SCENARIOS"); env != nullptr && *env != '\0') return env;
+    return built_in;
 }
 
 int guarded_main(std::string_view program, const std::function<int()>& body) {

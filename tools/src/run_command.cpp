@@ -439,10 +439,7 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
 
 }  // namespace
 
-std::filesystem::path scenarios_dir() {
-    if (const char* env = std::getenv("NAVINT_SCENARIOS"); env != nullptr && *env != '\0') return env;
-    return NAVINT_SOURCE_SCENARIOS_DIR;
-}
+std::filesystem::path scenarios_dir() { return app::scenarios_dir(NAVINT_SOURCE_SCENARIOS_DIR); }
 
 void add_run_commands(CLI::App& app) {
     auto options = std::make_shared<RunOptions>();

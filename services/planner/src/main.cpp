@@ -34,11 +34,7 @@ int main(int argc, char** argv) {
         navint::logging::setup(log_level);
         navint::app::install_signal_handlers();
         std::filesystem::path dir = networks;
-        if (dir.empty()) {
-            const char* env = std::getenv("NAVINT_SCENARIOS");
-            dir =
-                std::filesystem::path(env != nullptr && *env != '\0' ? env : NAVINT_SOURCE_SCENARIOS_DIR) / "networks";
-        }
+        if (dir.empty()) dir = navint::app::scenarios_dir(NAVINT_SOURCE_SCENARIOS_DIR) / "networks";
         auto set = navint::planner::load_networks(dir);
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-planner";

@@ -187,9 +187,6 @@ struct Planner::Impl {
         }
     }
 
-    static std::uint32_t target_of(const Recognized& r) { return r.target; }
-    static std::uint32_t target_of(std::uint32_t target) { return target; }
-
     void step_instances(const PlannerFrame& f, std::span<const Recognized> recognized,
                         const std::vector<Abnormal>& abnormal) {
         std::vector<std::vector<std::uint32_t>> actors;
@@ -198,12 +195,12 @@ struct Planner::Impl {
         for (const Recognized& r : recognized) {
             if (instances.count(r.target)) toward_vessels.push_back(r);
         }
-        std::stable_sort(toward_vessels.begin(), toward_vessels.end(),
-                         [](const Recognized& a, const Recognized& b) { return a.target < b.target; });
+        const auto by_target = [](const Recognized& a, const Recognized& b) { return a.target < b.target; };
+        std::stable_sort(toward_vessels.begin(), toward_vessels.end(), by_target);
         for (auto& [vessel, list] : instances) {
-            const auto toward =
-                std::equal_range(toward_vessels.begin(), toward_vessels.end(), vessel,
-                                 [](const auto& a, const auto& b) { return target_of(a) < target_of(b); });
+            Recognized key;
+            key.target = vessel;
+            const auto toward = std::equal_range(toward_vessels.begin(), toward_vessels.end(), key, by_target);
             const std::span<const Recognized> theirs(toward.first, toward.second);
             for (Instance& inst : list) {
                 const Template& t = *inst.tmpl;

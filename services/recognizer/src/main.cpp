@@ -10,9 +10,6 @@
 
 #include "navint/common/cli.hpp"
 
-#include <cstdlib>
-#include <filesystem>
-
 int main(int argc, char** argv) {
     CLI::App cli{
         "navint-recognizer: recognizes approach, pass, overtake, follow and intercept between every pair of ships"};
@@ -47,12 +44,9 @@ int main(int argc, char** argv) {
         navint::app::install_signal_handlers();
         if (!shard.empty()) std::tie(options.shard_index, options.shard_count) = navint::recognizer::parse_shard(shard);
         navint::kernels::set_cpu_threads(threads);
-        if (models_path.empty()) {
-            const char* env = std::getenv("NAVINT_SCENARIOS");
-            models_path = (std::filesystem::path(env != nullptr && *env != '\0' ? env : NAVINT_SOURCE_SCENARIOS_DIR) /
-                           "models" / "default.json")
-                              .string();
-        }
+        if (models_path.empty())
+            models_path =
+                (navint::app::scenarios_dir(NAVINT_SOURCE_SCENARIOS_DIR) / "models" / "default.json").string();
         navint::ModelSet models = navint::load_model_set(models_path);
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-recognizer";

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -22,6 +23,10 @@ bool wait_for_shutdown(std::chrono::milliseconds timeout);
 /// Runs `body`; a navint::Error or other exception becomes "<program>: error: <what>" on stderr and
 /// exit code 1 (2 for configuration errors, as for bad command-line values).
 int guarded_main(std::string_view program, const std::function<int()>& body);
+
+/// Where the scenarios, models and networks are: $NAVINT_SCENARIOS when set, else `built_in` (the
+/// source tree's, which each program knows from its build).
+std::filesystem::path scenarios_dir(const std::filesystem::path& built_in);
 
 /// A one-line status display: redrawn in place on a terminal, printed every `plain_interval`
 /// otherwise (logs, CI). With a total, it draws a progress bar.
