@@ -125,9 +125,11 @@ alive "$sim_pid" || fail "killed: the run ended before the recognizer was killed
 kill -9 "${service_pids[2]}"  # the recognizer
 say "killed the recognizer during a lock-step run"
 for _ in $(seq 1 100); do grep -q "did not finish it within" "$out/killed.simulator.log" && break; sleep 0.1; done
-grep -q "'recognizer' did not finish it within 1.0 s; stepping on without it" "$out/killed.simulator.log" \
+# The warning names every service late on that frame: on a loaded machine another may be late too.
+grep -qE "('[a-z]+', )*'recognizer'(, '[a-z]+')* did not finish it within 1.0 s; stepping on without (it|them)" \
+  "$out/killed.simulator.log" \
   || fail "no warning of the barrier's release after the recognizer died"
-say "  $(grep -m1 -oE "lockstep: frame [0-9]+: 'recognizer' did not finish it within 1.0 s" "$out/killed.simulator.log") (warned)"
+say "  $(grep -m1 -oE "lockstep: frame [0-9]+: ('[a-z]+', )*'recognizer'(, '[a-z]+')* did not finish it within 1.0 s" "$out/killed.simulator.log") (warned)"
 wait "$sim_pid" || fail "killed: the simulator failed"
 released=$(grep -oE 'lockstep released [0-9]+ frames' "$out/killed.simulator.log" | grep -oE '[0-9]+')
 [ "${released:-0}" -eq 1 ] || fail "killed: $released releases (expected 1: the recognizer is left out after the first)"
