@@ -9,9 +9,16 @@
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include <sys/stat.h>
+
 #include <charconv>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <system_error>
 
 namespace navint::dds {
 
@@ -31,6 +38,95 @@ int domain_from_env() {
 }
 
 namespace detail {
+
+namespace {
+
+std::mutex claimed_ids_mutex;
+std::set<std::int32_t> claimed_ids;  // this process's participants' ids, from ParticipantIdClaim
+
+/// The inodes of Fast DDS's shared-memory ports (/dev/shm/fastrtps_portN: boost::interprocess's
+/// shm_open on Linux) that a live process has mapped, as far as this one may read /proc/PID/maps:
+/// another user's processes cannot open this user's ports anyway.
+std::set<ino_t> mapped_shared_memory_ports() {
+    std::set<ino_t> mapped;
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
+        const std::string pid = entry.path().filename().string();
+        if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+        std::ifstream maps(entry.path() / "maps");
+        std::string line;
+        while (std::getline(maps, line)) {
+            if (line.find("/dev/shm/fastrtps_port") == std::string::npos) continue;
+            std::istringstream fields(line);
+            std::string address, perms, offset, device;
+            unsigned long long inode = 0;
+            if (fields >> address >> perms >> offset >> device >> inode) mapped.insert(static_cast<ino_t>(inode));
+        }
+    }
+    return mapped;
+}
+
+/// Whether a unicast port's shared-memory port is in use: its file exists and a live process maps it
+/// (its listener, or a peer that still writes into the port of a listener that died). A file no
+/// one maps is what a killed process left with no one holding it: Fast DDS resets it, safely.
+bool shared_memory_port_in_use(std::uint32_t port, std::optional<std::set<ino_t>>& mapped) {
+    struct stat file {};
+    if (::stat(("/dev/shm/fastrtps_port" + std::to_string(port)).c_str(), &file) != 0) return false;
+    if (!mapped) mapped = mapped_shared_memory_ports();
+    return mapped->count(file.st_ino) != 0;
+}
+
+}  // namespace
+
+ParticipantIdClaim::ParticipantIdClaim(fdds::DomainParticipantQos& qos, int domain_id) {
+    auto& wire = qos.wire_protocol();
+    if (wire.participant_id >= 0) return;
+    const auto& ports = wire.port;
+    // Ids past this one's ports would run into the next domain's (RTPS 9.6.1.1's default gains: 119).
+    const auto last = static_cast<std::int32_t>((ports.domainIDGain - ports.offsetd3) / ports.participantIDGain);
+    const std::uint32_t base = ports.portBase + ports.domainIDGain * static_cast<std::uint32_t>(domain_id);
+    std::lock_guard lock(claimed_ids_mutex);
+    std::optional<std::set<ino_t>> mapped;  // read once, when a port file is found
+    std::int32_t skipped = 0;
+    for (std::int32_t id = 0; id <= last; ++id) {
+        const std::uint32_t gain = ports.participantIDGain * static_cast<std::uint32_t>(id);
+        if (claimed_ids.count(id) != 0) continue;
+        if (shared_memory_port_in_use(base + ports.offsetd1 + gain, mapped) ||
+            shared_memory_port_in_use(base + ports.offsetd3 + gain, mapped)) {
+            ++skipped;
+            continue;
+        }
+        claimed_ids.insert(id);
+        id_ = id;
+        wire.participant_id = id;
+        if (skipped > 0) {
+            spdlog::debug(
+                "DDS: participant id {} (domain {}): the shared-memory ports of {} lower id(s) are in use, "
+                "by a live participant or by peers of one that died",
+                id, domain_id, skipped);
+        }
+        return;
+    }
+    spdlog::warn(
+        "DDS: the shared-memory ports of every participant id of domain {} are in use ({} ids: by live "
+        "participants, or by peers of ones that died); Fast DDS chooses the ports, and if they are a dead "
+        "participant's, the peers that still write into its old port will not be heard",
+        domain_id, skipped);
+}
+
+ParticipantIdClaim& ParticipantIdClaim::operator=(ParticipantIdClaim&& other) noexcept {
+    if (this != &other) {
+        ParticipantIdClaim released(std::move(*this));
+        id_ = std::exchange(other.id_, -1);
+    }
+    return *this;
+}
+
+ParticipantIdClaim::~ParticipantIdClaim() {
+    if (id_ < 0) return;
+    std::lock_guard lock(claimed_ids_mutex);
+    claimed_ids.erase(id_);
+}
 
 Core::~Core() {
     if (participant == nullptr) return;
@@ -306,7 +402,8 @@ Participant::Participant(const ParticipantOptions& options) : core_(std::make_sh
               "loading XML profiles '" + options.profiles_file + "'");
     }
     domain_id_ = options.domain_id.value_or(domain_from_env());
-    const fdds::DomainParticipantQos qos = participant_qos(options, domain_id_);
+    fdds::DomainParticipantQos qos = participant_qos(options, domain_id_);
+    core_->participant_id = detail::ParticipantIdClaim(qos, domain_id_);
     core_->topic_prefix = options.topic_prefix;
     const std::string security = security_dir_of(options);
     if (!security.empty())

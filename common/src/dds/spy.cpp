@@ -151,6 +151,7 @@ struct Spy::Impl : public fdds::DomainParticipantListener {
     fdds::DomainParticipant* participant = nullptr;
     fdds::Subscriber* subscriber = nullptr;
     int domain_id = 0;
+    detail::ParticipantIdClaim participant_id;  // released after ~Spy deleted the participant
     std::string own_prefix;
     std::map<std::string, DiscoveredParticipant> participants;
     std::map<std::string, DiscoveredEndpoint> endpoints;  // by guid
@@ -224,6 +225,7 @@ Spy::Spy(const ParticipantOptions& options) : impl_(std::make_unique<Impl>()) {
     }
     impl_->domain_id = options.domain_id.value_or(domain_from_env());
     fdds::DomainParticipantQos qos = participant_qos(options, impl_->domain_id);
+    impl_->participant_id = detail::ParticipantIdClaim(qos, impl_->domain_id);
     {
         std::lock_guard lock(impl_->mutex);
         impl_->participant = check_created(factory->create_participant(static_cast<fdds::DomainId_t>(impl_->domain_id),

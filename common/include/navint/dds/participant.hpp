@@ -76,6 +76,33 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOp
 
 namespace detail {
 
+/// The participant id (RTPS 9.6.1.1: which unicast ports a participant listens on) this process
+/// chose for one of its participants, given back to the process's pool when destroyed (after the
+/// participant). Constructed from a QoS, it picks the lowest id that no participant of this process
+/// holds and whose two unicast ports' Fast DDS shared-memory ports (/dev/shm) no live process maps,
+/// and sets it in the QoS; a QoS that names an id (an XML profile) keeps it. Why: Fast DDS gives
+/// every process's first participant id 0 and moves to the next ports when one is taken, so a
+/// service restarted after SIGKILL lands on the dead one's ports and resets its shared-memory port
+/// there, while the peers that had it open keep writing into the old one (they let go of it only if
+/// the dead listener was waiting at its death): the restarted service discovers every participant
+/// (discovery goes over UDP too) and never matches an endpoint. A port file no process maps any
+/// more is reused (Fast DDS resets it), so ids do not creep up with every crash.
+class ParticipantIdClaim {
+public:
+    ParticipantIdClaim() = default;
+    ParticipantIdClaim(eprosima::fastdds::dds::DomainParticipantQos& qos, int domain_id);
+    ParticipantIdClaim(ParticipantIdClaim&& other) noexcept : id_(std::exchange(other.id_, -1)) {}
+    ParticipantIdClaim& operator=(ParticipantIdClaim&& other) noexcept;
+    ParticipantIdClaim(const ParticipantIdClaim&) = delete;
+    ParticipantIdClaim& operator=(const ParticipantIdClaim&) = delete;
+    ~ParticipantIdClaim();
+    /// The id chosen, or -1 (the QoS had one, or every id's ports were taken: Fast DDS chooses).
+    std::int32_t id() const { return id_; }
+
+private:
+    std::int32_t id_ = -1;
+};
+
 /// Shared by the Participant and every endpoint it created, so they can outlive it safely.
 struct Core {
     eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
@@ -88,6 +115,7 @@ struct Core {
     std::atomic<std::uint64_t> participants_lost{0};  // not heard within their lease (killed, cut off)
     std::mutex mutex;
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics;
+    ParticipantIdClaim participant_id;  // released after the participant is deleted (~Core's body)
 
     ~Core();
     eprosima::fastdds::dds::Topic* topic(std::string_view name, eprosima::fastdds::dds::TypeSupport type);
@@ -316,6 +344,8 @@ public:
     ~Participant();
 
     int domain_id() const { return domain_id_; }
+    /// The RTPS participant id navint chose (detail::ParticipantIdClaim), or -1 where Fast DDS chose.
+    std::int32_t participant_id() const { return core_->participant_id.id(); }
     /// Remote participants dropped because they were not heard within their lease (each logged).
     std::uint64_t participants_lost() const { return core_->participants_lost.load(); }
     const std::string& topic_prefix() const { return core_->topic_prefix; }

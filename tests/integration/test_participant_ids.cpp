@@ -1,0 +1,151 @@
+// Participant ids and the shared-memory ports a killed process leaves (detail::ParticipantIdClaim):
+// a new participant keeps off a dead one's port that live peers still hold, reuses one that no one
+// holds, still meets its peers, and two participants of one process never share an id.
+#include "dds_test.hpp"
+#include "navint/dds/participant.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+extern char** environ;
+
+namespace navint {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+/// Fast DDS's shared-memory port file of a participant id's metatraffic unicast port on `domain`
+/// (RTPS 9.6.1.1, Fast DDS's default port parameters).
+fs::path metatraffic_port_file(int domain, std::int32_t id) {
+    const int port = 7400 + 250 * domain + 10 + 2 * id;
+    return fs::path("/dev/shm") / ("fastrtps_port" + std::to_string(port));
+}
+
+/// The lowest id with no port file on `domain`: the one Fast DDS would give a new process's participant.
+std::int32_t lowest_free_id(int domain) {
+    std::int32_t id = 0;
+    while (fs::exists(metatraffic_port_file(domain, id))) ++id;
+    return id;
+}
+
+/// What a process killed with SIGKILL leaves behind, in a form Fast DDS cannot read (were it opened,
+/// Fast DDS would replace it with a port of its own); `held`: mapped by this process, as a live peer
+/// of the dead one holds the port it kept writing into.
+class LeftOverPort {
+public:
+    LeftOverPort(fs::path path, bool held) : path_(std::move(path)) {
+        std::ofstream(path_) << "left by a killed process";
+        if (!held) return;
+        const int fd = ::open(path_.c_str(), O_RDWR);
+        map_ = ::mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+        ::close(fd);
+    }
+    ~LeftOverPort() {
+        if (map_ != nullptr && map_ != MAP_FAILED) ::munmap(map_, 4096);
+        std::error_code error;
+        fs::remove(path_, error);
+    }
+    bool held() const { return map_ != nullptr && map_ != MAP_FAILED; }
+    std::uintmax_t size() const { return fs::file_size(path_); }
+
+private:
+    fs::path path_;
+    void* map_ = nullptr;
+};
+
+TEST(ParticipantIds, ANewParticipantKeepsOffADeadOnesPortThatPeersStillHoldAndStillMeetsItsPeers) {
+    if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm: Fast DDS's shared memory lives elsewhere";
+    const int domain = test::private_domain();
+    const std::int32_t free_id = lowest_free_id(domain);
+    const LeftOverPort dead(metatraffic_port_file(domain, free_id), /*held=*/true);
+    ASSERT_TRUE(dead.held());
+    const auto left_size = dead.size();
+
+    dds::Participant a(test::participant_options("a"));
+    EXPECT_GT(a.participant_id(), free_id) << "the dead participant's ports, still held by a peer, are not reused";
+    EXPECT_TRUE(fs::exists(metatraffic_port_file(domain, a.participant_id())))
+        << "the participant listens on its own id's ports";
+    EXPECT_EQ(dead.size(), left_size) << "the dead participant's port was not opened (Fast DDS would have reset it)";
+
+    dds::Participant b(test::participant_options("b"));
+    EXPECT_NE(b.participant_id(), a.participant_id()) << "two participants of one process, two ids";
+    EXPECT_GT(b.participant_id(), free_id);
+
+    auto reader = b.reader(dds::topics::alerts);
+    auto writer = a.writer(dds::topics::alerts);
+    ASSERT_TRUE(reader.wait_for_matched(1, 10s)) << "participants past the dead one's id discover and match";
+    msg::Alert alert;
+    alert.sequence_number(7);
+    writer.write(alert);
+    msg::Alert got;
+    ASSERT_TRUE(test::eventually([&] { return reader.take_latest(got); }, 10s)) << "and samples flow";
+    EXPECT_EQ(got.sequence_number(), 7U);
+}
+
+TEST(ParticipantIds, TheIdOfAKilledProcessIsReusedOnceNoOneHoldsItsPorts) {
+    if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+    const int domain = test::private_domain();
+    const std::int32_t free_id = lowest_free_id(domain);
+    const fs::path port = metatraffic_port_file(domain, free_id);
+    // A service of its own process takes the id, and is killed with it.
+    std::vector<std::string> env_strings{"NAVINT_DOMAIN=" + std::to_string(domain)};
+    for (char** e = environ; *e != nullptr; ++e) {
+        if (std::string_view(*e).rfind("NAVINT_DOMAIN=", 0) != 0) env_strings.emplace_back(*e);
+    }
+    std::vector<char*> env;
+    for (auto& e : env_strings) env.push_back(e.data());
+    env.push_back(nullptr);
+    std::string program = NAVINT_PLANNER_BIN;
+    char* argv[] = {program.data(), nullptr};
+    posix_spawn_file_actions_t quiet;
+    posix_spawn_file_actions_init(&quiet);
+    posix_spawn_file_actions_addopen(&quiet, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_adddup2(&quiet, 1, 2);
+    pid_t service = 0;
+    ASSERT_EQ(posix_spawn(&service, program.c_str(), &quiet, nullptr, argv, env.data()), 0) << program;
+    posix_spawn_file_actions_destroy(&quiet);
+    const bool listening = test::eventually([&] { return fs::exists(port); }, 20s);
+    struct stat before {};
+    ::stat(port.c_str(), &before);
+    ::kill(service, SIGKILL);
+    ::waitpid(service, nullptr, 0);
+    ASSERT_TRUE(listening) << "the service never opened " << port;
+    ASSERT_TRUE(fs::exists(port)) << "a killed process leaves its port behind";
+
+    dds::Participant a(test::participant_options("a"));
+    EXPECT_EQ(a.participant_id(), free_id) << "no live process holds the dead one's ports: ids do not creep up";
+    struct stat after {};
+    ASSERT_EQ(::stat(port.c_str(), &after), 0);
+    EXPECT_NE(after.st_ino, before.st_ino) << "Fast DDS replaced the dead one's port with a new one";
+}
+
+TEST(ParticipantIds, AnIdIsGivenBackWithItsParticipant) {
+    if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+    std::int32_t first = -1;
+    {
+        dds::Participant a(test::participant_options("a"));
+        first = a.participant_id();
+        ASSERT_GE(first, 0);
+    }
+    dds::Participant again(test::participant_options("again"));
+    EXPECT_EQ(again.participant_id(), first) << "a participant deleted cleanly leaves its id free";
+}
+
+}  // namespace
+}  // namespace navint
