@@ -5,8 +5,10 @@
 #include "navint/dds/participant.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -133,6 +135,45 @@ TEST(ParticipantIds, TheIdOfAKilledProcessIsReusedOnceNoOneHoldsItsPorts) {
     struct stat after {};
     ASSERT_EQ(::stat(port.c_str(), &after), 0);
     EXPECT_NE(after.st_ino, before.st_ino) << "Fast DDS replaced the dead one's port with a new one";
+}
+
+/// A data segment and its lock file as Fast DDS names them, `age` old; `locked`: its owner alive.
+class Segment {
+public:
+    Segment(const std::string& hex, std::chrono::seconds age, bool locked)
+        : data_(fs::path("/dev/shm") / ("fastrtps_" + hex)), lock_(data_.string() + "_el") {
+        std::ofstream(data_) << "samples";
+        std::ofstream(lock_).flush();
+        fs::last_write_time(lock_, fs::file_time_type::clock::now() - age);
+        if (locked) {
+            fd_ = ::open(lock_.c_str(), O_RDONLY);
+            ::flock(fd_, LOCK_EX);
+        }
+    }
+    ~Segment() {
+        if (fd_ >= 0) ::close(fd_);
+        std::error_code error;
+        fs::remove(data_, error);
+        fs::remove(lock_, error);
+    }
+    bool exists() const { return fs::exists(data_) && fs::exists(lock_); }
+    bool gone() const { return !fs::exists(data_) && !fs::exists(lock_); }
+
+private:
+    fs::path data_, lock_;
+    int fd_ = -1;
+};
+
+TEST(ParticipantIds, SegmentsOfProcessesThatDiedAreRemovedAndNoOthers) {
+    if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+    const std::string tag = fmt::format("{:08x}", static_cast<unsigned>(::getpid()));
+    const Segment dead("dead" + tag + "0000", std::chrono::minutes(1), /*locked=*/false);
+    const Segment alive("a1ce" + tag + "0000", std::chrono::minutes(1), /*locked=*/true);
+    const Segment fresh("f2e5" + tag + "0000", std::chrono::seconds(0), /*locked=*/false);
+    EXPECT_GE(dds::detail::remove_dead_shared_memory_segments(), 1U);
+    EXPECT_TRUE(dead.gone()) << "no process holds its lock: its owner died";
+    EXPECT_TRUE(alive.exists()) << "its owner holds the lock";
+    EXPECT_TRUE(fresh.exists()) << "made a moment ago: its owner may not have locked it yet";
 }
 
 TEST(ParticipantIds, AnIdIsGivenBackWithItsParticipant) {

@@ -9,7 +9,10 @@
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <cstdlib>
@@ -78,7 +81,38 @@ bool shared_memory_port_in_use(std::uint32_t port, std::optional<std::set<ino_t>
 
 }  // namespace
 
+std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than) {
+    std::size_t removed = 0;
+    std::error_code error;
+    const auto now = std::filesystem::file_time_type::clock::now();
+    for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", error)) {
+        // A data segment's lock: "fastrtps_" + 16 hex digits + "_el" (ports, "fastrtps_portN", stay).
+        const std::string name = entry.path().filename().string();
+        constexpr std::string_view prefix = "fastrtps_", suffix = "_el";
+        if (name.size() != prefix.size() + 16 + suffix.size() || name.rfind(prefix, 0) != 0 ||
+            name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0 ||
+            name.find_first_not_of("0123456789abcdef", prefix.size()) != name.size() - suffix.size()) {
+            continue;
+        }
+        std::error_code age_error;
+        const auto modified = std::filesystem::last_write_time(entry.path(), age_error);
+        if (age_error || now - modified < older_than) continue;  // its owner may be about to lock it
+        const int fd = ::open(entry.path().c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) continue;
+        const bool owner_alive = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+        if (!owner_alive) {
+            std::filesystem::remove(entry.path().parent_path() / name.substr(0, name.size() - suffix.size()), error);
+            std::filesystem::remove(entry.path(), error);
+            ++removed;
+        }
+        ::close(fd);  // releases the lock taken
+    }
+    if (removed > 0) spdlog::debug("DDS: removed {} shared-memory segment(s) of processes that died", removed);
+    return removed;
+}
+
 ParticipantIdClaim::ParticipantIdClaim(fdds::DomainParticipantQos& qos, int domain_id) {
+    remove_dead_shared_memory_segments();
     auto& wire = qos.wire_protocol();
     if (wire.participant_id >= 0) return;
     const auto& ports = wire.port;

@@ -76,6 +76,13 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOp
 
 namespace detail {
 
+/// Removes the Fast DDS data segments (/dev/shm/fastrtps_<16 hex digits>, up to 16 MB of memory each)
+/// of processes that died without closing them (SIGKILL, the OOM killer): a segment's owner holds
+/// the lock on its "_el" file while it lives, as `fastdds shm clean` tests. Only locks older than
+/// `older_than` (an owner locks its file as it makes it); ports are left alone (ParticipantIdClaim
+/// keeps off those in use). Every ParticipantIdClaim runs it. Returns how many were removed.
+std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than = std::chrono::seconds(10));
+
 /// The participant id (RTPS 9.6.1.1: which unicast ports a participant listens on) this process
 /// chose for one of its participants, given back to the process's pool when destroyed (after the
 /// participant). Constructed from a QoS, it picks the lowest id that no participant of this process
