@@ -2,9 +2,7 @@
 // ordered pair (one thread each): gating, the symbol from the two ships' states (pair_math.hpp, the
 // same float64 arithmetic as the CPU), one forward step of every model from the filter state that
 // stays on the device between steps, and the selection (packed_models.hpp). CUB's DeviceSelect then
-// compacts the pairs with an intention, in pair order, and only that list comes back to the host:
-// a last kernel writes it, with its length, into mapped page-locked host memory, so a frame waits
-// for the device once.
+// compacts the pairs with an intention, in pair order, and only that list comes back to the host.
 //
 // Layout on the device, structure-of-arrays so that a warp's loads are coalesced:
 //   alpha[(m·S + j)·P + p]  filter state of pair p, model m, state j (forgetting mode)
@@ -166,18 +164,6 @@ __global__ void __launch_bounds__(kBlock)
     results[p] = PairIntent{p, r.model, r.confidence, r.log_likelihood_per_symbol};
 }
 
-/// Copies the compacted results, as many as fit, straight into mapped host memory and their count
-/// beside them, so that the frame's one synchronisation finds both on the host.
-__global__ void __launch_bounds__(kBlock)
-    hand_out(const PairIntent* __restrict__ compact, const int* __restrict__ found, PairIntent* __restrict__ out,
-             std::size_t capacity, int* __restrict__ found_host) {
-    const std::size_t n = min(static_cast<std::size_t>(*found), capacity);
-    for (std::size_t i = blockIdx.x * static_cast<std::size_t>(blockDim.x) + threadIdx.x; i < n;
-         i += static_cast<std::size_t>(gridDim.x) * blockDim.x)
-        out[i] = compact[i];
-    if (blockIdx.x == 0 && threadIdx.x == 0) *found_host = *found;
-}
-
 /// A device buffer of T, freed on destruction.
 template <typename T>
 class DeviceArray {
@@ -206,8 +192,7 @@ private:
     std::size_t size_ = 0;
 };
 
-/// A page-locked host buffer of T, mapped into the device's address space (kernels write it
-/// directly, over the bus), grown on demand; what it held is lost when it grows.
+/// A page-locked host buffer of T (fast, asynchronous copies), grown on demand.
 template <typename T>
 class PinnedArray {
 public:
@@ -221,18 +206,13 @@ public:
         if (n <= capacity_) return;
         if (data_ != nullptr) cudaFreeHost(data_);
         data_ = nullptr;
-        device_ = nullptr;
         capacity_ = std::max(n, capacity_ * 2);
-        NAVINT_CUDA(cudaHostAlloc(&data_, capacity_ * sizeof(T), cudaHostAllocMapped));
-        NAVINT_CUDA(cudaHostGetDevicePointer(&device_, data_, 0));
+        NAVINT_CUDA(cudaMallocHost(&data_, capacity_ * sizeof(T)));
     }
     T* data() const { return data_; }
-    T* device() const { return device_; }  // the same memory, as kernels address it
-    std::size_t capacity() const { return capacity_; }
 
 private:
     T* data_ = nullptr;
-    T* device_ = nullptr;
     std::size_t capacity_ = 0;
 };
 
@@ -262,14 +242,10 @@ public:
         NAVINT_CUDA(cudaMemcpy(weights_.data(), p_.weights.data(), weights_.bytes(), cudaMemcpyHostToDevice));
         bt_.resize(p_.bt.size());
         NAVINT_CUDA(cudaMemcpy(bt_.data(), p_.bt.data(), bt_.bytes(), cudaMemcpyHostToDevice));
-        found_.reserve(1);
-        int device = 0;
-        NAVINT_CUDA(cudaGetDevice(&device));
-        int multiprocessors = 0;
-        NAVINT_CUDA(cudaDeviceGetAttribute(&multiprocessors, cudaDevAttrMultiProcessorCount, device));
-        hand_out_blocks_ = 2 * static_cast<unsigned>(std::max(multiprocessors, 1));
+        NAVINT_CUDA(cudaMallocHost(&found_, sizeof(int)));
     }
     ~CudaCore() override {
+        if (found_ != nullptr) cudaFreeHost(found_);
         if (stream_ != nullptr) cudaStreamDestroy(stream_);
     }
     std::string_view name() const override { return "cuda"; }
@@ -290,7 +266,6 @@ public:
         found_device_.resize(1);
         ships_.resize(2 * agents);
         staging_.reserve(2 * agents);
-        out_.reserve(std::min<std::size_t>(n, 4096));  // grows to what the frames recognize
         if (n > 0) {
             NAVINT_CUDA(cudaMemsetAsync(count_.data(), 0, count_.bytes(), stream_));
             NAVINT_CUDA(cudaMemsetAsync(symbol_.data(), 0xFF, symbol_.bytes(), stream_));
@@ -338,21 +313,17 @@ public:
         std::size_t temp = temp_.size();
         NAVINT_CUDA(cub::DeviceSelect::If(temp_.data(), temp, results_.data(), compact_.data(), found_device_.data(),
                                           static_cast<std::int64_t>(n), HasIntent{}, stream_));
+        NAVINT_CUDA(cudaMemcpyAsync(found_, found_device_.data(), sizeof(int), cudaMemcpyDeviceToHost, stream_));
+        NAVINT_CUDA(cudaStreamSynchronize(stream_));
+        const auto found = static_cast<std::size_t>(*found_);
+        if (found == 0) return intents_;
         // Straight into page-locked memory, and handed out from there (valid until the next step,
         // as the interface says): no second copy on the host, which at 10,000 ships (12 million
-        // pairs with an intention, 196 MB) cost more than the copy across PCIe; and one
-        // synchronisation per frame, the count arriving with the results.
-        hand_out<<<hand_out_blocks_, kBlock, 0, stream_>>>(compact_.data(), found_device_.data(), out_.device(),
-                                                           out_.capacity(), found_.device());
-        NAVINT_CUDA_LAUNCHED("hand_out");
+        // pairs with an intention, 196 MB) cost more than the copy across PCIe.
+        out_.reserve(found);
+        NAVINT_CUDA(
+            cudaMemcpyAsync(out_.data(), compact_.data(), found * sizeof(PairIntent), cudaMemcpyDeviceToHost, stream_));
         NAVINT_CUDA(cudaStreamSynchronize(stream_));
-        const auto found = static_cast<std::size_t>(*found_.data());
-        if (found > out_.capacity()) {  // more than ever before: a larger buffer, and a copy
-            out_.reserve(found);
-            NAVINT_CUDA(cudaMemcpyAsync(out_.data(), compact_.data(), found * sizeof(PairIntent),
-                                        cudaMemcpyDeviceToHost, stream_));
-            NAVINT_CUDA(cudaStreamSynchronize(stream_));
-        }
         return {out_.data(), found};
     }
 
@@ -435,8 +406,7 @@ private:
     DeviceArray<std::uint8_t> temp_;  // CUB's scratch
     PinnedArray<pair_math::Ship> staging_;
     PinnedArray<PairIntent> out_;
-    PinnedArray<int> found_;
-    unsigned hand_out_blocks_ = 1;
+    int* found_ = nullptr;
     std::vector<PairIntent> intents_;
 };
 
