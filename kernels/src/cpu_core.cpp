@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -48,20 +49,23 @@ int padded_states(const ModelSet& m) {
     return states <= 4 ? 4 : states <= 8 ? 8 : 16;
 }
 
-/// What one chunk of pairs needs, read-only during a step.
+/// What one chunk of pairs needs, read-only during a step. The state arrays hold the rows of the
+/// held actors only (`rows`), N−1 pairs each: "local" pairs; `observe` and results use the global
+/// pair index.
 struct StepView {
     const PackedModels* p;  // states padded to the template's SP
     const float* emission;  // symbols × models × SP: a symbol's rows side by side (p->bt is models × symbols × SP)
     std::size_t agents;
+    const std::uint32_t* rows;  // the held rows' actors, ascending
     std::span<const pair_math::Ship> before, now;
     std::span<const std::uint8_t> observe;
     const std::uint8_t* actors;  // per agent (nullptr: all observed)
-    float* alpha;                // pairs × models × SP
-    float* score;                // pairs × models
-    int* count;                  // pairs
-    std::uint16_t* ring;         // pairs × W
-    int* symbol;                 // pairs
-    PairIntent* results;         // pairs
+    float* alpha;                // local pairs × models × SP
+    float* score;                // local pairs × models
+    int* count;                  // local pairs
+    std::uint16_t* ring;         // local pairs × W
+    int* symbol;                 // local pairs
+    PairIntent* results;         // local pairs (their `pair` the global index)
 };
 
 /// α ← normalise((α A or π) ∘ B[:, s]); returns the normaliser.
@@ -93,13 +97,16 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
     const auto nm = static_cast<std::size_t>(models);
     const int window = p.window ? p.window_symbols : 0;
     float c[32];
-    // The actor and target of `begin`, then stepped along (no division per pair).
-    auto [ai, ti] = pair_agents(v.agents, begin);
-    for (std::size_t pair = begin; pair < end; ++pair, ti = ti + 1 == ai ? ti + 2 : ti + 1) {
-        if (ti >= v.agents) {  // the next actor's row
-            ++ai;
-            ti = 0;  // ai ≥ 1 here: target 0 is never the actor
+    // The held row and the target of `begin`, then stepped along (no division per pair).
+    const std::size_t per_row = v.agents - 1;
+    std::size_t row = begin / per_row, k = begin % per_row;
+    for (std::size_t pair = begin; pair < end; ++pair, ++k) {  // `pair`: the local index
+        if (k == per_row) {                                    // the next held row
+            ++row;
+            k = 0;
         }
+        const std::size_t ai = v.rows[row];
+        const std::size_t ti = k >= ai ? k + 1 : k;
         const pair_math::Ship& a = v.now[ai];
         const pair_math::Ship& t = v.now[ti];
         float* score = v.score + pair * nm;
@@ -115,7 +122,7 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
             }
             std::fill_n(score, nm, 0.0F);  // forget: the next step starts from π
             n = 0;
-        } else if (a.speed < p.min_actor_speed_mps || (!v.observe.empty() && v.observe[pair] == 0) ||
+        } else if (a.speed < p.min_actor_speed_mps || (!v.observe.empty() && v.observe[ai * per_row + k] == 0) ||
                    (v.actors != nullptr && v.actors[ai] == 0)) {
             if (settled) {  // not observed: the history stands
                 v.symbol[pair] = -1;
@@ -157,7 +164,7 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
         v.symbol[pair] = symbol;
         const double weight = score_weight(n, p.select, p.weights.data(), static_cast<int>(p.weights.size()));
         const Selected r = select_scores(score, 1, n, weight, p.select);
-        v.results[pair] = {static_cast<std::uint32_t>(pair), r.model, r.confidence, r.log_likelihood_per_symbol};
+        v.results[pair] = {v.results[pair].pair, r.model, r.confidence, r.log_likelihood_per_symbol};
         if (r.model >= 0) out.push_back(v.results[pair]);
     }
 }
@@ -180,47 +187,44 @@ public:
     }
     std::string_view name() const override { return "cpu"; }
     void resize(std::size_t agents) override {
-        const std::size_t n = agents < 2 ? 0 : agents * (agents - 1);
-        const auto nm = static_cast<std::size_t>(p_.models);
-        // Refused up front, with the sizes, rather than killed by the kernel half-way through.
-        const double bytes =
-            static_cast<double>(n) *
-            static_cast<double>((p_.window ? 0 : nm * static_cast<std::size_t>(p_.states) * sizeof(float)) +
-                                nm * sizeof(float) + sizeof(int) +
-                                (p_.window ? static_cast<std::size_t>(p_.window_symbols) * 2 : 0) + sizeof(int) +
-                                sizeof(PairIntent));
-        if (const double available = available_memory_bytes(); available > 0.0 && bytes > 0.9 * available) {
-            throw std::runtime_error(fmt::format(
-                "the cpu recognition core needs {:.1f} GB for the {} pairs of {} ships, more than the {:.1f} GB "
-                "of memory available here: fewer ships, or --backend cuda on a GPU host",
-                bytes / 1e9, n, agents, available / 1e9));
-        }
         agents_ = agents;
-        alpha_.assign(p_.window ? 0 : n * nm * static_cast<std::size_t>(p_.states), 0.0F);
-        score_.assign(n * nm, 0.0F);
-        count_.assign(n, 0);
-        ring_.assign(p_.window ? n * static_cast<std::size_t>(p_.window_symbols) : 0, 0);
-        symbol_.assign(n, -1);
-        results_.assign(n, {});
-        for (std::size_t i = 0; i < n; ++i) results_[i].pair = static_cast<std::uint32_t>(i);
         actors_.clear();
+        rows_.resize(agents);
+        for (std::size_t i = 0; i < agents; ++i) rows_[i] = static_cast<std::uint32_t>(i);
+        release();  // allocated at the first step, for the rows held then (set_actors may shrink them)
     }
     std::size_t agents() const override { return agents_; }
     void set_actors(std::span<const std::uint8_t> actors) override {
         if (!actors.empty() && actors.size() != agents_)
             throw std::invalid_argument("recognition core: the actor flags do not match the layout");
         actors_.assign(actors.begin(), actors.end());
+        // The rows held: the actors', and those of any other actor whose pairs have a history (a
+        // pair not observed keeps it, and its result). With min_symbols 0 a pair with no symbol is
+        // selected too, so every row is held.
+        std::vector<std::uint32_t> rows;
+        for (std::uint32_t i = 0; i < agents_; ++i) {
+            if (actors_.empty() || actors_[i] != 0 || p_.select.min_symbols == 0 || has_history(i)) rows.push_back(i);
+        }
+        if (allocated_) {
+            relayout(rows);
+        } else {
+            rows_ = std::move(rows);
+        }
     }
 
     std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
                                      std::span<const std::uint8_t> observe) override {
-        const std::size_t n = pairs();
-        if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != n)) {
+        if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != pairs())) {
             throw std::invalid_argument("recognition step: states or mask do not match the layout");
         }
+        if (!allocated_) relayout(rows_);
+        const std::size_t n = local_pairs();
+        intents_.clear();
+        if (n == 0) return intents_;
         const StepView v{&p_,
                          emission_.data(),
                          agents_,
+                         rows_.data(),
                          before,
                          now,
                          observe,
@@ -254,25 +258,133 @@ public:
                     break;
             }
         }
-        intents_.clear();
         for (const auto& part : per_chunk_) intents_.insert(intents_.end(), part.begin(), part.end());
         return intents_;
     }
-    std::vector<PairIntent> all_results() const override { return results_; }
-    int symbol(std::size_t pair) const override { return symbol_.at(pair); }
-    std::vector<int> all_symbols() const override { return symbol_; }
+    std::vector<PairIntent> all_results() const override {
+        std::vector<PairIntent> out(pairs());
+        for (std::size_t i = 0; i < out.size(); ++i) out[i].pair = static_cast<std::uint32_t>(i);
+        for (const PairIntent& r : results_) out[r.pair] = r;
+        return out;
+    }
+    int symbol(std::size_t pair) const override {
+        const auto local = local_of(pair);
+        return local ? symbol_[*local] : -1;
+    }
+    std::vector<int> all_symbols() const override {
+        std::vector<int> out(pairs(), -1);
+        for (std::size_t l = 0; l < results_.size(); ++l) out[results_[l].pair] = symbol_[l];
+        return out;
+    }
     std::vector<double> log_likelihoods(std::size_t pair) const override {
         const auto nm = static_cast<std::size_t>(p_.models);
-        return {score_.begin() + static_cast<std::ptrdiff_t>(pair * nm),
-                score_.begin() + static_cast<std::ptrdiff_t>((pair + 1) * nm)};
+        const auto local = local_of(pair);
+        if (!local) return std::vector<double>(nm, 0.0);
+        return {score_.begin() + static_cast<std::ptrdiff_t>(*local * nm),
+                score_.begin() + static_cast<std::ptrdiff_t>((*local + 1) * nm)};
     }
-    int symbol_count(std::size_t pair) const override { return count_.at(pair); }
+    int symbol_count(std::size_t pair) const override {
+        const auto local = local_of(pair);
+        return local ? count_[*local] : 0;
+    }
+    std::size_t host_bytes() const override {
+        return alpha_.capacity() * sizeof(float) + score_.capacity() * sizeof(float) + count_.capacity() * sizeof(int) +
+               ring_.capacity() * sizeof(std::uint16_t) + symbol_.capacity() * sizeof(int) +
+               results_.capacity() * sizeof(PairIntent);
+    }
 
 private:
+    std::size_t per_row() const { return agents_ < 2 ? 0 : agents_ - 1; }
+    std::size_t local_pairs() const { return rows_.size() * per_row(); }
+    /// A global pair's index in the state arrays; nullopt where its actor's row is not held.
+    std::optional<std::size_t> local_of(std::size_t pair) const {
+        if (pair >= pairs()) throw std::out_of_range("recognition core: pair " + std::to_string(pair));
+        if (!allocated_) return std::nullopt;
+        const std::size_t actor = pair / per_row();
+        const std::int32_t row = row_of_[actor];
+        if (row < 0) return std::nullopt;
+        return static_cast<std::size_t>(row) * per_row() + pair % per_row();
+    }
+    /// Whether any pair of actor `agent`'s row has a symbol or a result.
+    bool has_history(std::uint32_t agent) const {
+        if (!allocated_ || row_of_[agent] < 0) return false;
+        const std::size_t first = static_cast<std::size_t>(row_of_[agent]) * per_row();
+        for (std::size_t l = first; l < first + per_row(); ++l) {
+            if (count_[l] > 0 || results_[l].model >= 0) return true;
+        }
+        return false;
+    }
+    void release() {
+        allocated_ = false;
+        std::vector<float>().swap(alpha_);
+        std::vector<float>().swap(score_);
+        std::vector<int>().swap(count_);
+        std::vector<std::uint16_t>().swap(ring_);
+        std::vector<int>().swap(symbol_);
+        std::vector<PairIntent>().swap(results_);
+        row_of_.clear();
+    }
+    /// Holds the state of `rows`' pairs: a row held before keeps its pairs' state, a new one starts
+    /// from none.
+    void relayout(const std::vector<std::uint32_t>& rows) {
+        const std::size_t per = per_row(), n = rows.size() * per;
+        const auto nm = static_cast<std::size_t>(p_.models), sp = static_cast<std::size_t>(p_.states);
+        const std::size_t window = p_.window ? static_cast<std::size_t>(p_.window_symbols) : 0;
+        const std::size_t alpha_per_pair = p_.window ? 0 : nm * sp;
+        // Refused up front, with the sizes, rather than killed by the kernel half-way through.
+        const double bytes =
+            static_cast<double>(n) * static_cast<double>(alpha_per_pair * sizeof(float) + nm * sizeof(float) +
+                                                         sizeof(int) + window * 2 + sizeof(int) + sizeof(PairIntent));
+        if (const double available = available_memory_bytes(); available > 0.0 && bytes > 0.9 * available) {
+            throw std::runtime_error(fmt::format(
+                "the cpu recognition core needs {:.1f} GB for the {} pairs of {} ships it holds, more than the "
+                "{:.1f} GB of memory available here: fewer ships, more recognizer shards, or --backend cuda on a GPU "
+                "host",
+                bytes / 1e9, n, agents_, available / 1e9));
+        }
+        std::vector<float> alpha(n * alpha_per_pair, 0.0F), score(n * nm, 0.0F);
+        std::vector<int> count(n, 0), symbol(n, -1);
+        std::vector<std::uint16_t> ring(n * window, 0);
+        std::vector<PairIntent> results(n);
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+            const std::size_t to = r * per, global = static_cast<std::size_t>(rows[r]) * per;
+            for (std::size_t k = 0; k < per; ++k) results[to + k].pair = static_cast<std::uint32_t>(global + k);
+            if (!allocated_ || row_of_[rows[r]] < 0) continue;
+            const std::size_t from = static_cast<std::size_t>(row_of_[rows[r]]) * per;
+            std::copy_n(alpha_.begin() + static_cast<std::ptrdiff_t>(from * alpha_per_pair), per * alpha_per_pair,
+                        alpha.begin() + static_cast<std::ptrdiff_t>(to * alpha_per_pair));
+            std::copy_n(score_.begin() + static_cast<std::ptrdiff_t>(from * nm), per * nm,
+                        score.begin() + static_cast<std::ptrdiff_t>(to * nm));
+            std::copy_n(count_.begin() + static_cast<std::ptrdiff_t>(from), per,
+                        count.begin() + static_cast<std::ptrdiff_t>(to));
+            std::copy_n(symbol_.begin() + static_cast<std::ptrdiff_t>(from), per,
+                        symbol.begin() + static_cast<std::ptrdiff_t>(to));
+            std::copy_n(ring_.begin() + static_cast<std::ptrdiff_t>(from * window), per * window,
+                        ring.begin() + static_cast<std::ptrdiff_t>(to * window));
+            std::copy_n(results_.begin() + static_cast<std::ptrdiff_t>(from), per,
+                        results.begin() + static_cast<std::ptrdiff_t>(to));
+        }
+        alpha_.swap(alpha);
+        score_.swap(score);
+        count_.swap(count);
+        symbol_.swap(symbol);
+        ring_.swap(ring);
+        results_.swap(results);
+        if (&rows != &rows_) rows_ = rows;
+        row_of_.assign(agents_, -1);
+        for (std::size_t r = 0; r < rows_.size(); ++r) row_of_[rows_[r]] = static_cast<std::int32_t>(r);
+        allocated_ = true;
+    }
+
     PackedModels p_;
     std::vector<float> emission_;       // StepView::emission
     std::vector<std::uint8_t> actors_;  // set_actors(); empty: all
     std::size_t agents_ = 0;
+    // The rows held (set_actors: a shard's actors), allocated at the first step; the arrays below are
+    // over their pairs ("local" pairs), row after row.
+    std::vector<std::uint32_t> rows_;
+    std::vector<std::int32_t> row_of_;  // agent → its row in rows_, -1: not held
+    bool allocated_ = false;
     std::vector<float> alpha_;
     std::vector<float> score_;
     std::vector<int> count_;

@@ -278,6 +278,74 @@ TEST(Cores, ActorFlagsAreARowMask) {
     }
 }
 
+// A shard's cpu core holds state for its actors' rows only (given them before its first step), and
+// when the actors change it keeps every row with a history: what it recognizes is, step by step,
+// what the serial core (which holds every pair) recognizes with the same flags.
+TEST(Cores, AShardsCpuCoreHoldsOnlyItsRowsAndAgreesWithTheSerialOneAsTheyChange) {
+    FilterConfig filter;
+    filter.forgetting = 0.9;
+    const ModelSet set = random_set(0, filter, 93);
+    constexpr std::size_t kAgents = 24;
+    auto full = make_core(CoreKind::cpu, set);
+    full->resize(kAgents);
+    auto cpu = make_core(CoreKind::cpu, set);
+    auto serial = make_core(CoreKind::serial, set);
+    cpu->resize(kAgents);
+    serial->resize(kAgents);
+    auto flags = [](std::size_t k) {
+        std::vector<std::uint8_t> actors(kAgents);
+        for (std::size_t i = 0; i < kAgents; ++i) actors[i] = i % 4 == k;
+        return actors;
+    };
+    cpu->set_actors(flags(1));
+    serial->set_actors(flags(1));
+    RandomFleet fleet(kAgents, 3000.0, 11);
+    std::size_t recognized = 0;
+    for (int t = 0; t < 36; ++t) {
+        if (t == 12) {  // another shard's actors: the first's rows have histories and stay held
+            cpu->set_actors(flags(2));
+            serial->set_actors(flags(2));
+        }
+        if (t == 24) {  // every actor
+            cpu->set_actors({});
+            serial->set_actors({});
+        }
+        const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+        fleet.advance(2.0);
+        full->step(before, fleet.ships());
+        const auto a = serial->step(before, fleet.ships());
+        const std::vector<PairIntent> a_copy(a.begin(), a.end());
+        const auto b = cpu->step(before, fleet.ships());
+        if (t == 0) {
+            EXPECT_GT(cpu->host_bytes(), 0U);
+            EXPECT_LE(cpu->host_bytes(), full->host_bytes() / 4 + 64)
+                << "a quarter of the actors: a quarter of the state (or less)";
+        }
+        ASSERT_EQ(a_copy.size(), b.size()) << "step " << t;
+        for (std::size_t i = 0; i < b.size(); ++i) {
+            ASSERT_EQ(a_copy[i].pair, b[i].pair) << "step " << t;
+            ASSERT_EQ(a_copy[i].model, b[i].model);
+            EXPECT_NEAR(a_copy[i].confidence, b[i].confidence, 1e-4);
+        }
+        ASSERT_EQ(serial->all_symbols(), cpu->all_symbols()) << "step " << t;
+        const auto ra = serial->all_results(), rb = cpu->all_results();
+        ASSERT_EQ(ra.size(), rb.size());
+        for (std::size_t p = 0; p < ra.size(); ++p) {
+            ASSERT_EQ(ra[p].pair, rb[p].pair);
+            ASSERT_EQ(ra[p].model, rb[p].model) << "pair " << p << " step " << t;
+            ASSERT_EQ(serial->symbol_count(p), cpu->symbol_count(p)) << "pair " << p << " step " << t;
+            const auto la = serial->log_likelihoods(p), lb = cpu->log_likelihoods(p);
+            ASSERT_EQ(la.size(), lb.size());
+            for (std::size_t m = 0; m < la.size(); ++m)
+                ASSERT_NEAR(la[m], lb[m], 1e-5 * std::max(1.0, std::abs(la[m]))) << "pair " << p;
+        }
+        recognized += b.size();
+    }
+    EXPECT_GT(recognized, 0U);
+    EXPECT_EQ(cpu->host_bytes(), full->host_bytes()) << "every actor again: every row held";
+    EXPECT_THROW(cpu->symbol(cpu->pairs()), std::out_of_range);
+}
+
 // The services step the core on a worker thread of their own; OpenMP's omp_set_num_threads() would
 // have set the count of the thread that called it only (the worker used one thread per core).
 TEST(Cores, ThreadCountHoldsOnEveryThread) {

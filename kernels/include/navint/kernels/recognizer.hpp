@@ -76,7 +76,10 @@ public:
     /// The actors whose pairs this core observes (a recognizer shard's): one byte per agent, 0 for
     /// an actor whose pairs are never observed, as if masked out at every step. Empty: every actor.
     /// Holds for the following steps, until the next call or resize() (which clears it). A shard
-    /// hands over N bytes once per layout instead of an N·(N−1) mask every step.
+    /// hands over N bytes once per layout instead of an N·(N−1) mask every step. The cpu
+    /// implementation then holds state only for the rows of its actors (and of any actor whose
+    /// pairs have a history already): given before the first step, a shard of k of N actors holds
+    /// k·(N−1) pairs. The other rows have no symbol, count or result.
     virtual void set_actors(std::span<const std::uint8_t> actors) = 0;
     /// Every pair's result after the latest step (model -1 where none), in pair order. The CUDA
     /// implementation copies it from the device: for inspection, not for every frame.
@@ -91,6 +94,8 @@ public:
     virtual int symbol_count(std::size_t pair) const = 0;
     /// Device memory held (CUDA), bytes.
     virtual std::size_t device_bytes() const { return 0; }
+    /// Host memory held for the pairs' state (cpu), bytes.
+    virtual std::size_t host_bytes() const { return 0; }
 };
 
 enum class CoreKind { serial, cpu, cuda };
