@@ -157,9 +157,10 @@ set_tests_properties(system.compose_demo PROPERTIES TIMEOUT 2400 LABELS system S
 add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"dropped_frames\":[0-9]+,.*\"stages\":"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 4 --json)
 set_tests_properties(cli.bench_pipeline_small PROPERTIES TIMEOUT 120)
-# Two recognizer shards: every symbol step's intentions counted only once both shards' are in.
+# Two recognizer shards: every symbol step's intentions counted only once both shards' are in; each
+# shard's peak resident memory.
 add_test(NAME cli.bench_pipeline_shards COMMAND ${_expect} 0
-         "\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,.*\"shards\":2"
+         "\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,.*\"recognizer_peak_rss_mb\":\\[[0-9.]+,[0-9.]+\\],.*\"shards\":2"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 6 --shards 2 --json)
 set_tests_properties(cli.bench_pipeline_shards PROPERTIES TIMEOUT 120)
 # Without the visibility service: every pair recognized, drops counted by the recognizer.

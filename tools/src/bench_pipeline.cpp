@@ -32,6 +32,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -180,6 +181,15 @@ public:
             return false;
         }
         return true;
+    }
+    /// Its peak resident memory so far (VmHWM), MB; nullopt once it ended or where /proc has none.
+    std::optional<double> peak_rss_mb() const {
+        if (pid_ <= 0) return std::nullopt;
+        std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
+        for (std::string line; std::getline(status, line);) {
+            if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+        }
+        return std::nullopt;
     }
     void stop() {
         if (pid_ <= 0) return;
@@ -352,6 +362,11 @@ int run_bench_pipeline(const PipelineCli& c) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last outputs arrive
     status.finish();
+    nlohmann::json recognizer_rss = nlohmann::json::array();  // per shard, before they are stopped
+    for (const auto& r : recognizers) {
+        const auto mb = r->peak_rss_mb();
+        recognizer_rss.push_back(mb ? nlohmann::json(std::round(*mb)) : nlohmann::json(nullptr));
+    }
     simulator.stop();
     planner.stop();
     for (auto& r : recognizers) r->stop();
@@ -423,6 +438,7 @@ int run_bench_pipeline(const PipelineCli& c) {
           {"intent_low_to_intent_high", stage(planner_ms)},
           {"state_to_intent_high", stage(e2e_ms)}}},
         {"backend", c.backend},
+        {"recognizer_peak_rss_mb", recognizer_rss},
         {"threads_per_service", c.threads},
         {"shards", c.shards},
         {"processes", processes},
@@ -451,6 +467,10 @@ int run_bench_pipeline(const PipelineCli& c) {
         std::printf("  recognition steps: %zu (%.1f per s%s), %.0f pairs with an intention per step\n",
                     arrivals.low.size(), static_cast<double>(arrivals.low.size()) / wall_s,
                     c.every_frame ? ", every frame asked" : ", one per symbol period", mean_pairs);
+        std::vector<std::string> rss;
+        for (const auto& mb : recognizer_rss)
+            rss.push_back(mb.is_null() ? "?" : fmt::format("{:.0f}", mb.get<double>()));
+        std::printf("  recognizer peak memory (resident): %s MB\n", fmt::format("{}", fmt::join(rss, ", ")).c_str());
         if (c.visibility) line("state -> views (visibility)", visibility_ms);
         line("state -> intent/low (recognizer)", recognizer_ms);
         line("intent/low -> intent/high (planner)", planner_ms);
