@@ -23,6 +23,9 @@ extern "C" void on_signal(int /*signal*/) { g_shutdown.store(true); }
 void install_signal_handlers() {
     struct sigaction action {};
     action.sa_handler = on_signal;
+    // The first SIGINT or SIGTERM asks for a clean stop; the same signal again ends the process at
+    // once (the handler is gone), so a process stuck where the flag is never read can be stopped.
+    action.sa_flags = SA_RESETHAND;
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);

@@ -21,7 +21,14 @@ step "waiting for the state topic's writer"
 until grep -q "navint/world/state" "$out/topics.log" 2>/dev/null; do
   kill -0 "$run" 2>/dev/null || fail "navint run exited"
   [ $((SECONDS - start)) -lt 60 ] || fail "no state topic listed within 60 s"
-  timeout 20 "$bin/navint" spy topics --discovery 1 --window 0.5 > "$out/topics.log" 2>&1
+  # SIGKILL 5 s after the SIGTERM at 20 s: a spy stuck where SIGTERM's flag is never read would
+  # otherwise hold the test to its ctest timeout with nothing said (twice in clean-clone runs of the
+  # suite, 2026-12-15 and -17, never alone). Said when it happens, and the listing tried again.
+  timeout -k 5 20 "$bin/navint" spy topics --discovery 1 --window 0.5 > "$out/topics.log" 2>&1
+  rc=$?
+  if [ $rc -eq 124 ] || [ $rc -eq 137 ]; then
+    step "navint spy topics did not finish within 20 s (exit $rc; its output: $(tr '\n' ' ' < "$out/topics.log" | cut -c1-300)); again"
+  fi
 done
 grep -qE "navint/world/state +navint::msg::WorldState +1 " "$out/topics.log" || fail "the state topic has not exactly one writer"
 grep -q "navint/intent/high" "$out/topics.log" || fail "no planner output listed"

@@ -12,7 +12,8 @@
 
 namespace navint::app {
 
-/// Installs SIGINT/SIGTERM handlers that set the flag read by shutdown_requested().
+/// Installs SIGINT/SIGTERM handlers that set the flag read by shutdown_requested(); the same signal
+/// a second time ends the process at once (Ctrl-C twice).
 void install_signal_handlers();
 bool shutdown_requested();
 /// Sets the flag as a signal would (tests, tools that end on their own).
