@@ -351,18 +351,17 @@ private:
             for (std::size_t k = 0; k < per; ++k) results[to + k].pair = static_cast<std::uint32_t>(global + k);
             if (!allocated_ || row_of_[rows[r]] < 0) continue;
             const std::size_t from = static_cast<std::size_t>(row_of_[rows[r]]) * per;
-            std::copy_n(alpha_.begin() + static_cast<std::ptrdiff_t>(from * alpha_per_pair), per * alpha_per_pair,
-                        alpha.begin() + static_cast<std::ptrdiff_t>(to * alpha_per_pair));
-            std::copy_n(score_.begin() + static_cast<std::ptrdiff_t>(from * nm), per * nm,
-                        score.begin() + static_cast<std::ptrdiff_t>(to * nm));
-            std::copy_n(count_.begin() + static_cast<std::ptrdiff_t>(from), per,
-                        count.begin() + static_cast<std::ptrdiff_t>(to));
-            std::copy_n(symbol_.begin() + static_cast<std::ptrdiff_t>(from), per,
-                        symbol.begin() + static_cast<std::ptrdiff_t>(to));
-            std::copy_n(ring_.begin() + static_cast<std::ptrdiff_t>(from * window), per * window,
-                        ring.begin() + static_cast<std::ptrdiff_t>(to * window));
-            std::copy_n(results_.begin() + static_cast<std::ptrdiff_t>(from), per,
-                        results.begin() + static_cast<std::ptrdiff_t>(to));
+            // Each array holds `width` values per pair: the row's per·width of them move as one block.
+            const auto move_row = [&](const auto& from_array, auto& to_array, std::size_t width) {
+                std::copy_n(from_array.begin() + static_cast<std::ptrdiff_t>(from * width), per * width,
+                            to_array.begin() + static_cast<std::ptrdiff_t>(to * width));
+            };
+            move_row(alpha_, alpha, alpha_per_pair);
+            move_row(score_, score, nm);
+            move_row(count_, count, 1);
+            move_row(symbol_, symbol, 1);
+            move_row(ring_, ring, window);
+            move_row(results_, results, 1);
         }
         alpha_.swap(alpha);
         score_.swap(score);

@@ -44,6 +44,10 @@ namespace detail {
 
 namespace {
 
+// Where boost::interprocess's shm_open puts Fast DDS's shared memory on Linux, and its names.
+constexpr std::string_view kShmDir = "/dev/shm";
+constexpr std::string_view kPortPrefix = "/dev/shm/fastrtps_port";
+
 std::mutex claimed_ids_mutex;
 std::set<std::int32_t> claimed_ids;  // this process's participants' ids, from ParticipantIdClaim
 
@@ -59,7 +63,7 @@ std::set<ino_t> mapped_shared_memory_ports() {
         std::ifstream maps(entry.path() / "maps");
         std::string line;
         while (std::getline(maps, line)) {
-            if (line.find("/dev/shm/fastrtps_port") == std::string::npos) continue;
+            if (line.find(kPortPrefix) == std::string::npos) continue;
             std::istringstream fields(line);
             std::string address, perms, offset, device;
             unsigned long long inode = 0;
@@ -74,7 +78,7 @@ std::set<ino_t> mapped_shared_memory_ports() {
 /// one maps is what a killed process left with no one holding it: Fast DDS resets it, safely.
 bool shared_memory_port_in_use(std::uint32_t port, std::optional<std::set<ino_t>>& mapped) {
     struct stat file {};
-    if (::stat(("/dev/shm/fastrtps_port" + std::to_string(port)).c_str(), &file) != 0) return false;
+    if (::stat((std::string(kPortPrefix) + std::to_string(port)).c_str(), &file) != 0) return false;
     if (!mapped) mapped = mapped_shared_memory_ports();
     return mapped->count(file.st_ino) != 0;
 }
@@ -85,7 +89,7 @@ std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than) 
     std::size_t removed = 0;
     std::error_code error;
     const auto now = std::filesystem::file_time_type::clock::now();
-    for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", error)) {
+    for (const auto& entry : std::filesystem::directory_iterator(kShmDir, error)) {
         // A data segment's lock: "fastrtps_" + 16 hex digits + "_el" (ports, "fastrtps_portN", stay).
         const std::string name = entry.path().filename().string();
         constexpr std::string_view prefix = "fastrtps_", suffix = "_el";
@@ -112,7 +116,10 @@ std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than) 
 }
 
 ParticipantIdClaim::ParticipantIdClaim(fdds::DomainParticipantQos& qos, int domain_id) {
-    remove_dead_shared_memory_segments();
+    // Once per process: what the dead left does not come back between one participant and the next
+    // (navint run makes six in a row).
+    static std::once_flag cleaned;
+    std::call_once(cleaned, [] { remove_dead_shared_memory_segments(); });
     auto& wire = qos.wire_protocol();
     if (wire.participant_id >= 0) return;
     const auto& ports = wire.port;

@@ -80,7 +80,7 @@ namespace detail {
 /// of processes that died without closing them (SIGKILL, the OOM killer): a segment's owner holds
 /// the lock on its "_el" file while it lives, as `fastdds shm clean` tests. Only locks older than
 /// `older_than` (an owner locks its file as it makes it); ports are left alone (ParticipantIdClaim
-/// keeps off those in use). Every ParticipantIdClaim runs it. Returns how many were removed.
+/// keeps off those in use). The first ParticipantIdClaim of a process runs it. Returns how many were removed.
 std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than = std::chrono::seconds(10));
 
 /// The participant id (RTPS 9.6.1.1: which unicast ports a participant listens on) this process
