@@ -196,3 +196,90 @@ TEST(Visibility, ManyThreadsSeeExactlyWhatOneDoes) {
     EXPECT_GT(lost, 100U);
     EXPECT_GT(not_seen, 1000U);
 }
+
+namespace {
+
+/// Whether segments p→q and a→b cross (2D, proper or touching).
+bool segments_cross(Vec2 p, Vec2 q, Vec2 a, Vec2 b) {
+    const auto side = [](Vec2 o, Vec2 u, Vec2 v) {
+        return (u.x_m - o.x_m) * (v.y_m - o.y_m) - (u.y_m - o.y_m) * (v.x_m - o.x_m);
+    };
+    const double d1 = side(a, b, p), d2 = side(a, b, q), d3 = side(p, q, a), d4 = side(p, q, b);
+    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+}  // namespace
+
+// The engine finds hulls and coasts through grids, skips land whose box a line misses and hulls no
+// taller than a line's lower end: what it sees must be what testing every pair against every hull
+// and every stretch of coast sees.
+TEST(Visibility, ACrowdedWorldSeesWhatTestingEveryHullAndCoastSees) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> where(-5000.0, 5000.0), unit(0.0, 1.0);
+    const AgentClass classes[] = {AgentClass::navy,    AgentClass::merchant, AgentClass::tanker,    AgentClass::tug,
+                                  AgentClass::fishing, AgentClass::pleasure, AgentClass::small_boat};
+    std::vector<AgentSpec> agents;
+    std::vector<ShipState> ships;
+    for (std::uint32_t id = 1; id <= 160; ++id) {
+        const AgentClass c = classes[id % std::size(classes)];
+        agents.push_back(ship(id, c, c == AgentClass::merchant || c == AgentClass::tanker ? 300.0 : 40.0, 25.0));
+        ships.push_back({id, {where(rng), where(rng)}, unit(rng) * 2.0 * std::numbers::pi, 5.0});
+    }
+    std::vector<LandMass> land;  // irregular islands of 3 to 9 corners
+    for (int k = 0; k < 12; ++k) {
+        LandMass l;
+        l.name = "island " + std::to_string(k);
+        const Vec2 centre{where(rng), where(rng)};
+        const int corners = 3 + k % 7;
+        for (int c = 0; c < corners; ++c) {
+            const double angle = (c + 0.6 * unit(rng)) * 2.0 * std::numbers::pi / corners;
+            const double radius = 150.0 + 350.0 * unit(rng);
+            l.outline.push_back(centre + Vec2{std::cos(angle), std::sin(angle)} * radius);
+        }
+        land.push_back(l);
+    }
+    Visibility v(land, agents, {});
+    std::size_t seen = 0, blocked = 0;
+    for (int frame = 0; frame < 3; ++frame) {
+        v.update(frame * 2.0, ships);
+        for (std::size_t i = 0; i < ships.size(); ++i) {
+            const SightClass from = default_sight(agents[i].agent_class);
+            const ObserverView* view = v.view(ships[i].id);
+            ASSERT_NE(view, nullptr);
+            for (std::size_t j = 0; j < ships.size(); ++j) {
+                if (j == i) continue;
+                const Vec2 a = ships[i].position, b = ships[j].position;
+                const double ha = from.height_m, hb = default_sight(agents[j].agent_class).height_m;
+                bool sees = distance(a, b) <= from.range_m;
+                for (const LandMass& l : land) {
+                    for (std::size_t e = 0; sees && e < l.outline.size(); ++e)
+                        sees = !segments_cross(a, b, l.outline[e], l.outline[(e + 1) % l.outline.size()]);
+                }
+                for (std::size_t k = 0; sees && k < ships.size(); ++k) {
+                    if (k == i || k == j) continue;
+                    // The hull as a rectangle: along the keel f, across it s; the line's stretch over it.
+                    const Vec2 f = heading_vector(ships[k].heading_rad), s{f.y_m, -f.x_m};
+                    const Vec2 r = a - ships[k].position, d = b - a;
+                    const double start[2] = {r.x_m * f.x_m + r.y_m * f.y_m, r.x_m * s.x_m + r.y_m * s.y_m};
+                    const double dir[2] = {d.x_m * f.x_m + d.y_m * f.y_m, d.x_m * s.x_m + d.y_m * s.y_m};
+                    const double half[2] = {agents[k].length_m / 2.0, agents[k].beam_m / 2.0};
+                    double u0 = 0.0, u1 = 1.0;
+                    for (int axis = 0; axis < 2 && u0 <= u1; ++axis) {
+                        const double t0 = (-half[axis] - start[axis]) / dir[axis];
+                        const double t1 = (half[axis] - start[axis]) / dir[axis];
+                        u0 = std::max(u0, std::min(t0, t1));
+                        u1 = std::min(u1, std::max(t0, t1));
+                    }
+                    const double height = default_sight(agents[k].agent_class).height_m;
+                    if (u0 <= u1 && std::min(ha + u0 * (hb - ha), ha + u1 * (hb - ha)) < height) sees = false;
+                }
+                EXPECT_EQ(v.sees(ships[i].id, ships[j].id), sees)
+                    << "frame " << frame << ": ship " << ships[i].id << " → " << ships[j].id;
+                (sees ? seen : blocked) += 1;
+            }
+        }
+        for (ShipState& s : ships) s.position = s.position + heading_vector(s.heading_rad) * 40.0;
+    }
+    EXPECT_GT(seen, 20000U);
+    EXPECT_GT(blocked, 5000U);  // by range, land and hulls: the tests decided many
+}

@@ -93,6 +93,25 @@ bool footprint_stretch(const Placed& h, double px, double py, double dx, double 
     return true;
 }
 
+/// Whether the segment a→b meets the box [lo, hi] (slab test).
+bool segment_meets_box(Vec2 a, Vec2 b, const std::pair<Vec2, Vec2>& box) {
+    double u0 = 0.0, u1 = 1.0;
+    const double start[2] = {a.x_m, a.y_m}, dir[2] = {b.x_m - a.x_m, b.y_m - a.y_m};
+    const double lo[2] = {box.first.x_m, box.first.y_m}, hi[2] = {box.second.x_m, box.second.y_m};
+    for (int k = 0; k < 2; ++k) {
+        if (std::abs(dir[k]) < 1e-12) {
+            if (start[k] < lo[k] || start[k] > hi[k]) return false;
+            continue;
+        }
+        double t0 = (lo[k] - start[k]) / dir[k], t1 = (hi[k] - start[k]) / dir[k];
+        if (t0 > t1) std::swap(t0, t1);
+        u0 = std::max(u0, t0);
+        u1 = std::min(u1, t1);
+        if (u0 > u1) return false;
+    }
+    return true;
+}
+
 struct Track {
     Vec2 position;
     double heading_rad = 0.0;
@@ -242,6 +261,8 @@ struct Visibility::Impl {
     std::vector<Placed> placed;                                      // this frame, by ship index
     Grid hull_grid;                                                  // items: indices into placed, rebuilt every frame
     Grid land_grid;                                                  // items: indices into walls_objects, built once
+    std::vector<std::pair<Vec2, Vec2>> land_boxes;                   // per walls_objects: its bounding box
+    double tallest_hull_m = 0.0;                                     // this frame
     std::vector<Scratch> scratch;                                    // per thread
     std::map<std::uint32_t, std::map<std::uint32_t, Track>> tracks;  // observer → target → last seen
     std::vector<ObserverView> views;
@@ -288,6 +309,8 @@ struct Visibility::Impl {
                 b = {std::max(b.x_m, p.x_m), std::max(b.y_m, p.y_m)};
             }
             boxes.emplace_back(a, b);
+            // A millimetre wider than the coast: the test before Bullet's only ever lets more through.
+            land_boxes.push_back({{a.x_m - 1e-3, a.y_m - 1e-3}, {b.x_m + 1e-3, b.y_m + 1e-3}});
             lo = {std::min(lo.x_m, a.x_m), std::min(lo.y_m, a.y_m)};
             hi = {std::max(hi.x_m, b.x_m), std::max(hi.y_m, b.y_m)};
         }
@@ -323,6 +346,7 @@ struct Visibility::Impl {
 
     /// Whether hull k is taller than the sightline from (a, ha) to (b, hb) anywhere over its footprint.
     bool hull_blocks(std::size_t k, Vec2 a, double ha, Vec2 b, double hb) const {
+        if (placed[k].height <= std::min(ha, hb)) return false;  // the line is nowhere lower than its ends
         double u0 = 0.0, u1 = 0.0;
         if (!footprint_stretch(placed[k], a.x_m, a.y_m, b.x_m - a.x_m, b.y_m - a.y_m, u0, u1)) return false;
         // The sightline is straight: its lowest point over the stretch is at an end.
@@ -340,6 +364,7 @@ struct Visibility::Impl {
         return !land_grid.walk(a, b, [&](std::uint32_t k) {
             if (s.land_stamp[k] == s.sightline) return false;
             s.land_stamp[k] = s.sightline;
+            if (!segment_meets_box(a, b, land_boxes[k])) return false;  // most land a line passes near
             FirstBlocker cb;
             btCollisionObject* o = walls_objects[k].get();
             btCollisionWorld::rayTestSingle(from, to, o, o->getCollisionShape(), o->getWorldTransform(), cb);
@@ -351,7 +376,8 @@ struct Visibility::Impl {
     /// `skip_a` and `skip_b` (indices into placed, or -1) and of all land.
     bool clear(Vec2 a, double ha, Vec2 b, double hb, std::ptrdiff_t skip_a, std::ptrdiff_t skip_b, Scratch& s) const {
         s.next_sightline();
-        const bool blocked = hull_grid.walk(a, b, [&](std::uint32_t k) {
+        // No hull taller than the line's lower end: none can block it (hull_blocks).
+        const bool blocked = tallest_hull_m > std::min(ha, hb) && hull_grid.walk(a, b, [&](std::uint32_t k) {
             if (s.stamp[k] == s.sightline || static_cast<std::ptrdiff_t>(k) == skip_a ||
                 static_cast<std::ptrdiff_t>(k) == skip_b) {
                 return false;
@@ -436,6 +462,7 @@ struct Visibility::Impl {
             p = {ships[i].id, ships[i].position.x_m, ships[i].position.y_m, f.x_m,
                  f.y_m,       h.half_length_m,       h.half_beam_m,         h.sight.height_m};
             longest_range = std::max(longest_range, h.sight.range_m);
+            tallest_hull_m = i == 0 ? p.height : std::max(tallest_hull_m, p.height);
             const double ext_x = std::abs(p.fx) * p.half_length + std::abs(p.fy) * p.half_beam;
             const double ext_y = std::abs(p.fy) * p.half_length + std::abs(p.fx) * p.half_beam;
             boxes[i] = {{p.x - ext_x, p.y - ext_y}, {p.x + ext_x, p.y + ext_y}};
