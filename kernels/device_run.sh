@@ -16,8 +16,16 @@ if [[ "${1:-}" == "--pack" ]]; then
     du -sh .devbin
     exit 0
 fi
-OUT=${OUT:-/tmp/navint-device}
+# The device tool brings back at most 8 files from $OUT: everything is written to $OUT/run/ and, at
+# the end, packed into $OUT/device_run.tgz beside copies of the benchmark's rows, the peer's and the plot.
+FINAL=${OUT:-/tmp/navint-device}
+OUT="$FINAL/run"
 mkdir -p "$OUT"
+pack_results() {
+    cp "$OUT"/bench.jsonl "$OUT"/torch.jsonl "$OUT"/fig43.svg "$FINAL"/ 2>/dev/null
+    tar czf "$FINAL/device_run.tgz" -C "$OUT" . && rm -rf "$OUT"
+}
+trap pack_results EXIT
 export LD_LIBRARY_PATH="$PWD/.devbin/lib"
 export NAVINT_SCENARIOS="$PWD/scenarios"
 AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}  # BACKENDS (serial,cpu,cuda), SECS, SANITIZE=0, PROFILE=N (ncu at N ships) also
@@ -47,22 +55,33 @@ if [[ -n "${PROFILE:-}" ]]; then
     grep -E "step_kernel|hand_out|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput" "$OUT/ncu.txt" | head -60
 fi
 fi
+# The device memory each process holds while a pipeline runs (the largest seen, sampled every second):
+# watch_memory NAME & … kill $!
+watch_memory() {
+    while sleep 1; do nvidia-smi --query-compute-apps=pid,process_name,used_memory --format=csv,noheader >>"$OUT/gpu_mem_$1.txt"; done
+}
 if [[ -n "${PIPELINE:-}" ]]; then
     for shards in 1 2; do
         echo "== bench pipeline: ${PIPELINE} ships, cuda, ${shards} shard(s) on the one GPU, no visibility"
+        watch_memory "pipeline_$shards" & watcher=$!
         timeout 120 .devbin/navint bench pipeline --agents "$PIPELINE" --duration 20 --backend cuda --no-visibility \
             --shards "$shards" --json 2>"$OUT/pipeline_$shards.err" | tee "$OUT/pipeline_$shards.json"
         echo "exit $?"
+        kill $watcher; wait $watcher 2>/dev/null; echo "device memory (largest per process):"
+        sort -t, -k3 -n "$OUT/gpu_mem_pipeline_$shards.txt" | awk -F, '{m[$1]=$0} END {for (p in m) print m[p]}'
     done
 fi
 if [[ -n "${EVERY:-}" ]]; then
     for agents in ${EVERY//,/ }; do
         for shards in 1 2; do
             echo "== bench pipeline --every-frame: ${agents} ships, cuda, ${shards} shard(s) on the one GPU, no visibility"
+            watch_memory "every_${agents}_$shards" & watcher=$!
             timeout 150 .devbin/navint bench pipeline --agents "$agents" --duration "${EVERY_SECS:-15}" --backend cuda \
                 --no-visibility --every-frame --shards "$shards" --json 2>"$OUT/every_${agents}_$shards.err" |
                 tee "$OUT/every_${agents}_$shards.json"
             echo "exit $?"
+            kill $watcher; wait $watcher 2>/dev/null; echo "device memory (largest per process):"
+            sort -t, -k3 -n "$OUT/gpu_mem_every_${agents}_$shards.txt" | awk -F, '{m[$1]=$0} END {for (p in m) print m[p]}'
         done
     done
 fi
