@@ -68,23 +68,19 @@ struct Placed {
     double half_length = 0.0, half_beam = 0.0, height = 0.0;
 };
 
-/// The stretch [u0, u1] of the segment p + u·d (u in [0, 1]) over the hull's footprint, if any
-/// (slab test in the hull's frame).
-bool footprint_stretch(const Placed& h, double px, double py, double dx, double dy, double& u0, double& u1) {
-    const double rx = px - h.x, ry = py - h.y;
-    // Along the keel (f) and across it (starboard: fy, -fx).
-    const double start[2] = {rx * h.fx + ry * h.fy, rx * h.fy - ry * h.fx};
-    const double dir[2] = {dx * h.fx + dy * h.fy, dx * h.fy - dy * h.fx};
-    const double half[2] = {h.half_length, h.half_beam};
+/// Clips the segment start + u·dir (u in [0, 1]) to the box lo ≤ x ≤ hi, axis by axis (slab
+/// test): the stretch [u0, u1] inside it, if any.
+bool clip_to_box(const double (&start)[2], const double (&dir)[2], const double (&lo)[2], const double (&hi)[2],
+                 double& u0, double& u1) {
     u0 = 0.0;
     u1 = 1.0;
     for (int k = 0; k < 2; ++k) {
         if (std::abs(dir[k]) < 1e-12) {
-            if (std::abs(start[k]) > half[k]) return false;
+            if (start[k] < lo[k] || start[k] > hi[k]) return false;
             continue;
         }
-        double a = (-half[k] - start[k]) / dir[k];
-        double b = (half[k] - start[k]) / dir[k];
+        double a = (lo[k] - start[k]) / dir[k];
+        double b = (hi[k] - start[k]) / dir[k];
         if (a > b) std::swap(a, b);
         u0 = std::max(u0, a);
         u1 = std::min(u1, b);
@@ -93,23 +89,23 @@ bool footprint_stretch(const Placed& h, double px, double py, double dx, double 
     return true;
 }
 
-/// Whether the segment a→b meets the box [lo, hi] (slab test).
+/// The stretch [u0, u1] of the segment p + u·d (u in [0, 1]) over the hull's footprint, if any
+/// (in the hull's frame).
+bool footprint_stretch(const Placed& h, double px, double py, double dx, double dy, double& u0, double& u1) {
+    const double rx = px - h.x, ry = py - h.y;
+    // Along the keel (f) and across it (starboard: fy, -fx).
+    const double start[2] = {rx * h.fx + ry * h.fy, rx * h.fy - ry * h.fx};
+    const double dir[2] = {dx * h.fx + dy * h.fy, dx * h.fy - dy * h.fx};
+    const double lo[2] = {-h.half_length, -h.half_beam}, hi[2] = {h.half_length, h.half_beam};
+    return clip_to_box(start, dir, lo, hi, u0, u1);
+}
+
+/// Whether the segment a→b meets the box [lo, hi].
 bool segment_meets_box(Vec2 a, Vec2 b, const std::pair<Vec2, Vec2>& box) {
-    double u0 = 0.0, u1 = 1.0;
     const double start[2] = {a.x_m, a.y_m}, dir[2] = {b.x_m - a.x_m, b.y_m - a.y_m};
     const double lo[2] = {box.first.x_m, box.first.y_m}, hi[2] = {box.second.x_m, box.second.y_m};
-    for (int k = 0; k < 2; ++k) {
-        if (std::abs(dir[k]) < 1e-12) {
-            if (start[k] < lo[k] || start[k] > hi[k]) return false;
-            continue;
-        }
-        double t0 = (lo[k] - start[k]) / dir[k], t1 = (hi[k] - start[k]) / dir[k];
-        if (t0 > t1) std::swap(t0, t1);
-        u0 = std::max(u0, t0);
-        u1 = std::min(u1, t1);
-        if (u0 > u1) return false;
-    }
-    return true;
+    double u0 = 0.0, u1 = 0.0;
+    return clip_to_box(start, dir, lo, hi, u0, u1);
 }
 
 struct Track {
