@@ -55,10 +55,15 @@ if [[ -n "${PROFILE:-}" ]]; then
     grep -E "step_kernel|hand_out|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput" "$OUT/ncu.txt" | head -60
 fi
 fi
-# The device memory each process holds while a pipeline runs (the largest seen, sampled every second):
-# watch_memory NAME & … kill $!
+# The device memory each process holds while a pipeline runs, sampled every second:
+# watch_memory NAME & watcher=$! … then report_memory NAME (stops the watcher, prints each process's largest).
 watch_memory() {
     while sleep 1; do nvidia-smi --query-compute-apps=pid,process_name,used_memory --format=csv,noheader >>"$OUT/gpu_mem_$1.txt"; done
+}
+report_memory() {
+    kill "$watcher"; wait "$watcher" 2>/dev/null
+    echo "device memory (largest per process):"
+    sort -t, -k3 -n "$OUT/gpu_mem_$1.txt" | awk -F, '{m[$1]=$0} END {for (p in m) print m[p]}'
 }
 if [[ -n "${PIPELINE:-}" ]]; then
     for shards in 1 2; do
@@ -67,8 +72,7 @@ if [[ -n "${PIPELINE:-}" ]]; then
         timeout 120 .devbin/navint bench pipeline --agents "$PIPELINE" --duration 20 --backend cuda --no-visibility \
             --shards "$shards" --json 2>"$OUT/pipeline_$shards.err" | tee "$OUT/pipeline_$shards.json"
         echo "exit $?"
-        kill $watcher; wait $watcher 2>/dev/null; echo "device memory (largest per process):"
-        sort -t, -k3 -n "$OUT/gpu_mem_pipeline_$shards.txt" | awk -F, '{m[$1]=$0} END {for (p in m) print m[p]}'
+        report_memory "pipeline_$shards"
     done
 fi
 if [[ -n "${EVERY:-}" ]]; then
@@ -80,8 +84,7 @@ if [[ -n "${EVERY:-}" ]]; then
                 --no-visibility --every-frame --shards "$shards" --json 2>"$OUT/every_${agents}_$shards.err" |
                 tee "$OUT/every_${agents}_$shards.json"
             echo "exit $?"
-            kill $watcher; wait $watcher 2>/dev/null; echo "device memory (largest per process):"
-            sort -t, -k3 -n "$OUT/gpu_mem_every_${agents}_$shards.txt" | awk -F, '{m[$1]=$0} END {for (p in m) print m[p]}'
+            report_memory "every_${agents}_$shards"
         done
     done
 fi

@@ -100,10 +100,11 @@ bool footprint_stretch(const Placed& h, double px, double py, double dx, double 
     return clip_to_box(start, dir, lo, hi, u0, u1);
 }
 
-/// Whether the segment a→b meets the box [lo, hi].
-bool segment_meets_box(Vec2 a, Vec2 b, const std::pair<Vec2, Vec2>& box) {
+/// Whether the segment a→b meets the box [lo, hi] widened by `margin` on every side.
+bool segment_meets_box(Vec2 a, Vec2 b, const std::pair<Vec2, Vec2>& box, double margin) {
     const double start[2] = {a.x_m, a.y_m}, dir[2] = {b.x_m - a.x_m, b.y_m - a.y_m};
-    const double lo[2] = {box.first.x_m, box.first.y_m}, hi[2] = {box.second.x_m, box.second.y_m};
+    const double lo[2] = {box.first.x_m - margin, box.first.y_m - margin};
+    const double hi[2] = {box.second.x_m + margin, box.second.y_m + margin};
     double u0 = 0.0, u1 = 0.0;
     return clip_to_box(start, dir, lo, hi, u0, u1);
 }
@@ -257,7 +258,7 @@ struct Visibility::Impl {
     std::vector<Placed> placed;                                      // this frame, by ship index
     Grid hull_grid;                                                  // items: indices into placed, rebuilt every frame
     Grid land_grid;                                                  // items: indices into walls_objects, built once
-    std::vector<std::pair<Vec2, Vec2>> land_boxes;                   // per walls_objects: its bounding box
+    std::vector<std::pair<Vec2, Vec2>> land_boxes;                   // per walls_objects: its box (grid items)
     double tallest_hull_m = 0.0;                                     // this frame
     std::vector<Scratch> scratch;                                    // per thread
     std::map<std::uint32_t, std::map<std::uint32_t, Track>> tracks;  // observer → target → last seen
@@ -294,7 +295,6 @@ struct Visibility::Impl {
             walls_shapes.push_back(std::move(shape));
             walls_objects.push_back(std::move(object));
         }
-        std::vector<std::pair<Vec2, Vec2>> boxes;
         Vec2 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
         Vec2 hi{-lo.x_m, -lo.y_m};
         for (const LandMass& l : land) {
@@ -304,15 +304,13 @@ struct Visibility::Impl {
                 a = {std::min(a.x_m, p.x_m), std::min(a.y_m, p.y_m)};
                 b = {std::max(b.x_m, p.x_m), std::max(b.y_m, p.y_m)};
             }
-            boxes.emplace_back(a, b);
-            // A millimetre wider than the coast: the test before Bullet's only ever lets more through.
-            land_boxes.push_back({{a.x_m - 1e-3, a.y_m - 1e-3}, {b.x_m + 1e-3, b.y_m + 1e-3}});
+            land_boxes.emplace_back(a, b);
             lo = {std::min(lo.x_m, a.x_m), std::min(lo.y_m, a.y_m)};
             hi = {std::max(hi.x_m, b.x_m), std::max(hi.y_m, b.y_m)};
         }
         // Cells of ~1/64 of the land's extent, at least 250 m.
         land_grid.cell = std::max(250.0, std::max(hi.x_m - lo.x_m, hi.y_m - lo.y_m) / 64.0);
-        land_grid.build(lo, hi, boxes);
+        land_grid.build(lo, hi, land_boxes);
     }
 
     /// The index of a ship in this frame, -1 if absent.
@@ -360,7 +358,8 @@ struct Visibility::Impl {
         return !land_grid.walk(a, b, [&](std::uint32_t k) {
             if (s.land_stamp[k] == s.sightline) return false;
             s.land_stamp[k] = s.sightline;
-            if (!segment_meets_box(a, b, land_boxes[k])) return false;  // most land a line passes near
+            // Most land a line passes near; a millimetre's margin, so the test only ever lets more through.
+            if (!segment_meets_box(a, b, land_boxes[k], 1e-3)) return false;
             FirstBlocker cb;
             btCollisionObject* o = walls_objects[k].get();
             btCollisionWorld::rayTestSingle(from, to, o, o->getCollisionShape(), o->getWorldTransform(), cb);
@@ -450,6 +449,7 @@ struct Visibility::Impl {
         Vec2 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
         Vec2 hi{-lo.x_m, -lo.y_m};
         double longest_range = 1.0;
+        tallest_hull_m = 0.0;
         for (std::size_t i = 0; i < ships.size(); ++i) {
             const Hull& h = hull(ships[i].id);
             hull_of[i] = &h;
@@ -458,7 +458,7 @@ struct Visibility::Impl {
             p = {ships[i].id, ships[i].position.x_m, ships[i].position.y_m, f.x_m,
                  f.y_m,       h.half_length_m,       h.half_beam_m,         h.sight.height_m};
             longest_range = std::max(longest_range, h.sight.range_m);
-            tallest_hull_m = i == 0 ? p.height : std::max(tallest_hull_m, p.height);
+            tallest_hull_m = std::max(tallest_hull_m, p.height);
             const double ext_x = std::abs(p.fx) * p.half_length + std::abs(p.fy) * p.half_beam;
             const double ext_y = std::abs(p.fy) * p.half_length + std::abs(p.fx) * p.half_beam;
             boxes[i] = {{p.x - ext_x, p.y - ext_y}, {p.x + ext_x, p.y + ext_y}};
