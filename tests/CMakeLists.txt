@@ -84,9 +84,16 @@ add_test(NAME cli.eval_ais COMMAND ${_expect} 0 "\"vessels\":91" "\"close_passes
          -- $<TARGET_FILE:navint> eval ais --duration 900 --json)
 add_test(NAME cli.run_solent COMMAND ${_expect} 0 "replaying AIS from .*solent_2016-01-12.csv: 18623 reports of 91 vessels, 0 bad rows skipped, 1 outliers dropped"
          "recognizer: [0-9]+ frames processed, [0-9]+ skipped \\(newest first\\), [1-9][0-9]* symbol steps"
+         "wrote .*solent_report.html"
          -- env NAVINT_DOMAIN=198 $<TARGET_FILE:navint> run --mode lockstep --duration 600 --quiet-alerts
-            ${PROJECT_SOURCE_DIR}/scenarios/solent.json)
+            --report ${CMAKE_CURRENT_BINARY_DIR}/solent_report.html ${PROJECT_SOURCE_DIR}/scenarios/solent.json)
 set_tests_properties(cli.eval_ais cli.run_solent PROPERTIES TIMEOUT 180)
+# The run's report judges the close passes as `navint eval ais` does over the same 600 s (a lock-step
+# run recognizes what the in-process pipeline does), and names no truth labels a recording lacks.
+add_test(NAME cli.run_solent_report_content
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/ais_report_matches_eval.sh $<TARGET_FILE:navint>
+                 ${CMAKE_CURRENT_BINARY_DIR}/solent_report.html 600)
+set_tests_properties(cli.run_solent_report_content PROPERTIES DEPENDS cli.run_solent TIMEOUT 120)
 add_test(NAME cli.ais_missing_file COMMAND ${_expect} 1 "/ais/file: no such file: .*nowhere.csv"
          -- $<TARGET_FILE:navint> scenarios check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/ais_missing_file.json)
 # Soak: the five services for 10 minutes; memory, descriptors and threads flat after warm-up, no

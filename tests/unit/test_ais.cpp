@@ -296,5 +296,42 @@ TEST(AisEval, HandCheckedEncountersOfTheSolent) {
     EXPECT_EQ(judge(*in_line, false), std::nullopt);
 }
 
+// The recognizer's call for a direction is what it recognized most often in the minute before the
+// closest approach; what came earlier or after is not counted.
+TEST(AisEval, TheCallIsWhatWasRecognizedMostOftenInTheMinuteBefore) {
+    const Scenario s = load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "solent.json");
+    const sim::AisWorld world(s);
+    const std::uint32_t ferry = 235061621U, ship = 235070762U;  // the head-on pass at ~144 s
+    const auto cpa = [&] {
+        for (const auto& p :
+             tools::find_close_passes(world.tracks(), world.tracks().start_s(), world.tracks().start_s() + 170.0))
+            if (p.a == ferry && p.b == ship) return p.time_s;
+        return -1.0;
+    }();
+    ASSERT_GT(cpa, 60.0);
+    tools::PairCalls calls;
+    // The ferry: pass twice and overtake once in the minute, follow before it and after it.
+    calls[{ferry, ship}] = {{cpa - 90, Intention::follow}, {cpa - 80, Intention::follow},
+                            {cpa - 50, Intention::pass},   {cpa - 30, Intention::overtake},
+                            {cpa - 10, Intention::pass},   {cpa + 2, Intention::follow},
+                            {cpa + 4, Intention::follow}};
+    // The ship: overtake the most often in the minute.
+    calls[{ship, ferry}] = {{cpa - 40, Intention::overtake}, {cpa - 20, Intention::overtake}, {cpa, Intention::pass}};
+    const auto j = tools::judge_encounters(world.tracks(), world.tracks().start_s(), 170.0, calls);
+    const auto it = std::find_if(j.passes.begin(), j.passes.end(),
+                                 [&](const tools::JudgedPass& p) { return p.pass.a == ferry && p.pass.b == ship; });
+    ASSERT_NE(it, j.passes.end());
+    EXPECT_EQ(it->a_to_b.truth, Intention::pass);
+    EXPECT_EQ(it->a_to_b.recognized, Intention::pass);
+    EXPECT_EQ(it->b_to_a.truth, Intention::pass);
+    EXPECT_EQ(it->b_to_a.recognized, Intention::overtake);
+    // No other pair has a call: each other judged direction counts as recognized "none".
+    EXPECT_EQ(j.agreed, 1);
+    EXPECT_EQ(j.confusion.at("pass").at("pass"), 1);
+    EXPECT_EQ(j.confusion.at("pass").at("overtake"), 1);
+    EXPECT_EQ(j.confusion.at("pass").at("none"), j.judged - 2);
+    EXPECT_NEAR(j.agreement_percent(), 100.0 / j.judged, 1e-9);
+}
+
 }  // namespace
 }  // namespace navint

@@ -45,8 +45,6 @@ struct AisEvalCli {
     bool no_visibility = false;
 };
 
-const char* name_of(std::optional<Intention> i) { return i ? to_string(*i).data() : "none"; }
-
 int run_ais(const AisEvalCli& c) {
     logging::setup("warn");
     const Scenario scenario =
@@ -63,7 +61,7 @@ int run_ais(const AisEvalCli& c) {
     if (!c.no_visibility) sight.emplace(scenario.land, world.agents());
 
     // Per ordered pair, the symbol steps' calls.
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::pair<double, Intention>>> calls;
+    PairCalls calls;
     std::map<Intention, std::uint64_t> pair_steps;
     std::vector<kernels::AgentSample> agents;
     std::vector<visibility::ShipState> ships;
@@ -92,47 +90,13 @@ int run_ais(const AisEvalCli& c) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     const double t0 = world.tracks().start_s() + scenario.ais->start_s;
-    const auto passes = find_close_passes(world.tracks(), t0, t0 + duration);
-    // The call of (actor, target) in the minute before the CPA.
-    auto call_before = [&](std::uint32_t actor, std::uint32_t target, double cpa_s) -> std::optional<Intention> {
-        const auto it = calls.find({actor, target});
-        if (it == calls.end()) return std::nullopt;
-        std::map<Intention, int> votes;
-        for (const auto& [t, i] : it->second) {
-            if (t >= cpa_s - 60.0 && t <= cpa_s) ++votes[i];
-        }
-        if (votes.empty()) return std::nullopt;
-        return std::max_element(votes.begin(), votes.end(), [](auto& x, auto& y) { return x.second < y.second; })
-            ->first;
-    };
+    const EncounterJudgement judgement = judge_encounters(world.tracks(), t0, duration, calls);
     nlohmann::json encounters = nlohmann::json::array();
-    std::map<std::string, std::map<std::string, int>> confusion;  // truth → recognized → count
-    int judged = 0, agreed = 0;
-    std::vector<ais::Sample> before;
-    for (const ClosePass& p : passes) {
-        world.tracks().sample(t0 + p.time_s - 60.0, before);
-        auto find = [&](std::uint32_t id) -> const ais::Sample* {
-            for (const auto& s : before)
-                if (s.mmsi == id) return &s;
-            return nullptr;
-        };
-        const ais::Sample* a_before = find(p.a);
-        const ais::Sample* b_before = find(p.b);
-        nlohmann::json e{{"a", p.a}, {"b", p.b}, {"cpa_s", p.time_s}, {"cpa_m", std::round(p.distance_m)}};
-        for (const auto& [actor, target, sa, sb, pa, pb] :
-             {std::tuple(p.a, p.b, p.state_a, p.state_b, a_before, b_before),
-              std::tuple(p.b, p.a, p.state_b, p.state_a, b_before, a_before)}) {
-            std::optional<Intention> truth;
-            if (pa != nullptr && pb != nullptr)
-                truth = geometric_truth(sa, sb, pa->position, pb->position, pb->heading_rad);
-            const auto call = call_before(actor, target, p.time_s);
-            const std::string key = fmt::format("{}_to_{}", actor == p.a ? "a" : "b", actor == p.a ? "b" : "a");
-            e[key] = {{"truth", name_of(truth)}, {"recognized", name_of(call)}};
-            if (!truth) continue;
-            ++judged;
-            if (call == truth) ++agreed;
-            ++confusion[name_of(truth)][name_of(call)];
-        }
+    for (const JudgedPass& j : judgement.passes) {
+        nlohmann::json e{
+            {"a", j.pass.a}, {"b", j.pass.b}, {"cpa_s", j.pass.time_s}, {"cpa_m", std::round(j.pass.distance_m)}};
+        for (const auto& [key, d] : {std::pair("a_to_b", &j.a_to_b), std::pair("b_to_a", &j.b_to_a)})
+            e[key] = {{"truth", name_of(d->truth)}, {"recognized", name_of(d->recognized)}};
         encounters.push_back(e);
     }
     // Per ordered pair, its calls over time as runs of one intention: [from s, to s, intention].
@@ -163,10 +127,10 @@ int run_ais(const AisEvalCli& c) {
                              {"visibility", sight.has_value()},
                              {"pairs_recognized", calls.size()},
                              {"pair_steps", recognized},
-                             {"close_passes", passes.size()},
-                             {"judged", judged},
-                             {"agreement", judged > 0 ? std::round(1000.0 * agreed / judged) / 10.0 : 0.0},
-                             {"confusion", confusion},
+                             {"close_passes", judgement.passes.size()},
+                             {"judged", judgement.judged},
+                             {"agreement", std::round(10.0 * judgement.agreement_percent()) / 10.0},
+                             {"confusion", judgement.confusion},
                              {"encounters", encounters},
                              {"timeline", timeline}};
     if (c.json) {
@@ -184,9 +148,9 @@ int run_ais(const AisEvalCli& c) {
     std::printf(
         "close passes (under way, within 0.25 nm): %zu; ordered pairs with a geometric truth: %d, the recognizer "
         "agreed on %d (%.1f%%)\n",
-        passes.size(), judged, agreed, judged > 0 ? 100.0 * agreed / judged : 0.0);
+        judgement.passes.size(), judgement.judged, judgement.agreed, judgement.agreement_percent());
     std::printf("%-10s | %s\n", "truth", "recognized in the minute before the closest approach");
-    for (const auto& [truth, row] : confusion) {
+    for (const auto& [truth, row] : judgement.confusion) {
         std::printf("%-10s |", truth.c_str());
         for (const auto& [call, n] : row) std::printf(" %s %d", call.c_str(), n);
         std::printf("\n");

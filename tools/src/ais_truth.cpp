@@ -59,4 +59,49 @@ std::vector<ClosePass> find_close_passes(const ais::Tracks& tracks, double start
     return out;
 }
 
+const char* name_of(std::optional<Intention> intention) { return intention ? to_string(*intention).data() : "none"; }
+
+EncounterJudgement judge_encounters(const ais::Tracks& tracks, double start_s, double duration_s,
+                                    const PairCalls& calls) {
+    // The call of (actor, target) in the minute before the CPA: the one made most often.
+    const auto call_before = [&](std::uint32_t actor, std::uint32_t target, double cpa_s) -> std::optional<Intention> {
+        const auto it = calls.find({actor, target});
+        if (it == calls.end()) return std::nullopt;
+        std::map<Intention, int> votes;
+        for (const auto& [t, i] : it->second) {
+            if (t >= cpa_s - 60.0 && t <= cpa_s) ++votes[i];
+        }
+        if (votes.empty()) return std::nullopt;
+        return std::max_element(votes.begin(), votes.end(), [](auto& x, auto& y) { return x.second < y.second; })
+            ->first;
+    };
+    EncounterJudgement out;
+    std::vector<ais::Sample> before;
+    for (const ClosePass& p : find_close_passes(tracks, start_s, start_s + duration_s)) {
+        tracks.sample(start_s + p.time_s - 60.0, before);
+        const auto find = [&](std::uint32_t id) -> const ais::Sample* {
+            for (const auto& s : before)
+                if (s.mmsi == id) return &s;
+            return nullptr;
+        };
+        const ais::Sample* a_before = find(p.a);
+        const ais::Sample* b_before = find(p.b);
+        const auto judge = [&](std::uint32_t actor, std::uint32_t target, const ais::Sample& sa, const ais::Sample& sb,
+                               const ais::Sample* pa, const ais::Sample* pb) {
+            JudgedDirection d{actor, target, std::nullopt, call_before(actor, target, p.time_s)};
+            if (pa != nullptr && pb != nullptr)
+                d.truth = geometric_truth(sa, sb, pa->position, pb->position, pb->heading_rad);
+            if (d.truth) {
+                ++out.judged;
+                if (d.recognized == d.truth) ++out.agreed;
+                ++out.confusion[name_of(d.truth)][name_of(d.recognized)];
+            }
+            return d;
+        };
+        out.passes.push_back({p, judge(p.a, p.b, p.state_a, p.state_b, a_before, b_before),
+                              judge(p.b, p.a, p.state_b, p.state_a, b_before, a_before)});
+    }
+    return out;
+}
+
 }  // namespace navint::tools

@@ -1,6 +1,9 @@
 #include "run_report.hpp"
 
+#include "ais_truth.hpp"
+
 #include "navint/dds/convert.hpp"
+#include "navint/simulator/ais_world.hpp"
 
 #include <fmt/format.h>
 
@@ -16,6 +19,10 @@ constexpr std::size_t kMaxPlanMoments = 4;  // maps drawn at plans' first detect
 }  // namespace
 
 RunRecorder::RunRecorder(Scenario scenario, std::vector<double> moments) : scenario_(std::move(scenario)) {
+    if (scenario_.ais) {
+        ais_.emplace(scenario_);
+        scenario_.agents = ais_->agents();
+    }
     for (const AgentSpec& a : scenario_.agents) {
         if (a.agent_class == AgentClass::navy) navy_.insert(a.id);
     }
@@ -44,7 +51,8 @@ void RunRecorder::capture(const msg::WorldState& state, std::string why) {
 
 void RunRecorder::on_state(const msg::WorldState& state) {
     std::lock_guard lock(mutex_);
-    ++states_;
+    last_state_at_ = std::chrono::steady_clock::now();
+    if (states_++ == 0) first_state_at_ = last_state_at_;
     const double t = state.sim_time_s();
     if (capture_next_) {
         capture_next_ = false;
@@ -67,7 +75,7 @@ void RunRecorder::on_intents(const msg::LowLevelIntents& intents) {
     for (const auto& p : intents.pairs()) {
         const auto intention = dds::from_msg(p.intention());
         if (!intention) continue;
-        if (!navy_.count(p.target()) && !labelled_.count({p.actor(), p.target()})) continue;
+        if (!scenario_.ais && !navy_.count(p.target()) && !labelled_.count({p.actor(), p.target()})) continue;
         step.recognized.push_back({p.actor(), p.target(), *intention});
     }
 }
@@ -126,6 +134,7 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
     const std::vector<PipelineStep> steps = this->steps();
     std::vector<Captured> moments;
     std::uint64_t states = 0, intents = 0, highs = 0, alerts = 0;
+    double wall_s = 0.0;
     {
         std::lock_guard lock(mutex_);
         moments = captured_;
@@ -134,6 +143,7 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
             moments.back().why = "end of the run";
         }
         states = states_, intents = intents_, highs = highs_, alerts = alerts_;
+        wall_s = std::chrono::duration<double>(last_state_at_ - first_state_at_).count();
     }
     std::stable_sort(moments.begin(), moments.end(),
                      [](const Captured& a, const Captured& b) { return a.time_s < b.time_s; });
@@ -148,34 +158,45 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
     HtmlReport report("navint run — " + scenario_.name);
     if (!scenario_.description.empty()) report.paragraph(scenario_.description);
     report.paragraph(fmt::format(
-        "Heard on the wire during the run: {} world states, {} low-level intention samples ({} recognition steps, "
-        "{:.0f} s simulated), {} high-level samples, {} alerts. Pairs kept for this report: those the scenario's "
-        "truth labels name and those toward a naval vessel.",
-        states, intents, steps.size(), end_s, highs, alerts));
+        "Heard on the wire during the run: {} world states ({}), {} low-level intention samples ({} recognition "
+        "steps, {:.0f} s simulated), {} high-level samples, {} alerts. Pairs kept for this report: {}.",
+        states,
+        wall_s > 0.0 ? fmt::format("{:.1f} per second of wall-clock time", static_cast<double>(states - 1) / wall_s)
+                     : std::string("in no measurable time"),
+        intents, steps.size(), end_s, highs, alerts,
+        scenario_.ais ? "every pair recognized (a recording has no truth labels)"
+                      : "those the scenario's truth labels name and those toward a naval vessel"));
+    if (ais_) write_close_passes(report, steps, end_s);
 
-    // Key intentions (Table 4.2) and plans (Table 5.1), judged as `navint eval` judges them.
+    // Key intentions (Table 4.2) and plans (Table 5.1), judged as `navint eval` judges them; a
+    // recording has no truth to judge them by, nor to call an alarm false.
     const ComplexResult complex = evaluate_complex(judged, steps);
-    const auto alarms = false_alarms(judged, steps);
-    report.heading("Key intentions against the truth (as in the thesis's Table 4.2)");
-    if (complex.keys.empty()) {
-        report.paragraph("The scenario states no truth labels" +
-                         std::string(labels_total > 0 ? " that began before the run ended." : "."));
-    } else {
-        std::vector<std::vector<std::string>> rows;
-        for (const KeyIntention& k : complex.keys) {
-            rows.push_back({agent_label(scenario_, k.label.actor), std::string(to_string(k.label.intention)),
-                            agent_label(scenario_, k.label.target),
-                            fmt::format("{:.0f} – {:.0f}", k.label.start_s, k.label.end_s.value_or(judged.duration_s)),
-                            k.judged.final_right ? "right" : "wrong", fixed(k.judged.early_detection),
-                            fixed(k.judged.correct_duration, 1)});
+    const auto alarms = ais_ ? std::vector<FalseAlarm>{} : false_alarms(judged, steps);
+    if (!ais_) {
+        report.heading("Key intentions against the truth (as in the thesis's Table 4.2)");
+        if (complex.keys.empty()) {
+            report.paragraph("The scenario states no truth labels" +
+                             std::string(labels_total > 0 ? " that began before the run ended." : "."));
+        } else {
+            std::vector<std::vector<std::string>> rows;
+            for (const KeyIntention& k : complex.keys) {
+                rows.push_back(
+                    {agent_label(scenario_, k.label.actor), std::string(to_string(k.label.intention)),
+                     agent_label(scenario_, k.label.target),
+                     fmt::format("{:.0f} – {:.0f}", k.label.start_s, k.label.end_s.value_or(judged.duration_s)),
+                     k.judged.final_right ? "right" : "wrong", fixed(k.judged.early_detection),
+                     fixed(k.judged.correct_duration, 1)});
+            }
+            report.table(
+                {"actor", "intention", "target", "truth (s)", "at the end", "early detection %", "right % of time"},
+                rows);
+            const auto thesis = thesis_complex().find(scenario_.name);
+            report.table(
+                {"scenario", "key intentions", "right %", "early detection %", "thesis %", "false alarms"},
+                {{scenario_.name, std::to_string(complex.keys.size()), fixed(complex.accuracy, 1),
+                  fixed(complex.early_detection), thesis == thesis_complex().end() ? "-" : fixed(thesis->second),
+                  std::to_string(alarms.size())}});
         }
-        report.table(
-            {"actor", "intention", "target", "truth (s)", "at the end", "early detection %", "right % of time"}, rows);
-        const auto thesis = thesis_complex().find(scenario_.name);
-        report.table({"scenario", "key intentions", "right %", "early detection %", "thesis %", "false alarms"},
-                     {{scenario_.name, std::to_string(complex.keys.size()), fixed(complex.accuracy, 1),
-                       fixed(complex.early_detection), thesis == thesis_complex().end() ? "-" : fixed(thesis->second),
-                       std::to_string(alarms.size())}});
     }
     // Every (plan, vessel) the planner detected (with when it first did) or the truth holds.
     std::map<std::pair<std::string, std::uint32_t>, std::optional<double>> plan_keys;
@@ -206,8 +227,9 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
                                 first ? fixed(*first, 0) : "never", r.judged.final_right ? "right" : "wrong",
                                 fixed(r.judged.early_detection), thesis});
             } else {
-                rows.push_back({plan, agent_label(scenario_, vessel), "not in the truth",
-                                first ? fixed(*first, 0) : "never", "false alarm", "-", thesis});
+                rows.push_back({plan, agent_label(scenario_, vessel),
+                                ais_ ? "a recording has none" : "not in the truth", first ? fixed(*first, 0) : "never",
+                                ais_ ? "-" : "false alarm", "-", thesis});
             }
         }
         report.table(
@@ -249,12 +271,15 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
     for (const FalseAlarm& a : alarms) {
         if (a.actor != 0) extra.emplace_back(a.actor, a.vessel);
     }
-    const auto rows = pair_timelines(judged, steps, extra);
-    report.heading("Recognized per pair over time (outline: the truth label; fill: what was recognized, by intention)");
-    if (rows.empty()) {
-        report.paragraph("No pair has a truth label or a false alarm.");
-    } else {
-        report.svg(timeline_svg(rows, end_s));
+    if (!ais_) {  // an AIS replay's pairs were drawn over time with their close passes
+        const auto rows = pair_timelines(judged, steps, extra);
+        report.heading(
+            "Recognized per pair over time (outline: the truth label; fill: what was recognized, by intention)");
+        if (rows.empty()) {
+            report.paragraph("No pair has a truth label or a false alarm.");
+        } else {
+            report.svg(timeline_svg(rows, end_s));
+        }
     }
 
     report.heading("Activation and threat over time (as in the thesis's Figures 5.3 and 5.4)");
@@ -280,6 +305,63 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
                                      agent_label(scenario_, vessel), threat));
     }
     report.write(path);
+}
+
+void RunRecorder::write_close_passes(HtmlReport& report, const std::vector<PipelineStep>& steps, double end_s) const {
+    const double start_s = ais_->tracks().start_s() + scenario_.ais->start_s;
+    PairCalls calls;
+    for (const PipelineStep& s : steps) {
+        for (const planner::Recognized& r : s.recognized)
+            calls[{r.actor, r.target}].emplace_back(s.time_s, r.intention);
+    }
+    const EncounterJudgement judgement = judge_encounters(ais_->tracks(), start_s, end_s, calls);
+
+    report.heading("Close passes against the tracks' geometry (as navint eval ais judges them)");
+    report.paragraph(fmt::format(
+        "{} close passes in the {:.0f} s the run covered (both vessels under way, over 1 kn, within 0.25 nm; the "
+        "closest approach of each). For each direction with a geometric truth at the closest approach (courses 45° "
+        "or more apart: a pass; within 45° and astern a minute before: an overtake when faster by over 1 kn, a "
+        "follow within 1 kn), the intention recognized most often in the minute before: {} of {} agreed ({:.1f}%).",
+        judgement.passes.size(), end_s, judgement.agreed, judgement.judged, judgement.agreement_percent()));
+    if (judgement.passes.empty()) return;
+    std::vector<std::vector<std::string>> confusion;
+    for (const auto& [truth, row] : judgement.confusion) {
+        std::string calls_made;
+        for (const auto& [call, n] : row) calls_made += fmt::format("{}{} {}", calls_made.empty() ? "" : ", ", call, n);
+        confusion.push_back({truth, calls_made});
+    }
+    report.table({"geometric truth", "recognized in the minute before the closest approach"}, confusion);
+
+    std::vector<std::vector<std::string>> rows;
+    // The judged directions, each pair once in the order of its first close pass, with the minute judged.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> judged_pairs;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<TimelineSpan>> judged_minutes;
+    for (const JudgedPass& j : judgement.passes) {
+        const auto cell = [](const JudgedDirection& d) {
+            if (!d.truth) return fmt::format("- (called {})", name_of(d.recognized));
+            return fmt::format("{} / {}{}", name_of(d.truth), name_of(d.recognized),
+                               d.recognized == d.truth ? " ✓" : "");
+        };
+        rows.push_back({fixed(j.pass.time_s, 0), agent_label(scenario_, j.pass.a), agent_label(scenario_, j.pass.b),
+                        fixed(j.pass.distance_m, 0), cell(j.a_to_b), cell(j.b_to_a)});
+        for (const JudgedDirection* d : {&j.a_to_b, &j.b_to_a}) {
+            if (!d->truth) continue;
+            auto& minutes = judged_minutes[{d->actor, d->target}];
+            if (minutes.empty()) judged_pairs.emplace_back(d->actor, d->target);
+            minutes.push_back({j.pass.time_s - 60.0, j.pass.time_s, *d->truth});
+        }
+    }
+    report.table({"closest approach (s)", "vessel A", "vessel B", "distance (m)", "A → B: truth / recognized",
+                  "B → A: truth / recognized"},
+                 rows);
+
+    // A recording has no truth labels: pair_timelines gives the judged pairs' rows alone, in their order.
+    std::vector<TimelineRow> timeline = pair_timelines(scenario_, steps, judged_pairs);
+    for (std::size_t k = 0; k < timeline.size() && k < judged_pairs.size(); ++k)
+        timeline[k].truth = judged_minutes[judged_pairs[k]];
+    report.heading(
+        "The judged pairs over time (outline: the geometric truth over the minute judged; fill: recognized)");
+    report.svg(timeline_svg(timeline, end_s));
 }
 
 }  // namespace navint::tools

@@ -3,16 +3,20 @@
 // intentions, alerts), gathered as it arrives and written at the end as one self-contained HTML
 // file — the map at chosen moments, the intentions recognized per pair against the scenario's
 // truth, the activation and threat plots, and the evaluation tables with the thesis's numbers
-// beside them (the same evaluation as `navint eval complex|highlevel`, on this run's samples).
+// beside them (the same evaluation as `navint eval complex|highlevel`, on this run's samples). A
+// replay of recorded AIS traffic has no truth labels: its report judges every close pass against the
+// tracks' geometry instead, as `navint eval ais` does.
 
 #include "highlevel.hpp"
 #include "report.hpp"
 
 #include "navint/common/scenario.hpp"
 #include "navint/planner/planner.hpp"
+#include "navint/simulator/ais_world.hpp"
 
 #include "navint/dds/topics.hpp"
 
+#include <chrono>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -27,6 +31,8 @@ public:
     /// `moments`: simulated times to draw the map at; empty: a quarter, half and three quarters of
     /// the scenario's duration (when it has one). The first detection of each plan and the end of
     /// the run are always drawn.
+    /// An AIS replay's recording is read here too (its vessels' names and classes for the maps and
+    /// tables, its tracks for the close passes); throws FileError when it cannot be.
     RunRecorder(Scenario scenario, std::vector<double> moments);
 
     // From the DDS readers' threads.
@@ -36,8 +42,8 @@ public:
     void on_alert(const msg::Alert& alert);
 
     /// The recognition steps heard, as the in-process pipeline makes them (pairs kept: those with a
-    /// truth label and those toward a naval vessel; planner output of the same or the latest earlier
-    /// frame; hiding from the planner's alerts).
+    /// truth label and those toward a naval vessel, every pair in an AIS replay; planner output of
+    /// the same or the latest earlier frame; hiding from the planner's alerts).
     std::vector<PipelineStep> steps() const;
 
     /// Writes the report; throws FileError when it cannot.
@@ -50,8 +56,11 @@ private:
         std::string why;
     };
     void capture(const msg::WorldState& state, std::string why);
+    /// The AIS replay's close passes against the recognized steps (tables and a timeline).
+    void write_close_passes(HtmlReport& report, const std::vector<PipelineStep>& steps, double end_s) const;
 
-    const Scenario scenario_;
+    std::optional<sim::AisWorld> ais_;  // an AIS replay's recording
+    Scenario scenario_;                 // with an AIS replay's vessels as its agents
     std::set<std::uint32_t> navy_;
     std::set<std::pair<std::uint32_t, std::uint32_t>> labelled_;
     mutable std::mutex mutex_;
@@ -69,6 +78,7 @@ private:
     };
     std::vector<HidingEvent> hiding_;
     std::uint64_t states_ = 0, intents_ = 0, highs_ = 0, alerts_ = 0;
+    std::chrono::steady_clock::time_point first_state_at_, last_state_at_;  // when states arrived
 };
 
 }  // namespace navint::tools
