@@ -35,6 +35,7 @@ include(NavintIdl)
 # ---- dependencies (Debian 12 packages; README says why each is here) -----------------------------
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
+find_package(tinyxml2 REQUIRED)  # Fast DDS's own XML parser (libfastrtps-dev depends on it): a profiles file's default participant profile
 find_package(spdlog 1.10 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)

@@ -12,7 +12,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(
   cmake ninja-build g++ pkg-config git clang-format
-  libfastrtps-dev fastddsgen default-jre-headless fastdds-tools
+  libfastrtps-dev libtinyxml2-dev fastddsgen default-jre-headless fastdds-tools
   libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev libcpp-httplib-dev
 )
 

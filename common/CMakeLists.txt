@@ -28,7 +28,7 @@ add_library(navint_dds STATIC
   src/dds/spy.cpp)
 add_library(navint::dds ALIAS navint_dds)
 target_include_directories(navint_dds PUBLIC include)
-target_link_libraries(navint_dds PUBLIC navint::common navint::msg fastrtps fastcdr)
+target_link_libraries(navint_dds PUBLIC navint::common navint::msg fastrtps fastcdr PRIVATE tinyxml2::tinyxml2)
 navint_strict(navint_dds)
 
 # navint::behaviours: what ships act out (approach, pass, ... hide, loiter) and the Director that runs

@@ -61,7 +61,9 @@ add_test(NAME system.faults_kill COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenar
 add_test(NAME system.faults_loss_10 COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 190 loss 10)
 add_test(NAME system.faults_loss_30 COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 197 loss 30)
 add_test(NAME system.faults_partition COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 188 partition)
+add_test(NAME system.faults_stall COMMAND ${_faults} ${PROJECT_SOURCE_DIR}/scenarios/hide.json 185 stall)
 set_tests_properties(system.faults_kill system.faults_loss_10 system.faults_loss_30 system.faults_partition
+                     system.faults_stall
                      PROPERTIES TIMEOUT 240 LABELS "system;faults")
 # Alone: its bars are times from a restart (frames within 2 s, output within 4 s), and with another
 # test beside it on two cores a restarted planner's first intentions once took over 5 s (with a
@@ -85,7 +87,7 @@ add_test(NAME cli.eval_ais COMMAND ${_expect} 0 "\"vessels\":91" "\"close_passes
 add_test(NAME cli.run_solent COMMAND ${_expect} 0 "replaying AIS from .*solent_2016-01-12.csv: 18623 reports of 91 vessels, 0 bad rows skipped, 1 outliers dropped"
          "recognizer: [0-9]+ frames processed, [0-9]+ skipped \\(newest first\\), [1-9][0-9]* symbol steps"
          "wrote .*solent_report.html"
-         -- env NAVINT_DOMAIN=198 $<TARGET_FILE:navint> run --mode lockstep --duration 600 --quiet-alerts
+         -- env NAVINT_DOMAIN=184 $<TARGET_FILE:navint> run --mode lockstep --duration 600 --quiet-alerts
             --report ${CMAKE_CURRENT_BINARY_DIR}/solent_report.html ${PROJECT_SOURCE_DIR}/scenarios/solent.json)
 set_tests_properties(cli.eval_ais cli.run_solent PROPERTIES TIMEOUT 180)
 # The run's report judges the close passes as `navint eval ais` does over the same 600 s (a lock-step
@@ -138,7 +140,7 @@ set_tests_properties(cli.eval_complex_report_content PROPERTIES DEPENDS cli.eval
 
 # `navint run --report`: the run over DDS judged as `navint eval` judges it, in one self-contained file.
 add_test(NAME cli.run_report COMMAND ${_expect} 0 "wrote .*run_report.html"
-         -- env NAVINT_DOMAIN=187 $<TARGET_FILE:navint> run ${PROJECT_SOURCE_DIR}/scenarios/blockade.json --mode fast
+         -- env NAVINT_DOMAIN=183 $<TARGET_FILE:navint> run ${PROJECT_SOURCE_DIR}/scenarios/blockade.json --mode fast
             --quiet-alerts --report ${CMAKE_CURRENT_BINARY_DIR}/run_report.html --report-at 100,500)
 add_test(NAME cli.run_report_content
          COMMAND sh -c "grep -q '<td>blockade</td><td>NV Endeavour (1)</td><td>300 – 632</td><td>3[0-9][0-9]</td><td>right</td>' $0 && grep -q 't = 100 s: chosen moment' $0 && grep -q 'Boat 1 (10) → NV Endeavour (1)' $0 && ! grep -qE 'src=|href=' $0"

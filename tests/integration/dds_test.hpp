@@ -14,7 +14,7 @@
 namespace navint::test {
 
 /// One of 10–89, from the process id, so tests that ctest runs side by side meet no one else. Fixed
-/// domains elsewhere stay out of this range: the system tests use 186–199 (tests/CMakeLists.txt),
+/// domains elsewhere stay out of this range: the system tests use 180–199, one each (tests/CMakeLists.txt),
 /// `navint bench pipeline` 100–149, the user's own 0.
 inline int private_domain() { return 10 + static_cast<int>(::getpid() % 80); }
 

@@ -1,6 +1,7 @@
 // The per-role Fast DDS profiles of deploy/profiles/roles/: each loads, says what its comment
-// says (shared memory and UDP with the role's socket buffers, the 2 s lease), and participants made
-// from two of them (the simulator's and a recognizer's host) talk to each other.
+// says (shared memory and UDP with the role's socket buffers, the 2 s lease), is what a participant
+// given it gets, and participants made from two of them (the simulator's and a recognizer's host)
+// talk to each other.
 
 #include "dds_test.hpp"
 #include "navint/dds/participant.hpp"
@@ -10,8 +11,10 @@
 #include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include <unistd.h>
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 using namespace std::chrono_literals;
@@ -51,6 +54,47 @@ TEST(RoleProfiles, EachLoadsWithTheRolesTransportsAndTheLease) {
         EXPECT_EQ(discovery.leaseDuration, eprosima::fastrtps::Duration_t(2, 0));
         EXPECT_EQ(discovery.leaseDuration_announcementperiod, eprosima::fastrtps::Duration_t(0, 500000000));
     }
+}
+
+// Fast DDS 2.9 does not make a loaded file's default participant profile the default QoS (nor the
+// FASTRTPS_DEFAULT_PROFILES_FILE's before its first participant): navint asks for it by name.
+TEST(RoleProfiles, AParticipantGetsItsProfilesFilesDefaultParticipantProfile) {
+    for (const std::string role : {"simulator", "controller", "visibility", "recognizer", "planner", "viewer"}) {
+        SCOPED_TRACE(role);
+        EXPECT_EQ(dds::default_participant_profile(role_file(role).string()), "navint_" + role);
+        dds::ParticipantOptions o;
+        o.profiles_file = role_file(role).string();
+        const auto qos = dds::participant_qos(o, test::private_domain());
+        EXPECT_FALSE(qos.transport().use_builtin_transports) << "the role's shared memory and UDP, not the builtins";
+        EXPECT_EQ(qos.transport().user_transports.size(), 2U);
+        EXPECT_GE(qos.transport().listen_socket_buffer_size, 2U << 20U);
+        EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.leaseDuration, eprosima::fastrtps::Duration_t(2, 0));
+    }
+    // A file of <profiles> alone, choosing a lease of its own: kept, not navint's 2 s.
+    const auto file = std::filesystem::temp_directory_path() / ("navint_lease_" + std::to_string(::getpid()) + ".xml");
+    std::ofstream(file) << R"(<?xml version="1.0" encoding="UTF-8"?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="long_lease" is_default_profile="true">
+    <rtps><builtin><discovery_config><leaseDuration><sec>10</sec></leaseDuration></discovery_config></builtin></rtps>
+  </participant>
+</profiles>
+)";
+    EXPECT_EQ(dds::default_participant_profile(file.string()), "long_lease");
+    dds::ParticipantOptions o;
+    o.profiles_file = file.string();
+    EXPECT_EQ(dds::participant_qos(o, test::private_domain()).wire_protocol().builtin.discovery_config.leaseDuration,
+              eprosima::fastrtps::Duration_t(10, 0));
+    std::filesystem::remove(file);
+    // Topic profiles only: the participant navint makes without a file (its transports, the 2 s lease).
+    const auto overrides = std::filesystem::path(NAVINT_DEPLOY_DIR) / "profiles" / "qos_overrides.xml";
+    EXPECT_EQ(dds::default_participant_profile(overrides.string()), std::nullopt);
+    o.profiles_file = overrides.string();
+    const auto plain = dds::participant_qos(o, test::private_domain());
+    const auto without = dds::participant_qos(dds::ParticipantOptions{}, test::private_domain());
+    EXPECT_EQ(plain.transport().use_builtin_transports, without.transport().use_builtin_transports);
+    EXPECT_EQ(plain.transport().user_transports.size(), without.transport().user_transports.size());
+    EXPECT_EQ(plain.wire_protocol().builtin.discovery_config.leaseDuration, eprosima::fastrtps::Duration_t(2, 0));
+    EXPECT_EQ(dds::default_participant_profile("/nonexistent.xml"), std::nullopt);
 }
 
 TEST(RoleProfiles, TheSimulatorsHostTalksToARecognizersHost) {

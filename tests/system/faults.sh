@@ -9,12 +9,14 @@
 #              every service; every alert written reaches a recorder); commands and frames are counted.
 #   partition  all traffic cut (NAVINT_FAULTS' partition file) for 6 s and healed: every service is
 #              lost within the lease and rematched within 5 s of the heal.
+#   stall      the simulator stopped (SIGSTOP) for 3 s and resumed, its lease 10 s so that it stays
+#              matched: every reader of frames warns once of the missed deadline (1 s), and says so
+#              when samples come again; nobody loses the simulator.
 # Times come from the services' own log lines (spdlog's millisecond stamps, NAVINT_LOG_LEVEL=debug).
-# usage: faults.sh BIN_DIR SCENARIO DOMAIN kill|loss PCT|partition
+# usage: faults.sh BIN_DIR SCENARIO DOMAIN kill|loss PCT|partition|stall
 set -uo pipefail
 bin=$1 scenario=$2 domain=$3 mode=$4 pct=${5:-0}
 out=$(mktemp -d)
-trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$out"' EXIT
 export NAVINT_DOMAIN=$domain NAVINT_LOG_LEVEL=debug
 test_name="faults.sh $mode"
 source "$(dirname "$0")/lib.sh"
@@ -57,8 +59,29 @@ case $mode in
   kill) duration=75 ;;
   loss) duration=45; export NAVINT_FAULTS="loss=$pct" ;;
   partition) duration=45; export NAVINT_FAULTS="partition=$out/cut" ;;
-  *) echo "usage: faults.sh BIN_DIR SCENARIO DOMAIN kill|loss PCT|partition" >&2; exit 2 ;;
+  stall) duration=30 ;;
+  *) echo "usage: faults.sh BIN_DIR SCENARIO DOMAIN kill|loss PCT|partition|stall" >&2; exit 2 ;;
 esac
+sim_env=()
+if [ "$mode" = stall ]; then
+  # The simulator's participant announces a 10 s lease: stopped for 3 s it is stuck, not dead.
+  cat > "$out/long_lease.xml" <<'XML'
+<?xml version="1.0" encoding="UTF-8"?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="long_lease" is_default_profile="true">
+    <rtps>
+      <builtin>
+        <discovery_config>
+          <leaseDuration><sec>10</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
+</profiles>
+XML
+  sim_env=(env FASTRTPS_DEFAULT_PROFILES_FILE="$out/long_lease.xml")  # the participant's default profile
+fi
 
 declare -A pid cmd
 cmd[controller]="$bin/navint-controller $scenario"
@@ -77,7 +100,7 @@ if [ "$mode" = loss ]; then
 fi
 for s in "${services[@]}"; do launch "$s" "$s"; done
 say "simulator: $duration s of $(basename "$scenario") in real time${NAVINT_FAULTS:+, NAVINT_FAULTS=$NAVINT_FAULTS}"
-timeout $((duration + 60)) "$bin/navint-simulator" "$scenario" --mode realtime --duration "$duration" \
+timeout $((duration + 60)) "${sim_env[@]}" "$bin/navint-simulator" "$scenario" --mode realtime --duration "$duration" \
   --wait-for-controller --wait-for-readers 4 > "$out/simulator.log" 2>&1 &
 sim=$!
 for _ in $(seq 1 300); do grep -q "first sample written" "$out/simulator.log" && break; sleep 0.1; done
@@ -138,6 +161,28 @@ partition)
   sleep 7
   for s in "${services[@]}"; do
     within "$out/$s.log" "navint/world/state: a writer joined" "$healed" 5.0 "the $s rematched the simulator's frames"
+  done
+  ;;
+stall)
+  sleep 6
+  simulator=$(pgrep -P "$sim" -f navint-simulator) || fail "no simulator process under timeout (pid $sim)"
+  stopped=$(now)
+  kill -STOP "$simulator"
+  say "stopped the simulator (SIGSTOP, pid $simulator) for 3 s"
+  sleep 3
+  resumed=$(now)
+  kill -CONT "$simulator"
+  say "resumed it"
+  sleep 3
+  for s in visibility recognizer planner; do
+    within "$out/$s.log" "navint/world/state: no sample for 1.0 s" "$stopped" 2.0 "the $s warned of the silence (deadline 1 s)"
+    within "$out/$s.log" "navint/world/state: samples again after" "$resumed" 1.5 "the $s said when frames came again"
+    silence=$(grep -oE "navint/world/state: samples again after [0-9.]+ s" "$out/$s.log" | head -1 | grep -oE '[0-9]+\.[0-9]+')
+    lt 2.5 "$silence" && lt "$silence" 4.5 || fail "the $s measured a silence of $silence s for a 3 s stop"
+    warned=$(grep -c "navint/world/state: no sample for" "$out/$s.log")
+    [ "$warned" -eq 1 ] || fail "the $s warned $warned times of one silence"
+    ! grep -q "participant 'navint-simulator' lost" "$out/$s.log" || fail "the $s lost the stopped simulator (lease 10 s)"
+    say "  the $s: one warning, a silence of $silence s, the simulator never lost"
   done
   ;;
 esac

@@ -1,6 +1,15 @@
-# Sourced by the system tests of whole-system runs (faults.sh, soak.sh). Expects $test_name (the prefix of
-# every line), $out (the folder of the services' logs) and $bin.
+# Sourced by the system tests of whole-system runs (faults.sh, soak.sh, lockstep.sh). Expects $test_name
+# (the prefix of every line), $out (the folder of the services' logs) and $bin; sets the EXIT trap.
 start=$SECONDS
+# At exit: every background job killed, and its children (a `timeout` killed with SIGKILL leaves
+# its command running, which would go on publishing into the next test on this domain).
+stop_everything() {
+  local jobs_left
+  jobs_left=$(jobs -p)
+  [ -n "$jobs_left" ] && kill -9 $jobs_left $(for j in $jobs_left; do pgrep -P "$j"; done) 2>/dev/null
+  rm -rf "$out"
+}
+trap stop_everything EXIT
 say() { echo "$test_name: +$((SECONDS - start)) s: $*"; }
 fail() { echo "$test_name: +$((SECONDS - start)) s: FAIL: $*" >&2; tail -n 15 "$out"/*.log >&2; exit 1; }
 

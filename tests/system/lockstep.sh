@@ -8,7 +8,6 @@
 set -uo pipefail
 bin=$1 scenario=$2 domain=$3
 out=$(mktemp -d)
-trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$out"' EXIT
 export NAVINT_DOMAIN=$domain
 test_name="lockstep.sh"
 source "$(dirname "$0")/lib.sh"

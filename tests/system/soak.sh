@@ -7,7 +7,6 @@
 set -uo pipefail
 bin=$1 scenario=$2 domain=$3 duration=${4:-600}
 out=$(mktemp -d)
-trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$out"' EXIT
 export NAVINT_DOMAIN=$domain NAVINT_LOG_LEVEL=info
 test_name=soak.sh
 source "$(dirname "$0")/lib.sh"

@@ -7,6 +7,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
+#include <tinyxml2.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <fcntl.h>
@@ -365,10 +366,40 @@ void enable_security(fdds::DomainParticipantQos& qos, const std::filesystem::pat
 
 }  // namespace
 
+std::optional<std::string> default_participant_profile(const std::string& file) {
+    tinyxml2::XMLDocument doc;
+    if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS) return std::nullopt;
+    const tinyxml2::XMLElement* root = doc.RootElement();
+    if (root == nullptr) return std::nullopt;
+    // <dds><profiles>…</profiles></dds>, or <profiles> alone.
+    const tinyxml2::XMLElement* profiles =
+        std::string_view(root->Name()) == "profiles" ? root : root->FirstChildElement("profiles");
+    if (profiles == nullptr) return std::nullopt;
+    for (const auto* p = profiles->FirstChildElement("participant"); p != nullptr;
+         p = p->NextSiblingElement("participant")) {
+        if (p->BoolAttribute("is_default_profile") && p->Attribute("profile_name") != nullptr)
+            return std::string(p->Attribute("profile_name"));
+    }
+    return std::nullopt;
+}
+
 fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id) {
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    // Fast DDS 2.9 reads FASTRTPS_DEFAULT_PROFILES_FILE when it makes a participant from its default
+    // QoS, not before get_default_participant_qos(): load it first, or its participant profile (a
+    // role's transports, a lease) would be read and never used.
+    check(factory->load_profiles(), "loading FASTRTPS_DEFAULT_PROFILES_FILE");
     fdds::DomainParticipantQos qos;
-    check(fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos(qos),
-          "get_default_participant_qos");
+    check(factory->get_default_participant_qos(qos), "get_default_participant_qos");
+    if (!options.profiles_file.empty()) {
+        check(factory->load_XML_profiles_file(options.profiles_file),
+              "loading XML profiles '" + options.profiles_file + "'");
+        // Loading a file does not make its default participant profile the default QoS: ask by name.
+        if (const auto name = default_participant_profile(options.profiles_file)) {
+            check(factory->get_participant_qos_from_profile(*name, qos),
+                  "participant profile '" + *name + "' of '" + options.profiles_file + "'");
+        }
+    }
     qos.name(options.name);
     // A dead participant noticed within participant_lease_s, unless an XML profile chose a lease.
     auto& discovery_config = qos.wire_protocol().builtin.discovery_config;
@@ -438,10 +469,6 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
 
 Participant::Participant(const ParticipantOptions& options) : core_(std::make_shared<detail::Core>()) {
     auto* factory = fdds::DomainParticipantFactory::get_instance();
-    if (!options.profiles_file.empty()) {
-        check(factory->load_XML_profiles_file(options.profiles_file),
-              "loading XML profiles '" + options.profiles_file + "'");
-    }
     domain_id_ = options.domain_id.value_or(domain_from_env());
     fdds::DomainParticipantQos qos = participant_qos(options, domain_id_);
     core_->participant_id = detail::ParticipantIdClaim(qos, domain_id_);

@@ -219,10 +219,6 @@ struct Spy::Impl : public fdds::DomainParticipantListener {
 Spy::Spy(const ParticipantOptions& options) : impl_(std::make_unique<Impl>()) {
     // The same set-up as a Participant (domain, loopback, profiles), with this listener.
     auto* factory = fdds::DomainParticipantFactory::get_instance();
-    if (!options.profiles_file.empty()) {
-        check(factory->load_XML_profiles_file(options.profiles_file),
-              "loading XML profiles '" + options.profiles_file + "'");
-    }
     impl_->domain_id = options.domain_id.value_or(domain_from_env());
     fdds::DomainParticipantQos qos = participant_qos(options, impl_->domain_id);
     impl_->participant_id = detail::ParticipantIdClaim(qos, impl_->domain_id);

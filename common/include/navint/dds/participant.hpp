@@ -69,10 +69,17 @@ std::string security_role_of(const ParticipantOptions& options);
 /// $NAVINT_DISCOVERY_SERVER, else $ROS_DISCOVERY_SERVER (the variable Fast DDS and ROS 2 read), else "".
 std::string discovery_servers_from_env();
 
-/// The participant QoS every navint participant gets: the name, and loopback-only transports and
-/// discovery when asked the discovery servers' client when there are any (Fast DDS's defaults otherwise, including XML
-/// profiles). Throws ConfigError for a server list it cannot read.
+/// The participant QoS every navint participant gets: from the default participant profile of
+/// `options.profiles_file` if it has one, else of FASTRTPS_DEFAULT_PROFILES_FILE, else Fast DDS's
+/// defaults; then the name, navint's lease (unless a profile chose one), loopback-only transports
+/// and discovery when asked, the discovery servers' client when there are any. Loads
+/// `options.profiles_file` (its topic profiles then override navint's QoS by name). Throws DdsError
+/// for a profiles file Fast DDS refuses, ConfigError for a server list it cannot read.
 eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id);
+
+/// The profile_name of the participant profile a Fast DDS XML file marks is_default_profile, if any
+/// (nothing for a file that cannot be read: Fast DDS's loader says why).
+std::optional<std::string> default_participant_profile(const std::string& file);
 
 namespace detail {
 
