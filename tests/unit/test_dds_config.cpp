@@ -137,6 +137,46 @@ TEST(FrameWorker, RefusesNonFiniteAndOutOfOrderFramesAndCountsThem) {
     EXPECT_EQ(counts.dropped, 3U);  // 6, 7 and 8 never processed
 }
 
+// The views the recognizer and the planner take: non-finite numbers anywhere, a negative time, and
+// views older than the newest taken are refused and counted; good ones (and the same frame again) pass.
+TEST(ViewsFilter, RefusesNonFiniteAndBackwardViewsAndCountsThem) {
+    auto views = [](std::uint64_t n, double t) {
+        navint::msg::Views v;
+        v.frame(n);
+        v.sim_time_s(t);
+        navint::msg::ObserverView o;
+        o.observer(1);
+        navint::msg::Contact c;
+        c.id(2);
+        c.range_m(100.0F);
+        c.bearing_rad(1.0F);
+        o.visible().push_back(c);
+        navint::msg::LostContact l;
+        l.id(3);
+        o.lost().push_back(l);
+        v.views().push_back(o);
+        return v;
+    };
+    navint::dds::ViewsFilter filter("test");
+    EXPECT_TRUE(filter.accept(views(10, 1.0)));
+    auto nan_range = views(11, 1.1);
+    nan_range.views()[0].visible()[0].range_m(std::nanf(""));
+    EXPECT_FALSE(filter.accept(nan_range));
+    auto infinite_projection = views(12, 1.2);
+    infinite_projection.views()[0].lost()[0].projected().x_m(std::numeric_limits<double>::infinity());
+    EXPECT_FALSE(filter.accept(infinite_projection));
+    auto nan_seen = views(13, 1.3);
+    nan_seen.views()[0].lost()[0].last_seen_sim_time_s(std::nan(""));
+    EXPECT_FALSE(filter.accept(nan_seen));
+    EXPECT_FALSE(filter.accept(views(14, -1.0)));  // negative time
+    EXPECT_FALSE(filter.accept(views(9, 0.9)));    // backwards
+    EXPECT_EQ(filter.refused(), 5U);
+    EXPECT_TRUE(filter.accept(views(10, 1.0))) << "the same frame again (a lock-step wait may see it twice)";
+    EXPECT_TRUE(filter.accept(views(15, 1.5)));
+    EXPECT_FALSE(filter.accept(views(14, 1.4)));
+    EXPECT_EQ(filter.refused(), 6U);
+}
+
 // A frame the service cannot process (it throws: a layout too large for the memory, say) is counted
 // and the worker goes on with the next.
 TEST(FrameWorker, AFrameThatThrowsIsCountedAndTheNextIsProcessed) {

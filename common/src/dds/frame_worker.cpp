@@ -18,6 +18,36 @@ bool valid_frame(const msg::WorldState& s) {
     return true;
 }
 
+bool valid_views(const msg::Views& v) {
+    if (!std::isfinite(v.sim_time_s()) || v.sim_time_s() < 0.0) return false;
+    for (const auto& o : v.views()) {
+        for (const auto& c : o.visible()) {
+            if (!std::isfinite(c.range_m()) || !std::isfinite(c.bearing_rad())) return false;
+        }
+        for (const auto& l : o.lost()) {
+            if (!std::isfinite(l.projected().x_m()) || !std::isfinite(l.projected().y_m()) ||
+                !std::isfinite(l.heading_rad()) || !std::isfinite(l.speed_mps()) ||
+                !std::isfinite(l.last_seen_sim_time_s())) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+bool ViewsFilter::accept(const msg::Views& v) {
+    if (valid_views(v) && (!newest_ || v.frame() >= *newest_)) {
+        newest_ = v.frame();
+        return true;
+    }
+    const auto bad = ++refused_;
+    if ((bad & (bad - 1)) == 0) {
+        spdlog::warn("{}: ignored views #{} (frame {}): non-finite or older than frame {}", service_, bad, v.frame(),
+                     newest_.value_or(0));
+    }
+    return false;
+}
+
 FrameWorker::FrameWorker(std::string name, Process process) : name_(std::move(name)), process_(std::move(process)) {}
 
 FrameWorker::~FrameWorker() { stop(); }

@@ -50,8 +50,9 @@ int main(int argc, char** argv) {
         const auto s = service.stats();
         spdlog::info(
             "navint-planner: {} intent samples, {} frames processed ({} incomplete, {} dropped), {} bad, "
-            "{} alerts",
-            s.intent_samples, s.frames_processed, s.frames_incomplete, s.frames_dropped, s.bad_samples, s.alerts);
+            "{} bad views, {} alerts",
+            s.intent_samples, s.frames_processed, s.frames_incomplete, s.frames_dropped, s.bad_samples, s.bad_views,
+            s.alerts);
         return 0;
     });
 }

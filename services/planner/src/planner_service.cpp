@@ -52,6 +52,7 @@ struct PlannerService::Impl {
     std::optional<dds::Reader<msg::AgentInfoList>> agents_reader;
     std::optional<dds::Reader<msg::WorldState>> state_reader;
     std::optional<dds::Reader<msg::Views>> views_reader;
+    dds::ViewsFilter views_filter{"planner"};
     std::optional<dds::Reader<msg::Alert>> alerts_reader;
     std::optional<dds::Reader<msg::LowLevelIntents>> intents_reader;
 
@@ -144,7 +145,7 @@ struct PlannerService::Impl {
         });  // recognizers count bad ones
         dds::take_newest_of_frame(*views_reader, views, frame,
                                   state && state->lockstep() ? dds::lockstep_input_wait : std::chrono::milliseconds(0),
-                                  [](const msg::Views&) { return true; });
+                                  [this](const msg::Views& v) { return views_filter.accept(v); });
     }
 
     static std::map<std::uint32_t, Pose> poses_of(const msg::WorldState& s) {
@@ -348,7 +349,9 @@ void PlannerService::stop() {
 
 PlannerStats PlannerService::stats() const {
     std::lock_guard lock(impl_->mutex);
-    return impl_->stats;
+    PlannerStats s = impl_->stats;
+    s.bad_views = impl_->views_filter.refused();
+    return s;
 }
 
 }  // namespace navint::planner

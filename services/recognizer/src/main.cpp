@@ -61,9 +61,9 @@ int main(int argc, char** argv) {
         const auto s = recognizer.stats();
         spdlog::info(
             "navint-recognizer: {} frames received, {} processed, {} dropped, {} bad, {} failed, {} symbol steps "
-            "({} from local views)",
+            "({} from local views), {} bad views",
             s.frames_received, s.frames_processed, s.frames_dropped, s.bad_samples, s.frames_failed, s.symbol_steps,
-            s.steps_with_views);
+            s.steps_with_views, s.bad_views);
         return 0;
     });
 }

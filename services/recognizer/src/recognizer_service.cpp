@@ -51,6 +51,7 @@ struct RecognizerService::Impl {
     std::optional<std::uint64_t> published_frame;  // worker-only: the frame of the newest intentions
     std::optional<dds::Reader<msg::WorldState>> reader;
     std::optional<dds::Reader<msg::Views>> views_reader;
+    dds::ViewsFilter views_filter{"recognizer"};
     dds::FrameWorker frames{"recognizer", [this](const msg::WorldState& f) {
                                 process(f);
                                 if (f.lockstep()) acker.done(f.frame(), published_frame);
@@ -90,7 +91,7 @@ struct RecognizerService::Impl {
         if (recognizer.steps_at(frame.sim_time_s())) {
             dds::take_newest_of_frame(*views_reader, views, frame.frame(),
                                       frame.lockstep() ? dds::lockstep_input_wait : std::chrono::milliseconds(0),
-                                      [](const msg::Views&) { return true; });
+                                      [this](const msg::Views& v) { return views_filter.accept(v); });
         }
         if (views) {
             in_view.clear();
@@ -172,6 +173,7 @@ RecognizerStats RecognizerService::stats() const {
     std::lock_guard lock(impl_->mutex);
     RecognizerStats s = impl_->stats;
     dds::set_frame_counts(s, impl_->frames.counts());
+    s.bad_views = impl_->views_filter.refused();
     return s;
 }
 

@@ -2,10 +2,13 @@
 // World-state frames taken on Fast DDS's thread and processed on a worker thread of their own,
 // newest first: a frame still waiting when a newer one arrives is replaced (counted as dropped), so
 // a slow service skips frames and never slows the simulator. Frames with non-finite poses or going
-// backwards are refused and counted. The services that consume navint/world/state share this.
+// backwards are refused and counted. The services that consume navint/world/state share this, and
+// those that read navint/visibility/views the filter of views.
 
+#include "visibility.h"
 #include "world.h"
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -18,6 +21,24 @@ namespace navint::dds {
 
 /// Whether a frame's time and every pose in it are finite (and the time not negative).
 bool valid_frame(const msg::WorldState& frame);
+
+/// Whether the views' time and every number in them are finite (and the time not negative).
+bool valid_views(const msg::Views& views);
+
+/// The views a service takes: refuses (counts, and warns at the 1st, 2nd, 4th … refusal) views that
+/// are not valid or older than the newest it accepted. For take_newest_of_frame's `valid`.
+class ViewsFilter {
+public:
+    explicit ViewsFilter(std::string service) : service_(std::move(service)) {}
+    /// True: the views may be used (and are the newest accepted now).
+    bool accept(const msg::Views& views);
+    std::uint64_t refused() const { return refused_.load(); }
+
+private:
+    std::string service_;
+    std::optional<std::uint64_t> newest_;  // the caller's thread only
+    std::atomic<std::uint64_t> refused_{0};
+};
 
 struct FrameCounts {
     std::uint64_t received = 0;

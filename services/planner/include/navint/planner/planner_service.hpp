@@ -27,6 +27,7 @@ struct PlannerStats {
     std::uint64_t frames_dropped = 0;        // never processed: a newer complete frame replaced them
     std::uint64_t frames_before_agents = 0;  // arrived before the agent list (skipped)
     std::uint64_t bad_samples = 0;           // dropped: non-finite, shard out of range, out of order
+    std::uint64_t bad_views = 0;             // views dropped: non-finite, or older than the newest taken
     std::uint64_t unknown_ships = 0;         // pairs naming ships not in the agent list (ignored)
     std::uint64_t publications = 0;
     std::uint64_t alerts = 0;

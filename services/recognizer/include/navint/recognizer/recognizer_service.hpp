@@ -36,6 +36,7 @@ struct RecognizerStats {
     std::uint64_t frames_processed = 0;
     std::uint64_t frames_dropped = 0;  // frames never processed (skipped to a newer one, or lost)
     std::uint64_t bad_samples = 0;     // non-finite poses, frames going backwards (ignored)
+    std::uint64_t bad_views = 0;       // views non-finite or going backwards (ignored)
     std::uint64_t frames_failed = 0;   // processing threw (logged); the service went on
     std::uint64_t symbol_steps = 0;
     std::uint64_t steps_with_views = 0;  // symbol steps that used navint/visibility/views (local views)
