@@ -26,6 +26,10 @@ add_test(NAME cli.torch_peer_agrees COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/torc
 set_tests_properties(cli.torch_peer_agrees PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 add_test(NAME cli.bench_visibility_small COMMAND ${_expect} 0 "\"agents\":20,\"frames\":[0-9]+,\"land_polygons\":5"
          -- $<TARGET_FILE:navint> bench visibility --agents 20 --seconds 0.05 --json)
+add_test(NAME cli.bench_visibility_frames COMMAND ${_expect} 0 "\"agents\":20,\"frames\":7,"
+         -- $<TARGET_FILE:navint> bench visibility --agents 20 --frames 7 --json)
+add_test(NAME cli.bench_visibility_frames_and_seconds COMMAND ${_expect} 2 "--seconds excludes --frames"
+         -- $<TARGET_FILE:navint> bench visibility --frames 7 --seconds 1)
 add_test(NAME cli.navint_help_lists_subcommands COMMAND ${_expect} 0 "run.*demo|demo.*run" -- $<TARGET_FILE:navint> --help)
 add_test(NAME cli.scenarios_generate COMMAND ${_expect} 0 "wrote 3 scenarios to"
          -- $<TARGET_FILE:navint> scenarios generate --intention intercept --count 3 --seed 5

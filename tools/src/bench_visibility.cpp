@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace navint::tools {
 
@@ -25,6 +26,7 @@ namespace {
 struct BenchVisibilityOptions {
     std::vector<std::size_t> agents{20, 200, 2000};
     double seconds = 2.0;
+    std::optional<std::size_t> frames;  // exactly this many measured frames instead of --seconds
     std::uint64_t seed = 1;
     bool json = false;
     unsigned threads = 1;
@@ -56,7 +58,11 @@ int run_bench_visibility(const BenchVisibilityOptions& o) {
         for (int i = 0; i < 10; ++i) frame();  // warm-up: Bullet's caches, the tracks
         std::vector<double> times;
         double total = 0.0, pairs = 0.0, seen = 0.0;
-        while (times.size() < 5 || total < 1000.0 * o.seconds) {
+        // A fixed count makes two builds measure the same worlds (the scene moves on with each frame).
+        const auto more = [&] {
+            return o.frames ? times.size() < *o.frames : times.size() < 5 || total < 1000.0 * o.seconds;
+        };
+        while (more()) {
             const double ms = frame();
             times.push_back(ms);
             total += ms;
@@ -90,9 +96,14 @@ void add_bench_visibility_command(CLI::App& bench) {
     auto o = std::make_shared<BenchVisibilityOptions>();
     auto* cmd = bench.add_subcommand("visibility", "milliseconds per frame of every ship's local view");
     cmd->add_option("--agents", o->agents, "ship counts to measure")->delimiter(',')->capture_default_str();
-    cmd->add_option("--seconds", o->seconds, "wall time per measurement")
-        ->check(navint::cli::positive)
-        ->capture_default_str();
+    auto* seconds = cmd->add_option("--seconds", o->seconds, "wall time per measurement (at least 5 frames)")
+                        ->check(navint::cli::positive)
+                        ->capture_default_str();
+    cmd->add_option("--frames", o->frames,
+                    "measure exactly this many frames after the warm-up (the same worlds every run: for comparing "
+                    "two builds)")
+        ->check(CLI::Range(1, 1000000))
+        ->excludes(seconds);
     cmd->add_option("--seed", o->seed, "seed of the generated worlds")->capture_default_str();
     cmd->add_option("--threads", o->threads, "threads computing the views (0: one per core)")->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line");
