@@ -115,10 +115,7 @@ std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digit
 
 std::string agent_label(const Scenario& scenario, std::uint32_t id) {
     const AgentSpec* a = scenario.find_agent(id);
-    const std::string number = std::to_string(id);
-    if (a == nullptr || a->name.empty()) return number;
-    // A name that holds the id already (an AIS vessel without static data is "MMSI 235070762").
-    return a->name.find(number) != std::string::npos ? a->name : a->name + " (" + number + ")";
+    return a != nullptr && !a->name.empty() ? a->name + " (" + std::to_string(id) + ")" : std::to_string(id);
 }
 
 const std::map<std::string, double>& thesis_complex() {

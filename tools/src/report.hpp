@@ -39,8 +39,7 @@ private:
 
 std::string fixed(double v, int digits = 2);
 
-/// A ship as the reports name it: "Boat 1 (10)", its name alone when that holds the id ("MMSI 235070762"),
-/// or the bare id when the scenario has no name for it.
+/// A ship as the reports name it: "Boat 1 (10)", or the bare id when the scenario has no name for it.
 std::string agent_label(const Scenario& scenario, std::uint32_t id);
 
 /// Table 4.2 of the thesis: early detection (%) of the key intentions per complex scenario.

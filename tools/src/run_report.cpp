@@ -22,6 +22,10 @@ RunRecorder::RunRecorder(Scenario scenario, std::vector<double> moments) : scena
     if (scenario_.ais) {
         ais_.emplace(scenario_);
         scenario_.agents = ais_->agents();
+        // A vessel without static data is named by its MMSI: the tables show the number alone.
+        for (AgentSpec& a : scenario_.agents) {
+            if (a.name == "MMSI " + std::to_string(a.id)) a.name.clear();
+        }
     }
     for (const AgentSpec& a : scenario_.agents) {
         if (a.agent_class == AgentClass::navy) navy_.insert(a.id);
