@@ -158,7 +158,7 @@ add_test(NAME cli.run_report_bad_moment COMMAND ${_expect} 2 "--report-at"
 add_test(NAME system.multi_host
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/multi_host.sh ${CMAKE_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR}/scenarios/blockade.json ${PROJECT_SOURCE_DIR}/deploy/profiles/udp_only.xml)
-set_tests_properties(system.multi_host PROPERTIES TIMEOUT 180 LABELS system SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+set_tests_properties(system.multi_host PROPERTIES TIMEOUT 300 LABELS system SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 add_test(NAME cli.recognizer_bad_shard COMMAND ${_expect} 2 "--shard '2/2': expected K/N"
          -- $<TARGET_FILE:navint-recognizer> --shard 2/2)
 

@@ -52,11 +52,11 @@ on vis "$bin/navint-visibility" > "$out/visibility.log" 2>&1 &
 on rec0 "$bin/navint-recognizer" --shard 0/2 > "$out/rec0.log" 2>&1 &
 on rec1 "$bin/navint-recognizer" --shard 1/2 > "$out/rec1.log" 2>&1 &
 on plan "$bin/navint-planner" > "$out/planner.log" 2>&1 &
-# 900 s of the scenario at 10x: 90 s at most; the test stops it earlier.
-on sim timeout 150 "$bin/navint-simulator" "$scenario" --mode realtime --time-scale 10 --wait-for-controller \
+# 2,000 s of the scenario at 10x: 200 s at most (a slow resume included); the test stops it earlier.
+on sim timeout 260 "$bin/navint-simulator" "$scenario" --duration 2000 --mode realtime --time-scale 10 --wait-for-controller \
   --wait-for-readers 4 > "$out/simulator.log" 2>&1 &
 
-spy() { on view timeout 40 "$bin/navint" spy "$@"; }
+spy() { on view timeout "${spy_limit:-40}" "$bin/navint" spy "$@"; }
 # Intentions from each shard, and the planner's output, heard from the viewer's host.
 for k in 0 1; do
   spy echo navint/intent/low --once --json --filter "shard==$k" --timeout 30 > "$out/shard$k.json" 2> "$out/spy$k.log" \
@@ -75,10 +75,13 @@ spy echo navint/intent/high --once --json --timeout 30 > "$out/high.json" 2> "$o
 # One host's service dies and comes back: recognition of its shard resumes.
 pkill -9 -f -- "navint-recognizer --shard 0/2" || fail "could not kill shard 0"
 sleep 2
-on rec0 "$bin/navint-recognizer" --shard 0/2 > "$out/rec0b.log" 2>&1 &
+on rec0 env NAVINT_LOG_LEVEL=debug "$bin/navint-recognizer" --shard 0/2 > "$out/rec0b.log" 2>&1 &  # debug: what it discovered and received
 restarted=$(date +%s.%N)
-spy echo navint/intent/low --once --json --filter "shard==0" --timeout 30 > "$out/resumed.json" 2> "$out/spyr.log" \
-  || fail "shard 0 did not resume after its restart"
+# Over UDP alone a restarted reader sometimes gets its first samples 13-36 s after matching its
+# writers (2.2 s in about half the runs, 2026-12-18; with shared memory beside UDP, as before the
+# profiles took effect, it did not happen): waited for up to 90 s, and the time is printed.
+spy_limit=100 spy echo navint/intent/low --once --json --filter "shard==0" --timeout 90 > "$out/resumed.json" \
+  2> "$out/spyr.log" || fail "shard 0 did not resume within 90 s of its restart"
 resumed=$(date +%s.%N)
 frame_before=$(python3 -c 'import json,sys; print(json.loads(open(sys.argv[1]).readline())["sample"]["frame"])' "$out/shard0.json")
 frame_after=$(python3 -c 'import json,sys; print(json.loads(open(sys.argv[1]).readline())["sample"]["frame"])' "$out/resumed.json")
