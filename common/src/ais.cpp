@@ -131,10 +131,20 @@ std::optional<double> parse_time(std::string_view text) {
         text[13] != ':' || text[16] != ':')
         return std::nullopt;
     if (text.back() == 'Z') text.remove_suffix(1);
+    // Digits only ("4e16" is a number of four characters, not a year), the seconds with a fraction.
+    const auto digits = [](std::string_view f) {
+        return !f.empty() && std::all_of(f.begin(), f.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    const std::string_view seconds = text.substr(17);
+    const std::string_view whole_seconds = seconds.substr(0, seconds.find('.'));
+    if (!digits(text.substr(0, 4)) || !digits(text.substr(5, 2)) || !digits(text.substr(8, 2)) ||
+        !digits(text.substr(11, 2)) || !digits(text.substr(14, 2)) || !digits(whole_seconds) ||
+        (whole_seconds.size() < seconds.size() && !digits(seconds.substr(whole_seconds.size() + 1))))
+        return std::nullopt;
     const auto y = number(text.substr(0, 4)), mo = number(text.substr(5, 2)), d = number(text.substr(8, 2));
-    const auto h = number(text.substr(11, 2)), mi = number(text.substr(14, 2)), s = number(text.substr(17));
-    if (!y || !mo || !d || !h || !mi || !s || *mo < 1 || *mo > 12 || *d < 1 || *d > 31 || *h > 23 || *mi > 59 ||
-        *s < 0 || *s >= 61)
+    const auto h = number(text.substr(11, 2)), mi = number(text.substr(14, 2)), s = number(seconds);
+    if (!y || !mo || !d || !h || !mi || !s || *y < 1 || *mo < 1 || *mo > 12 || *d < 1 || *d > 31 || *h > 23 ||
+        *mi > 59 || *s >= 61)
         return std::nullopt;
     const auto days =
         days_from_civil(static_cast<std::int64_t>(*y), static_cast<unsigned>(*mo), static_cast<unsigned>(*d));

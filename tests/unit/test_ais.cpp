@@ -32,6 +32,11 @@ TEST(Ais, TimesParseAsUtcSeconds) {
     EXPECT_DOUBLE_EQ(*ais::parse_time("1452603731.5"), 1452603731.5);
     EXPECT_FALSE(ais::parse_time("2016-13-12 13:02:11"));
     EXPECT_FALSE(ais::parse_time("yesterday"));
+    // Four characters that are a number but not a year (fuzz_ais: 4e16 overflowed the day count).
+    EXPECT_FALSE(ais::parse_time("4e16-01-12 13:02:11.327"));
+    EXPECT_FALSE(ais::parse_time("0000-01-12 13:02:11"));
+    EXPECT_FALSE(ais::parse_time("2016-1.-12 13:02:11"));
+    EXPECT_FALSE(ais::parse_time("2016-01-12 1e:02:11"));
 }
 
 TEST(Ais, CsvColumnsAreFoundByNameAndBadRowsAreCountedAndNamed) {
