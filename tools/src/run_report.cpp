@@ -79,7 +79,7 @@ void RunRecorder::on_intents(const msg::LowLevelIntents& intents) {
     for (const auto& p : intents.pairs()) {
         const auto intention = dds::from_msg(p.intention());
         if (!intention) continue;
-        if (!scenario_.ais && !navy_.count(p.target()) && !labelled_.count({p.actor(), p.target()})) continue;
+        if (!ais_ && !navy_.count(p.target()) && !labelled_.count({p.actor(), p.target()})) continue;
         step.recognized.push_back({p.actor(), p.target(), *intention});
     }
 }
@@ -168,8 +168,8 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
         wall_s > 0.0 ? fmt::format("{:.1f} per second of wall-clock time", static_cast<double>(states - 1) / wall_s)
                      : std::string("in no measurable time"),
         intents, steps.size(), end_s, highs, alerts,
-        scenario_.ais ? "every pair recognized (a recording has no truth labels)"
-                      : "those the scenario's truth labels name and those toward a naval vessel"));
+        ais_ ? "every pair recognized (a recording has no truth labels)"
+             : "those the scenario's truth labels name and those toward a naval vessel"));
     if (ais_) write_close_passes(report, steps, end_s);
 
     // Key intentions (Table 4.2) and plans (Table 5.1), judged as `navint eval` judges them; a
