@@ -2,11 +2,15 @@
 # (the prefix of every line), $out (the folder of the services' logs) and $bin; sets the EXIT trap.
 start=$SECONDS
 # At exit: every background job killed, and its children (a `timeout` killed with SIGKILL leaves
-# its command running, which would go on publishing into the next test on this domain).
+# its command running, which would go on publishing into the next test on this domain). With
+# NAVINT_KEEP_LOGS=DIR the services' logs are kept in DIR/<pid of the test> first.
 stop_everything() {
   local jobs_left
   jobs_left=$(jobs -p)
   [ -n "$jobs_left" ] && kill -9 $jobs_left $(for j in $jobs_left; do pgrep -P "$j"; done) 2>/dev/null
+  if [ -n "${NAVINT_KEEP_LOGS:-}" ]; then
+    mkdir -p "$NAVINT_KEEP_LOGS/$$" && cp -r "$out"/. "$NAVINT_KEEP_LOGS/$$/"
+  fi
   rm -rf "$out"
 }
 trap stop_everything EXIT
