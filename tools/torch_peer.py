@@ -60,7 +60,9 @@ def load_models(path, device):
                              tan=math.tan(min(t, 89.999) * math.pi / 180.0)))
     return dict(pi=pi.to(device), A=A.to(device), Bt=Bt.to(device),
                 background=torch.tensor([m.get("intention") == "none" for m in models], device=device),
-                lam=lam, margin=f.get("switch_margin", 0.0), threshold=doc["threshold_per_symbol"],
+                lam=lam, margin=f.get("switch_margin", 0.0), manoeuvre=f.get("manoeuvre_margin", 0.0),
+                cos_turn=math.cos(f.get("manoeuvre_turn_deg", 20.0) * math.pi / 180.0),
+                speed_change=f.get("manoeuvre_speed_mps", 1.0), threshold=doc["threshold_per_symbol"],
                 min_symbols=doc.get("min_symbols", 1), max_range=doc.get("max_range_m", 0.0),
                 min_speed=doc.get("min_actor_speed_mps", 0.0), features=features, M=M, S=S, K=K)
 
@@ -146,7 +148,13 @@ class Peer:
         c = nxt.sum(-1)
         alpha = nxt / c.unsqueeze(-1)
         score = torch.where(first[:, None], 0.0, m["lam"] * self.score) + torch.log(c)
-        if m["margin"] > 0.0:
+        if m["manoeuvre"] > 0.0:  # the manoeuvre margin where the actor turned or changed speed
+            turned = (before[:, 2] * now[:, 2] + before[:, 3] * now[:, 3] < m["cos_turn"]) | \
+                ((now[:, 4] - before[:, 4]).abs() > m["speed_change"])
+            margin = torch.where(turned[self.actor], m["manoeuvre"], m["margin"]).to(score.dtype)
+            clamped = torch.maximum(score, score.max(-1, keepdim=True).values - margin[:, None])
+            score = torch.where((margin > 0.0)[:, None], clamped, score)
+        elif m["margin"] > 0.0:
             score = torch.maximum(score, score.max(-1, keepdim=True).values - m["margin"])
         # Observed pairs step; out of range ones forget; the rest keep their history.
         self.alpha = torch.where(observed[:, None, None], alpha, self.alpha)

@@ -152,6 +152,15 @@ ModelSet model_set_from_json(const nlohmann::json& document, const std::string& 
         m.filter.switch_margin = filter.number_or("switch_margin", 0.0);
         if (!(m.filter.switch_margin >= 0.0) || !std::isfinite(m.filter.switch_margin))
             filter.fail("switch_margin", "must be a finite number >= 0 (0: no limit)");
+        m.filter.manoeuvre_margin = filter.number_or("manoeuvre_margin", 0.0);
+        if (!(m.filter.manoeuvre_margin >= 0.0) || !std::isfinite(m.filter.manoeuvre_margin))
+            filter.fail("manoeuvre_margin", "must be a finite number >= 0 (0: none)");
+        m.filter.manoeuvre_turn_deg = filter.number_or("manoeuvre_turn_deg", m.filter.manoeuvre_turn_deg);
+        if (!(m.filter.manoeuvre_turn_deg > 0.0 && m.filter.manoeuvre_turn_deg < 180.0))
+            filter.fail("manoeuvre_turn_deg", "must be within (0, 180) degrees");
+        m.filter.manoeuvre_speed_mps = filter.number_or("manoeuvre_speed_mps", m.filter.manoeuvre_speed_mps);
+        if (!(m.filter.manoeuvre_speed_mps > 0.0) || !std::isfinite(m.filter.manoeuvre_speed_mps))
+            filter.fail("manoeuvre_speed_mps", "must be a finite number > 0");
     } else {
         filter.fail("mode", "unknown filter mode '" + mode + "' (expected window or forgetting)");
     }
@@ -221,6 +230,11 @@ nlohmann::json model_set_to_json(const ModelSet& m) {
     } else {
         doc["filter"] = {{"mode", "forgetting"}, {"forgetting", m.filter.forgetting}};
         if (m.filter.switch_margin > 0.0) doc["filter"]["switch_margin"] = m.filter.switch_margin;
+        if (m.filter.manoeuvre_margin > 0.0) {
+            doc["filter"]["manoeuvre_margin"] = m.filter.manoeuvre_margin;
+            doc["filter"]["manoeuvre_turn_deg"] = m.filter.manoeuvre_turn_deg;
+            doc["filter"]["manoeuvre_speed_mps"] = m.filter.manoeuvre_speed_mps;
+        }
     }
     doc["threshold_per_symbol"] = m.threshold_per_symbol;
     doc["min_symbols"] = m.min_symbols;

@@ -60,6 +60,7 @@ struct StepView {
     std::span<const pair_math::Ship> before, now;
     std::span<const std::uint8_t> observe;
     const std::uint8_t* actors;  // per agent (nullptr: all observed)
+    const std::uint8_t* turned;  // per agent, 1 where it manoeuvred (nullptr: no manoeuvre margin)
     float* alpha;                // local pairs × models × SP
     float* score;                // local pairs × models
     int* count;                  // local pairs
@@ -157,7 +158,8 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
                 }
                 for (std::size_t m = 0; m < nm; ++m)
                     score[m] = (first ? 0.0F : p.forgetting * score[m]) + std::log(c[m]);
-                clamp_to_leader(score, 1, p.models, p.switch_margin);
+                clamp_to_leader(score, 1, p.models,
+                                v.turned != nullptr && v.turned[ai] != 0 ? p.manoeuvre_margin : p.switch_margin);
                 ++n;
             }
         }
@@ -221,6 +223,11 @@ public:
         const std::size_t n = local_pairs();
         intents_.clear();
         if (n == 0) return intents_;
+        const bool manoeuvring = !p_.window && p_.manoeuvre_margin > 0.0F;
+        if (manoeuvring) {
+            turned_.resize(agents_);
+            manoeuvres(before, now, p_.manoeuvre_cos_turn, p_.manoeuvre_speed_mps, turned_.data());
+        }
         const StepView v{&p_,
                          emission_.data(),
                          agents_,
@@ -229,6 +236,7 @@ public:
                          now,
                          observe,
                          actors_.empty() ? nullptr : actors_.data(),
+                         manoeuvring ? turned_.data() : nullptr,
                          alpha_.data(),
                          score_.data(),
                          count_.data(),
@@ -378,6 +386,7 @@ private:
     PackedModels p_;
     std::vector<float> emission_;       // StepView::emission
     std::vector<std::uint8_t> actors_;  // set_actors(); empty: all
+    std::vector<std::uint8_t> turned_;  // per agent: manoeuvred at this step (manoeuvres())
     std::size_t agents_ = 0;
     // The rows held (set_actors: a shard's actors), allocated at the first step; the arrays below are
     // over their pairs ("local" pairs), row after row.

@@ -8,6 +8,7 @@
 #include "navint/kernels/pair_math.hpp"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace navint::kernels {
@@ -82,6 +83,17 @@ NAVINT_HD void clamp_to_leader(T* score, std::size_t stride, int models, T margi
     }
 }
 
+/// Which ships manoeuvred at one step, for FilterConfig's manoeuvre margin: turned[i] = 1 where ship
+/// i manoeuvred since the step before (pair_math::manoeuvred). Per ship, on the host, by every core
+/// alike. (The margin binds at every such step, not only at a turn's onset: a boat that turns and
+/// accelerates for several steps shows ambiguous evidence meanwhile, and a lead built on it held
+/// the blockade's boats back as much as the loitering's had: README, "Plans".)
+inline void manoeuvres(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now, double cos_turn,
+                       double speed_change_mps, std::uint8_t* turned) {
+    for (std::size_t i = 0; i < now.size(); ++i)
+        turned[i] = pair_math::manoeuvred(before[i], now[i], cos_turn, speed_change_mps) ? 1 : 0;
+}
+
 /// Whether a pair is close enough to be recognized (max_range_m ≤ 0: any range).
 NAVINT_HD bool in_range(const pair_math::Ship& actor, const pair_math::Ship& target, double max_range_m) {
     return max_range_m <= 0.0 || pair_math::length(target.x - actor.x, target.y - actor.y) <= max_range_m;
@@ -95,6 +107,9 @@ struct PackedModels {
     int window_symbols = 1;
     float forgetting = 1.0F;
     float switch_margin = 0.0F;
+    float manoeuvre_margin = 0.0F;     // 0: none
+    double manoeuvre_cos_turn = -1.0;  // cos(manoeuvre_turn_deg)
+    double manoeuvre_speed_mps = 0.0;
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::vector<float> pi;  // models × states

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace navint::kernels {
@@ -81,6 +82,9 @@ PackedModels pack(const ModelSet& m, int padded_states) {
     p.window_symbols = std::max(1, m.filter.window_symbols);
     p.forgetting = static_cast<float>(m.filter.forgetting);
     p.switch_margin = static_cast<float>(m.filter.switch_margin);
+    p.manoeuvre_margin = static_cast<float>(m.filter.manoeuvre_margin);
+    p.manoeuvre_cos_turn = std::cos(m.filter.manoeuvre_turn_deg * std::numbers::pi / 180.0);
+    p.manoeuvre_speed_mps = m.filter.manoeuvre_speed_mps;
     p.max_range_m = m.max_range_m;
     p.min_actor_speed_mps = m.min_actor_speed_mps;
     const auto nm = static_cast<std::size_t>(p.models);

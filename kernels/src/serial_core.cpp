@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -18,7 +19,11 @@ namespace {
 class SerialCore final : public RecognitionCore {
 public:
     explicit SerialCore(const ModelSet& m)
-        : models_(m), symbols_(m.symbols()), features_(feature_params(m.features)), window_(window_length(m)) {}
+        : models_(m),
+          symbols_(m.symbols()),
+          features_(feature_params(m.features)),
+          window_(window_length(m)),
+          manoeuvre_cos_turn_(std::cos(m.filter.manoeuvre_turn_deg * std::numbers::pi / 180.0)) {}
     std::string_view name() const override { return "serial"; }
     void resize(std::size_t agents) override {
         agents_ = agents;
@@ -32,6 +37,7 @@ public:
         results_.assign(p, {});
         for (std::size_t i = 0; i < p; ++i) results_[i].pair = static_cast<std::uint32_t>(i);
         actors_.clear();
+        turned_.clear();
     }
     void set_actors(std::span<const std::uint8_t> actors) override {
         if (!actors.empty() && actors.size() != agents_)
@@ -44,6 +50,10 @@ public:
         const std::size_t nm = models_.models.size();
         std::vector<int> window;
         intents_.clear();
+        if (models_.filter.mode == FilterConfig::Mode::forgetting && models_.filter.manoeuvre_margin > 0.0) {
+            turned_.resize(agents_);
+            manoeuvres(before, now, manoeuvre_cos_turn_, models_.filter.manoeuvre_speed_mps, turned_.data());
+        }
         for (std::size_t p = 0; p < pairs(); ++p) {
             const auto [ai, ti] = pair_agents(agents_, p);
             const pair_math::Ship& a = now[ai];
@@ -68,7 +78,9 @@ public:
                     }
                 }
                 if (models_.filter.mode == FilterConfig::Mode::forgetting) {
-                    clamp_to_leader(ll_.data() + p * nm, 1, static_cast<int>(nm), models_.filter.switch_margin);
+                    const FilterConfig& f = models_.filter;
+                    clamp_to_leader(ll_.data() + p * nm, 1, static_cast<int>(nm),
+                                    !turned_.empty() && turned_[ai] != 0 ? f.manoeuvre_margin : f.switch_margin);
                 }
             }
             const PairResult r = select(models_, std::span(ll_).subspan(p * nm, nm), count_[p]);
@@ -124,6 +136,8 @@ private:
     int symbols_;
     std::vector<pair_math::FeatureParams> features_;
     int window_;
+    double manoeuvre_cos_turn_;         // cos(filter.manoeuvre_turn_deg)
+    std::vector<std::uint8_t> turned_;  // per agent: manoeuvred at this step (manoeuvres())
     std::size_t agents_ = 0;
     std::vector<std::uint8_t> actors_;       // set_actors(); empty: all
     std::vector<std::vector<int>> history_;  // per pair: the last W symbols

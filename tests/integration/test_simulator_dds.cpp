@@ -565,7 +565,7 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     sim::SimulatorOptions o;
     o.mode = sim::PacingMode::realtime;
     o.time_scale = 50.0;
-    o.max_frames = static_cast<std::uint64_t>(420.0 * s.physics_hz);  // past the blockade's start (~314 s)
+    o.max_frames = static_cast<std::uint64_t>(420.0 * s.physics_hz);  // past the blockade's start (~302 s)
     o.wait_for_state_readers = 5;                                     // controller, visibility, 2 shards, planner
     sim::SimulatorService simulator(sim_participant, s, o);
     ASSERT_TRUE(controller.wait_for_simulator(20s));

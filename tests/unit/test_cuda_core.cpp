@@ -20,7 +20,9 @@ using namespace navint::kernels;
 namespace {
 
 /// Six random models over the default evidence variables (2592 symbols), the last the background.
-ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switch_margin = 0.0) {
+/// A manoeuvre margin, where given, binds at turns of more than 8° (the fleet turns up to 17°).
+ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switch_margin = 0.0,
+                       double manoeuvre_margin = 0.0) {
     ModelSet s;
     s.features = {{Feature::distance_trend, 5.0},     {Feature::bearing_trend, 0.15},
                   {Feature::actor_faces_target, 1.0}, {Feature::target_faces_actor, 30.0},
@@ -30,6 +32,8 @@ ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switc
     s.filter.window_symbols = 9;
     s.filter.forgetting = 0.95;
     s.filter.switch_margin = switch_margin;
+    s.filter.manoeuvre_margin = manoeuvre_margin;
+    s.filter.manoeuvre_turn_deg = 8.0;
     s.min_symbols = 2;
     s.threshold_per_symbol = -7.9;  // between random models' typical scores: both outcomes occur
     s.max_range_m = 2500.0;
@@ -50,12 +54,14 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
     if (!cuda_available(&why))
         GTEST_SKIP() << "no CUDA device here (" << why << "): the parity test runs on a GPU host";
     std::uint64_t seed = 1;
-    // Forgetting, forgetting with a switching margin that binds, window.
-    for (const double margin : {0.0, 3.0, -1.0}) {
+    // Forgetting, forgetting with a switching margin that binds, with a wide one and a manoeuvre
+    // margin that binds, window.
+    const std::pair<double, double> margins[] = {{0.0, 0.0}, {3.0, 0.0}, {30.0, 2.0}, {-1.0, 0.0}};
+    for (const auto& [margin, manoeuvre] : margins) {
         const auto mode = margin < 0.0 ? FilterConfig::Mode::window : FilterConfig::Mode::forgetting;
         for (const std::size_t agents : {2U, 3U, 17U, 33U, 130U, 701U}) {
             ++seed;
-            const ModelSet models = random_models(mode, seed, std::max(margin, 0.0));
+            const ModelSet models = random_models(mode, seed, std::max(margin, 0.0), manoeuvre);
             auto cpu = make_core(CoreKind::cpu, models);
             auto cuda = make_core(CoreKind::cuda, models);
             ASSERT_EQ(cuda->name(), "cuda");
@@ -112,7 +118,9 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                     const double tol = 2e-4 * std::max(1.0, std::abs(sorted[0]));
                     const double gap = sorted.size() > 1 ? sorted[0] - sorted[1] : 1e9;
                     const double switching = models.filter.switch_margin;
-                    const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol);
+                    const double manoeuvring = models.filter.manoeuvre_margin;
+                    const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol) ||
+                                            (manoeuvring > 0.0 && gap <= manoeuvring + tol);
                     const PairIntent& shown = c != on_cpu.end() ? c->second : g->second;
                     const bool threshold_tie =
                         std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=

@@ -64,7 +64,11 @@ TEST(Plans, BlockadeAndHammerAndAnvilAreDetectedInTheirScenarios) {
         EXPECT_TRUE(r.judged.final_right) << c.plan;
         EXPECT_LT(r.judged.early_detection, 10.0) << c.plan;
         ASSERT_TRUE(r.first_detected_s) << c.plan;
-        EXPECT_GE(*r.first_detected_s, truth->start_s) << c.plan << " detected before it began";
+        // Not before it began: before its ships were ordered to it (the labels start a little later).
+        const auto ordered_truth = plan_truth(c.s, c.plan, 1, true);
+        ASSERT_TRUE(ordered_truth) << c.plan;
+        EXPECT_LE(ordered_truth->start_s, truth->start_s) << c.plan;
+        EXPECT_GE(*r.first_detected_s, ordered_truth->start_s) << c.plan << " detected before it began";
     }
     // The blockade scenario holds no hammer and anvil.
     for (const PipelineStep& s : blockade) {
@@ -94,18 +98,33 @@ TEST(FalseAlarms, UnbackedHostileCallsAndPlansAreCountedAndBackedOnesAreNot) {
         step.time_s = 2.0 * k;
         if (k >= 10 && k < 20) step.recognized.push_back({30, 1, Intention::intercept});    // 20 s, no label
         if (k >= 30 && k < 33) step.recognized.push_back({31, 1, Intention::approach});     // too short
-        if (k >= 140 && k < 160) step.recognized.push_back({10, 1, Intention::intercept});  // backed [260, 575]
-        if (k >= 40 && k < 45) step.planner.plans.push_back({"blockade", 1, {}, 3.0});      // before [300, 632]
+        if (k >= 100 && k < 110) step.recognized.push_back({11, 1, Intention::intercept});  // before its order
+        // Ordered to intercept at 250 s, labelled [260, 575]: called from 252 s, backed throughout.
+        if (k >= 126 && k < 160) step.recognized.push_back({10, 1, Intention::intercept});
+        if (k >= 40 && k < 45) step.planner.plans.push_back({"blockade", 1, {}, 3.0});  // before [300, 632]
         steps.push_back(std::move(step));
     }
     const auto alarms = false_alarms(s, steps);
-    ASSERT_EQ(alarms.size(), 2U);
+    ASSERT_EQ(alarms.size(), 3U);
     EXPECT_EQ(alarms[0].what, "intercept");
     EXPECT_EQ(alarms[0].actor, 30U);
     EXPECT_DOUBLE_EQ(alarms[0].start_s, 20.0);
     EXPECT_DOUBLE_EQ(alarms[0].end_s, 38.0);
     EXPECT_EQ(alarms[1].what, "blockade");
     EXPECT_EQ(alarms[1].actor, 0U);
+    EXPECT_EQ(alarms[2].what, "intercept");
+    EXPECT_EQ(alarms[2].actor, 11U);
+    EXPECT_DOUBLE_EQ(alarms[2].start_s, 200.0);
+}
+
+TEST(FalseAlarms, AnOrderBacksACallFromTheOrderOn) {
+    const Scenario s = load_scenario(kScenarios / "hammer_and_anvil.json");  // 20 ordered to approach 1 at 450 s
+    EXPECT_FALSE(ordered(s, 20, 1, Intention::approach, 449.0));
+    EXPECT_TRUE(ordered(s, 20, 1, Intention::approach, 450.0));
+    EXPECT_TRUE(ordered(s, 20, 1, Intention::approach, 1000.0));  // its last order: in force to the end
+    EXPECT_FALSE(ordered(s, 20, 1, Intention::intercept, 500.0));
+    EXPECT_FALSE(ordered(s, 20, 2, Intention::approach, 500.0));
+    EXPECT_FALSE(ordered(s, 99, 1, Intention::approach, 500.0));  // no such agent
 }
 
 TEST(FalseAlarms, NoneInTheBenignTransitAndNoFalsePlanInTheBlockade) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <thread>
 
 using namespace navint;
@@ -157,20 +158,25 @@ TEST(Symbolizer, ConstantDistanceWithinTheThreshold) {
 }
 
 TEST(Cores, BatchedAndSerialAgree) {
-    // Window, forgetting, and forgetting with a switching margin small enough to bind often.
-    for (const double margin : {-1.0, 0.0, 3.0}) {
+    // Window, forgetting, forgetting with a switching margin small enough to bind often, and with a
+    // wider one and a manoeuvre margin (turns of more than 8°: the fleet turns up to 11.5°).
+    const std::pair<double, double> margins[] = {{-1.0, 0.0}, {0.0, 0.0}, {3.0, 0.0}, {8.0, 2.0}};
+    constexpr std::size_t kAgents = 23;  // 506 pairs: not a multiple of anything
+    for (const auto& [margin, manoeuvre] : margins) {
         FilterConfig filter;
         filter.mode = margin < 0.0 ? FilterConfig::Mode::window : FilterConfig::Mode::forgetting;
         filter.window_symbols = 12;
         filter.forgetting = 0.9;
         filter.switch_margin = std::max(margin, 0.0);
-        int clamped = 0;  // pairs whose lowest score sits at the margin
+        filter.manoeuvre_margin = manoeuvre;
+        filter.manoeuvre_turn_deg = 8.0;
+        int clamped = 0;        // pairs whose lowest score sits at the margin
+        int manoeuvre_cut = 0;  // pairs whose lowest score sits at the manoeuvre margin
         ModelSet set = random_set(0, filter, 77);
         set.max_range_m = 3000.0;       // some pairs out of range: they forget
         set.min_actor_speed_mps = 1.0;  // some actors too slow: not observed
         auto serial = make_core(CoreKind::serial, set);
         auto cpu = make_core(CoreKind::cpu, set);
-        constexpr std::size_t kAgents = 23;  // 506 pairs: not a multiple of anything
         serial->resize(kAgents);
         cpu->resize(kAgents);
         RandomFleet fleet(kAgents, 4000.0, 5);
@@ -189,6 +195,12 @@ TEST(Cores, BatchedAndSerialAgree) {
             const auto a = serial->step(before, fleet.ships(), mask);
             const std::vector<PairIntent> a_copy(a.begin(), a.end());
             const auto b = cpu->step(before, fleet.ships(), mask);
+            std::vector<bool> turned(kAgents);  // a turn of more than 8° at this step
+            for (std::size_t i = 0; i < kAgents; ++i) {
+                const pair_math::Ship& was = before[i];
+                const pair_math::Ship& is = fleet.ships()[i];
+                turned[i] = was.hx * is.hx + was.hy * is.hy < std::cos(8.0 * std::numbers::pi / 180.0);
+            }
             for (std::size_t p = 0; p < serial->pairs(); ++p) {
                 ASSERT_EQ(serial->symbol(p), cpu->symbol(p)) << "pair " << p << " step " << t;
                 ASSERT_EQ(serial->symbol_count(p), cpu->symbol_count(p));
@@ -202,6 +214,14 @@ TEST(Cores, BatchedAndSerialAgree) {
                     ASSERT_GE(*lo, *hi - filter.switch_margin - 1e-9) << "a score below the margin, pair " << p;
                     clamped += *lo <= *hi - filter.switch_margin + 1e-9 && serial->symbol_count(p) > 0 ? 1 : 0;
                 }
+                if (filter.manoeuvre_margin > 0.0 && !la.empty() && serial->symbol(p) >= 0) {
+                    const auto [lo, hi] = std::minmax_element(la.begin(), la.end());
+                    const std::size_t actor = pair_agents(kAgents, p).first;
+                    if (turned[actor] && serial->symbol_count(p) > 1) {
+                        ASSERT_GE(*lo, *hi - filter.manoeuvre_margin - 1e-9) << "a turn's step kept a wider spread";
+                        manoeuvre_cut += *lo <= *hi - filter.manoeuvre_margin + 1e-9 ? 1 : 0;
+                    }
+                }
             }
             ASSERT_EQ(a_copy.size(), b.size()) << "step " << t;
             for (std::size_t i = 0; i < b.size(); ++i) {
@@ -214,6 +234,9 @@ TEST(Cores, BatchedAndSerialAgree) {
         EXPECT_GT(recognized, 0) << "nothing recognized: the comparison of selections would be empty";
         if (filter.switch_margin > 0.0) {
             EXPECT_GT(clamped, 0) << "the switching margin never bound";
+        }
+        if (filter.manoeuvre_margin > 0.0) {
+            EXPECT_GT(manoeuvre_cut, 0) << "the manoeuvre margin never bound";
         }
     }
 }

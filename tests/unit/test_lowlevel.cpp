@@ -76,6 +76,12 @@ TEST(Models, BadFilesNameTheField) {
                        "unknown intention");
     expect_model_error([](nlohmann::json& d) { d["filter"]["mode"] = "kalman"; }, "/filter/mode",
                        "unknown filter mode");
+    expect_model_error([](nlohmann::json& d) { d["filter"]["manoeuvre_margin"] = -1.0; }, "/filter/manoeuvre_margin",
+                       ">= 0");
+    expect_model_error([](nlohmann::json& d) { d["filter"]["manoeuvre_turn_deg"] = 180.0; },
+                       "/filter/manoeuvre_turn_deg", "within (0, 180)");
+    expect_model_error([](nlohmann::json& d) { d["filter"]["manoeuvre_speed_mps"] = 0.0; },
+                       "/filter/manoeuvre_speed_mps", "> 0");
     expect_model_error(
         [](nlohmann::json& d) {
             d["models"][0]["b"][0] = nlohmann::json::array({0.5, 0.5});

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace navint::tools {
 
@@ -139,18 +140,24 @@ ComplexResult evaluate_complex(const Scenario& scenario, const std::vector<Pipel
     return result;
 }
 
-std::optional<PlanTruth> plan_truth(const Scenario& scenario, const std::string& plan, std::uint32_t vessel) {
+std::optional<PlanTruth> plan_truth(const Scenario& scenario, const std::string& plan, std::uint32_t vessel,
+                                    bool with_orders) {
     const bool hammer = plan == "hammer_and_anvil";
     const bool blockade = plan == "blockade" || plan == "hammer_and_anvil/blockade";
     if (!hammer && !blockade) return std::nullopt;
-    auto open = [&](Intention intention, double t) {
-        int n = 0;
+    auto open = [&](Intention intention, double t) {  // the ships with that intention toward the vessel
+        std::set<std::uint32_t> ships;
         for (const TruthLabel& l : scenario.truth) {
             if (l.target == vessel && l.intention == intention && l.start_s <= t &&
                 t <= l.end_s.value_or(scenario.duration_s))
-                ++n;
+                ships.insert(l.actor);
         }
-        return n;
+        if (with_orders) {
+            for (const AgentPlan& p : scenario.plans) {
+                if (ordered(scenario, p.agent, vessel, intention, t)) ships.insert(p.agent);
+            }
+        }
+        return ships.size();
     };
     auto holds = [&](double t) {
         const bool b = open(Intention::intercept, t) >= 3;
@@ -187,16 +194,29 @@ PlanResult evaluate_plan(const PlanTruth& truth, const std::vector<PipelineStep>
     return r;
 }
 
+bool ordered(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, Intention intention, double t) {
+    for (const AgentPlan& plan : scenario.plans) {
+        if (plan.agent != actor) continue;
+        for (std::size_t k = 0; k < plan.orders.size(); ++k) {
+            const Order& o = plan.orders[k];
+            const bool in_force = o.at_s <= t && (k + 1 == plan.orders.size() || t < plan.orders[k + 1].at_s);
+            if (in_force) return o.behaviour && o.behaviour->kind == intention && o.behaviour->target == target;
+        }
+    }
+    return false;
+}
+
 std::vector<FalseAlarm> false_alarms(const Scenario& scenario, const std::vector<PipelineStep>& steps, int min_steps) {
     std::set<std::uint32_t> navy;
     for (const AgentSpec& a : scenario.agents) {
         if (a.agent_class == AgentClass::navy) navy.insert(a.id);
     }
     const auto labelled = [&](std::uint32_t actor, std::uint32_t vessel, Intention i, double t) {
-        return std::any_of(scenario.truth.begin(), scenario.truth.end(), [&](const TruthLabel& l) {
-            return l.actor == actor && l.target == vessel && l.intention == i && l.start_s <= t &&
-                   t <= l.end_s.value_or(scenario.duration_s);
-        });
+        return ordered(scenario, actor, vessel, i, t) ||
+               std::any_of(scenario.truth.begin(), scenario.truth.end(), [&](const TruthLabel& l) {
+                   return l.actor == actor && l.target == vessel && l.intention == i && l.start_s <= t &&
+                          t <= l.end_s.value_or(scenario.duration_s);
+               });
     };
     std::vector<FalseAlarm> out;
     // Runs of unbacked hostile calls, per (actor, vessel, intention); and of unbacked plans.
@@ -243,7 +263,7 @@ std::vector<FalseAlarm> false_alarms(const Scenario& scenario, const std::vector
         for (const auto& p : s.planner.plans) {
             const auto key = std::pair(p.plan, p.target);
             auto t = truths.find(key);
-            if (t == truths.end()) t = truths.emplace(key, plan_truth(scenario, p.plan, p.target)).first;
+            if (t == truths.end()) t = truths.emplace(key, plan_truth(scenario, p.plan, p.target, true)).first;
             const auto before = detected_before.find(key);
             const bool backed = before != detected_before.end()
                                     ? before->second

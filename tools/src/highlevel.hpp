@@ -62,9 +62,16 @@ ComplexResult evaluate_complex(const Scenario& scenario, const std::vector<Pipel
 /// Whether a step recognized a key intention (hiding from the planner's hiding, others low-level).
 bool key_recognized(const TruthLabel& label, const PipelineStep& step);
 
-/// A hostile call no truth label backs: an approach or intercept toward a naval vessel held for at
-/// least `min_steps` recognition steps in a row while the scenario's truth has no such label for
-/// that pair, or a plan detected while its truth (plan_truth) does not hold.
+/// Whether the scenario orders `actor` to act out `intention` toward `target` at time t: the order in
+/// force then (its latest at or before t) starts that behaviour. A complex scenario's truth labels
+/// (the intervals its key intentions must hold over) start a little after the order; a call made
+/// in between is right, not a false alarm.
+bool ordered(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, Intention intention, double t);
+
+/// A hostile call no truth backs: an approach or intercept toward a naval vessel held for at least
+/// `min_steps` recognition steps in a row while neither the scenario's truth labels nor its orders
+/// (ordered()) say that pair has that intention, or a plan detected while its truth (plan_truth)
+/// does not hold.
 struct FalseAlarm {
     std::string what;         // "intercept", "approach", or the plan's name
     std::uint32_t actor = 0;  // 0 for plans
@@ -77,14 +84,16 @@ std::vector<FalseAlarm> false_alarms(const Scenario& scenario, const std::vector
 
 /// A plan and when the scenario's truth says it holds: blockade while at least three ships'
 /// intercept labels toward the vessel are open; hammer and anvil while the blockade holds and a ship
-/// approaches the vessel.
+/// approaches the vessel. With `with_orders`, a ship ordered to (ordered()) counts as one labelled:
+/// what backs a detection against false alarms, while Table 5.1 is judged from the labels alone.
 struct PlanTruth {
     std::string plan;  // as the planner names it ("blockade", "hammer_and_anvil/blockade", …)
     std::uint32_t vessel = 0;
     double start_s = 0.0;
     double end_s = 0.0;
 };
-std::optional<PlanTruth> plan_truth(const Scenario& scenario, const std::string& plan, std::uint32_t vessel);
+std::optional<PlanTruth> plan_truth(const Scenario& scenario, const std::string& plan, std::uint32_t vessel,
+                                    bool with_orders = false);
 
 struct PlanResult {
     PlanTruth truth;

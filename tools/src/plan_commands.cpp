@@ -166,8 +166,8 @@ int run_complex(const PlanEvalCli& c) {
     } else {
         std::printf(
             "early detection: t*/T over each key intention's interval, lower is better; false alarms: an "
-            "approach or intercept toward a naval vessel held 10 s or more, or a plan, that no truth label "
-            "backs\n");
+            "approach or intercept toward a naval vessel held 10 s or more, or a plan, that neither a truth "
+            "label nor the scenario's orders back\n");
     }
     return 0;
 }

@@ -38,6 +38,9 @@ struct TrainCli {
     int window = 45;
     double forgetting = 0.95;
     double switch_margin = 45.0;
+    double manoeuvre_margin = 3.0;
+    double manoeuvre_turn_deg = 20.0;
+    double manoeuvre_speed_mps = 1.0;
     int min_symbols = 1;
     std::vector<int> states{2, 3, 4, 5, 6};
     int folds = 4;
@@ -98,6 +101,9 @@ int run_train(const TrainCli& c) {
     o.filter.window_symbols = c.window;
     o.filter.forgetting = c.forgetting;
     o.filter.switch_margin = c.switch_margin;
+    o.filter.manoeuvre_margin = c.manoeuvre_margin;
+    o.filter.manoeuvre_turn_deg = c.manoeuvre_turn_deg;
+    o.filter.manoeuvre_speed_mps = c.manoeuvre_speed_mps;
     o.state_candidates = c.states;
     o.folds = c.folds;
     o.baum_welch.restarts = c.restarts;
@@ -371,6 +377,21 @@ void add_recognition_commands(CLI::App& app) {
         ->add_option("--switch-margin", t->switch_margin,
                      "forgetting filter: no model's score below the best's minus this many nats (0: no limit)")
         ->check(navint::cli::non_negative)
+        ->capture_default_str();
+    train_cmd
+        ->add_option("--manoeuvre-margin", t->manoeuvre_margin,
+                     "forgetting filter: the switching margin instead at a step where the actor manoeuvred (0: none)")
+        ->check(navint::cli::non_negative)
+        ->capture_default_str();
+    train_cmd
+        ->add_option("--manoeuvre-turn", t->manoeuvre_turn_deg,
+                     "a manoeuvre: a turn of more than this many degrees within a symbol period")
+        ->check(CLI::Range(0.1, 179.9))
+        ->capture_default_str();
+    train_cmd
+        ->add_option("--manoeuvre-speed", t->manoeuvre_speed_mps,
+                     "a manoeuvre: or a speed change of more than this many m/s within a symbol period")
+        ->check(navint::cli::positive)
         ->capture_default_str();
     train_cmd->add_option("--states", t->states, "hidden-state counts to cross-validate")
         ->delimiter(',')

@@ -247,7 +247,7 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
         }
         report.paragraph(
             "False alarms: an approach or intercept toward a naval vessel held five recognition steps or more, or a "
-            "plan, that no truth label backs.");
+            "plan, that neither a truth label nor the scenario's orders back.");
         report.table({"called", "actor", "vessel", "when (s)"}, rows);
     }
 

@@ -52,6 +52,7 @@ struct StepParams {
     int window = 0;  // window mode: W; forgetting: 0
     float forgetting = 1.0F;
     float switch_margin = 0.0F;
+    float manoeuvre_margin = 0.0F;  // where turned[actor]: it manoeuvred (manoeuvres(), on the host)
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::uint32_t agents = 0;
@@ -100,9 +101,10 @@ template <int S>
 __global__ void __launch_bounds__(kBlock)
     step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
                 const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
-                const std::uint8_t* __restrict__ actors, const float* __restrict__ bt, float* __restrict__ alpha,
-                float* __restrict__ score, int* __restrict__ count, std::uint16_t* __restrict__ ring,
-                int* __restrict__ symbol_out, PairIntent* __restrict__ results, const double* __restrict__ weights) {
+                const std::uint8_t* __restrict__ actors, const std::uint8_t* __restrict__ turned,
+                const float* __restrict__ bt, float* __restrict__ alpha, float* __restrict__ score,
+                int* __restrict__ count, std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out,
+                PairIntent* __restrict__ results, const double* __restrict__ weights) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= prm.pairs) return;
     const std::size_t P = prm.pairs;
@@ -150,7 +152,8 @@ __global__ void __launch_bounds__(kBlock)
                 for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
                 sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
             }
-            clamp_to_leader(sc, 1, prm.models, prm.switch_margin);
+            clamp_to_leader(sc, 1, prm.models,
+                            turned != nullptr && turned[actor] != 0 ? prm.manoeuvre_margin : prm.switch_margin);
             for (int m = 0; m < prm.models; ++m) score[m * P + p] = sc[m];
             ++n;
         }
@@ -230,6 +233,7 @@ public:
         prm_.window = p_.window ? p_.window_symbols : 0;
         prm_.forgetting = p_.forgetting;
         prm_.switch_margin = p_.switch_margin;
+        prm_.manoeuvre_margin = p_.manoeuvre_margin;
         prm_.max_range_m = p_.max_range_m;
         prm_.min_actor_speed_mps = p_.min_actor_speed_mps;
         prm_.select = p_.select;
@@ -266,6 +270,9 @@ public:
         found_device_.resize(1);
         ships_.resize(2 * agents);
         staging_.reserve(2 * agents);
+        const bool manoeuvres = !p_.window && p_.manoeuvre_margin > 0.0F;
+        turned_.resize(manoeuvres ? agents : 0);
+        turned_staging_.reserve(manoeuvres ? agents : 0);
         if (n > 0) {
             NAVINT_CUDA(cudaMemsetAsync(count_.data(), 0, count_.bytes(), stream_));
             NAVINT_CUDA(cudaMemsetAsync(symbol_.data(), 0xFF, symbol_.bytes(), stream_));
@@ -302,6 +309,11 @@ public:
         std::memcpy(staging_.data() + agents_, now.data(), agents_ * sizeof(pair_math::Ship));
         NAVINT_CUDA(cudaMemcpyAsync(ships_.data(), staging_.data(), 2 * agents_ * sizeof(pair_math::Ship),
                                     cudaMemcpyHostToDevice, stream_));
+        if (turned_.size() > 0) {  // which ships manoeuvred: per ship here, not per pair on the card
+            manoeuvres(before, now, p_.manoeuvre_cos_turn, p_.manoeuvre_speed_mps, turned_staging_.data());
+            NAVINT_CUDA(
+                cudaMemcpyAsync(turned_.data(), turned_staging_.data(), agents_, cudaMemcpyHostToDevice, stream_));
+        }
         if (!observe.empty()) {
             mask_.resize(n);
             NAVINT_CUDA(cudaMemcpyAsync(mask_.data(), observe.data(), n, cudaMemcpyHostToDevice, stream_));
@@ -349,7 +361,7 @@ public:
     std::size_t device_bytes() const override {
         return bt_.bytes() + weights_.bytes() + alpha_.bytes() + score_.bytes() + count_.bytes() + ring_.bytes() +
                symbol_.bytes() + results_.bytes() + compact_.bytes() + found_device_.bytes() + ships_.bytes() +
-               mask_.bytes() + actors_.bytes() + temp_.bytes();
+               mask_.bytes() + actors_.bytes() + turned_.bytes() + temp_.bytes();
     }
 
 private:
@@ -363,11 +375,12 @@ private:
         const pair_math::Ship* before = ships_.data();
         const pair_math::Ship* now = ships_.data() + agents_;
         const std::uint8_t* actors = actors_set_ ? actors_.data() : nullptr;
-#define NAVINT_STEP(S)                                                                                             \
-    case S:                                                                                                        \
-        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, actors, bt_.data(), alpha_.data(), \
-                                                       score_.data(), count_.data(), ring_.data(), symbol_.data(), \
-                                                       results_.data(), weights_.data());                          \
+        const std::uint8_t* turned = turned_.size() > 0 ? turned_.data() : nullptr;
+#define NAVINT_STEP(S)                                                                                            \
+    case S:                                                                                                       \
+        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, actors, turned, bt_.data(),       \
+                                                       alpha_.data(), score_.data(), count_.data(), ring_.data(), \
+                                                       symbol_.data(), results_.data(), weights_.data());         \
         break;
         switch (p_.states) {
             NAVINT_STEP(1)
@@ -402,6 +415,8 @@ private:
     DeviceArray<pair_math::Ship> ships_;  // before, then now
     DeviceArray<std::uint8_t> mask_;
     DeviceArray<std::uint8_t> actors_;  // set_actors(), while actors_set_
+    DeviceArray<std::uint8_t> turned_;  // per ship, 1 where it manoeuvred this step (manoeuvre margin only)
+    PinnedArray<std::uint8_t> turned_staging_;
     bool actors_set_ = false;
     DeviceArray<std::uint8_t> temp_;  // CUB's scratch
     PinnedArray<pair_math::Ship> staging_;

@@ -60,6 +60,14 @@ struct FilterConfig {
     // ten minutes and now runs at a ship is not held back by how badly "intercept" explained the
     // loitering.
     double switch_margin = 0.0;
+    // Forgetting mode: the margin instead of switch_margin at a step where the actor manoeuvred
+    // (turned more than manoeuvre_turn_deg or changed speed by more than manoeuvre_speed_mps since
+    // the step before; 0: no such margin). An intention changes far more often at a manoeuvre than
+    // in steady steaming (the switching prior of an interacting-multiple-model tracker): a trawler
+    // that loitered for minutes and turns at a warship is judged on what it does from the turn on.
+    double manoeuvre_margin = 0.0;
+    double manoeuvre_turn_deg = 20.0;
+    double manoeuvre_speed_mps = 1.0;
 
     friend bool operator==(const FilterConfig&, const FilterConfig&) = default;
 };

@@ -52,6 +52,13 @@ struct FeatureParams {
 
 inline constexpr int kMaxFeatures = 12;
 
+/// Whether a ship manoeuvred between two symbol steps: turned through more than the angle whose
+/// cosine is `cos_turn`, or changed speed by more than `speed_change_mps`.
+NAVINT_HD bool manoeuvred(const Ship& before, const Ship& now, double cos_turn, double speed_change_mps) {
+    const double dv = now.speed - before.speed;
+    return before.hx * now.hx + before.hy * now.hy < cos_turn || dv > speed_change_mps || -dv > speed_change_mps;
+}
+
 /// 0: increasing, 1: decreasing, 2: constant.
 NAVINT_HD int trend(double delta, double threshold) {
     if (delta > threshold) return 0;
