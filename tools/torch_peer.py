@@ -62,7 +62,8 @@ def load_models(path, device):
                 background=torch.tensor([m.get("intention") == "none" for m in models], device=device),
                 lam=lam, margin=f.get("switch_margin", 0.0), manoeuvre=f.get("manoeuvre_margin", 0.0),
                 cos_turn=math.cos(f.get("manoeuvre_turn_deg", 20.0) * math.pi / 180.0),
-                speed_change=f.get("manoeuvre_speed_mps", 1.0), threshold=doc["threshold_per_symbol"],
+                speed_change=f.get("manoeuvre_speed_mps", 1.0), manoeuvre_min=f.get("manoeuvre_min_symbols", 3),
+                threshold=doc["threshold_per_symbol"],
                 min_symbols=doc.get("min_symbols", 1), max_range=doc.get("max_range_m", 0.0),
                 min_speed=doc.get("min_actor_speed_mps", 0.0), features=features, M=M, S=S, K=K)
 
@@ -151,7 +152,8 @@ class Peer:
         if m["manoeuvre"] > 0.0:  # the manoeuvre margin where the actor turned or changed speed
             turned = (before[:, 2] * now[:, 2] + before[:, 3] * now[:, 3] < m["cos_turn"]) | \
                 ((now[:, 4] - before[:, 4]).abs() > m["speed_change"])
-            margin = torch.where(turned[self.actor], m["manoeuvre"], m["margin"]).to(score.dtype)
+            turned = turned[self.actor] & (self.count >= m["manoeuvre_min"])  # symbols before this one
+            margin = torch.where(turned, m["manoeuvre"], m["margin"]).to(score.dtype)
             clamped = torch.maximum(score, score.max(-1, keepdim=True).values - margin[:, None])
             score = torch.where((margin > 0.0)[:, None], clamped, score)
         elif m["margin"] > 0.0:

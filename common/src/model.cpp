@@ -161,6 +161,8 @@ ModelSet model_set_from_json(const nlohmann::json& document, const std::string& 
         m.filter.manoeuvre_speed_mps = filter.number_or("manoeuvre_speed_mps", m.filter.manoeuvre_speed_mps);
         if (!(m.filter.manoeuvre_speed_mps > 0.0) || !std::isfinite(m.filter.manoeuvre_speed_mps))
             filter.fail("manoeuvre_speed_mps", "must be a finite number > 0");
+        m.filter.manoeuvre_min_symbols = static_cast<int>(
+            filter.unsigned_integer_or("manoeuvre_min_symbols", m.filter.manoeuvre_min_symbols, 100000));
     } else {
         filter.fail("mode", "unknown filter mode '" + mode + "' (expected window or forgetting)");
     }
@@ -234,6 +236,7 @@ nlohmann::json model_set_to_json(const ModelSet& m) {
             doc["filter"]["manoeuvre_margin"] = m.filter.manoeuvre_margin;
             doc["filter"]["manoeuvre_turn_deg"] = m.filter.manoeuvre_turn_deg;
             doc["filter"]["manoeuvre_speed_mps"] = m.filter.manoeuvre_speed_mps;
+            doc["filter"]["manoeuvre_min_symbols"] = m.filter.manoeuvre_min_symbols;
         }
     }
     doc["threshold_per_symbol"] = m.threshold_per_symbol;

@@ -158,8 +158,8 @@ NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t 
                 }
                 for (std::size_t m = 0; m < nm; ++m)
                     score[m] = (first ? 0.0F : p.forgetting * score[m]) + std::log(c[m]);
-                clamp_to_leader(score, 1, p.models,
-                                v.turned != nullptr && v.turned[ai] != 0 ? p.manoeuvre_margin : p.switch_margin);
+                const bool manoeuvred = v.turned != nullptr && v.turned[ai] != 0 && n >= p.manoeuvre_min_symbols;
+                clamp_to_leader(score, 1, p.models, manoeuvred ? p.manoeuvre_margin : p.switch_margin);
                 ++n;
             }
         }

@@ -110,6 +110,7 @@ struct PackedModels {
     float manoeuvre_margin = 0.0F;     // 0: none
     double manoeuvre_cos_turn = -1.0;  // cos(manoeuvre_turn_deg)
     double manoeuvre_speed_mps = 0.0;
+    int manoeuvre_min_symbols = 0;  // a pair's symbols before the step for the manoeuvre margin to bind
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::vector<float> pi;  // models × states

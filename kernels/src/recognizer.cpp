@@ -85,6 +85,7 @@ PackedModels pack(const ModelSet& m, int padded_states) {
     p.manoeuvre_margin = static_cast<float>(m.filter.manoeuvre_margin);
     p.manoeuvre_cos_turn = std::cos(m.filter.manoeuvre_turn_deg * std::numbers::pi / 180.0);
     p.manoeuvre_speed_mps = m.filter.manoeuvre_speed_mps;
+    p.manoeuvre_min_symbols = m.filter.manoeuvre_min_symbols;
     p.max_range_m = m.max_range_m;
     p.min_actor_speed_mps = m.min_actor_speed_mps;
     const auto nm = static_cast<std::size_t>(p.models);

@@ -79,8 +79,11 @@ public:
                 }
                 if (models_.filter.mode == FilterConfig::Mode::forgetting) {
                     const FilterConfig& f = models_.filter;
+                    // count_ already counts this step's symbol.
+                    const bool manoeuvred =
+                        !turned_.empty() && turned_[ai] != 0 && count_[p] - 1 >= f.manoeuvre_min_symbols;
                     clamp_to_leader(ll_.data() + p * nm, 1, static_cast<int>(nm),
-                                    !turned_.empty() && turned_[ai] != 0 ? f.manoeuvre_margin : f.switch_margin);
+                                    manoeuvred ? f.manoeuvre_margin : f.switch_margin);
                 }
             }
             const PairResult r = select(models_, std::span(ll_).subspan(p * nm, nm), count_[p]);

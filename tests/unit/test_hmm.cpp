@@ -170,6 +170,7 @@ TEST(Cores, BatchedAndSerialAgree) {
         filter.switch_margin = std::max(margin, 0.0);
         filter.manoeuvre_margin = manoeuvre;
         filter.manoeuvre_turn_deg = 8.0;
+        filter.manoeuvre_min_symbols = 2;
         int clamped = 0;        // pairs whose lowest score sits at the margin
         int manoeuvre_cut = 0;  // pairs whose lowest score sits at the manoeuvre margin
         ModelSet set = random_set(0, filter, 77);
@@ -217,7 +218,7 @@ TEST(Cores, BatchedAndSerialAgree) {
                 if (filter.manoeuvre_margin > 0.0 && !la.empty() && serial->symbol(p) >= 0) {
                     const auto [lo, hi] = std::minmax_element(la.begin(), la.end());
                     const std::size_t actor = pair_agents(kAgents, p).first;
-                    if (turned[actor] && serial->symbol_count(p) > 1) {
+                    if (turned[actor] && serial->symbol_count(p) - 1 >= filter.manoeuvre_min_symbols) {
                         ASSERT_GE(*lo, *hi - filter.manoeuvre_margin - 1e-9) << "a turn's step kept a wider spread";
                         manoeuvre_cut += *lo <= *hi - filter.manoeuvre_margin + 1e-9 ? 1 : 0;
                     }

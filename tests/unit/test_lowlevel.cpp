@@ -82,6 +82,8 @@ TEST(Models, BadFilesNameTheField) {
                        "/filter/manoeuvre_turn_deg", "within (0, 180)");
     expect_model_error([](nlohmann::json& d) { d["filter"]["manoeuvre_speed_mps"] = 0.0; },
                        "/filter/manoeuvre_speed_mps", "> 0");
+    expect_model_error([](nlohmann::json& d) { d["filter"]["manoeuvre_min_symbols"] = -2; },
+                       "/filter/manoeuvre_min_symbols", "");
     expect_model_error(
         [](nlohmann::json& d) {
             d["models"][0]["b"][0] = nlohmann::json::array({0.5, 0.5});

@@ -41,6 +41,7 @@ struct TrainCli {
     double manoeuvre_margin = 3.0;
     double manoeuvre_turn_deg = 20.0;
     double manoeuvre_speed_mps = 1.0;
+    int manoeuvre_min_symbols = 3;
     int min_symbols = 1;
     std::vector<int> states{2, 3, 4, 5, 6};
     int folds = 4;
@@ -104,6 +105,7 @@ int run_train(const TrainCli& c) {
     o.filter.manoeuvre_margin = c.manoeuvre_margin;
     o.filter.manoeuvre_turn_deg = c.manoeuvre_turn_deg;
     o.filter.manoeuvre_speed_mps = c.manoeuvre_speed_mps;
+    o.filter.manoeuvre_min_symbols = c.manoeuvre_min_symbols;
     o.state_candidates = c.states;
     o.folds = c.folds;
     o.baum_welch.restarts = c.restarts;
@@ -392,6 +394,11 @@ void add_recognition_commands(CLI::App& app) {
         ->add_option("--manoeuvre-speed", t->manoeuvre_speed_mps,
                      "a manoeuvre: or a speed change of more than this many m/s within a symbol period")
         ->check(navint::cli::positive)
+        ->capture_default_str();
+    train_cmd
+        ->add_option("--manoeuvre-min-symbols", t->manoeuvre_min_symbols,
+                     "the manoeuvre margin binds on pairs with at least this many symbols before the step")
+        ->check(CLI::Range(0, 100000))
         ->capture_default_str();
     train_cmd->add_option("--states", t->states, "hidden-state counts to cross-validate")
         ->delimiter(',')

@@ -52,7 +52,8 @@ struct StepParams {
     int window = 0;  // window mode: W; forgetting: 0
     float forgetting = 1.0F;
     float switch_margin = 0.0F;
-    float manoeuvre_margin = 0.0F;  // where turned[actor]: it manoeuvred (manoeuvres(), on the host)
+    float manoeuvre_margin = 0.0F;
+    int manoeuvre_min_symbols = 0;  // where turned[actor]: it manoeuvred (manoeuvres(), on the host)
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::uint32_t agents = 0;
@@ -152,8 +153,8 @@ __global__ void __launch_bounds__(kBlock)
                 for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
                 sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
             }
-            clamp_to_leader(sc, 1, prm.models,
-                            turned != nullptr && turned[actor] != 0 ? prm.manoeuvre_margin : prm.switch_margin);
+            const bool manoeuvred = turned != nullptr && turned[actor] != 0 && n >= prm.manoeuvre_min_symbols;
+            clamp_to_leader(sc, 1, prm.models, manoeuvred ? prm.manoeuvre_margin : prm.switch_margin);
             for (int m = 0; m < prm.models; ++m) score[m * P + p] = sc[m];
             ++n;
         }
@@ -234,6 +235,7 @@ public:
         prm_.forgetting = p_.forgetting;
         prm_.switch_margin = p_.switch_margin;
         prm_.manoeuvre_margin = p_.manoeuvre_margin;
+        prm_.manoeuvre_min_symbols = p_.manoeuvre_min_symbols;
         prm_.max_range_m = p_.max_range_m;
         prm_.min_actor_speed_mps = p_.min_actor_speed_mps;
         prm_.select = p_.select;

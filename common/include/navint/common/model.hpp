@@ -65,9 +65,13 @@ struct FilterConfig {
     // the step before; 0: no such margin). An intention changes far more often at a manoeuvre than
     // in steady steaming (the switching prior of an interacting-multiple-model tracker): a trawler
     // that loitered for minutes and turns at a warship is judged on what it does from the turn on.
+    // It binds only on a pair with at least manoeuvre_min_symbols symbols before the step: a younger
+    // pair has no past lead to cut, and lifting the models that explain its first symbols badly only
+    // delays the one that explains them well (a passing boat that accelerates from the start).
     double manoeuvre_margin = 0.0;
     double manoeuvre_turn_deg = 20.0;
     double manoeuvre_speed_mps = 1.0;
+    int manoeuvre_min_symbols = 3;
 
     friend bool operator==(const FilterConfig&, const FilterConfig&) = default;
 };
