@@ -52,8 +52,8 @@ struct StepParams {
     int window = 0;  // window mode: W; forgetting: 0
     float forgetting = 1.0F;
     float switch_margin = 0.0F;
-    float manoeuvre_margin = 0.0F;
-    int manoeuvre_min_symbols = 0;  // where turned[actor]: it manoeuvred (manoeuvres(), on the host)
+    float manoeuvre_margin = 0.0F;  // where turned[actor] (manoeuvres(), on the host), on a pair with at
+    int manoeuvre_min_symbols = 0;  // least manoeuvre_min_symbols symbols before the step
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::uint32_t agents = 0;
