@@ -46,7 +46,6 @@ TEST(RoleProfiles, EachLoadsWithTheRolesTransportsAndTheLease) {
         ASSERT_NE(shm, nullptr);
         ASSERT_NE(udp, nullptr);
         EXPECT_EQ(shm->segment_size(), 16U << 20U) << "a frame's views fit (512 kB did not)";
-        EXPECT_EQ(shm->healthy_check_timeout_ms(), dds::shm_health_check_ms) << "as navint's own participants";
         EXPECT_EQ(udp->sendBufferSize, qos.transport().send_socket_buffer_size);
         EXPECT_EQ(udp->receiveBufferSize, qos.transport().listen_socket_buffer_size);
         EXPECT_GE(udp->sendBufferSize, 1U << 20U);
@@ -96,30 +95,6 @@ TEST(RoleProfiles, AParticipantGetsItsProfilesFilesDefaultParticipantProfile) {
     EXPECT_EQ(plain.transport().user_transports.size(), without.transport().user_transports.size());
     EXPECT_EQ(plain.wire_protocol().builtin.discovery_config.leaseDuration, eprosima::fastrtps::Duration_t(2, 0));
     EXPECT_EQ(dds::default_participant_profile("/nonexistent.xml"), std::nullopt);
-}
-
-// Without a file, and on loopback alone: UDP and shared memory, the latter with the larger segment
-// and the shorter port health check (a port a killed service left stalls its next sender for it).
-TEST(RoleProfiles, NavintsOwnTransportsHaveTheLargerSegmentAndTheShortHealthCheck) {
-    for (const bool loopback : {false, true}) {
-        SCOPED_TRACE(loopback ? "loopback only" : "every interface");
-        dds::ParticipantOptions o;
-        o.loopback_only = loopback;
-        const auto qos = dds::participant_qos(o, test::private_domain());
-        EXPECT_FALSE(qos.transport().use_builtin_transports);
-        const eprosima::fastdds::rtps::SharedMemTransportDescriptor* shm = nullptr;
-        int udp = 0;
-        for (const auto& t : qos.transport().user_transports) {
-            if (const auto* s = dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(t.get()))
-                shm = s;
-            if (dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get()) != nullptr) ++udp;
-        }
-        EXPECT_EQ(udp, 1);
-        ASSERT_NE(shm, nullptr);
-        EXPECT_EQ(shm->segment_size(), 16U << 20U);
-        EXPECT_EQ(shm->healthy_check_timeout_ms(), dds::shm_health_check_ms);
-        EXPECT_LT(shm->healthy_check_timeout_ms(), 1000U) << "shorter than Fast DDS's default";
-    }
 }
 
 TEST(RoleProfiles, TheSimulatorsHostTalksToARecognizersHost) {

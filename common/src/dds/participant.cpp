@@ -291,16 +291,9 @@ void apply(const EndpointTweaks& tweaks, Qos& qos) {
 /// Shared memory with room for a frame's samples in flight to every reader: Fast DDS's default
 /// segment (512 kB) is smaller than one frame's views at 200 ships (600 kB), and the fragments that
 /// do not fit are lost and repaired by the reliability protocol, a heartbeat round later.
-/// A shorter port health check: a process opening a port whose listener was killed (SIGKILL leaves
-/// it "waiting") spins for the whole check before it takes the port over, in the thread that sends,
-/// and with synchronous publishing that is the simulator's frame loop. Fast DDS's 1 s default stalled
-/// the simulator ~1 s at a time after a service's SIGKILL in one run of system.faults_kill; a live
-/// listener proves itself every third of the check (it wakes to bump its counter), so 250 ms leaves
-/// a busy machine ~80 ms to schedule it.
 std::shared_ptr<eprosima::fastdds::rtps::SharedMemTransportDescriptor> shared_memory() {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     shm->segment_size(16U << 20U);
-    shm->healthy_check_timeout_ms(shm_health_check_ms);
     return shm;
 }
 

@@ -26,7 +26,6 @@
         <transport_id>navint_visibility_shm</transport_id>
         <type>SHM</type>
         <segment_size>16777216</segment_size>
-        <healthy_check_timeout_ms>250</healthy_check_timeout_ms>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="navint_visibility" is_default_profile="true">

@@ -58,10 +58,6 @@ const QosProfile* profile_of_topic(std::string_view topic);
 /// the lease (Fast DDS 2.9's default, 20 s, was too slow to notice anything).
 inline constexpr double participant_lease_s = 2.0;
 inline constexpr double participant_announcement_s = 0.5;
-/// How long a process opening a shared-memory port waits for its listeners to prove they are alive
-/// (Fast DDS's port health check; its default, 1 s, is how long a port left by a killed process
-/// holds up whoever sends to it next). The deploy/profiles/roles files say the same.
-inline constexpr std::uint32_t shm_health_check_ms = 250;
 /// Reliable writers' heartbeat period: how soon a lost sample is asked for again (2.9's default: 3 s).
 inline constexpr double heartbeat_period_s = 0.25;
 
