@@ -7,7 +7,9 @@
 #include "navint/common/model.hpp"
 #include "navint/kernels/pair_math.hpp"
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -81,6 +83,11 @@ NAVINT_HD void clamp_to_leader(T* score, std::size_t stride, int models, T margi
         T& v = score[static_cast<std::size_t>(m) * stride];
         if (v < floor) v = floor;
     }
+}
+
+/// cos(filter.manoeuvre_turn_deg): what pair_math::manoeuvred compares a turn with.
+inline double manoeuvre_cos_turn(const FilterConfig& filter) {
+    return std::cos(filter.manoeuvre_turn_deg * std::numbers::pi / 180.0);
 }
 
 /// Which ships manoeuvred at one step, for FilterConfig's manoeuvre margin: turned[i] = 1 where ship

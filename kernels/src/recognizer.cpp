@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
 namespace navint::kernels {
@@ -83,7 +82,7 @@ PackedModels pack(const ModelSet& m, int padded_states) {
     p.forgetting = static_cast<float>(m.filter.forgetting);
     p.switch_margin = static_cast<float>(m.filter.switch_margin);
     p.manoeuvre_margin = static_cast<float>(m.filter.manoeuvre_margin);
-    p.manoeuvre_cos_turn = std::cos(m.filter.manoeuvre_turn_deg * std::numbers::pi / 180.0);
+    p.manoeuvre_cos_turn = manoeuvre_cos_turn(m.filter);
     p.manoeuvre_speed_mps = m.filter.manoeuvre_speed_mps;
     p.manoeuvre_min_symbols = m.filter.manoeuvre_min_symbols;
     p.max_range_m = m.max_range_m;

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -23,7 +22,7 @@ public:
           symbols_(m.symbols()),
           features_(feature_params(m.features)),
           window_(window_length(m)),
-          manoeuvre_cos_turn_(std::cos(m.filter.manoeuvre_turn_deg * std::numbers::pi / 180.0)) {}
+          manoeuvre_cos_turn_(manoeuvre_cos_turn(m.filter)) {}
     std::string_view name() const override { return "serial"; }
     void resize(std::size_t agents) override {
         agents_ = agents;
