@@ -46,6 +46,35 @@ std::int32_t lowest_free_id(int domain) {
     return id;
 }
 
+/// The user-traffic unicast port file of a participant id (RTPS 9.6.1.1's d3 = 11).
+fs::path user_port_file(int domain, std::int32_t id) {
+    const int port = 7400 + 250 * domain + 11 + 2 * id;
+    return fs::path("/dev/shm") / ("fastrtps_port" + std::to_string(port));
+}
+
+/// A port file with `header` as its first bytes, `size` long (0: header only), removed at the end.
+class PortFile {
+public:
+    PortFile(fs::path path, const std::string& header, std::size_t size = 0) : path_(std::move(path)) {
+        std::string bytes = header;
+        if (bytes.size() < size) bytes.resize(size, '\0');
+        std::ofstream(path_, std::ios::binary) << bytes;
+    }
+    PortFile(const PortFile&) = delete;
+    PortFile& operator=(const PortFile&) = delete;
+    ~PortFile() {
+        std::error_code error;
+        if (dds::detail::shared_memory_port_half_made(path_)) fs::remove(path_, error);
+    }
+    const fs::path& path() const { return path_; }
+
+private:
+    fs::path path_;
+};
+
+// boost::interprocess's state word at the head of a managed segment: made, being initialised, ready.
+const std::string made("\0\0\0\0", 4), initialising("\1\0\0\0", 4), ready("\2\0\0\0", 4);
+
 /// What a process killed with SIGKILL leaves behind, in a form Fast DDS cannot read (were it opened,
 /// Fast DDS would replace it with a port of its own); `held`: mapped by this process, as a live peer
 /// of the dead one holds the port it kept writing into.
@@ -122,6 +151,8 @@ TEST(ParticipantIds, TheIdOfAKilledProcessIsReusedOnceNoOneHoldsItsPorts) {
     pid_t service = 0;
     ASSERT_EQ(posix_spawn(&service, program.c_str(), &quiet, nullptr, argv, env.data()), 0) << program;
     posix_spawn_file_actions_destroy(&quiet);
+    // Killed as soon as its port's file exists: often before boost has made the port whole, which
+    // the new participant below must then make anew (it waited for ever on it, ~1 run in 30, before).
     const bool listening = test::eventually([&] { return fs::exists(port); }, 20s);
     struct stat before {};
     ::stat(port.c_str(), &before);
@@ -135,6 +166,56 @@ TEST(ParticipantIds, TheIdOfAKilledProcessIsReusedOnceNoOneHoldsItsPorts) {
     struct stat after {};
     ASSERT_EQ(::stat(port.c_str(), &after), 0);
     EXPECT_NE(after.st_ino, before.st_ino) << "Fast DDS replaced the dead one's port with a new one";
+}
+
+TEST(ParticipantIds, APortAProcessDiedMakingIsToldFromAWholeOrACorruptOne) {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("navint_ports_{}", ::getpid());
+    fs::create_directories(dir);
+    const auto half_made = [&](const std::string& header, std::size_t size = 0) {
+        const PortFile file(dir / "fastrtps_port1", header, size);
+        return dds::detail::shared_memory_port_half_made(file.path());
+    };
+    EXPECT_TRUE(half_made("")) << "empty: killed between shm_open and ftruncate; boost waits for it to grow";
+    EXPECT_TRUE(half_made(made, 52416)) << "sized, never initialised";
+    EXPECT_TRUE(half_made(initialising, 52416)) << "killed while initialising";
+    EXPECT_TRUE(half_made(std::string("\1", 1) + std::string(2, '\0'))) << "bytes past the end read as 0";
+    EXPECT_FALSE(half_made(ready, 52416)) << "a whole port";
+    EXPECT_FALSE(half_made("x")) << "one byte: boost calls it corrupt, and Fast DDS replaces it";
+    EXPECT_FALSE(half_made("left by a killed process")) << "a corrupt header: Fast DDS replaces it";
+    EXPECT_FALSE(dds::detail::shared_memory_port_half_made(dir / "no such port"));
+    fs::remove_all(dir);
+}
+
+TEST(ParticipantIds, PortsAProcessDiedMakingAreRemovedAndTheirIdServesANewParticipant) {
+    if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+    const int domain = test::private_domain();
+    const std::int32_t free_id = lowest_free_id(domain);
+    const PortFile metatraffic(metatraffic_port_file(domain, free_id), "");
+    const PortFile user(user_port_file(domain, free_id), initialising, 52416);
+
+    // Before the fix, Fast DDS's open of either file waited inside boost for ever (ctest's timeout).
+    dds::Participant a(test::participant_options("a"));
+    EXPECT_EQ(a.participant_id(), free_id) << "no one holds the half-made ports: the id is free";
+    EXPECT_FALSE(dds::detail::shared_memory_port_half_made(metatraffic.path())) << "Fast DDS made it anew";
+    EXPECT_FALSE(dds::detail::shared_memory_port_half_made(user.path())) << "Fast DDS made it anew";
+}
+
+TEST(ParticipantIds, APortItsMakerIsStillMakingIsLeftAloneAndItsIdKeptOff) {
+    if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+    const int domain = test::private_domain();
+    const std::int32_t free_id = lowest_free_id(domain);
+    const PortFile metatraffic(metatraffic_port_file(domain, free_id), "");
+    // A maker holds its port's file open from shm_open until it has mapped it.
+    const int fd = ::open(metatraffic.path().c_str(), O_RDONLY | O_CLOEXEC);
+    ASSERT_GE(fd, 0);
+    const std::uint32_t base = 7400 + 250 * static_cast<std::uint32_t>(domain);
+    dds::detail::remove_half_made_shared_memory_ports(base, base + 250);
+    EXPECT_TRUE(fs::exists(metatraffic.path())) << "its maker is at work";
+    {
+        dds::Participant a(test::participant_options("a"));
+        EXPECT_GT(a.participant_id(), free_id) << "the id whose port is being made is someone else's";
+    }
+    ::close(fd);
 }
 
 /// A data segment and its lock file as Fast DDS names them, `age` old; `locked`: its owner alive.

@@ -15,14 +15,18 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <charconv>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 namespace navint::dds {
 
@@ -74,17 +78,99 @@ std::set<ino_t> mapped_shared_memory_ports() {
     return mapped;
 }
 
+/// The inodes of the shared-memory ports that a live process has open as a file (as far as this one
+/// may read /proc/PID/fd): a port's maker holds it so from shm_open until it has mapped it.
+std::set<ino_t> opened_shared_memory_ports() {
+    std::set<ino_t> opened;
+    std::error_code error;
+    for (const auto& process : std::filesystem::directory_iterator("/proc", error)) {
+        const std::string pid = process.path().filename().string();
+        if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+        std::error_code fd_error;
+        for (const auto& fd : std::filesystem::directory_iterator(process.path() / "fd", fd_error)) {
+            std::error_code link_error;
+            const auto target = std::filesystem::read_symlink(fd.path(), link_error);
+            if (link_error || target.native().rfind(kPortPrefix, 0) != 0) continue;
+            struct stat file {};
+            if (::stat(fd.path().c_str(), &file) == 0) opened.insert(file.st_ino);
+        }
+    }
+    return opened;
+}
+
+/// The inodes of the shared-memory ports a live process holds: open (read first: a maker that
+/// closes its file in between has mapped it by then) or mapped.
+std::set<ino_t> held_shared_memory_ports() {
+    std::set<ino_t> held = opened_shared_memory_ports();
+    held.merge(mapped_shared_memory_ports());
+    return held;
+}
+
 /// Whether a unicast port's shared-memory port is in use: its file exists and a live process maps it
-/// (its listener, or a peer that still writes into the port of a listener that died). A file no
-/// one maps is what a killed process left with no one holding it: Fast DDS resets it, safely.
-bool shared_memory_port_in_use(std::uint32_t port, std::optional<std::set<ino_t>>& mapped) {
+/// (its listener, or a peer that still writes into the port of a listener that died) or is making
+/// it. A file no one holds is what a killed process left: Fast DDS resets it, safely, if it is whole
+/// (remove_half_made_shared_memory_ports has removed those that are not).
+bool shared_memory_port_in_use(std::uint32_t port, std::optional<std::set<ino_t>>& held) {
     struct stat file {};
     if (::stat((std::string(kPortPrefix) + std::to_string(port)).c_str(), &file) != 0) return false;
-    if (!mapped) mapped = mapped_shared_memory_ports();
-    return mapped->count(file.st_ino) != 0;
+    if (!held) held = held_shared_memory_ports();
+    return held->count(file.st_ino) != 0;
 }
 
 }  // namespace
+
+bool shared_memory_port_half_made(const std::filesystem::path& file) {
+    std::error_code error;
+    const auto size = std::filesystem::file_size(file, error);
+    if (error) return false;
+    if (size == 0) return true;   // boost waits for the file to grow
+    if (size == 1) return false;  // boost calls it corrupt: Fast DDS replaces it
+    // boost::interprocess's managed segment begins with its maker's state (a 32-bit word): 0 made,
+    // 1 being initialised, 2 ready (anything else: corrupt). Bytes past the end of the file read as 0.
+    std::array<unsigned char, 4> word{};
+    std::ifstream in(file, std::ios::binary);
+    in.read(reinterpret_cast<char*>(word.data()), static_cast<std::streamsize>(word.size()));
+    if (in.gcount() == 0) return false;  // unreadable: not ours to judge
+    std::uint32_t state = 0;
+    std::memcpy(&state, word.data(), word.size());
+    return state == 0 || state == 1;
+}
+
+std::size_t remove_half_made_shared_memory_ports(std::uint32_t first_port, std::uint32_t end_port) {
+    // The half-made ports first, then who holds what: a maker alive now made its file before the
+    // look at /proc, so it holds it then (a file made after is not a candidate).
+    std::vector<std::pair<std::filesystem::path, ino_t>> candidates;
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(kShmDir, error)) {
+        const std::string path = entry.path().string();
+        if (path.rfind(kPortPrefix, 0) != 0) continue;
+        const std::string_view digits = std::string_view(path).substr(kPortPrefix.size());
+        std::uint32_t port = 0;
+        const auto [end, parse_error] = std::from_chars(digits.data(), digits.data() + digits.size(), port);
+        if (parse_error != std::errc() || end != digits.data() + digits.size()) continue;  // its _el, _sl files
+        if (port < first_port || port >= end_port) continue;
+        struct stat file {};
+        if (::stat(path.c_str(), &file) != 0 || !shared_memory_port_half_made(entry.path())) continue;
+        candidates.emplace_back(entry.path(), file.st_ino);
+    }
+    if (candidates.empty()) return 0;
+    const std::set<ino_t> held = held_shared_memory_ports();
+    std::size_t removed = 0;
+    for (const auto& [path, inode] : candidates) {
+        if (held.count(inode) != 0) continue;  // its maker is at work
+        struct stat file {};
+        if (::stat(path.c_str(), &file) != 0 || file.st_ino != inode) continue;  // made anew meanwhile
+        std::error_code remove_error;
+        if (std::filesystem::remove(path, remove_error)) {
+            ++removed;
+            spdlog::info(
+                "DDS: removed the shared-memory port {}, left half made by a process that died while making it: "
+                "opening it would wait for ever",
+                path.string());
+        }
+    }
+    return removed;
+}
 
 std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than) {
     std::size_t removed = 0;
@@ -122,19 +208,21 @@ ParticipantIdClaim::ParticipantIdClaim(fdds::DomainParticipantQos& qos, int doma
     static std::once_flag cleaned;
     std::call_once(cleaned, [] { remove_dead_shared_memory_segments(); });
     auto& wire = qos.wire_protocol();
-    if (wire.participant_id >= 0) return;
     const auto& ports = wire.port;
-    // Ids past this one's ports would run into the next domain's (RTPS 9.6.1.1's default gains: 119).
-    const auto last = static_cast<std::int32_t>((ports.domainIDGain - ports.offsetd3) / ports.participantIDGain);
     const std::uint32_t base = ports.portBase + ports.domainIDGain * static_cast<std::uint32_t>(domain_id);
     std::lock_guard lock(claimed_ids_mutex);
-    std::optional<std::set<ino_t>> mapped;  // read once, when a port file is found
+    // Every participant: any of the domain's ports it opens (its own, or a peer's) must be whole.
+    remove_half_made_shared_memory_ports(base, base + ports.domainIDGain);
+    if (wire.participant_id >= 0) return;
+    // Ids past this one's ports would run into the next domain's (RTPS 9.6.1.1's default gains: 119).
+    const auto last = static_cast<std::int32_t>((ports.domainIDGain - ports.offsetd3) / ports.participantIDGain);
+    std::optional<std::set<ino_t>> held;  // read once, when a port file is found
     std::int32_t skipped = 0;
     for (std::int32_t id = 0; id <= last; ++id) {
         const std::uint32_t gain = ports.participantIDGain * static_cast<std::uint32_t>(id);
         if (claimed_ids.count(id) != 0) continue;
-        if (shared_memory_port_in_use(base + ports.offsetd1 + gain, mapped) ||
-            shared_memory_port_in_use(base + ports.offsetd3 + gain, mapped)) {
+        if (shared_memory_port_in_use(base + ports.offsetd1 + gain, held) ||
+            shared_memory_port_in_use(base + ports.offsetd3 + gain, held)) {
             ++skipped;
             continue;
         }

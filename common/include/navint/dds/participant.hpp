@@ -23,6 +23,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -90,17 +91,31 @@ namespace detail {
 /// keeps off those in use). The first ParticipantIdClaim of a process runs it. Returns how many were removed.
 std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than = std::chrono::seconds(10));
 
+/// Whether a Fast DDS shared-memory port file (/dev/shm/fastrtps_portN) is one that a process died
+/// in the middle of making (SIGKILL between boost::interprocess's shm_open and the end of its
+/// initialisation): empty, or its header's state still "made" or "being initialised". Whoever opens
+/// such a port (Fast DDS, as a new listener or as a peer's writer) waits inside boost for the maker
+/// to finish, for ever.
+bool shared_memory_port_half_made(const std::filesystem::path& file);
+
+/// Removes the half-made port files (above) of ports in [first_port, end_port) that no live process
+/// holds open or mapped (a maker at work holds its file from shm_open on), so Fast DDS makes them
+/// anew. ParticipantIdClaim runs it over the domain's ports before every participant. Returns how
+/// many were removed.
+std::size_t remove_half_made_shared_memory_ports(std::uint32_t first_port, std::uint32_t end_port);
+
 /// The participant id (RTPS 9.6.1.1: which unicast ports a participant listens on) this process
 /// chose for one of its participants, given back to the process's pool when destroyed (after the
 /// participant). Constructed from a QoS, it picks the lowest id that no participant of this process
-/// holds and whose two unicast ports' Fast DDS shared-memory ports (/dev/shm) no live process maps,
-/// and sets it in the QoS; a QoS that names an id (an XML profile) keeps it. Why: Fast DDS gives
-/// every process's first participant id 0 and moves to the next ports when one is taken, so a
-/// service restarted after SIGKILL lands on the dead one's ports and resets its shared-memory port
-/// there, while the peers that had it open keep writing into the old one (they let go of it only if
-/// the dead listener was waiting at its death): the restarted service discovers every participant
-/// (discovery goes over UDP too) and never matches an endpoint. A port file no process maps any
-/// more is reused (Fast DDS resets it), so ids do not creep up with every crash.
+/// holds and whose two unicast ports' Fast DDS shared-memory ports (/dev/shm) no live process maps
+/// (or has open, making it), and sets it in the QoS; a QoS that names an id (an XML profile) keeps
+/// it. Why: Fast DDS gives every process's first participant id 0 and moves to the next ports when
+/// one is taken, so a service restarted after SIGKILL lands on the dead one's ports and resets its
+/// shared-memory port there, while the peers that had it open keep writing into the old one (they
+/// let go of it only if the dead listener was waiting at its death): the restarted service
+/// discovers every participant (discovery goes over UDP too) and never matches an endpoint. A port
+/// file no process holds any more is reused (Fast DDS resets it, or makes it anew if it was half
+/// made), so ids do not creep up with every crash.
 class ParticipantIdClaim {
 public:
     ParticipantIdClaim() = default;
