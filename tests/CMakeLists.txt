@@ -85,6 +85,11 @@ add_test(NAME cli.run_harbour_lockstep COMMAND ${_expect} 0 "lockstep: 0 frames 
 set_tests_properties(cli.run_harbour_lockstep PROPERTIES TIMEOUT 120 LABELS system)
 add_test(NAME cli.eval_intents COMMAND ${_expect} 0 "frame.:60,.pairs.:..+actor.:3,.intention.:.overtake"
          -- $<TARGET_FILE:navint> eval intents hide)
+# The trace of San Diego's labelled pair marks the steps where the manoeuvre margin held it (the boat
+# speeds up at the warship) and says what the mark means.
+add_test(NAME cli.eval_trace_manoeuvre COMMAND ${_expect} 0 "^ +41[0-9][.]0 .*[|] intercept [0-9.]+  [(]manoeuvre margin[)]$"
+         "^[(]manoeuvre margin[)]: the actor turned more than 20 deg"
+         -- $<TARGET_FILE:navint> eval trace ${PROJECT_SOURCE_DIR}/scenarios/san_diego.json)
 # AIS: the Solent recording through the recognizers in-process and as a live world over DDS.
 add_test(NAME cli.eval_ais COMMAND ${_expect} 0 "\"vessels\":91" "\"close_passes\":[1-9]" "\"pair_steps\":.*\"pass\":[1-9]"
          -- $<TARGET_FILE:navint> eval ais --duration 900 --json)

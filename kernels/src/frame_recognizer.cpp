@@ -1,5 +1,7 @@
 #include "navint/kernels/frame_recognizer.hpp"
 
+#include "packed_models.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -195,6 +197,17 @@ std::vector<double> FrameRecognizer::log_likelihoods(std::uint32_t actor, std::u
 int FrameRecognizer::last_symbol(std::uint32_t actor, std::uint32_t target) const {
     const auto p = pair_of(actor, target);
     return p ? core_->symbol(*p) : -1;
+}
+
+bool FrameRecognizer::manoeuvre_margin_bound(std::uint32_t actor, std::uint32_t target) const {
+    const FilterConfig& f = models_.filter;
+    if (f.mode != FilterConfig::Mode::forgetting || f.manoeuvre_margin <= 0.0) return false;
+    const auto p = pair_of(actor, target);
+    if (!p || core_->symbol(*p) < 0 || core_->symbol_count(*p) - 1 < f.manoeuvre_min_symbols) return false;
+    const auto a = static_cast<std::size_t>(std::lower_bound(ids_.begin(), ids_.end(), actor) - ids_.begin());
+    if (a >= previous_.size() || a >= now_.size()) return false;
+    // After the step: previous_ holds its states, now_ those of the step before (recognize()).
+    return pair_math::manoeuvred(now_[a], previous_[a], manoeuvre_cos_turn(f), f.manoeuvre_speed_mps);
 }
 
 }  // namespace navint::kernels

@@ -1,3 +1,4 @@
+#include "navint/kernels/frame_recognizer.hpp"
 #include "navint/kernels/hmm.hpp"
 #include "navint/kernels/random_fleet.hpp"
 #include "navint/kernels/recognizer.hpp"
@@ -240,6 +241,37 @@ TEST(Cores, BatchedAndSerialAgree) {
             EXPECT_GT(manoeuvre_cut, 0) << "the manoeuvre margin never bound";
         }
     }
+}
+
+TEST(FrameRecognizer, SaysAtWhichStepsTheManoeuvreMarginHeldAPair) {
+    // Ship 2 steams north at 5 m/s past ship 1, lying still 2 km east; a symbol step every 2 s.
+    // It turns 30° at 4 s (its pair's second step: too young), 90° at 14 s, speeds up 2 m/s at 20 s.
+    const auto bound_at = [](double manoeuvre_margin) {
+        FilterConfig filter;
+        filter.mode = FilterConfig::Mode::forgetting;
+        filter.manoeuvre_margin = manoeuvre_margin;  // turns over 20°, speed changes over 1 m/s, 3 symbols before
+        ModelSet models = random_set(0, filter, 7);
+        models.symbol_period_s = 2.0;
+        FrameRecognizer recognizer(models, CoreKind::cpu);
+        AgentSample actor{2, {{0.0, 0.0}, 0.0, 5.0}};
+        const AgentSample target{1, {{2000.0, 0.0}, 0.0, 0.0}};
+        std::vector<double> bound;
+        for (int t = 0; t <= 24; t += 2) {
+            if (t == 4) actor.kinematics.heading_rad = deg_to_rad(30.0);
+            if (t == 14) actor.kinematics.heading_rad = deg_to_rad(120.0);
+            if (t == 20) actor.kinematics.speed_mps = 7.0;
+            const std::vector<AgentSample> agents{actor, target};
+            EXPECT_EQ(recognizer.observe(t, agents), t > 0) << t;
+            if (recognizer.manoeuvre_margin_bound(2, 1)) bound.push_back(t);
+            EXPECT_FALSE(recognizer.manoeuvre_margin_bound(1, 2)) << "ship 1 lies still: no symbol";
+            const double h = actor.kinematics.heading_rad;
+            actor.kinematics.position.x_m += 2.0 * actor.kinematics.speed_mps * std::sin(h);
+            actor.kinematics.position.y_m += 2.0 * actor.kinematics.speed_mps * std::cos(h);
+        }
+        return bound;
+    };
+    EXPECT_EQ(bound_at(3.0), (std::vector<double>{14.0, 20.0}));
+    EXPECT_TRUE(bound_at(0.0).empty()) << "no manoeuvre margin";
 }
 
 TEST(Cores, PairIndexingRoundTrips) {

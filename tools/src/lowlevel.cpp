@@ -64,6 +64,7 @@ void record_step(const kernels::FrameRecognizer& recognizer, std::span<const ker
     step.symbol = recognizer.last_symbol(label.actor, label.target);
     step.result = recognizer.result(label.actor, label.target).value_or(kernels::PairResult{});
     step.log_likelihoods = recognizer.log_likelihoods(label.actor, label.target);
+    step.manoeuvre = recognizer.manoeuvre_margin_bound(label.actor, label.target);
     steps.push_back(std::move(step));
 }
 

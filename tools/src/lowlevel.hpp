@@ -72,6 +72,7 @@ struct SymbolStep {
     int symbol = -1;                      // -1: no symbol this step (out of range, actor still…)
     std::vector<double> log_likelihoods;  // per model
     kernels::PairResult result;           // what was selected
+    bool manoeuvre = false;               // the manoeuvre margin held the scores (FilterConfig)
 };
 
 /// Runs one scenario through the recognizer and judges its labelled pair; `steps`, when given,

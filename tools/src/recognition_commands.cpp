@@ -346,7 +346,13 @@ int run_trace(const TraceCli& c) {
             s.result.model >= 0
                 ? std::string(to_string(models.models[static_cast<std::size_t>(s.result.model)].intention))
                 : "none";
-        std::printf(" | %s %.2f\n", chosen.c_str(), s.result.confidence);
+        std::printf(" | %s %.2f%s\n", chosen.c_str(), s.result.confidence, s.manoeuvre ? "  (manoeuvre margin)" : "");
+    }
+    if (models.filter.mode == FilterConfig::Mode::forgetting && models.filter.manoeuvre_margin > 0.0) {
+        std::printf(
+            "(manoeuvre margin): the actor turned more than %g deg or changed speed by more than %g m/s, so no "
+            "score stayed more than %g nats below the best\n",
+            models.filter.manoeuvre_turn_deg, models.filter.manoeuvre_speed_mps, models.filter.manoeuvre_margin);
     }
     return 0;
 }

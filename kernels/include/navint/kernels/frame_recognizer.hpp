@@ -67,6 +67,10 @@ public:
     std::vector<double> log_likelihoods(std::uint32_t actor, std::uint32_t target) const;
     /// The pair's symbol at the latest step (-1: none, or not tracked).
     int last_symbol(std::uint32_t actor, std::uint32_t target) const;
+    /// Whether the filter's manoeuvre margin (FilterConfig) held the pair's scores at the latest
+    /// step: the pair had a symbol, its actor manoeuvred since the step before, and it had
+    /// manoeuvre_min_symbols symbols before the step (what every core decides; for `eval trace`).
+    bool manoeuvre_margin_bound(std::uint32_t actor, std::uint32_t target) const;
     const ModelSet& models() const { return models_; }
     std::uint64_t symbol_steps() const { return steps_; }
     /// Symbol steps that spanned more than one period because frames were missing.
@@ -91,11 +95,13 @@ private:
     ModelSet models_;
     std::unique_ptr<RecognitionCore> core_;
     std::optional<double> next_symbol_s_;
-    std::vector<std::uint32_t> ids_;         // agents of the current layout, sorted
-    std::vector<pair_math::Ship> previous_;  // per ids_ entry: state at the previous symbol step
-    std::vector<pair_math::Ship> now_;       // per ids_ entry: state now
-    bool have_previous_ = false;             // previous_ belongs to the current layout
-    std::vector<std::uint8_t> mask_;         // per pair, when a pair filter is given
+    std::vector<std::uint32_t> ids_;  // agents of the current layout, sorted
+    // Per ids_ entry. During a step: the state at the step before and now; after a step (recognize()
+    // swaps them), the state at that step and at the one before it.
+    std::vector<pair_math::Ship> previous_;
+    std::vector<pair_math::Ship> now_;
+    bool have_previous_ = false;      // previous_ belongs to the current layout
+    std::vector<std::uint8_t> mask_;  // per pair, when a pair filter is given
     std::vector<Recognition> recognitions_;
     std::uint32_t shard_index_ = 0;
     std::uint32_t shard_count_ = 1;
