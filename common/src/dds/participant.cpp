@@ -56,16 +56,30 @@ constexpr std::string_view kPortPrefix = "/dev/shm/fastrtps_port";
 std::mutex claimed_ids_mutex;
 std::set<std::int32_t> claimed_ids;  // this process's participants' ids, from ParticipantIdClaim
 
+/// Calls `visit` with each entry of `dir`; stops quietly where the directory cannot be read any
+/// more (a process's /proc directories vanish with it; a range-for's increment would throw).
+template <class Visit>
+void for_each_entry(const std::filesystem::path& dir, Visit visit) {
+    std::error_code error;
+    for (std::filesystem::directory_iterator it(dir, error), end; !error && it != end; it.increment(error)) visit(*it);
+}
+
+/// Calls `visit` with the /proc directory of every live process.
+template <class Visit>
+void for_each_process(Visit visit) {
+    for_each_entry("/proc", [&](const std::filesystem::directory_entry& entry) {
+        const std::string pid = entry.path().filename().string();
+        if (!pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos) visit(entry.path());
+    });
+}
+
 /// The inodes of Fast DDS's shared-memory ports (/dev/shm/fastrtps_portN: boost::interprocess's
 /// shm_open on Linux) that a live process has mapped, as far as this one may read /proc/PID/maps:
 /// another user's processes cannot open this user's ports anyway.
 std::set<ino_t> mapped_shared_memory_ports() {
     std::set<ino_t> mapped;
-    std::error_code error;
-    for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
-        const std::string pid = entry.path().filename().string();
-        if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-        std::ifstream maps(entry.path() / "maps");
+    for_each_process([&](const std::filesystem::path& process) {
+        std::ifstream maps(process / "maps");
         std::string line;
         while (std::getline(maps, line)) {
             if (line.find(kPortPrefix) == std::string::npos) continue;
@@ -74,7 +88,7 @@ std::set<ino_t> mapped_shared_memory_ports() {
             unsigned long long inode = 0;
             if (fields >> address >> perms >> offset >> device >> inode) mapped.insert(static_cast<ino_t>(inode));
         }
-    }
+    });
     return mapped;
 }
 
@@ -82,19 +96,15 @@ std::set<ino_t> mapped_shared_memory_ports() {
 /// may read /proc/PID/fd): a port's maker holds it so from shm_open until it has mapped it.
 std::set<ino_t> opened_shared_memory_ports() {
     std::set<ino_t> opened;
-    std::error_code error;
-    for (const auto& process : std::filesystem::directory_iterator("/proc", error)) {
-        const std::string pid = process.path().filename().string();
-        if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-        std::error_code fd_error;
-        for (const auto& fd : std::filesystem::directory_iterator(process.path() / "fd", fd_error)) {
+    for_each_process([&](const std::filesystem::path& process) {
+        for_each_entry(process / "fd", [&](const std::filesystem::directory_entry& fd) {
             std::error_code link_error;
             const auto target = std::filesystem::read_symlink(fd.path(), link_error);
-            if (link_error || target.native().rfind(kPortPrefix, 0) != 0) continue;
+            if (link_error || target.native().rfind(kPortPrefix, 0) != 0) return;
             struct stat file {};
             if (::stat(fd.path().c_str(), &file) == 0) opened.insert(file.st_ino);
-        }
-    }
+        });
+    });
     return opened;
 }
 
@@ -140,19 +150,18 @@ std::size_t remove_half_made_shared_memory_ports(std::uint32_t first_port, std::
     // The half-made ports first, then who holds what: a maker alive now made its file before the
     // look at /proc, so it holds it then (a file made after is not a candidate).
     std::vector<std::pair<std::filesystem::path, ino_t>> candidates;
-    std::error_code error;
-    for (const auto& entry : std::filesystem::directory_iterator(kShmDir, error)) {
+    for_each_entry(kShmDir, [&](const std::filesystem::directory_entry& entry) {
         const std::string path = entry.path().string();
-        if (path.rfind(kPortPrefix, 0) != 0) continue;
+        if (path.rfind(kPortPrefix, 0) != 0) return;
         const std::string_view digits = std::string_view(path).substr(kPortPrefix.size());
         std::uint32_t port = 0;
         const auto [end, parse_error] = std::from_chars(digits.data(), digits.data() + digits.size(), port);
-        if (parse_error != std::errc() || end != digits.data() + digits.size()) continue;  // its _el, _sl files
-        if (port < first_port || port >= end_port) continue;
+        if (parse_error != std::errc() || end != digits.data() + digits.size()) return;  // its _el, _sl files
+        if (port < first_port || port >= end_port) return;
         struct stat file {};
-        if (::stat(path.c_str(), &file) != 0 || !shared_memory_port_half_made(entry.path())) continue;
+        if (::stat(path.c_str(), &file) != 0 || !shared_memory_port_half_made(entry.path())) return;
         candidates.emplace_back(entry.path(), file.st_ino);
-    }
+    });
     if (candidates.empty()) return 0;
     const std::set<ino_t> held = held_shared_memory_ports();
     std::size_t removed = 0;
@@ -174,30 +183,30 @@ std::size_t remove_half_made_shared_memory_ports(std::uint32_t first_port, std::
 
 std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than) {
     std::size_t removed = 0;
-    std::error_code error;
     const auto now = std::filesystem::file_time_type::clock::now();
-    for (const auto& entry : std::filesystem::directory_iterator(kShmDir, error)) {
+    for_each_entry(kShmDir, [&](const std::filesystem::directory_entry& entry) {
         // A data segment's lock: "fastrtps_" + 16 hex digits + "_el" (ports, "fastrtps_portN", stay).
         const std::string name = entry.path().filename().string();
         constexpr std::string_view prefix = "fastrtps_", suffix = "_el";
         if (name.size() != prefix.size() + 16 + suffix.size() || name.rfind(prefix, 0) != 0 ||
             name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0 ||
             name.find_first_not_of("0123456789abcdef", prefix.size()) != name.size() - suffix.size()) {
-            continue;
+            return;
         }
         std::error_code age_error;
         const auto modified = std::filesystem::last_write_time(entry.path(), age_error);
-        if (age_error || now - modified < older_than) continue;  // its owner may be about to lock it
+        if (age_error || now - modified < older_than) return;  // its owner may be about to lock it
         const int fd = ::open(entry.path().c_str(), O_RDONLY | O_CLOEXEC);
-        if (fd < 0) continue;
+        if (fd < 0) return;
         const bool owner_alive = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
         if (!owner_alive) {
+            std::error_code error;
             std::filesystem::remove(entry.path().parent_path() / name.substr(0, name.size() - suffix.size()), error);
             std::filesystem::remove(entry.path(), error);
             ++removed;
         }
         ::close(fd);  // releases the lock taken
-    }
+    });
     if (removed > 0) spdlog::debug("DDS: removed {} shared-memory segment(s) of processes that died", removed);
     return removed;
 }
