@@ -451,7 +451,9 @@ void add_recognition_commands(CLI::App& app) {
         ->check(CLI::Range(0.0, 0.99));
     auto tr = std::make_shared<TraceCli>();
     auto* trace = eval->add_subcommand(
-        "trace", "one scenario's labelled pair symbol by symbol: evidence, log-likelihood per model, selection");
+        "trace",
+        "one scenario's labelled pair symbol by symbol: evidence, log-likelihood per model, selection, "
+        "where the manoeuvre margin held it");
     trace->add_option("scenario", tr->scenario, "scenario file with a low-level truth label")->required();
     trace->add_option("--models", tr->models, "model file (default: scenarios/models/default.json)");
     trace->add_option("--pair", tr->pair,
