@@ -117,14 +117,16 @@ std::set<ino_t> held_shared_memory_ports() {
 }
 
 /// Whether a unicast port's shared-memory port is in use: its file exists and a live process maps it
-/// (its listener, or a peer that still writes into the port of a listener that died) or is making
-/// it. A file no one holds is what a killed process left: Fast DDS resets it, safely, if it is whole
-/// (remove_half_made_shared_memory_ports has removed those that are not).
-bool shared_memory_port_in_use(std::uint32_t port, std::optional<std::set<ino_t>>& held) {
+/// (its listener, or a peer that still writes into the port of a listener that died), or it is
+/// half made: remove_half_made_shared_memory_ports, run just before, left it to a maker at work. A
+/// whole file no one maps is what a killed process left: Fast DDS resets it, safely.
+bool shared_memory_port_in_use(std::uint32_t port, std::optional<std::set<ino_t>>& mapped) {
+    const std::string path = std::string(kPortPrefix) + std::to_string(port);
     struct stat file {};
-    if (::stat((std::string(kPortPrefix) + std::to_string(port)).c_str(), &file) != 0) return false;
-    if (!held) held = held_shared_memory_ports();
-    return held->count(file.st_ino) != 0;
+    if (::stat(path.c_str(), &file) != 0) return false;
+    if (shared_memory_port_half_made(path)) return true;
+    if (!mapped) mapped = mapped_shared_memory_ports();
+    return mapped->count(file.st_ino) != 0;
 }
 
 }  // namespace
@@ -225,13 +227,13 @@ ParticipantIdClaim::ParticipantIdClaim(fdds::DomainParticipantQos& qos, int doma
     if (wire.participant_id >= 0) return;
     // Ids past this one's ports would run into the next domain's (RTPS 9.6.1.1's default gains: 119).
     const auto last = static_cast<std::int32_t>((ports.domainIDGain - ports.offsetd3) / ports.participantIDGain);
-    std::optional<std::set<ino_t>> held;  // read once, when a port file is found
+    std::optional<std::set<ino_t>> mapped;  // read once, when a whole port file is found
     std::int32_t skipped = 0;
     for (std::int32_t id = 0; id <= last; ++id) {
         const std::uint32_t gain = ports.participantIDGain * static_cast<std::uint32_t>(id);
         if (claimed_ids.count(id) != 0) continue;
-        if (shared_memory_port_in_use(base + ports.offsetd1 + gain, held) ||
-            shared_memory_port_in_use(base + ports.offsetd3 + gain, held)) {
+        if (shared_memory_port_in_use(base + ports.offsetd1 + gain, mapped) ||
+            shared_memory_port_in_use(base + ports.offsetd3 + gain, mapped)) {
             ++skipped;
             continue;
         }

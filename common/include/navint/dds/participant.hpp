@@ -108,7 +108,7 @@ std::size_t remove_half_made_shared_memory_ports(std::uint32_t first_port, std::
 /// chose for one of its participants, given back to the process's pool when destroyed (after the
 /// participant). Constructed from a QoS, it picks the lowest id that no participant of this process
 /// holds and whose two unicast ports' Fast DDS shared-memory ports (/dev/shm) no live process maps
-/// (or has open, making it), and sets it in the QoS; a QoS that names an id (an XML profile) keeps
+/// or is still making, and sets it in the QoS; a QoS that names an id (an XML profile) keeps
 /// it. Why: Fast DDS gives every process's first participant id 0 and moves to the next ports when
 /// one is taken, so a service restarted after SIGKILL lands on the dead one's ports and resets its
 /// shared-memory port there, while the peers that had it open keep writing into the old one (they
