@@ -133,14 +133,9 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
     if (const Due due = begin_step(sim_time_s, agents); due != Due::recognize) return due == Due::new_layout;
     const std::size_t n = ids_.size();
     mask_.assign(core_->pairs(), 0);
-    const auto index = [this](std::uint32_t id) -> std::optional<std::size_t> {
-        const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
-        if (it == ids_.end() || *it != id) return std::nullopt;
-        return static_cast<std::size_t>(it - ids_.begin());
-    };
     for (const auto& [actor, target] : observed) {
         if (actor % shard_count_ != shard_index_) continue;
-        const auto ai = index(actor), ti = index(target);
+        const auto ai = index_of(actor), ti = index_of(target);
         if (!ai || !ti || *ai == *ti) continue;
         mask_[*ai * (n - 1) + (*ti > *ai ? *ti - 1 : *ti)] = 1;
     }
@@ -170,13 +165,16 @@ void FrameRecognizer::set_shard(std::uint32_t index, std::uint32_t count) {
     if (!ids_.empty()) apply_shard();
 }
 
+std::optional<std::size_t> FrameRecognizer::index_of(std::uint32_t id) const {
+    const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+    if (it == ids_.end() || *it != id) return std::nullopt;
+    return static_cast<std::size_t>(it - ids_.begin());
+}
+
 std::optional<std::size_t> FrameRecognizer::pair_of(std::uint32_t actor, std::uint32_t target) const {
-    const auto a = std::lower_bound(ids_.begin(), ids_.end(), actor);
-    const auto t = std::lower_bound(ids_.begin(), ids_.end(), target);
-    if (actor == target || a == ids_.end() || *a != actor || t == ids_.end() || *t != target) return std::nullopt;
-    if (core_->pairs() == 0) return std::nullopt;
-    return pair_index(ids_.size(), static_cast<std::size_t>(a - ids_.begin()),
-                      static_cast<std::size_t>(t - ids_.begin()));
+    const auto a = index_of(actor), t = index_of(target);
+    if (actor == target || !a || !t || core_->pairs() == 0) return std::nullopt;
+    return pair_index(ids_.size(), *a, *t);
 }
 
 std::optional<PairResult> FrameRecognizer::result(std::uint32_t actor, std::uint32_t target) const {
@@ -204,7 +202,7 @@ bool FrameRecognizer::manoeuvre_margin_bound(std::uint32_t actor, std::uint32_t 
     if (f.mode != FilterConfig::Mode::forgetting || f.manoeuvre_margin <= 0.0) return false;
     const auto p = pair_of(actor, target);
     if (!p || core_->symbol(*p) < 0 || core_->symbol_count(*p) - 1 < f.manoeuvre_min_symbols) return false;
-    const auto a = static_cast<std::size_t>(std::lower_bound(ids_.begin(), ids_.end(), actor) - ids_.begin());
+    const std::size_t a = *index_of(actor);  // pair_of found it
     if (a >= previous_.size() || a >= now_.size()) return false;
     // After the step: previous_ holds its states, now_ those of the step before (recognize()).
     return pair_math::manoeuvred(now_[a], previous_[a], manoeuvre_cos_turn(f), f.manoeuvre_speed_mps);

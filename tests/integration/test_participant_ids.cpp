@@ -32,24 +32,20 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-/// Fast DDS's shared-memory port file of a participant id's metatraffic unicast port on `domain`
-/// (RTPS 9.6.1.1, Fast DDS's default port parameters).
-fs::path metatraffic_port_file(int domain, std::int32_t id) {
-    const int port = 7400 + 250 * domain + 10 + 2 * id;
+/// Fast DDS's shared-memory port file of a participant id's unicast port on `domain` (RTPS 9.6.1.1,
+/// Fast DDS's default port parameters): `offset` 10 (d1) for metatraffic, 11 (d3) for user traffic.
+fs::path unicast_port_file(int domain, std::int32_t id, int offset) {
+    const int port = 7400 + 250 * domain + offset + 2 * id;
     return fs::path("/dev/shm") / ("fastrtps_port" + std::to_string(port));
 }
+fs::path metatraffic_port_file(int domain, std::int32_t id) { return unicast_port_file(domain, id, 10); }
+fs::path user_port_file(int domain, std::int32_t id) { return unicast_port_file(domain, id, 11); }
 
 /// The lowest id with no port file on `domain`: the one Fast DDS would give a new process's participant.
 std::int32_t lowest_free_id(int domain) {
     std::int32_t id = 0;
     while (fs::exists(metatraffic_port_file(domain, id))) ++id;
     return id;
-}
-
-/// The user-traffic unicast port file of a participant id (RTPS 9.6.1.1's d3 = 11).
-fs::path user_port_file(int domain, std::int32_t id) {
-    const int port = 7400 + 250 * domain + 11 + 2 * id;
-    return fs::path("/dev/shm") / ("fastrtps_port" + std::to_string(port));
 }
 
 /// A port file with `header` as its first bytes, `size` long (0: header only), removed at the end.

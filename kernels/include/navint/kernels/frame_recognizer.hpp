@@ -82,6 +82,8 @@ private:
     bool rebuild(std::span<const AgentSample> agents);
     /// Copies the frame's states into `now_` in the order of ids_ (no allocation once warm).
     void gather(std::span<const AgentSample> agents);
+    /// A ship's place in ids_ (nullopt: not in the layout).
+    std::optional<std::size_t> index_of(std::uint32_t id) const;
     std::optional<std::size_t> pair_of(std::uint32_t actor, std::uint32_t target) const;
     /// The timing of observe: whether this frame makes no step, one that only starts a new layout
     /// (this frame becomes the previous state), or one that recognizes.
