@@ -72,7 +72,10 @@ demo() {
   spy_wait=45 secured=0
   [ "$1" = docker-compose.secure.yml ] && spy_wait=90 secured=1
   NAVINT_VIEW_PORT=$port "${compose[@]}" up -d --no-build > "$out/up.log" 2>&1 || { cat "$out/up.log" >&2; fail "$2: docker-compose up failed"; }
-  spy echo navint/intent/low --once --json > "$out/low.json" 2> "$out/spy.log" || spy_failed "$2: no intentions on navint/intent/low"
+  # The first sample with pairs: the recognizer's first step may come before the visibility
+  # service's first views (the secured demo's sniffer once got that step: no pairs in view yet).
+  spy echo navint/intent/low --once --json --filter 'pairs.*.actor>=0' > "$out/low.json" 2> "$out/spy.log" \
+    || spy_failed "$2: no intentions on navint/intent/low"
   python3 -c 'import json,sys; s=json.loads(open(sys.argv[1]).readline())["sample"]; assert s["pairs"], s' "$out/low.json" \
     || fail "$2: the recognizer's sample holds no pairs"
   spy echo navint/intent/high --once --json > "$out/high.json" 2> "$out/spy.log" || spy_failed "$2: no planner output on navint/intent/high"
