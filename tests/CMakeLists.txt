@@ -30,6 +30,11 @@ add_test(NAME cli.bench_visibility_frames COMMAND ${_expect} 0 "\"agents\":20,\"
          -- $<TARGET_FILE:navint> bench visibility --agents 20 --frames 7 --json)
 add_test(NAME cli.bench_visibility_frames_and_seconds COMMAND ${_expect} 2 "--seconds excludes --frames"
          -- $<TARGET_FILE:navint> bench visibility --frames 7 --seconds 1)
+add_test(NAME cli.bench_planner_small COMMAND ${_expect} 0
+         "\"agents\":100,\"ms_per_step\":[0-9.]+,\"pairs\":200,\"steps\":[0-9]+,\"vessels\":10,\"views\":true"
+         -- $<TARGET_FILE:navint> bench planner --agents 100 --pairs 200 --seconds 0.05 --views --json)
+add_test(NAME cli.bench_planner_bad_seconds COMMAND ${_expect} 2 "--seconds"
+         -- $<TARGET_FILE:navint> bench planner --seconds 0)
 add_test(NAME cli.navint_help_lists_subcommands COMMAND ${_expect} 0 "run.*demo|demo.*run" -- $<TARGET_FILE:navint> --help)
 add_test(NAME cli.scenarios_generate COMMAND ${_expect} 0 "wrote 3 scenarios to"
          -- $<TARGET_FILE:navint> scenarios generate --intention intercept --count 3 --seed 5
@@ -39,7 +44,9 @@ add_test(NAME cli.scenarios_generate_bad_intention COMMAND ${_expect} 2 "--inten
 add_test(NAME cli.run_with_bad_policy COMMAND ${_expect} 1 "colour.json: /rules/0/colour: unknown field"
          -- $<TARGET_FILE:navint> run --mode fast --duration 1 --policy ${_bad}/colour.json ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
 add_test(NAME cli.run_hide_story COMMAND ${_expect} 0 "TRUTH .*Go-Fast Boat.* begins hide toward .NV Sentinel"
-         "ALERT .*restricted zone.*Go-Fast Boat" -- env NAVINT_DOMAIN=198 $<TARGET_FILE:navint> run --mode fast
+         "ALERT .*restricted zone.*Go-Fast Boat"
+         "ALERT .*hiding .*Go-Fast Boat .4. hides from NV Sentinel .1.: it makes for the cover of MV Maersk Hull"
+         -- env NAVINT_DOMAIN=198 $<TARGET_FILE:navint> run --mode fast
          ${PROJECT_SOURCE_DIR}/scenarios/hide.json)
 set_tests_properties(cli.run_hide_story PROPERTIES TIMEOUT 120 LABELS system)
 # The whole system in fast mode, end to end through the launcher: ships move and alerts fire.

@@ -3,6 +3,7 @@ add_library(navint_tools STATIC
   src/ais_eval.cpp
   src/ais_truth.cpp
   src/bench_pipeline.cpp
+  src/bench_planner.cpp
   src/bench_recognize.cpp
   src/bench_sim.cpp
   src/bench_visibility.cpp

@@ -1,9 +1,10 @@
 # The plan recognizer: spreading-activation networks, abnormal behaviours and the whole planner
 # step (no DDS), the service component and its executable.
-add_library(navint_planner_engine STATIC src/activation.cpp src/evidence.cpp src/groups.cpp src/planner.cpp)
+add_library(navint_planner_engine STATIC src/activation.cpp src/evidence.cpp src/groups.cpp src/hiding.cpp
+    src/planner.cpp)
 add_library(navint::planner_engine ALIAS navint_planner_engine)
 target_include_directories(navint_planner_engine PUBLIC include)
-target_link_libraries(navint_planner_engine PUBLIC navint::common)
+target_link_libraries(navint_planner_engine PUBLIC navint::common PRIVATE navint::visibility_engine)
 navint_strict(navint_planner_engine)
 
 add_library(navint_planner STATIC src/planner_service.cpp)

@@ -10,6 +10,7 @@ add_executable(navint_unit_tests
   test_visibility.cpp
   test_activation.cpp
   test_groups.cpp
+  test_hiding.cpp
   test_planner.cpp
   test_highlevel.cpp
   test_spy.cpp

@@ -168,7 +168,7 @@ TEST_F(PlannerTest, HidingStartsWhenTheProjectionIsInViewAndEndsWhenSeenAgain) {
     const double calm = threat(planner_.latest());
 
     PlannerFrame hidden = frame();
-    hidden.views = std::vector<VesselView>{{1, {}, {2}}};
+    hidden.views = std::vector<VesselView>{{1, {}, {{2, {200.0, 2000.0}, true}}}};
     const auto& out = planner_.step(hidden);
     ASSERT_EQ(alerts(out, PlannerAlert::Kind::hiding, true), 1U);
     EXPECT_EQ(out.alerts.front().subject, 2U);
@@ -187,7 +187,7 @@ TEST_F(PlannerTest, HidingStartsWhenTheProjectionIsInViewAndEndsWhenSeenAgain) {
 
 TEST_F(PlannerTest, HidingFromAShipThatIsNotNavalIsNoConcern) {
     PlannerFrame f = frame();
-    f.views = std::vector<VesselView>{{5, {}, {2}}};  // ship 5 is a small boat
+    f.views = std::vector<VesselView>{{5, {}, {{2, {200.0, 2000.0}, true}}}};  // ship 5 is a small boat
     EXPECT_TRUE(planner_.step(f).alerts.empty());
 }
 
@@ -250,4 +250,36 @@ TEST(PlannerEvidence, AnInputMaySayHowLongAnIntentionMustHold) {
     again.recognized = {{2, 1, Intention::intercept}};
     const double before = planner.latest().nodes.at(0).activation;
     EXPECT_LT(planner.step(again).nodes.at(0).activation, before) << "one frame after a break does not count";
+}
+
+TEST(PlannerGroups, AGroupIsEvidenceForTheVesselsWithinTheRadiusOfAMemberOnly) {
+    // A threat network of group formation alone; vessels 1 (origin), 2 (4.9 km east of member 11),
+    // 3 (5.1 km north of it) and 4 (40 km off); the group 10 → 11 forms 1 km east of vessel 1.
+    const auto dir = std::filesystem::temp_directory_path() / ("navint_group_networks_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "threat.json")
+        << R"({"navint_network": 1, "name": "threat", "hostile": [{"evidence": "group_formed"}]})";
+    Planner planner(load_networks(dir));
+    std::filesystem::remove_all(dir);
+    std::vector<AgentSpec> agents;
+    for (std::uint32_t id = 1; id <= 4; ++id) agents.push_back(ship(id, AgentClass::navy));
+    for (std::uint32_t id = 10; id <= 11; ++id) agents.push_back(ship(id, AgentClass::small_boat));
+    planner.set_agents(agents);
+    PlannerFrame f;
+    f.frame = 1;
+    f.sim_time_s = 2.0;
+    f.poses[1] = {{0.0, 0.0}, 0.0};
+    f.poses[2] = {{6400.0, 0.0}, 0.0};
+    f.poses[3] = {{1500.0, 5100.0}, 0.0};
+    f.poses[4] = {{40000.0, 0.0}, 0.0};
+    f.poses[10] = {{1000.0, 0.0}, 0.0};
+    f.poses[11] = {{1500.0, 0.0}, 0.0};
+    f.recognized = {{10, 11, Intention::follow}};
+    const auto& out = planner.step(f);
+    std::map<std::uint32_t, double> level;
+    for (const auto& t : out.threats) level[t.vessel] = t.level;
+    EXPECT_GT(level[1], 0.0);
+    EXPECT_GT(level[2], 0.0) << "4.9 km from member 11";
+    EXPECT_DOUBLE_EQ(level[3], 0.0) << "5.1 km from the nearest member";
+    EXPECT_DOUBLE_EQ(level[4], 0.0);
 }

@@ -226,6 +226,7 @@ void add_bench_commands(CLI::App& app) {
     sim->callback([o] { command_result() = app::guarded_main("navint bench sim", [&] { return run_bench_sim(*o); }); });
     add_bench_recognize_command(*bench);
     add_bench_visibility_command(*bench);
+    add_bench_planner_command(*bench);
     add_bench_pipeline_command(*bench);
 }
 

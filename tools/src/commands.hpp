@@ -8,9 +8,10 @@
 namespace navint::tools {
 
 void add_run_commands(CLI::App& app);    // run, demo
-void add_bench_commands(CLI::App& app);  // bench sim|recognize|visibility|pipeline
+void add_bench_commands(CLI::App& app);  // bench sim|recognize|visibility|planner|pipeline
 void add_bench_recognize_command(CLI::App& bench);
 void add_bench_visibility_command(CLI::App& bench);
+void add_bench_planner_command(CLI::App& bench);
 void add_bench_pipeline_command(CLI::App& bench);
 void add_scenario_commands(CLI::App& app);     // scenarios check
 void add_recognition_commands(CLI::App& app);  // train, eval lowlevel|trace

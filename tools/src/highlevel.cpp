@@ -79,9 +79,7 @@ std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet&
                 planner::VesselView pv;
                 pv.observer = v;
                 for (const auto& c : view->visible) pv.visible.push_back(c.id);
-                for (const auto& l : view->lost) {
-                    if (l.projection_in_view) pv.lost_in_view.push_back(l.id);
-                }
+                for (const auto& l : view->lost) pv.lost.push_back({l.id, l.projected, l.projection_in_view});
                 views.push_back(std::move(pv));
             }
             frame.views = std::move(views);
@@ -234,16 +232,20 @@ std::vector<FalseAlarm> false_alarms(const Scenario& scenario, const std::vector
         // holds an intention a little past the label's end, as the plans do).
         std::set<std::tuple<std::uint32_t, std::uint32_t, Intention>> now;
         std::map<std::tuple<std::uint32_t, std::uint32_t, Intention>, bool> calls_now;
-        for (const planner::Recognized& r : s.recognized) {
-            const bool hostile = r.intention == Intention::approach || r.intention == Intention::intercept;
-            if (!hostile || !navy.count(r.target) || navy.count(r.actor)) continue;
-            const auto key = std::tuple(r.actor, r.target, r.intention);
+        const auto call = [&](std::uint32_t actor, std::uint32_t vessel, Intention intention) {
+            if (!navy.count(vessel) || navy.count(actor)) return;
+            const auto key = std::tuple(actor, vessel, intention);
             const auto before = calls_before.find(key);
             const bool backed =
-                before != calls_before.end() ? before->second : labelled(r.actor, r.target, r.intention, s.time_s);
+                before != calls_before.end() ? before->second : labelled(actor, vessel, intention, s.time_s);
             calls_now[key] = backed;
             if (!backed) now.insert(key);
+        };
+        for (const planner::Recognized& r : s.recognized) {
+            if (r.intention == Intention::approach || r.intention == Intention::intercept)
+                call(r.actor, r.target, r.intention);
         }
+        for (const auto& [vessel, ship] : s.hiding) call(ship, vessel, Intention::hide);
         calls_before = std::move(calls_now);
         for (auto it = runs.begin(); it != runs.end();) {
             if (now.count(it->first)) {

@@ -68,12 +68,12 @@ bool key_recognized(const TruthLabel& label, const PipelineStep& step);
 /// in between is right, not a false alarm.
 bool ordered(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, Intention intention, double t);
 
-/// A hostile call no truth backs: an approach or intercept toward a naval vessel held for at least
+/// A hostile call no truth backs: an approach or intercept toward a naval vessel, or hiding from one, held for at least
 /// `min_steps` recognition steps in a row while neither the scenario's truth labels nor its orders
 /// (ordered()) say that pair has that intention, or a plan detected while its truth (plan_truth)
 /// does not hold.
 struct FalseAlarm {
-    std::string what;         // "intercept", "approach", or the plan's name
+    std::string what;         // "intercept", "approach", "hide", or the plan's name
     std::uint32_t actor = 0;  // 0 for plans
     std::uint32_t vessel = 0;
     double start_s = 0.0;

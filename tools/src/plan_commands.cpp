@@ -151,8 +151,8 @@ int run_complex(const PlanEvalCli& c) {
         report.paragraph(std::string("The whole pipeline in-process (") +
                          (l.options.visibility ? "local views" : "global knowledge") +
                          "). Early detection: t*/T over each key intention's interval, lower is better. False alarms: "
-                         "an approach or intercept toward a naval vessel held 10 s or more, or a plan, that neither a "
-                         "truth label nor the scenario's orders back.");
+                         "an approach or intercept toward a naval vessel or hiding from one, held 10 s or more, or a "
+                         "plan, that neither a truth label nor the scenario's orders back.");
         report.table({"scenario", "key intentions", "right %", "early detection %", "thesis %", "false alarms"},
                      report_rows);
         report.heading(
@@ -166,8 +166,8 @@ int run_complex(const PlanEvalCli& c) {
     } else {
         std::printf(
             "early detection: t*/T over each key intention's interval, lower is better; false alarms: an "
-            "approach or intercept toward a naval vessel held 10 s or more, or a plan, that neither a truth "
-            "label nor the scenario's orders back\n");
+            "approach or intercept toward a naval vessel or hiding from one, held 10 s or more, or a plan, that "
+            "neither a truth label nor the scenario's orders back\n");
     }
     return 0;
 }

@@ -246,8 +246,8 @@ void RunRecorder::write(const std::string& path, const planner::NetworkSet& netw
                             agent_label(scenario_, a.vessel), fmt::format("{:.0f} – {:.0f}", a.start_s, a.end_s)});
         }
         report.paragraph(
-            "False alarms: an approach or intercept toward a naval vessel held five recognition steps or more, or a "
-            "plan, that neither a truth label nor the scenario's orders back.");
+            "False alarms: an approach or intercept toward a naval vessel or hiding from one, held five recognition "
+            "steps or more, or a plan, that neither a truth label nor the scenario's orders back.");
         report.table({"called", "actor", "vessel", "when (s)"}, rows);
     }
 

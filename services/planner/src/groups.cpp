@@ -69,14 +69,22 @@ bool within(const std::vector<std::uint32_t>& group, const std::vector<std::uint
     return std::includes(other.begin(), other.end(), group.begin(), group.end());
 }
 
-/// The ships of `group` whose group in `other_groups` (via `other_of`) does not hold all of `group`.
+/// The ships of `group` whose group in `other_groups` (via `other_of`) does not hold all of `group`
+/// (each other group tested once: a group of thousands would otherwise be tested per member).
 std::vector<std::uint32_t> changed(const std::vector<std::uint32_t>& group,
                                    const std::vector<std::vector<std::uint32_t>>& other_groups,
                                    const std::map<std::uint32_t, std::size_t>& other_of) {
     std::vector<std::uint32_t> out;
+    std::map<std::size_t, bool> holds;  // other group → whether it holds all of `group`
     for (std::uint32_t s : group) {
         const auto it = other_of.find(s);
-        if (it == other_of.end() || !within(group, other_groups[it->second])) out.push_back(s);
+        if (it == other_of.end()) {
+            out.push_back(s);
+            continue;
+        }
+        const auto [h, fresh] = holds.try_emplace(it->second, false);
+        if (fresh) h->second = within(group, other_groups[it->second]);
+        if (!h->second) out.push_back(s);
     }
     return out;
 }

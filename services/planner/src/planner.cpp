@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
+#include <unordered_map>
 
 namespace navint::planner {
 
@@ -72,6 +74,39 @@ std::string join(const std::vector<std::uint32_t>& ids) {
     return s.str();
 }
 
+/// The naval vessels in square cells as large as a radius: those within it of a point are in the
+/// 3 × 3 cells around the point's.
+struct VesselGrid {
+    explicit VesselGrid(double radius) : radius_m(radius) {}
+    double radius_m;
+    std::vector<std::uint32_t> ids;
+    std::vector<Vec2> at;
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+
+    static std::uint64_t key(std::int64_t cx, std::int64_t cy) {
+        return (static_cast<std::uint64_t>(cx) << 32) ^ (static_cast<std::uint64_t>(cy) & 0xffffffffULL);
+    }
+    std::int64_t cell(double v) const { return static_cast<std::int64_t>(std::floor(v / radius_m)); }
+    void add(std::uint32_t id, Vec2 p) {
+        cells[key(cell(p.x_m), cell(p.y_m))].push_back(ids.size());
+        ids.push_back(id);
+        at.push_back(p);
+    }
+    /// Marks (near[k] = 1) the vessels within the radius of p.
+    void near(Vec2 p, std::vector<std::uint8_t>& marks) const {
+        const std::int64_t cx = cell(p.x_m), cy = cell(p.y_m);
+        for (std::int64_t y = cy - 1; y <= cy + 1; ++y) {
+            for (std::int64_t x = cx - 1; x <= cx + 1; ++x) {
+                const auto c = cells.find(key(x, y));
+                if (c == cells.end()) continue;
+                for (const std::size_t k : c->second) {
+                    if (!marks[k] && distance(at[k], p) <= radius_m) marks[k] = 1;
+                }
+            }
+        }
+    }
+};
+
 }  // namespace
 
 struct Planner::Impl {
@@ -97,7 +132,7 @@ struct Planner::Impl {
     std::vector<Template> templates;
     std::map<std::uint32_t, std::string> names;
     std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
-    std::set<std::pair<std::uint32_t, std::uint32_t>> hiding;  // (vessel, ship)
+    HidingTracker hiding;
     // Frames in a row recognized, per (actor, target, intention), sorted by that key: a sorted
     // vector, not a map (hundreds of thousands of pairs a frame at thousands of ships).
     std::vector<std::pair<std::tuple<std::uint32_t, std::uint32_t, Intention>, int>> streaks;
@@ -133,30 +168,25 @@ struct Planner::Impl {
 
     void update_hiding(const PlannerFrame& f) {
         if (!f.views) return;
-        for (const VesselView& v : *f.views) {
-            if (!instances.count(v.observer)) continue;
-            for (const std::uint32_t ship : v.lost_in_view) {
-                if (hiding.insert({v.observer, ship}).second) {
-                    alert(PlannerAlert::Kind::hiding, true, ship, v.observer, {ship},
-                          name(ship) + " hides from " + name(v.observer) +
-                              ": its projected position is in view, the ship is not");
-                }
+        std::set<std::uint32_t> vessels;
+        for (const auto& [v, unused] : instances) vessels.insert(v);
+        for (const HidingEvent& e : hiding.update(f.sim_time_s, f.poses, *f.views, vessels)) {
+            std::string text = name(e.ship);
+            switch (e.why) {
+                case HidingEvent::Why::projection_in_view:
+                    text += " hides from " + name(e.vessel) + ": its projected position is in view, the ship is not";
+                    break;
+                case HidingEvent::Why::into_cover:
+                    text += " hides from " + name(e.vessel) + ": it makes for the cover of " + name(e.cover);
+                    break;
+                case HidingEvent::Why::seen:
+                    text += " is in view of " + name(e.vessel) + " again, not making for cover";
+                    break;
+                case HidingEvent::Why::gone:
+                    text += " is gone";
+                    break;
             }
-        }
-        for (auto it = hiding.begin(); it != hiding.end();) {
-            const auto [vessel, ship] = *it;
-            const auto view = std::find_if(f.views->begin(), f.views->end(),
-                                           [vessel = vessel](const VesselView& v) { return v.observer == vessel; });
-            const bool seen_again = view != f.views->end() &&
-                                    std::find(view->visible.begin(), view->visible.end(), ship) != view->visible.end();
-            const bool gone = !f.poses.count(ship) || !instances.count(vessel);
-            if (seen_again || gone) {
-                alert(PlannerAlert::Kind::hiding, false, ship, vessel, {ship},
-                      name(ship) + (gone ? " is gone" : " is in view of " + name(vessel) + " again"));
-                it = hiding.erase(it);
-            } else {
-                ++it;
-            }
+            alert(PlannerAlert::Kind::hiding, e.started, e.ship, e.vessel, {e.ship}, std::move(text));
         }
     }
 
@@ -165,21 +195,29 @@ struct Planner::Impl {
         for (const Recognized& r : recognized) {
             if (r.intention == Intention::follow) follows.emplace_back(r.actor, r.target);
         }
-        for (const GroupEvent& e : groups.update(follows)) {
+        const std::vector<GroupEvent> events = groups.update(follows);
+        if (events.empty()) return;
+        VesselGrid vessel_grid(options.group_radius_m);
+        for (const auto& [vessel, unused] : instances) {
+            const auto vp = f.poses.find(vessel);
+            if (vp != f.poses.end()) vessel_grid.add(vessel, vp->second.position);
+        }
+        std::vector<std::uint8_t> near(vessel_grid.ids.size(), 0);
+        for (const GroupEvent& e : events) {
             const bool formed = e.kind == GroupEvent::Kind::formed;
             alert(formed ? PlannerAlert::Kind::group_formed : PlannerAlert::Kind::group_broken, formed,
                   e.ships.empty() ? 0 : e.ships.front(), 0, e.members,
                   (formed ? "group formed: " : "group broke up: ") + join(e.members) +
                       (formed ? " (joined: " : " (left: ") + join(e.ships) + ")");
-            for (const auto& [vessel, unused] : instances) {
-                const auto vp = f.poses.find(vessel);
-                if (vp == f.poses.end()) continue;
-                const bool near = std::any_of(e.members.begin(), e.members.end(), [&](std::uint32_t m) {
-                    const auto p = f.poses.find(m);
-                    return p != f.poses.end() &&
-                           distance(p->second.position, vp->second.position) <= options.group_radius_m;
-                });
-                if (!near) continue;
+            // The vessels near a member: those in the cells around each member's, within the radius.
+            std::fill(near.begin(), near.end(), 0);
+            for (const std::uint32_t m : e.members) {
+                const auto p = f.poses.find(m);
+                if (p != f.poses.end()) vessel_grid.near(p->second.position, near);
+            }
+            for (std::size_t k = 0; k < near.size(); ++k) {
+                if (!near[k]) continue;
+                const std::uint32_t vessel = vessel_grid.ids[k];
                 for (const std::uint32_t ship : e.ships) {
                     abnormal.push_back({formed ? "group_formed" : "group_broken", ship, vessel});
                 }
@@ -188,7 +226,7 @@ struct Planner::Impl {
     }
 
     void step_instances(const PlannerFrame& f, std::span<const Recognized> recognized,
-                        const std::vector<Abnormal>& abnormal) {
+                        std::vector<Abnormal>& abnormal) {
         std::vector<std::vector<std::uint32_t>> actors;
         // The intentions toward naval vessels, by vessel: each vessel's evidence is one run of them.
         std::vector<Recognized> toward_vessels;
@@ -197,15 +235,23 @@ struct Planner::Impl {
         }
         const auto by_target = [](const Recognized& a, const Recognized& b) { return a.target < b.target; };
         std::stable_sort(toward_vessels.begin(), toward_vessels.end(), by_target);
+        // Likewise the abnormal behaviours (group events alone can be thousands a step at thousands
+        // of ships: each vessel's networks read only their own).
+        const auto about = [](const Abnormal& a, const Abnormal& b) { return a.target < b.target; };
+        std::stable_sort(abnormal.begin(), abnormal.end(), about);
         for (auto& [vessel, list] : instances) {
             Recognized key;
             key.target = vessel;
             const auto toward = std::equal_range(toward_vessels.begin(), toward_vessels.end(), key, by_target);
             const std::span<const Recognized> theirs(toward.first, toward.second);
+            Abnormal akey;
+            akey.target = vessel;
+            const auto concern = std::equal_range(abnormal.begin(), abnormal.end(), akey, about);
+            const std::span<const Abnormal> their_abnormal(concern.first, concern.second);
             for (Instance& inst : list) {
                 const Template& t = *inst.tmpl;
                 const NetworkSpec& spec = *t.spec;
-                const auto inputs = origin_inputs(spec, vessel, theirs, abnormal, f.poses, &actors);
+                const auto inputs = origin_inputs(spec, vessel, theirs, their_abnormal, f.poses, &actors);
                 inst.network.step(inputs);
                 for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
                     if (inputs[n] > 0.0) {
@@ -247,6 +293,7 @@ Planner::~Planner() = default;
 void Planner::set_agents(std::span<const AgentSpec> agents) {
     auto& d = *impl_;
     d.names.clear();
+    d.hiding.set_agents(agents);
     std::set<std::uint32_t> vessels;
     for (const AgentSpec& a : agents) {
         d.names[a.id] = a.name;
@@ -289,7 +336,7 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
     d.update_hiding(f);
     std::vector<Abnormal> abnormal;
     d.update_groups(f, recognized, abnormal);
-    for (const auto& [vessel, ship] : d.hiding) abnormal.push_back({"hiding", ship, vessel});
+    for (const auto& [vessel, ship] : d.hiding.hiding()) abnormal.push_back({"hiding", ship, vessel});
     for (const LawViolation& v : f.violations) abnormal.push_back({v.kind, v.subject, v.vessel});
     d.step_instances(f, recognized, abnormal);
     return d.out;

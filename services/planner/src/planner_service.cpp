@@ -163,9 +163,8 @@ struct PlannerService::Impl {
             VesselView view;
             view.observer = o.observer();
             for (const auto& c : o.visible()) view.visible.push_back(c.id());
-            for (const auto& l : o.lost()) {
-                if (l.projection_in_view()) view.lost_in_view.push_back(l.id());
-            }
+            for (const auto& l : o.lost())
+                view.lost.push_back({l.id(), {l.projected().x_m(), l.projected().y_m()}, l.projection_in_view()});
             views_out.push_back(std::move(view));
         }
         return views_out;
@@ -241,16 +240,9 @@ struct PlannerService::Impl {
     }
 
     void apply_agents(const msg::AgentInfoList& list) {
-        std::vector<AgentSpec> specs;
+        const std::vector<AgentSpec> specs = dds::agents_of(list);  // with their hulls: cover for hiding
         known.clear();
-        for (const auto& a : list.agents()) {
-            AgentSpec s;
-            s.id = a.id();
-            s.name = a.name();
-            s.agent_class = static_cast<AgentClass>(a.agent_class());
-            specs.push_back(std::move(s));
-            known.push_back(a.id());
-        }
+        for (const AgentSpec& a : specs) known.push_back(a.id);
         std::sort(known.begin(), known.end());
         known_by_id.clear();
         if (!known.empty() && known.back() < (1U << 24)) {  // at most 16 MB of flags

@@ -60,14 +60,6 @@ struct Hull {
     double half_beam_m = 2.5;
 };
 
-/// A ship's hull where it is this frame.
-struct Placed {
-    std::uint32_t id = 0;
-    double x = 0.0, y = 0.0;    // centre
-    double fx = 0.0, fy = 1.0;  // unit vector along the keel (the heading)
-    double half_length = 0.0, half_beam = 0.0, height = 0.0;
-};
-
 /// Clips the segment start + u·dir (u in [0, 1]) to the box lo ≤ x ≤ hi, axis by axis (slab
 /// test): the stretch [u0, u1] inside it, if any.
 bool clip_to_box(const double (&start)[2], const double (&dir)[2], const double (&lo)[2], const double (&hi)[2],
@@ -91,7 +83,7 @@ bool clip_to_box(const double (&start)[2], const double (&dir)[2], const double 
 
 /// The stretch [u0, u1] of the segment p + u·d (u in [0, 1]) over the hull's footprint, if any
 /// (in the hull's frame).
-bool footprint_stretch(const Placed& h, double px, double py, double dx, double dy, double& u0, double& u1) {
+bool footprint_stretch(const PlacedHull& h, double px, double py, double dx, double dy, double& u0, double& u1) {
     const double rx = px - h.x, ry = py - h.y;
     // Along the keel (f) and across it (starboard: fy, -fx).
     const double start[2] = {rx * h.fx + ry * h.fy, rx * h.fy - ry * h.fx};
@@ -107,6 +99,24 @@ bool segment_meets_box(Vec2 a, Vec2 b, const std::pair<Vec2, Vec2>& box, double 
     const double hi[2] = {box.second.x_m + margin, box.second.y_m + margin};
     double u0 = 0.0, u1 = 0.0;
     return clip_to_box(start, dir, lo, hi, u0, u1);
+}
+
+/// The hull of a ship of `spec` (nullptr: the unknown class, 20 × 5 m).
+Hull hull_for(const AgentSpec* spec) {
+    const AgentClass c = spec != nullptr ? spec->agent_class : AgentClass::unknown;
+    const double length = spec != nullptr && spec->length_m > 0 ? spec->length_m : 20.0;
+    const double beam = spec != nullptr && spec->beam_m > 0 ? spec->beam_m : 5.0;
+    Hull h;
+    h.sight = default_sight(c);
+    h.half_length_m = length / 2.0;
+    h.half_beam_m = beam / 2.0;
+    return h;
+}
+
+/// A hull placed at a ship's position and heading.
+PlacedHull place(const Hull& h, std::uint32_t id, Vec2 position, double heading_rad) {
+    const Vec2 f = heading_vector(heading_rad);
+    return {id, position.x_m, position.y_m, f.x_m, f.y_m, h.half_length_m, h.half_beam_m, h.sight.height_m};
 }
 
 struct Track {
@@ -247,6 +257,18 @@ void parallel_for(std::size_t n, std::size_t threads, Work&& work) {
 
 }  // namespace
 
+PlacedHull place_hull(const AgentSpec* spec, std::uint32_t id, Vec2 position, double heading_rad) {
+    return place(hull_for(spec), id, position, heading_rad);
+}
+
+bool hull_blocks(const PlacedHull& h, Vec2 a, double ha, Vec2 b, double hb) {
+    if (h.height <= std::min(ha, hb)) return false;  // the line is nowhere lower than its ends
+    double u0 = 0.0, u1 = 0.0;
+    if (!footprint_stretch(h, a.x_m, a.y_m, b.x_m - a.x_m, b.y_m - a.y_m, u0, u1)) return false;
+    // The sightline is straight: its lowest point over the stretch is at an end.
+    return std::min(ha + u0 * (hb - ha), ha + u1 * (hb - ha)) < h.height;
+}
+
 struct Visibility::Impl {
     VisibilityOptions options;
     std::vector<std::unique_ptr<btTriangleMesh>> walls;  // per land mass: its coastline as walls
@@ -255,7 +277,7 @@ struct Visibility::Impl {
     std::size_t land_polygons = 0;
     std::map<std::uint32_t, AgentSpec> specs;
     std::unordered_map<std::uint32_t, Hull> hulls;
-    std::vector<Placed> placed;                                      // this frame, by ship index
+    std::vector<PlacedHull> placed;                                  // this frame, by ship index
     Grid hull_grid;                                                  // items: indices into placed, rebuilt every frame
     Grid land_grid;                                                  // items: indices into walls_objects, built once
     std::vector<std::pair<Vec2, Vec2>> land_boxes;                   // per walls_objects: its box (grid items)
@@ -321,14 +343,7 @@ struct Visibility::Impl {
 
     Hull make_hull(std::uint32_t id) const {
         const auto spec = specs.find(id);
-        const AgentClass c = spec != specs.end() ? spec->second.agent_class : AgentClass::unknown;
-        const double length = spec != specs.end() && spec->second.length_m > 0 ? spec->second.length_m : 20.0;
-        const double beam = spec != specs.end() && spec->second.beam_m > 0 ? spec->second.beam_m : 5.0;
-        Hull h;
-        h.sight = default_sight(c);
-        h.half_length_m = length / 2.0;
-        h.half_beam_m = beam / 2.0;
-        return h;
+        return hull_for(spec != specs.end() ? &spec->second : nullptr);
     }
 
     /// The hull of a ship, kept for later frames (not from the worker threads: it may insert).
@@ -336,15 +351,6 @@ struct Visibility::Impl {
         auto it = hulls.find(id);
         if (it != hulls.end()) return it->second;
         return hulls.emplace(id, make_hull(id)).first->second;
-    }
-
-    /// Whether hull k is taller than the sightline from (a, ha) to (b, hb) anywhere over its footprint.
-    bool hull_blocks(std::size_t k, Vec2 a, double ha, Vec2 b, double hb) const {
-        if (placed[k].height <= std::min(ha, hb)) return false;  // the line is nowhere lower than its ends
-        double u0 = 0.0, u1 = 0.0;
-        if (!footprint_stretch(placed[k], a.x_m, a.y_m, b.x_m - a.x_m, b.y_m - a.y_m, u0, u1)) return false;
-        // The sightline is straight: its lowest point over the stretch is at an end.
-        return std::min(ha + u0 * (hb - ha), ha + u1 * (hb - ha)) < placed[k].height;
     }
 
     /// Whether the sightline from (a, ha) to (b, hb) passes clear of all land: Bullet's ray test
@@ -378,7 +384,7 @@ struct Visibility::Impl {
                 return false;
             }
             s.stamp[k] = s.sightline;
-            return hull_blocks(k, a, ha, b, hb);
+            return hull_blocks(placed[k], a, ha, b, hb);
         });
         return !blocked && land_clear(a, ha, b, hb, s);
     }
@@ -453,10 +459,8 @@ struct Visibility::Impl {
         for (std::size_t i = 0; i < ships.size(); ++i) {
             const Hull& h = hull(ships[i].id);
             hull_of[i] = &h;
-            const Vec2 f = heading_vector(ships[i].heading_rad);
-            Placed& p = placed[i];
-            p = {ships[i].id, ships[i].position.x_m, ships[i].position.y_m, f.x_m,
-                 f.y_m,       h.half_length_m,       h.half_beam_m,         h.sight.height_m};
+            PlacedHull& p = placed[i];
+            p = place(h, ships[i].id, ships[i].position, ships[i].heading_rad);
             longest_range = std::max(longest_range, h.sight.range_m);
             tallest_hull_m = std::max(tallest_hull_m, p.height);
             const double ext_x = std::abs(p.fx) * p.half_length + std::abs(p.fy) * p.half_beam;

@@ -1,5 +1,6 @@
 #include "navint/visibility/visibility_service.hpp"
 
+#include "navint/dds/convert.hpp"
 #include "navint/dds/frame_worker.hpp"
 #include "navint/dds/lockstep.hpp"
 #include "navint/dds/participant.hpp"
@@ -22,20 +23,6 @@ std::vector<LandMass> land_of(const msg::WorldMap& m) {
         land.name = l.name();
         for (const auto& p : l.outline()) land.outline.push_back({p.x_m(), p.y_m()});
         out.push_back(std::move(land));
-    }
-    return out;
-}
-
-std::vector<AgentSpec> agents_of(const msg::AgentInfoList& list) {
-    std::vector<AgentSpec> out;
-    for (const auto& a : list.agents()) {
-        AgentSpec s;
-        s.id = a.id();
-        s.name = a.name();
-        s.agent_class = static_cast<AgentClass>(a.agent_class());
-        s.length_m = a.length_m();
-        s.beam_m = a.beam_m();
-        out.push_back(std::move(s));
     }
     return out;
 }
@@ -90,7 +77,7 @@ struct VisibilityService::Impl {
             new_agents.swap(agent_list);
         }
         if (new_map) land = land_of(*new_map);
-        if (new_agents) agents = agents_of(*new_agents);
+        if (new_agents) agents = dds::agents_of(*new_agents);
         if (new_map || new_agents || !engine) engine = std::make_unique<Visibility>(land, agents, options);
         process(frame);
     }

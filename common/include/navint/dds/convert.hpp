@@ -2,10 +2,13 @@
 // Between navint's own types and the IDL-generated ones, where more than one service needs it.
 
 #include "navint/common/intention.hpp"
+#include "navint/common/scenario.hpp"
 
 #include "intent.h"
+#include "world.h"
 
 #include <optional>
+#include <vector>
 
 namespace navint::dds {
 
@@ -43,6 +46,23 @@ inline std::optional<Intention> from_msg(msg::Intention i) {
         default:
             return std::nullopt;
     }
+}
+
+/// The ships of navint/world/agents as the scenario gave them: id, name, class and hull (the
+/// handling limits are the simulator's business, left at their defaults).
+inline std::vector<AgentSpec> agents_of(const msg::AgentInfoList& list) {
+    std::vector<AgentSpec> out;
+    out.reserve(list.agents().size());
+    for (const auto& a : list.agents()) {
+        AgentSpec s;
+        s.id = a.id();
+        s.name = a.name();
+        s.agent_class = static_cast<AgentClass>(a.agent_class());
+        s.length_m = a.length_m();
+        s.beam_m = a.beam_m();
+        out.push_back(std::move(s));
+    }
+    return out;
 }
 
 }  // namespace navint::dds

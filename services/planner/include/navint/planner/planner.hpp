@@ -6,8 +6,9 @@
 // in-process evaluation (`navint eval complex|highlevel`) both run this class.
 //
 // Abnormal behaviours it derives itself:
-// - hiding: a naval vessel has lost a ship whose projected position is in its view (the thesis's
-//   test); the ship hides from that vessel from then until the vessel sees it again;
+// - hiding (HidingTracker): a naval vessel has lost a ship whose projected position is in its view
+//   (the thesis's test), or a ship makes for the cover of another's hull as the vessel sees it;
+//   the ship hides from that vessel until the vessel sees it again, not making for cover;
 // - group formed / broken: disjoint sets over the recognized "follow" intentions (GroupTracker); the
 //   evidence goes to every naval vessel within `group_radius_m` of a member;
 // - law violations (restricted zone, wake zone) arrive from the simulator and are evidence while in
@@ -17,6 +18,7 @@
 #include "navint/planner/activation.hpp"
 #include "navint/planner/evidence.hpp"
 #include "navint/planner/groups.hpp"
+#include "navint/planner/hiding.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -28,14 +30,6 @@
 #include <vector>
 
 namespace navint::planner {
-
-/// What a naval vessel saw this frame: the ships in view, and the lost ones whose projected
-/// position is in view (the hiding test).
-struct VesselView {
-    std::uint32_t observer = 0;
-    std::vector<std::uint32_t> visible;
-    std::vector<std::uint32_t> lost_in_view;
-};
 
 struct LawViolation {
     std::string kind;  // "restricted_zone" or "wake_zone"

@@ -41,6 +41,23 @@ struct VisibilityOptions {
     unsigned threads = 0;           // observers' views computed on this many threads (0: one per core)
 };
 
+/// A ship's hull where it is this frame: its footprint (centre, unit vector along the keel, half
+/// length and half beam) and its height (its class's).
+struct PlacedHull {
+    std::uint32_t id = 0;
+    double x = 0.0, y = 0.0;    // centre
+    double fx = 0.0, fy = 1.0;  // unit vector along the keel (the heading)
+    double half_length = 0.0, half_beam = 0.0, height = 0.0;
+};
+
+/// The hull of a ship of `spec` (nullptr: the unknown class, 20 × 5 m) at `position`, heading
+/// `heading_rad`, as the views place it.
+PlacedHull place_hull(const AgentSpec* spec, std::uint32_t id, Vec2 position, double heading_rad);
+
+/// Whether the hull stands above the sightline from (a, height ha) to (b, height hb) anywhere over
+/// its footprint: the views' 2.5D test of one hull (land and the other hulls aside).
+bool hull_blocks(const PlacedHull& hull, Vec2 a, double ha, Vec2 b, double hb);
+
 struct ShipState {
     std::uint32_t id = 0;
     Vec2 position;

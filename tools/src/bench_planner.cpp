@@ -1,0 +1,137 @@
+// `navint bench planner`: milliseconds per step of the plan recognizer (planner.hpp, no DDS) on the
+// generated worlds of `navint bench sim` (one ship in ten a naval vessel, each with an instance of
+// every shipped network), fed `--pairs` low-level intentions a step, drawn at random toward the
+// naval vessels (actors any ship, the five intentions alike), the ships moving on one frame a step;
+// with `--views`, each vessel's local view as well (visibility.hpp, not timed), so hiding is judged.
+
+#include "commands.hpp"
+
+#include "navint/common/app.hpp"
+#include "navint/common/error.hpp"
+#include "navint/common/logging.hpp"
+#include "navint/common/random.hpp"
+#include "navint/planner/planner.hpp"
+#include "navint/simulator/runner.hpp"
+#include "navint/visibility/visibility.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace navint::tools {
+
+Scenario make_benchmark_scenario(std::size_t agents, std::uint64_t seed, std::size_t islands);
+
+namespace {
+
+struct BenchPlannerOptions {
+    std::vector<std::size_t> agents{1000, 10000};
+    std::size_t pairs = 5000;
+    double seconds = 2.0;
+    std::uint64_t seed = 1;
+    bool views = false;
+    bool json = false;
+};
+
+int run_bench_planner(const BenchPlannerOptions& o) {
+    logging::setup("warn");
+    const planner::NetworkSet networks = planner::load_networks(scenarios_dir() / "networks");
+    if (!o.json) std::printf("%8s %8s %8s %10s %10s\n", "agents", "vessels", "pairs", "ms/step", "views");
+    for (const std::size_t agents : o.agents) {
+        const Scenario s = make_benchmark_scenario(agents, o.seed, 0);
+        sim::Runner runner(s);
+        planner::Planner planner(networks);
+        planner.set_agents(s.agents);
+        const std::vector<std::uint32_t> vessels = planner.vessels();
+        if (vessels.empty())
+            throw navint::Error("bench planner: " + std::to_string(agents) + " ships hold no naval vessel");
+        std::optional<visibility::Visibility> sight;
+        if (o.views) sight.emplace(s.land, s.agents);
+        SplitMix64 rng(o.seed);
+        const auto pick = [&rng](std::size_t n) {
+            return static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)) % n;
+        };
+        constexpr std::array kIntentions{Intention::approach, Intention::pass, Intention::overtake, Intention::follow,
+                                         Intention::intercept};
+        std::vector<visibility::ShipState> ships;
+        auto step = [&] {
+            runner.step();
+            const auto states = runner.world().states();
+            planner::PlannerFrame f;
+            f.frame = runner.world().frame();
+            f.sim_time_s = runner.world().sim_time_s();
+            ships.resize(states.size());
+            for (std::size_t i = 0; i < states.size(); ++i) {
+                f.poses[s.agents[i].id] = {states[i].position, states[i].heading_rad, states[i].speed_mps};
+                ships[i] = {s.agents[i].id, states[i].position, states[i].heading_rad, states[i].speed_mps};
+            }
+            f.recognized.reserve(o.pairs);
+            for (std::size_t k = 0; k < o.pairs; ++k) {
+                const std::uint32_t target = vessels[pick(vessels.size())];
+                std::uint32_t actor = s.agents[pick(s.agents.size())].id;
+                if (actor == target) actor = s.agents[(pick(s.agents.size()) + 1) % s.agents.size()].id;
+                f.recognized.push_back({actor, target, kIntentions[pick(kIntentions.size())]});
+            }
+            if (sight) {
+                sight->update(f.sim_time_s, ships);
+                std::vector<planner::VesselView> views;
+                for (const std::uint32_t v : vessels) {
+                    const visibility::ObserverView* view = sight->view(v);
+                    if (view == nullptr) continue;
+                    planner::VesselView pv{v, {}, {}};
+                    for (const auto& c : view->visible) pv.visible.push_back(c.id);
+                    for (const auto& l : view->lost) pv.lost.push_back({l.id, l.projected, l.projection_in_view});
+                    views.push_back(std::move(pv));
+                }
+                f.views = std::move(views);
+            }
+            const auto t0 = std::chrono::steady_clock::now();
+            planner.step(f);
+            return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        };
+        for (int i = 0; i < 3; ++i) step();  // warm-up: streaks, evidence, the networks' first activation
+        std::vector<double> times;
+        double total = 0.0;
+        while (times.size() < 5 || total < 1000.0 * o.seconds) {
+            times.push_back(step());
+            total += times.back();
+        }
+        std::sort(times.begin(), times.end());
+        const double median = times[times.size() / 2];
+        if (o.json) {
+            const nlohmann::json row = {{"agents", agents},      {"vessels", vessels.size()},
+                                        {"pairs", o.pairs},      {"ms_per_step", std::round(median * 1000.0) / 1000.0},
+                                        {"steps", times.size()}, {"views", o.views}};
+            std::printf("%s\n", row.dump().c_str());
+        } else {
+            std::printf("%8zu %8zu %8zu %10.3f %10s\n", agents, vessels.size(), o.pairs, median,
+                        o.views ? "yes" : "no");
+        }
+        std::fflush(stdout);
+    }
+    return 0;
+}
+
+}  // namespace
+
+void add_bench_planner_command(CLI::App& bench) {
+    auto o = std::make_shared<BenchPlannerOptions>();
+    auto* cmd = bench.add_subcommand("planner", "milliseconds per step of the plan recognizer (no DDS)");
+    cmd->add_option("--agents", o->agents, "ship counts to measure (one in ten a naval vessel)")
+        ->delimiter(',')
+        ->capture_default_str();
+    cmd->add_option("--pairs", o->pairs, "low-level intentions toward the vessels each step")->capture_default_str();
+    cmd->add_option("--seconds", o->seconds, "planner time per measurement (at least 5 steps)")
+        ->check(navint::cli::positive)
+        ->capture_default_str();
+    cmd->add_option("--seed", o->seed, "seed of the generated worlds and intentions")->capture_default_str();
+    cmd->add_flag("--views", o->views, "give the planner each vessel's view too (hiding judged; views not timed)");
+    cmd->add_flag("--json", o->json, "one JSON object per line");
+    cmd->callback(
+        [o] { command_result() = app::guarded_main("navint bench planner", [&] { return run_bench_planner(*o); }); });
+}
+
+}  // namespace navint::tools
