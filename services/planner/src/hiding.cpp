@@ -114,18 +114,4 @@ std::vector<HidingEvent> HidingTracker::update(double t, const std::map<std::uin
     return events;
 }
 
-const char* to_string(HidingEvent::Why why) {
-    switch (why) {
-        case HidingEvent::Why::projection_in_view:
-            return "projection_in_view";
-        case HidingEvent::Why::into_cover:
-            return "into_cover";
-        case HidingEvent::Why::seen:
-            return "seen";
-        case HidingEvent::Why::gone:
-            return "gone";
-    }
-    return "?";
-}
-
 }  // namespace navint::planner

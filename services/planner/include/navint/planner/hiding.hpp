@@ -96,6 +96,4 @@ private:
     std::map<std::pair<std::uint32_t, std::uint32_t>, double> cover_since_;
 };
 
-const char* to_string(HidingEvent::Why why);
-
 }  // namespace navint::planner
