@@ -2,6 +2,8 @@
 
 #include "navint/visibility/visibility.hpp"
 
+#include "point_grid.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -71,14 +73,17 @@ std::vector<HidingEvent> HidingTracker::update(double t, const std::map<std::uin
             const auto p = poses.find(id);
             if (p != poses.end() && id != v.observer) seen.emplace_back(id, &p->second);
         }
+        // Cover is within cover_range_m: the candidates of each ship come from a grid.
+        PointGrid grid(options_.cover_range_m);
+        for (const auto& [id, pose] : seen) grid.add(pose->position);
         for (const auto& [x, xp] : seen) {
             std::uint32_t cover = 0;
-            for (const auto& [s, sp] : seen) {
-                if (s != x && !vessels.count(s) && heading_into_cover(n, v.observer, *xp, x, *sp, s)) {
+            grid.near(xp->position, [&](std::size_t k) {
+                const auto& [s, sp] = seen[k];
+                const bool better = cover == 0 || s < cover;  // the same cover whatever the grid's order
+                if (better && s != x && !vessels.count(s) && heading_into_cover(n, v.observer, *xp, x, *sp, s))
                     cover = s;
-                    break;
-                }
-            }
+            });
             const std::pair key{v.observer, x};
             if (cover == 0) {
                 in_sight_not_hiding.insert(key);

@@ -1,5 +1,7 @@
 #include "navint/planner/planner.hpp"
 
+#include "point_grid.hpp"
+
 #include "navint/common/error.hpp"
 #include "navint/common/json_reader.hpp"
 
@@ -73,39 +75,6 @@ std::string join(const std::vector<std::uint32_t>& ids) {
     for (std::size_t i = 0; i < ids.size(); ++i) s << (i ? ", " : "") << ids[i];
     return s.str();
 }
-
-/// The naval vessels in square cells as large as a radius: those within it of a point are in the
-/// 3 × 3 cells around the point's.
-struct VesselGrid {
-    explicit VesselGrid(double radius) : radius_m(radius) {}
-    double radius_m;
-    std::vector<std::uint32_t> ids;
-    std::vector<Vec2> at;
-    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
-
-    static std::uint64_t key(std::int64_t cx, std::int64_t cy) {
-        return (static_cast<std::uint64_t>(cx) << 32) ^ (static_cast<std::uint64_t>(cy) & 0xffffffffULL);
-    }
-    std::int64_t cell(double v) const { return static_cast<std::int64_t>(std::floor(v / radius_m)); }
-    void add(std::uint32_t id, Vec2 p) {
-        cells[key(cell(p.x_m), cell(p.y_m))].push_back(ids.size());
-        ids.push_back(id);
-        at.push_back(p);
-    }
-    /// Marks (near[k] = 1) the vessels within the radius of p.
-    void near(Vec2 p, std::vector<std::uint8_t>& marks) const {
-        const std::int64_t cx = cell(p.x_m), cy = cell(p.y_m);
-        for (std::int64_t y = cy - 1; y <= cy + 1; ++y) {
-            for (std::int64_t x = cx - 1; x <= cx + 1; ++x) {
-                const auto c = cells.find(key(x, y));
-                if (c == cells.end()) continue;
-                for (const std::size_t k : c->second) {
-                    if (!marks[k] && distance(at[k], p) <= radius_m) marks[k] = 1;
-                }
-            }
-        }
-    }
-};
 
 }  // namespace
 
@@ -197,12 +166,15 @@ struct Planner::Impl {
         }
         const std::vector<GroupEvent> events = groups.update(follows);
         if (events.empty()) return;
-        VesselGrid vessel_grid(options.group_radius_m);
+        PointGrid vessel_grid(options.group_radius_m);  // the vessels where they are
+        std::vector<std::uint32_t> vessel_ids;
         for (const auto& [vessel, unused] : instances) {
             const auto vp = f.poses.find(vessel);
-            if (vp != f.poses.end()) vessel_grid.add(vessel, vp->second.position);
+            if (vp == f.poses.end()) continue;
+            vessel_grid.add(vp->second.position);
+            vessel_ids.push_back(vessel);
         }
-        std::vector<std::uint8_t> near(vessel_grid.ids.size(), 0);
+        std::vector<std::uint8_t> near(vessel_ids.size(), 0);
         for (const GroupEvent& e : events) {
             const bool formed = e.kind == GroupEvent::Kind::formed;
             alert(formed ? PlannerAlert::Kind::group_formed : PlannerAlert::Kind::group_broken, formed,
@@ -213,11 +185,11 @@ struct Planner::Impl {
             std::fill(near.begin(), near.end(), 0);
             for (const std::uint32_t m : e.members) {
                 const auto p = f.poses.find(m);
-                if (p != f.poses.end()) vessel_grid.near(p->second.position, near);
+                if (p != f.poses.end()) vessel_grid.near(p->second.position, [&near](std::size_t k) { near[k] = 1; });
             }
             for (std::size_t k = 0; k < near.size(); ++k) {
                 if (!near[k]) continue;
-                const std::uint32_t vessel = vessel_grid.ids[k];
+                const std::uint32_t vessel = vessel_ids[k];
                 for (const std::uint32_t ship : e.ships) {
                     abnormal.push_back({formed ? "group_formed" : "group_broken", ship, vessel});
                 }
