@@ -7,12 +7,54 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <unordered_map>
 
 namespace navint::planner {
 
 namespace {
 
-Vec2 velocity(const Pose& p) { return heading_vector(p.heading_rad) * p.speed_mps; }
+/// A ship as the hiding test needs it: where it is and goes, and its hull there (heading's sine
+/// and cosine once per frame, not once per pair and step).
+struct Mover {
+    std::uint32_t id = 0;
+    Vec2 velocity;
+    double heading_rad = 0.0;
+    double speed_mps = 0.0;
+    visibility::PlacedHull hull;  // its height is the ship's eye and top
+    bool naval = false;           // one of the naval vessels: no cover from another
+};
+
+Mover mover(std::uint32_t id, const Pose& p, const AgentSpec* spec) {
+    return {id, heading_vector(p.heading_rad) * p.speed_mps, p.heading_rad, p.speed_mps,
+            visibility::place_hull(spec, id, p.position, p.heading_rad)};
+}
+
+Vec2 centre(const visibility::PlacedHull& h) { return {h.x, h.y}; }
+
+/// The into-cover test (hiding.hpp) of ship x behind cover s as vessel n sees them.
+bool into_cover(const HidingOptions& o, const Mover& n, const Mover& x, const Mover& s) {
+    const Vec2 apart = centre(s.hull) - centre(x.hull);
+    const double gap = norm(apart);
+    if (gap > o.cover_range_m || gap == 0.0) return false;
+    // Cover it fits behind: taller, and long enough.
+    if (s.hull.height <= x.hull.height || s.hull.half_length < o.cover_length_ratio * x.hull.half_length) return false;
+    // Closing on or keeping with the cover: X's speed toward S, relative to S.
+    if (dot(x.velocity - s.velocity, apart) / gap < -o.drawing_away_mps) return false;
+    // Keeping company with it: under way on about its course.
+    if (s.speed_mps < kLyingStillMps || x.speed_mps < s.speed_mps - o.drawing_away_mps) return false;
+    const double turn = std::abs(std::remainder(x.heading_rad - s.heading_rad, 2.0 * std::numbers::pi));
+    if (turn > o.course_match_deg * std::numbers::pi / 180.0) return false;
+    // Its hull between the vessel and X, somewhere ahead on the courses held.
+    for (double tau = o.step_s; tau <= o.horizon_s + 1e-9; tau += o.step_s) {
+        visibility::PlacedHull hull = s.hull;
+        hull.x += s.velocity.x_m * tau;
+        hull.y += s.velocity.y_m * tau;
+        if (visibility::hull_blocks(hull, centre(n.hull) + n.velocity * tau, n.hull.height,
+                                    centre(x.hull) + x.velocity * tau, x.hull.height))
+            return true;
+    }
+    return false;
+}
 
 }  // namespace
 
@@ -23,70 +65,63 @@ void HidingTracker::set_agents(std::span<const AgentSpec> agents) {
     for (const AgentSpec& a : agents) specs_[a.id] = a;
 }
 
+const AgentSpec* HidingTracker::spec(std::uint32_t id) const {
+    const auto it = specs_.find(id);
+    return it == specs_.end() ? nullptr : &it->second;
+}
+
 bool HidingTracker::heading_into_cover(const Pose& vessel, std::uint32_t vessel_id, const Pose& ship,
                                        std::uint32_t ship_id, const Pose& cover, std::uint32_t cover_id) const {
-    const auto spec = [this](std::uint32_t id) {
-        const auto it = specs_.find(id);
-        return it == specs_.end() ? nullptr : &it->second;
-    };
-    const Vec2 apart = cover.position - ship.position;
-    const double gap = norm(apart);
-    if (gap > options_.cover_range_m || gap == 0.0) return false;
-    const Vec2 v_ship = velocity(ship), v_cover = velocity(cover), v_vessel = velocity(vessel);
-    // Closing on or keeping with the cover: X's speed toward S, relative to S.
-    if (dot(v_ship - v_cover, apart) / gap < -options_.drawing_away_mps) return false;
-    // Keeping company with it: under way on about its course.
-    if (cover.speed_mps < kLyingStillMps || ship.speed_mps < cover.speed_mps - options_.drawing_away_mps) return false;
-    const double turn = std::abs(std::remainder(ship.heading_rad - cover.heading_rad, 2.0 * std::numbers::pi));
-    if (turn > options_.course_match_deg * std::numbers::pi / 180.0) return false;
-    // Cover it fits behind: taller, and long enough.
-    const double eye = visibility::place_hull(spec(vessel_id), vessel_id, vessel.position, 0.0).height;
-    const visibility::PlacedHull hider = visibility::place_hull(spec(ship_id), ship_id, ship.position, 0.0);
-    const visibility::PlacedHull shield = visibility::place_hull(spec(cover_id), cover_id, cover.position, 0.0);
-    if (shield.height <= hider.height || shield.half_length < options_.cover_length_ratio * hider.half_length)
-        return false;
-    // Its hull between the vessel and X, somewhere ahead on the courses held.
-    for (double tau = options_.step_s; tau <= options_.horizon_s + 1e-9; tau += options_.step_s) {
-        const visibility::PlacedHull hull =
-            visibility::place_hull(spec(cover_id), cover_id, cover.position + v_cover * tau, cover.heading_rad);
-        if (visibility::hull_blocks(hull, vessel.position + v_vessel * tau, eye, ship.position + v_ship * tau,
-                                    hider.height))
-            return true;
-    }
-    return false;
+    return into_cover(options_, mover(vessel_id, vessel, spec(vessel_id)), mover(ship_id, ship, spec(ship_id)),
+                      mover(cover_id, cover, spec(cover_id)));
 }
 
 std::vector<HidingEvent> HidingTracker::update(double t, const std::map<std::uint32_t, Pose>& poses,
                                                std::span<const VesselView> views,
                                                const std::set<std::uint32_t>& vessels) {
     std::vector<HidingEvent> events;
+    std::unordered_map<std::uint32_t, Mover> movers;  // the ships some vessel sees, made once a frame
+    const auto mover_of = [&](std::uint32_t id, const Pose& p) -> const Mover& {
+        const auto [it, fresh] = movers.try_emplace(id);
+        if (fresh) {
+            it->second = mover(id, p, spec(id));
+            it->second.naval = vessels.count(id) != 0;
+        }
+        return it->second;
+    };
     std::map<std::pair<std::uint32_t, std::uint32_t>, double> cover_since;
-    std::set<std::pair<std::uint32_t, std::uint32_t>> in_sight_not_hiding;  // seen and not making for cover
+    // Hiding, seen and not making for cover: it ends.
+    std::set<std::pair<std::uint32_t, std::uint32_t>> in_sight_not_hiding;
     for (const VesselView& v : views) {
         const auto own = poses.find(v.observer);
         if (!vessels.count(v.observer) || own == poses.end()) continue;
-        const Pose& n = own->second;
-        // The ships it sees, with their poses: those that may hide, and (not naval: the vessels
-        // share what they see) those that may give cover.
-        std::vector<std::pair<std::uint32_t, const Pose*>> seen;
+        const Mover& n = mover_of(v.observer, own->second);
+        // The ships it sees: those that may hide, and (not naval: the vessels share what they see)
+        // those that may give cover.
+        std::vector<const Mover*> seen;
         for (const std::uint32_t id : v.visible) {
             const auto p = poses.find(id);
-            if (p != poses.end() && id != v.observer) seen.emplace_back(id, &p->second);
+            if (p != poses.end() && id != v.observer) seen.push_back(&mover_of(id, p->second));
         }
         // Cover is within cover_range_m: the candidates of each ship come from a grid.
+        // Only ships under way that are no naval vessel can give cover.
+        std::vector<const Mover*> covers;
+        for (const Mover* m : seen) {
+            if (!m->naval && m->speed_mps >= kLyingStillMps) covers.push_back(m);
+        }
         PointGrid grid(options_.cover_range_m);
-        for (const auto& [id, pose] : seen) grid.add(pose->position);
-        for (const auto& [x, xp] : seen) {
+        for (const Mover* m : covers) grid.add(centre(m->hull));
+        for (const Mover* xm : seen) {
+            const std::uint32_t x = xm->id;
             std::uint32_t cover = 0;
-            grid.near(xp->position, [&](std::size_t k) {
-                const auto& [s, sp] = seen[k];
-                const bool better = cover == 0 || s < cover;  // the same cover whatever the grid's order
-                if (better && s != x && !vessels.count(s) && heading_into_cover(n, v.observer, *xp, x, *sp, s))
-                    cover = s;
+            grid.near(centre(xm->hull), [&](std::size_t k) {
+                const Mover& sm = *covers[k];
+                const bool better = cover == 0 || sm.id < cover;  // the same cover whatever the grid's order
+                if (better && sm.id != x && into_cover(options_, n, *xm, sm)) cover = sm.id;
             });
             const std::pair key{v.observer, x};
             if (cover == 0) {
-                in_sight_not_hiding.insert(key);
+                if (!hiding_.empty() && hiding_.count(key)) in_sight_not_hiding.insert(key);
                 continue;
             }
             if (hiding_.count(key)) continue;

@@ -89,6 +89,8 @@ public:
                             const Pose& cover, std::uint32_t cover_id) const;
 
 private:
+    const AgentSpec* spec(std::uint32_t id) const;  // nullptr: not listed
+
     HidingOptions options_;
     std::map<std::uint32_t, AgentSpec> specs_;
     std::set<std::pair<std::uint32_t, std::uint32_t>> hiding_;
