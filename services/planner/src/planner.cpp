@@ -309,7 +309,12 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
     std::vector<Abnormal> abnormal;
     d.update_groups(f, recognized, abnormal);
     for (const auto& [vessel, ship] : d.hiding.hiding()) abnormal.push_back({"hiding", ship, vessel});
-    for (const LawViolation& v : f.violations) abnormal.push_back({v.kind, v.subject, v.vessel});
+    for (const LawViolation& v : f.violations) {
+        // The kind as the list of abnormal behaviours spells it (static): networks read no other.
+        const auto kinds = abnormal_behaviours();
+        const auto kind = std::find(kinds.begin(), kinds.end(), v.kind);
+        if (kind != kinds.end()) abnormal.push_back({*kind, v.subject, v.vessel});
+    }
     d.step_instances(f, recognized, abnormal);
     return d.out;
 }

@@ -12,6 +12,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace navint::planner {
@@ -24,9 +25,10 @@ struct Recognized {
     int held_steps = 1;  // recognition frames in a row it has been recognized, this one included
 };
 
-/// An abnormal behaviour this frame (`kind` one of abnormal_behaviours()).
+/// An abnormal behaviour this frame (`kind` one of abnormal_behaviours(), or a literal: a view,
+/// not a copy, as there are tens of thousands a step at thousands of ships).
 struct Abnormal {
-    std::string kind;
+    std::string_view kind;
     std::uint32_t actor = 0;
     std::uint32_t target = 0;  // the vessel it concerns
 };
