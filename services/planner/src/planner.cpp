@@ -102,6 +102,7 @@ struct Planner::Impl {
     std::map<std::uint32_t, std::string> names;
     std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
     HidingTracker hiding;
+    std::set<std::string, std::less<>> evidence_read;  // the evidence some network's input node reads
     // Frames in a row recognized, per (actor, target, intention), sorted by that key: a sorted
     // vector, not a map (hundreds of thousands of pairs a frame at thousands of ships).
     std::vector<std::pair<std::tuple<std::uint32_t, std::uint32_t, Intention>, int>> streaks;
@@ -117,6 +118,7 @@ struct Planner::Impl {
             for (const NodeSpec& node : spec.nodes) {
                 t.node_names.push_back(spec.name + "/" + node.id);
                 t.plan_names.push_back(plan_name(spec, node));
+                if (node.input) evidence_read.insert(node.input->evidence);
             }
             if (threat) t.threat_node = spec.node("threat");
             templates.push_back(std::move(t));
@@ -166,13 +168,15 @@ struct Planner::Impl {
         }
         const std::vector<GroupEvent> events = groups.update(follows);
         if (events.empty()) return;
+        // As evidence only where a network reads it (the shipped ones do not: alerts only).
+        const bool as_evidence = evidence_read.count("group_formed") != 0 || evidence_read.count("group_broken") != 0;
         PointGrid vessel_grid(options.group_radius_m);  // the vessels where they are
         std::vector<std::uint32_t> vessel_ids;
-        for (const auto& [vessel, unused] : instances) {
-            const auto vp = f.poses.find(vessel);
+        for (auto it = instances.begin(); as_evidence && it != instances.end(); ++it) {
+            const auto vp = f.poses.find(it->first);
             if (vp == f.poses.end()) continue;
             vessel_grid.add(vp->second.position);
-            vessel_ids.push_back(vessel);
+            vessel_ids.push_back(it->first);
         }
         std::vector<std::uint8_t> near(vessel_ids.size(), 0);
         for (const GroupEvent& e : events) {
@@ -181,6 +185,7 @@ struct Planner::Impl {
                   e.ships.empty() ? 0 : e.ships.front(), 0, e.members,
                   (formed ? "group formed: " : "group broke up: ") + join(e.members) +
                       (formed ? " (joined: " : " (left: ") + join(e.ships) + ")");
+            if (!as_evidence) continue;
             // The vessels near a member: those in the cells around each member's, within the radius.
             std::fill(near.begin(), near.end(), 0);
             for (const std::uint32_t m : e.members) {
@@ -239,13 +244,15 @@ struct Planner::Impl {
                 for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
                     if (!spec.nodes[n].detect_threshold) continue;
                     const bool now = inst.network.detected(n);
+                    const bool was = inst.detected[n] != 0;
+                    if (!now && !was) continue;  // the members are wanted only for a detection or its end
                     std::set<std::uint32_t> members;
                     for (const std::size_t o : t.ancestors[n]) {
                         for (const auto& [ship, when] : inst.evidence[o]) members.insert(ship);
                     }
                     std::vector<std::uint32_t> m(members.begin(), members.end());
                     if (now) out.plans.push_back({t.plan_names[n], vessel, m, inst.network.activation(n)});
-                    if (now != (inst.detected[n] != 0)) {
+                    if (now != was) {
                         alert(PlannerAlert::Kind::plan_detected, now, m.empty() ? 0 : m.front(), vessel, m,
                               t.plan_names[n] + (now ? " against " : " no longer against ") + name(vessel) +
                                   (m.empty() ? std::string() : " by " + join(m)));
