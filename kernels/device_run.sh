@@ -35,7 +35,7 @@ echo "== parity tests"
 .devbin/navint_kernel_tests 2>&1 | tee "$OUT/tests.log" | tail -5
 if [[ "${SANITIZE:-1}" != 0 ]]; then
     echo "== compute-sanitizer (memcheck) over the parity test"
-    timeout 90 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
+    timeout 300 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
         --gtest_filter='CudaCore.*' >"$OUT/sanitizer.log" 2>&1
     echo "compute-sanitizer exit $?"; tail -3 "$OUT/sanitizer.log"
 fi

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <span>
 #include <string>
 
 using namespace navint;
@@ -45,6 +46,68 @@ ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switc
     }
     s.models.back().background = true;
     return s;
+}
+
+/// One step's results on both cores: every pair's symbol and the compact lists pair by pair, with
+/// the scores and counts of every `sampled`-th pair (every pair where `sampled` ≥ the pair count).
+/// float32 on both sides, summed in another order: a pair whose decision sits on a tie — two
+/// models' scores equal to 1e-4 or at the switching or manoeuvre margin, or the score per symbol at the
+/// threshold — may go either way (counted in `ties`). Anything else is a real difference, and the
+/// scores themselves must always agree.
+void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda, const std::vector<PairIntent>& expected,
+                      std::span<const PairIntent> got, const ModelSet& models, const std::string& where,
+                      std::size_t sampled, std::size_t& ties) {
+    ASSERT_EQ(cpu.all_symbols(), cuda.all_symbols()) << where;
+    const auto all = cuda.all_results();
+    ASSERT_EQ(all.size(), cpu.pairs());
+    for (std::size_t p = 0; p < all.size(); ++p) ASSERT_EQ(all[p].pair, p) << "unwritten result, " << where;
+    std::map<std::uint32_t, PairIntent> on_cpu, on_gpu;
+    for (const PairIntent& x : expected) on_cpu[x.pair] = x;
+    for (const PairIntent& x : got) on_gpu[x.pair] = x;
+    ASSERT_EQ(on_gpu.size(), got.size()) << where << ": a pair twice in the compact list";
+    ASSERT_TRUE(std::is_sorted(got.begin(), got.end(),
+                               [](const PairIntent& x, const PairIntent& y) { return x.pair < y.pair; }))
+        << where << ": the compact list out of pair order";
+    std::set<std::uint32_t> pairs_seen;
+    for (const auto& [pair, x] : on_cpu) pairs_seen.insert(pair);
+    for (const auto& [pair, x] : on_gpu) pairs_seen.insert(pair);
+    for (const std::uint32_t pair : pairs_seen) {
+        const auto c = on_cpu.find(pair);
+        const auto g = on_gpu.find(pair);
+        if (c != on_cpu.end() && g != on_gpu.end() && c->second.model == g->second.model) {
+            ASSERT_NEAR(c->second.confidence, g->second.confidence, 1e-4) << where;
+            continue;
+        }
+        const auto la = cpu.log_likelihoods(pair);
+        const auto lb = cuda.log_likelihoods(pair);
+        for (std::size_t m = 0; m < la.size(); ++m)
+            ASSERT_NEAR(la[m], lb[m], 1e-4 * std::max(1.0, std::abs(la[m]))) << where << ", pair " << pair;
+        std::vector<double> sorted(la.begin(), la.end());
+        std::sort(sorted.rbegin(), sorted.rend());
+        const double tol = 2e-4 * std::max(1.0, std::abs(sorted[0]));
+        const double gap = sorted.size() > 1 ? sorted[0] - sorted[1] : 1e9;
+        const double switching = models.filter.switch_margin;
+        const double manoeuvring = models.filter.manoeuvre_margin;
+        const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol) ||
+                                (manoeuvring > 0.0 && gap <= manoeuvring + tol);
+        const PairIntent& shown = c != on_cpu.end() ? c->second : g->second;
+        const bool threshold_tie = std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=
+                                   1e-3 * std::max(1.0, std::abs(models.threshold_per_symbol));
+        ASSERT_TRUE(models_tie || threshold_tie)
+            << where << ", pair " << pair << ": cpu model " << (c != on_cpu.end() ? c->second.model : -1)
+            << ", cuda model " << (g != on_gpu.end() ? g->second.model : -1) << ", top scores " << gap
+            << " apart, per symbol " << shown.log_likelihood_per_symbol << ": not a tie";
+        ++ties;
+    }
+    const std::size_t stride = 1 + cpu.pairs() / std::max<std::size_t>(sampled, 1);
+    for (std::size_t p = 0; p < cpu.pairs(); p += stride) {
+        ASSERT_EQ(cpu.symbol_count(p), cuda.symbol_count(p)) << where << ", pair " << p;
+        const auto la = cpu.log_likelihoods(p);
+        const auto lb = cuda.log_likelihoods(p);
+        ASSERT_EQ(la.size(), lb.size());
+        for (std::size_t m = 0; m < la.size(); ++m)
+            ASSERT_NEAR(la[m], lb[m], 1e-4 * std::max(1.0, std::abs(la[m]))) << where << ", pair " << p;
+    }
 }
 
 }  // namespace
@@ -88,57 +151,7 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                 const std::vector<PairIntent> expected(a.begin(), a.end());
                 const auto b = cuda->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
                 const std::string where = "agents " + std::to_string(agents) + ", step " + std::to_string(step);
-                ASSERT_EQ(cpu->all_symbols(), cuda->all_symbols()) << where;
-                const auto all = cuda->all_results();
-                ASSERT_EQ(all.size(), cpu->pairs());
-                for (std::size_t p = 0; p < all.size(); ++p) ASSERT_EQ(all[p].pair, p) << "unwritten result, " << where;
-                // The compact lists, pair by pair. float32 on both sides, summed in another order:
-                // a pair whose decision sits on a tie — two models' scores equal to 1e-4 or at the
-                // switching margin, or the score per symbol at the threshold — may go either way.
-                // Anything else is a real difference, and the scores themselves must always agree.
-                std::map<std::uint32_t, PairIntent> on_cpu, on_gpu;
-                for (const PairIntent& x : expected) on_cpu[x.pair] = x;
-                for (const PairIntent& x : b) on_gpu[x.pair] = x;
-                std::set<std::uint32_t> pairs_seen;
-                for (const auto& [pair, x] : on_cpu) pairs_seen.insert(pair);
-                for (const auto& [pair, x] : on_gpu) pairs_seen.insert(pair);
-                for (const std::uint32_t pair : pairs_seen) {
-                    const auto c = on_cpu.find(pair);
-                    const auto g = on_gpu.find(pair);
-                    if (c != on_cpu.end() && g != on_gpu.end() && c->second.model == g->second.model) {
-                        ASSERT_NEAR(c->second.confidence, g->second.confidence, 1e-4) << where;
-                        continue;
-                    }
-                    const auto la = cpu->log_likelihoods(pair);
-                    const auto lb = cuda->log_likelihoods(pair);
-                    for (std::size_t m = 0; m < la.size(); ++m)
-                        ASSERT_NEAR(la[m], lb[m], 1e-4 * std::max(1.0, std::abs(la[m]))) << where << ", pair " << pair;
-                    std::vector<double> sorted(la.begin(), la.end());
-                    std::sort(sorted.rbegin(), sorted.rend());
-                    const double tol = 2e-4 * std::max(1.0, std::abs(sorted[0]));
-                    const double gap = sorted.size() > 1 ? sorted[0] - sorted[1] : 1e9;
-                    const double switching = models.filter.switch_margin;
-                    const double manoeuvring = models.filter.manoeuvre_margin;
-                    const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol) ||
-                                            (manoeuvring > 0.0 && gap <= manoeuvring + tol);
-                    const PairIntent& shown = c != on_cpu.end() ? c->second : g->second;
-                    const bool threshold_tie =
-                        std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=
-                        1e-3 * std::max(1.0, std::abs(models.threshold_per_symbol));
-                    ASSERT_TRUE(models_tie || threshold_tie)
-                        << where << ", pair " << pair << ": cpu model " << (c != on_cpu.end() ? c->second.model : -1)
-                        << ", cuda model " << (g != on_gpu.end() ? g->second.model : -1) << ", top scores " << gap
-                        << " apart, per symbol " << shown.log_likelihood_per_symbol << ": not a tie";
-                    ++ties;
-                }
-                for (std::size_t p = 0; p < cpu->pairs(); p += 1 + cpu->pairs() / 97) {
-                    ASSERT_EQ(cpu->symbol_count(p), cuda->symbol_count(p)) << where;
-                    const auto la = cpu->log_likelihoods(p);
-                    const auto lb = cuda->log_likelihoods(p);
-                    ASSERT_EQ(la.size(), lb.size());
-                    for (std::size_t m = 0; m < la.size(); ++m)
-                        ASSERT_NEAR(la[m], lb[m], 1e-4 * std::max(1.0, std::abs(la[m]))) << where << ", pair " << p;
-                }
+                ASSERT_NO_FATAL_FAILURE(expect_same_step(*cpu, *cuda, expected, b, models, where, 97, ties));
                 recognized += b.size();
                 unrecognized += cpu->pairs() - b.size();
             }
@@ -150,6 +163,64 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
             }
         }
     }
+}
+
+// A shard's CUDA core holds state for its actors' rows only (given them before its first step), and
+// when the actors change it keeps every row with a history: step by step, what the cpu core (which
+// does the same, and agrees with the serial one: Cores.AShardsCpuCoreHolds…) recognizes, every
+// pair's count and scores included. A quarter of the actors take about a quarter of the memory.
+TEST(CudaCore, AShardsCoreHoldsOnlyItsRowsAndAgreesWithTheCpuOneAsTheyChange) {
+    std::string why;
+    if (!cuda_available(&why))
+        GTEST_SKIP() << "no CUDA device here (" << why << "): the parity test runs on a GPU host";
+    const ModelSet models = random_models(FilterConfig::Mode::forgetting, 77, 0.0, 2.0);  // a manoeuvre margin too
+    constexpr std::size_t kAgents = 301;
+    auto full = make_core(CoreKind::cuda, models);
+    auto cpu = make_core(CoreKind::cpu, models);
+    auto cuda = make_core(CoreKind::cuda, models);
+    full->resize(kAgents);
+    cpu->resize(kAgents);
+    cuda->resize(kAgents);
+    auto flags = [](std::size_t k) {
+        std::vector<std::uint8_t> actors(kAgents);
+        for (std::size_t i = 0; i < kAgents; ++i) actors[i] = i % 4 == k;
+        return actors;
+    };
+    cpu->set_actors(flags(1));
+    cuda->set_actors(flags(1));
+    RandomFleet fleet(kAgents, 3000.0, 5);
+    std::vector<std::uint8_t> mask(cpu->pairs());
+    std::size_t recognized = 0, ties = 0;
+    for (int step = 0; step < 36; ++step) {
+        if (step == 12) {  // another shard's actors: the first's rows have histories and stay held
+            cpu->set_actors(flags(2));
+            cuda->set_actors(flags(2));
+        }
+        if (step == 24) {  // every actor
+            cpu->set_actors({});
+            cuda->set_actors({});
+        }
+        const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+        fleet.advance(2.0, 0.3);
+        for (std::size_t p = 0; p < mask.size(); ++p) mask[p] = (p * 7 + static_cast<std::size_t>(step)) % 11 != 0;
+        const auto observe = step % 2 == 1 ? std::span<const std::uint8_t>(mask) : std::span<const std::uint8_t>();
+        full->step(before, fleet.ships(), observe);
+        const auto a = cpu->step(before, fleet.ships(), observe);
+        const std::vector<PairIntent> expected(a.begin(), a.end());
+        const auto b = cuda->step(before, fleet.ships(), observe);
+        if (step == 1) {
+            EXPECT_GT(cuda->device_bytes(), 0U);
+            EXPECT_LT(cuda->device_bytes() * 3, full->device_bytes())
+                << "a quarter of the actors: about a quarter of the device memory";
+        }
+        ASSERT_NO_FATAL_FAILURE(
+            expect_same_step(*cpu, *cuda, expected, b, models, "step " + std::to_string(step), cpu->pairs(), ties));
+        recognized += b.size();
+    }
+    EXPECT_GT(recognized, 0U);
+    EXPECT_LE(ties * 10000, recognized + 10000) << ties << " ties";
+    EXPECT_GE(cuda->device_bytes() + 4096, full->device_bytes()) << "every actor again: every row held";
+    EXPECT_THROW(cuda->symbol(cuda->pairs()), std::out_of_range);
 }
 
 TEST(CudaCore, WithoutADeviceFallsBackToTheCpu) {

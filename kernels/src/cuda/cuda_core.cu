@@ -4,12 +4,13 @@
 // stays on the device between steps, and the selection (packed_models.hpp). CUB's DeviceSelect then
 // compacts the pairs with an intention, in pair order, and only that list comes back to the host.
 //
-// Layout on the device, structure-of-arrays so that a warp's loads are coalesced:
+// Layout on the device, structure-of-arrays so that a warp's loads are coalesced, over the "local"
+// pairs p of the rows held (a shard's actors, set_actors; every actor otherwise), row after row:
 //   alpha[(m·S + j)·P + p]  filter state of pair p, model m, state j (forgetting mode)
 //   score[m·P + p]          score of pair p under model m
 //   count[p]                symbols seen since reset
 //   ring[k·P + p]           window mode: the pair's last W symbols (uint16)
-//   results[p]              PairIntent, read by the compaction
+//   results[p]              PairIntent (its `pair` the global index), read by the compaction
 // Model parameters (π, A, features) travel as the kernel's by-value argument (constant bank,
 // broadcast to a warp); the emission table B, 6 × 2592 × 6 floats, is read through the read-only
 // cache. Compiled with --fmad=false so that the float64 pair arithmetic rounds exactly as on the CPU;
@@ -23,6 +24,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -57,7 +59,7 @@ struct StepParams {
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::uint32_t agents = 0;
-    std::uint32_t pairs = 0;
+    std::uint32_t pairs = 0;  // local pairs: rows held × (agents − 1)
     int weight_count = 0;
     SelectParams select;
     float pi[kMaxModels * kMaxStates];
@@ -103,14 +105,16 @@ __global__ void __launch_bounds__(kBlock)
     step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
                 const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
                 const std::uint8_t* __restrict__ actors, const std::uint8_t* __restrict__ turned,
-                const float* __restrict__ bt, float* __restrict__ alpha, float* __restrict__ score,
-                int* __restrict__ count, std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out,
-                PairIntent* __restrict__ results, const double* __restrict__ weights) {
+                const std::uint32_t* __restrict__ rows, const float* __restrict__ bt, float* __restrict__ alpha,
+                float* __restrict__ score, int* __restrict__ count, std::uint16_t* __restrict__ ring,
+                int* __restrict__ symbol_out, PairIntent* __restrict__ results, const double* __restrict__ weights) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= prm.pairs) return;
     const std::size_t P = prm.pairs;
-    const std::uint32_t actor = p / (prm.agents - 1);
-    const std::uint32_t t = p - actor * (prm.agents - 1);
+    const std::uint32_t row = p / (prm.agents - 1);
+    const std::uint32_t t = p - row * (prm.agents - 1);
+    const std::uint32_t actor = rows == nullptr ? row : rows[row];  // nullptr: every row held
+    const std::uint32_t global = actor * (prm.agents - 1) + t;
     const std::uint32_t target = t >= actor ? t + 1 : t;
     const pair_math::Ship a1 = now[actor];
     const pair_math::Ship t1 = now[target];
@@ -123,7 +127,7 @@ __global__ void __launch_bounds__(kBlock)
             count[p] = 0;
         }
         n = 0;
-    } else if (a1.speed >= prm.min_actor_speed_mps && (observe == nullptr || observe[p] != 0) &&
+    } else if (a1.speed >= prm.min_actor_speed_mps && (observe == nullptr || observe[global] != 0) &&
                (actors == nullptr || actors[actor] != 0)) {
         symbol = pair_math::symbol(prm.feature, prm.features, before[actor], before[target], a1, t1);
         if (prm.window > 0) {
@@ -165,7 +169,60 @@ __global__ void __launch_bounds__(kBlock)
     }
     const Selected r = select_scores(sc, 1, n, score_weight(n, prm.select, weights, prm.weight_count), prm.select);
     symbol_out[p] = symbol;
-    results[p] = PairIntent{p, r.model, r.confidence, r.log_likelihood_per_symbol};
+    results[p] = PairIntent{global, r.model, r.confidence, r.log_likelihood_per_symbol};
+}
+
+/// history[row] = 1 where a pair of the row has a symbol or a result (others left as they are).
+__global__ void __launch_bounds__(kBlock)
+    history_kernel(std::uint32_t pairs, std::uint32_t per_row, const int* __restrict__ count,
+                   const PairIntent* __restrict__ results, std::uint8_t* __restrict__ history) {
+    const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+    if (p >= pairs) return;
+    if (count[p] > 0 || results[p].model >= 0) history[p / per_row] = 1;
+}
+
+/// The state arrays of one layout of rows, `pairs` local pairs: what moves when the rows change.
+struct StateArrays {
+    float* alpha;
+    float* score;
+    int* count;
+    std::uint16_t* ring;
+    int* symbol;
+    PairIntent* results;
+    std::uint32_t pairs;
+};
+
+/// A value per pair for `width` planes (plane k of pair p at k·P + p), from local pair `from` of
+/// one layout to `to` of another.
+template <typename T>
+__device__ __forceinline__ void move_planes(const T* __restrict__ from_array, std::size_t from_pairs, std::size_t from,
+                                            T* __restrict__ to_array, std::size_t to_pairs, std::size_t to, int width) {
+    for (int k = 0; k < width; ++k) to_array[k * to_pairs + to] = from_array[k * from_pairs + from];
+}
+
+/// The new layout's pair p: its row's pair in the old layout where the row was held
+/// (from_row[row] ≥ 0), otherwise no history.
+__global__ void __launch_bounds__(kBlock)
+    relayout_kernel(StateArrays to, StateArrays from, std::uint32_t per_row, const std::uint32_t* __restrict__ rows,
+                    const std::int32_t* __restrict__ from_row, int alpha_width, int models, int window) {
+    const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+    if (p >= to.pairs) return;
+    const std::uint32_t row = p / per_row;
+    const std::uint32_t k = p - row * per_row;
+    const std::int32_t old_row = from_row[row];
+    if (old_row < 0) {
+        to.count[p] = 0;
+        to.symbol[p] = -1;
+        to.results[p] = PairIntent{rows[row] * per_row + k, -1, 0.0F, 0.0F};
+        return;
+    }
+    const std::size_t q = static_cast<std::size_t>(old_row) * per_row + k;
+    move_planes(from.alpha, from.pairs, q, to.alpha, to.pairs, p, alpha_width);
+    move_planes(from.score, from.pairs, q, to.score, to.pairs, p, models);
+    move_planes(from.ring, from.pairs, q, to.ring, to.pairs, p, window);
+    to.count[p] = from.count[q];
+    to.symbol[p] = from.symbol[q];
+    to.results[p] = from.results[q];
 }
 
 /// A device buffer of T, freed on destruction.
@@ -185,6 +242,10 @@ public:
     T* data() const { return data_; }
     std::size_t size() const { return size_; }
     std::size_t bytes() const { return size_ * sizeof(T); }
+    void swap(DeviceArray& other) noexcept {
+        std::swap(data_, other.data_);
+        std::swap(size_, other.size_);
+    }
 
 private:
     void release() {
@@ -259,54 +320,53 @@ public:
     void resize(std::size_t agents) override {
         if (agents > 65536) throw std::invalid_argument("the CUDA implementation takes at most 65536 agents");
         agents_ = agents;
-        const std::size_t n = pairs();
-        const auto nm = static_cast<std::size_t>(p_.models);
-        const auto S = static_cast<std::size_t>(p_.states);
-        alpha_.resize(p_.window ? 0 : n * nm * S);
-        score_.resize(n * nm);
-        count_.resize(n);
-        ring_.resize(p_.window ? n * static_cast<std::size_t>(p_.window_symbols) : 0);
-        symbol_.resize(n);
-        results_.resize(n);
-        compact_.resize(n);
-        found_device_.resize(1);
         ships_.resize(2 * agents);
         staging_.reserve(2 * agents);
         const bool manoeuvres = !p_.window && p_.manoeuvre_margin > 0.0F;
         turned_.resize(manoeuvres ? agents : 0);
         turned_staging_.reserve(manoeuvres ? agents : 0);
-        if (n > 0) {
-            NAVINT_CUDA(cudaMemsetAsync(count_.data(), 0, count_.bytes(), stream_));
-            NAVINT_CUDA(cudaMemsetAsync(symbol_.data(), 0xFF, symbol_.bytes(), stream_));
-            NAVINT_CUDA(cudaMemsetAsync(results_.data(), 0xFF, results_.bytes(), stream_));  // model -1
-            std::size_t temp = 0;
-            NAVINT_CUDA(cub::DeviceSelect::If(nullptr, temp, results_.data(), compact_.data(), found_device_.data(),
-                                              static_cast<std::int64_t>(n), HasIntent{}, stream_));
-            temp_.resize(temp);
-        }
-        NAVINT_CUDA(cudaStreamSynchronize(stream_));
-        intents_.clear();
+        found_device_.resize(1);
         actors_set_ = false;
+        rows_.resize(agents);
+        for (std::size_t i = 0; i < agents; ++i) rows_[i] = static_cast<std::uint32_t>(i);
+        release();  // allocated at the first step, for the rows held then (set_actors may shrink them)
+        intents_.clear();
     }
     std::size_t agents() const override { return agents_; }
     void set_actors(std::span<const std::uint8_t> actors) override {
         if (!actors.empty() && actors.size() != agents_)
             throw std::invalid_argument("recognition core: the actor flags do not match the layout");
         actors_set_ = !actors.empty();
-        if (!actors_set_) return;
-        actors_.resize(agents_);
-        NAVINT_CUDA(cudaMemcpyAsync(actors_.data(), actors.data(), agents_, cudaMemcpyHostToDevice, stream_));
+        if (actors_set_) {
+            actors_.resize(agents_);
+            NAVINT_CUDA(cudaMemcpyAsync(actors_.data(), actors.data(), agents_, cudaMemcpyHostToDevice, stream_));
+        }
+        // The rows held: the actors', and those of any other actor whose pairs have a history (a
+        // pair not observed keeps it, and its result). With min_symbols 0 a pair with no symbol is
+        // selected too, so every row is held. As the cpu implementation does.
+        const std::vector<std::uint8_t> history = rows_with_history();
+        std::vector<std::uint32_t> rows;
+        for (std::uint32_t i = 0; i < agents_; ++i) {
+            if (!actors_set_ || actors[i] != 0 || p_.select.min_symbols == 0 || history[i] != 0) rows.push_back(i);
+        }
+        if (!allocated_) {
+            rows_ = std::move(rows);
+        } else if (rows != rows_) {
+            relayout(rows);
+        }
         NAVINT_CUDA(cudaStreamSynchronize(stream_));
     }
 
     std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
                                      std::span<const std::uint8_t> observe) override {
-        const std::size_t n = pairs();
         intents_.clear();
-        if (n == 0) return intents_;
-        if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != n)) {
+        if (pairs() == 0) return intents_;
+        if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != pairs())) {
             throw std::invalid_argument("recognition step: states or mask do not match the layout");
         }
+        if (!allocated_) relayout(rows_);
+        const std::size_t n = local_pairs();
+        if (n == 0) return intents_;
         std::memcpy(staging_.data(), before.data(), agents_ * sizeof(pair_math::Ship));
         std::memcpy(staging_.data() + agents_, now.data(), agents_ * sizeof(pair_math::Ship));
         NAVINT_CUDA(cudaMemcpyAsync(ships_.data(), staging_.data(), 2 * agents_ * sizeof(pair_math::Ship),
@@ -317,8 +377,8 @@ public:
                 cudaMemcpyAsync(turned_.data(), turned_staging_.data(), agents_, cudaMemcpyHostToDevice, stream_));
         }
         if (!observe.empty()) {
-            mask_.resize(n);
-            NAVINT_CUDA(cudaMemcpyAsync(mask_.data(), observe.data(), n, cudaMemcpyHostToDevice, stream_));
+            mask_.resize(pairs());
+            NAVINT_CUDA(cudaMemcpyAsync(mask_.data(), observe.data(), pairs(), cudaMemcpyHostToDevice, stream_));
         }
         prm_.agents = static_cast<std::uint32_t>(agents_);
         prm_.pairs = static_cast<std::uint32_t>(n);
@@ -343,27 +403,45 @@ public:
 
     std::vector<PairIntent> all_results() const override {
         std::vector<PairIntent> out(pairs());
-        if (!out.empty())
-            NAVINT_CUDA(cudaMemcpy(out.data(), results_.data(), results_.bytes(), cudaMemcpyDeviceToHost));
+        for (std::size_t i = 0; i < out.size(); ++i) out[i].pair = static_cast<std::uint32_t>(i);
+        if (!allocated_ || local_pairs() == 0) return out;
+        std::vector<PairIntent> local(local_pairs());
+        NAVINT_CUDA(cudaMemcpy(local.data(), results_.data(), results_.bytes(), cudaMemcpyDeviceToHost));
+        for (const PairIntent& r : local) out[r.pair] = r;
         return out;
     }
-    int symbol(std::size_t pair) const override { return read_one(symbol_.data() + pair); }
+    int symbol(std::size_t pair) const override {
+        const auto local = local_of(pair);
+        return local ? read_one(symbol_.data() + *local) : -1;
+    }
     std::vector<int> all_symbols() const override {
-        std::vector<int> out(pairs());
-        if (!out.empty()) NAVINT_CUDA(cudaMemcpy(out.data(), symbol_.data(), symbol_.bytes(), cudaMemcpyDeviceToHost));
+        std::vector<int> out(pairs(), -1);
+        if (!allocated_ || local_pairs() == 0) return out;
+        std::vector<int> local(local_pairs());
+        NAVINT_CUDA(cudaMemcpy(local.data(), symbol_.data(), symbol_.bytes(), cudaMemcpyDeviceToHost));
+        const std::size_t per = per_row();
+        for (std::size_t r = 0; r < rows_.size(); ++r)
+            std::copy_n(local.begin() + static_cast<std::ptrdiff_t>(r * per), per,
+                        out.begin() + static_cast<std::ptrdiff_t>(rows_[r] * per));
         return out;
     }
-    int symbol_count(std::size_t pair) const override { return read_one(count_.data() + pair); }
+    int symbol_count(std::size_t pair) const override {
+        const auto local = local_of(pair);
+        return local ? read_one(count_.data() + *local) : 0;
+    }
     std::vector<double> log_likelihoods(std::size_t pair) const override {
-        std::vector<double> out;
+        const auto local = local_of(pair);
+        std::vector<double> out(static_cast<std::size_t>(p_.models), 0.0);
+        if (!local) return out;
         for (int m = 0; m < p_.models; ++m)
-            out.push_back(read_one(score_.data() + static_cast<std::size_t>(m) * pairs() + pair));
+            out[static_cast<std::size_t>(m)] =
+                read_one(score_.data() + static_cast<std::size_t>(m) * local_pairs() + *local);
         return out;
     }
     std::size_t device_bytes() const override {
         return bt_.bytes() + weights_.bytes() + alpha_.bytes() + score_.bytes() + count_.bytes() + ring_.bytes() +
                symbol_.bytes() + results_.bytes() + compact_.bytes() + found_device_.bytes() + ships_.bytes() +
-               mask_.bytes() + actors_.bytes() + turned_.bytes() + temp_.bytes();
+               mask_.bytes() + actors_.bytes() + turned_.bytes() + rows_device_.bytes() + temp_.bytes();
     }
 
 private:
@@ -373,14 +451,133 @@ private:
         NAVINT_CUDA(cudaMemcpy(&v, device, sizeof(T), cudaMemcpyDeviceToHost));
         return v;
     }
+    std::size_t per_row() const { return agents_ < 2 ? 0 : agents_ - 1; }
+    std::size_t local_pairs() const { return rows_.size() * per_row(); }
+    std::size_t alpha_width() const { return p_.window ? 0 : static_cast<std::size_t>(p_.models * p_.states); }
+    std::size_t window() const { return p_.window ? static_cast<std::size_t>(p_.window_symbols) : 0; }
+    /// A global pair's index in the state arrays; nullopt where its actor's row is not held.
+    std::optional<std::size_t> local_of(std::size_t pair) const {
+        if (pair >= pairs()) throw std::out_of_range("recognition core: pair " + std::to_string(pair));
+        if (!allocated_) return std::nullopt;
+        const std::int32_t row = row_of_[pair / per_row()];
+        if (row < 0) return std::nullopt;
+        return static_cast<std::size_t>(row) * per_row() + pair % per_row();
+    }
+    /// One byte per agent: 1 where a pair of its row has a symbol or a result (computed on the device).
+    std::vector<std::uint8_t> rows_with_history() {
+        std::vector<std::uint8_t> by_agent(agents_, 0);
+        const std::size_t n = local_pairs();
+        if (!allocated_ || n == 0) return by_agent;
+        DeviceArray<std::uint8_t> history;
+        history.resize(rows_.size());
+        NAVINT_CUDA(cudaMemsetAsync(history.data(), 0, history.bytes(), stream_));
+        history_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
+            static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(per_row()), count_.data(), results_.data(),
+            history.data());
+        NAVINT_CUDA_LAUNCHED("history_kernel");
+        std::vector<std::uint8_t> by_row(rows_.size());
+        NAVINT_CUDA(cudaMemcpyAsync(by_row.data(), history.data(), by_row.size(), cudaMemcpyDeviceToHost, stream_));
+        NAVINT_CUDA(cudaStreamSynchronize(stream_));
+        for (std::size_t r = 0; r < rows_.size(); ++r) by_agent[rows_[r]] = by_row[r];
+        return by_agent;
+    }
+    void release() {
+        allocated_ = false;
+        alpha_.resize(0);
+        score_.resize(0);
+        count_.resize(0);
+        ring_.resize(0);
+        symbol_.resize(0);
+        results_.resize(0);
+        compact_.resize(0);
+        temp_.resize(0);
+        rows_device_.resize(0);
+        row_of_.clear();
+    }
+    /// Holds the state of `rows`' pairs: a row held before keeps its pairs' state, a new one starts
+    /// from none. Refused up front, with the sizes, where the device has not the memory for it.
+    void relayout(const std::vector<std::uint32_t>& rows) {
+        const std::size_t per = per_row(), n = rows.size() * per;
+        const std::size_t nm = static_cast<std::size_t>(p_.models);
+        const std::size_t bytes = n * (alpha_width() * sizeof(float) + nm * sizeof(float) + sizeof(int) +
+                                       window() * sizeof(std::uint16_t) + sizeof(int) + 2 * sizeof(PairIntent));
+        std::size_t free = 0, total = 0;
+        NAVINT_CUDA(cudaMemGetInfo(&free, &total));
+        if (static_cast<double>(bytes) > 0.95 * static_cast<double>(free)) {
+            throw std::runtime_error(
+                "the cuda recognition core needs " + std::to_string(bytes / 1000000) + " MB of device memory for the " +
+                std::to_string(n) + " pairs of " + std::to_string(agents_) + " ships it holds, more than the " +
+                std::to_string(free / 1000000) + " MB free on the device: fewer ships or more recognizer shards");
+        }
+        DeviceArray<float> alpha, score;
+        DeviceArray<int> count, symbol;
+        DeviceArray<std::uint16_t> ring;
+        DeviceArray<PairIntent> results;
+        alpha.resize(n * alpha_width());
+        score.resize(n * nm);
+        count.resize(n);
+        ring.resize(n * window());
+        symbol.resize(n);
+        results.resize(n);
+        DeviceArray<std::uint32_t> rows_device;
+        rows_device.resize(rows.size());
+        std::vector<std::int32_t> from_row(rows.size(), -1);
+        for (std::size_t r = 0; r < rows.size(); ++r) from_row[r] = allocated_ ? row_of_[rows[r]] : -1;
+        DeviceArray<std::int32_t> from_row_device;
+        from_row_device.resize(rows.size());
+        if (n > 0) {
+            NAVINT_CUDA(
+                cudaMemcpyAsync(rows_device.data(), rows.data(), rows_device.bytes(), cudaMemcpyHostToDevice, stream_));
+            NAVINT_CUDA(cudaMemcpyAsync(from_row_device.data(), from_row.data(), from_row_device.bytes(),
+                                        cudaMemcpyHostToDevice, stream_));
+            const StateArrays to{alpha.data(),
+                                 score.data(),
+                                 count.data(),
+                                 ring.data(),
+                                 symbol.data(),
+                                 results.data(),
+                                 static_cast<std::uint32_t>(n)};
+            const StateArrays from{alpha_.data(),
+                                   score_.data(),
+                                   count_.data(),
+                                   ring_.data(),
+                                   symbol_.data(),
+                                   results_.data(),
+                                   static_cast<std::uint32_t>(local_pairs())};
+            relayout_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
+                to, from, static_cast<std::uint32_t>(per), rows_device.data(), from_row_device.data(),
+                static_cast<int>(alpha_width()), p_.models, static_cast<int>(window()));
+            NAVINT_CUDA_LAUNCHED("relayout_kernel");
+        }
+        NAVINT_CUDA(cudaStreamSynchronize(stream_));  // before the old arrays and the uploads' sources go
+        alpha_.swap(alpha);
+        score_.swap(score);
+        count_.swap(count);
+        ring_.swap(ring);
+        symbol_.swap(symbol);
+        results_.swap(results);
+        rows_device_.swap(rows_device);
+        compact_.resize(n);
+        std::size_t temp = 0;
+        if (n > 0) {
+            NAVINT_CUDA(cub::DeviceSelect::If(nullptr, temp, results_.data(), compact_.data(), found_device_.data(),
+                                              static_cast<std::int64_t>(n), HasIntent{}, stream_));
+        }
+        temp_.resize(temp);
+        if (&rows != &rows_) rows_ = rows;
+        row_of_.assign(agents_, -1);
+        for (std::size_t r = 0; r < rows_.size(); ++r) row_of_[rows_[r]] = static_cast<std::int32_t>(r);
+        allocated_ = true;
+    }
     void launch(unsigned blocks, const std::uint8_t* mask) {
         const pair_math::Ship* before = ships_.data();
         const pair_math::Ship* now = ships_.data() + agents_;
         const std::uint8_t* actors = actors_set_ ? actors_.data() : nullptr;
+        const std::uint32_t* rows = rows_.size() == agents_ ? nullptr : rows_device_.data();
         const std::uint8_t* turned = turned_.size() > 0 ? turned_.data() : nullptr;
 #define NAVINT_STEP(S)                                                                                            \
     case S:                                                                                                       \
-        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, actors, turned, bt_.data(),       \
+        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, actors, turned, rows, bt_.data(), \
                                                        alpha_.data(), score_.data(), count_.data(), ring_.data(), \
                                                        symbol_.data(), results_.data(), weights_.data());         \
         break;
@@ -406,6 +603,12 @@ private:
     std::size_t agents_ = 0;
     DeviceArray<float> bt_;
     DeviceArray<double> weights_;
+    // The rows held (set_actors: a shard's actors), allocated at the first step; the arrays below are
+    // over their pairs ("local" pairs), row after row.
+    std::vector<std::uint32_t> rows_;
+    std::vector<std::int32_t> row_of_;  // agent → its row in rows_, -1: not held
+    bool allocated_ = false;
+    DeviceArray<std::uint32_t> rows_device_;
     DeviceArray<float> alpha_;
     DeviceArray<float> score_;
     DeviceArray<int> count_;
@@ -415,9 +618,9 @@ private:
     DeviceArray<PairIntent> compact_;
     DeviceArray<int> found_device_;
     DeviceArray<pair_math::Ship> ships_;  // before, then now
-    DeviceArray<std::uint8_t> mask_;
-    DeviceArray<std::uint8_t> actors_;  // set_actors(), while actors_set_
-    DeviceArray<std::uint8_t> turned_;  // per ship, 1 where it manoeuvred this step (manoeuvre margin only)
+    DeviceArray<std::uint8_t> mask_;      // global pairs
+    DeviceArray<std::uint8_t> actors_;    // set_actors(), while actors_set_
+    DeviceArray<std::uint8_t> turned_;    // per ship, 1 where it manoeuvred this step (manoeuvre margin only)
     PinnedArray<std::uint8_t> turned_staging_;
     bool actors_set_ = false;
     DeviceArray<std::uint8_t> temp_;  // CUB's scratch
