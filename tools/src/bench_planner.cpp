@@ -5,6 +5,7 @@
 // with `--views`, each vessel's local view as well (visibility.hpp, not timed), so hiding is judged.
 
 #include "commands.hpp"
+#include "highlevel.hpp"
 
 #include "navint/common/app.hpp"
 #include "navint/common/error.hpp"
@@ -77,16 +78,7 @@ int run_bench_planner(const BenchPlannerOptions& o) {
             }
             if (sight) {
                 sight->update(f.sim_time_s, ships);
-                std::vector<planner::VesselView> views;
-                for (const std::uint32_t v : vessels) {
-                    const visibility::ObserverView* view = sight->view(v);
-                    if (view == nullptr) continue;
-                    planner::VesselView pv{v, {}, {}};
-                    for (const auto& c : view->visible) pv.visible.push_back(c.id);
-                    for (const auto& l : view->lost) pv.lost.push_back({l.id, l.projected, l.projection_in_view});
-                    views.push_back(std::move(pv));
-                }
-                f.views = std::move(views);
+                f.views = vessel_views(*sight, vessels);
             }
             const auto t0 = std::chrono::steady_clock::now();
             planner.step(f);

@@ -18,6 +18,21 @@ bool observe_frame(kernels::FrameRecognizer& recognizer, visibility::Visibility*
         sim_time_s, agents, [sight](std::uint32_t actor, std::uint32_t target) { return sight->sees(target, actor); });
 }
 
+std::vector<planner::VesselView> vessel_views(const visibility::Visibility& sight,
+                                              std::span<const std::uint32_t> vessels) {
+    std::vector<planner::VesselView> views;
+    for (const std::uint32_t v : vessels) {
+        const visibility::ObserverView* view = sight.view(v);
+        if (view == nullptr) continue;
+        planner::VesselView pv;
+        pv.observer = v;
+        for (const auto& c : view->visible) pv.visible.push_back(c.id);
+        for (const auto& l : view->lost) pv.lost.push_back({l.id, l.projected, l.projection_in_view});
+        views.push_back(std::move(pv));
+    }
+    return views;
+}
+
 std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet& models,
                                        const planner::NetworkSet& networks, const PipelineOptions& options,
                                        const std::function<void(const PipelineStep&)>& on_step) {
@@ -27,10 +42,7 @@ std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet&
     if (options.visibility) sight.emplace(scenario.land, scenario.agents);
     planner::Planner planner(networks);
     planner.set_agents(scenario.agents);
-    std::set<std::uint32_t> navy;
-    for (const AgentSpec& a : scenario.agents) {
-        if (a.agent_class == AgentClass::navy) navy.insert(a.id);
-    }
+    const std::vector<std::uint32_t> navy = planner.vessels();
 
     std::vector<PipelineStep> steps;
     std::vector<kernels::AgentSample> agents;
@@ -71,19 +83,7 @@ std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet&
             frame.recognized.push_back(
                 {r.actor, r.target, models.models[static_cast<std::size_t>(r.result.model)].intention});
         }
-        if (sight) {
-            std::vector<planner::VesselView> views;
-            for (const std::uint32_t v : navy) {
-                const visibility::ObserverView* view = sight->view(v);
-                if (view == nullptr) continue;
-                planner::VesselView pv;
-                pv.observer = v;
-                for (const auto& c : view->visible) pv.visible.push_back(c.id);
-                for (const auto& l : view->lost) pv.lost.push_back({l.id, l.projected, l.projection_in_view});
-                views.push_back(std::move(pv));
-            }
-            frame.views = std::move(views);
-        }
+        if (sight) frame.views = vessel_views(*sight, navy);
         for (const auto& [key, v] : violations) frame.violations.push_back(v);
 
         PipelineStep step;

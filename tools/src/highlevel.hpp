@@ -31,6 +31,10 @@ struct PipelineOptions {
 bool observe_frame(kernels::FrameRecognizer& recognizer, visibility::Visibility* sight, double sim_time_s,
                    std::span<const kernels::AgentSample> agents, std::span<const visibility::ShipState> ships);
 
+/// The views of the naval vessels `vessels` as the planner takes them (those without a view skipped).
+std::vector<planner::VesselView> vessel_views(const visibility::Visibility& sight,
+                                              std::span<const std::uint32_t> vessels);
+
 /// One recognition step of the pipeline.
 struct PipelineStep {
     double time_s = 0.0;

@@ -102,7 +102,8 @@ struct Planner::Impl {
     std::map<std::uint32_t, std::string> names;
     std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
     HidingTracker hiding;
-    std::set<std::string, std::less<>> evidence_read;  // the evidence some network's input node reads
+    std::set<std::uint32_t> vessels;   // the keys of instances (set_agents)
+    bool groups_are_evidence = false;  // some network reads group_formed or group_broken (the shipped ones do not)
     // Frames in a row recognized, per (actor, target, intention), sorted by that key: a sorted
     // vector, not a map (hundreds of thousands of pairs a frame at thousands of ships).
     std::vector<std::pair<std::tuple<std::uint32_t, std::uint32_t, Intention>, int>> streaks;
@@ -118,7 +119,8 @@ struct Planner::Impl {
             for (const NodeSpec& node : spec.nodes) {
                 t.node_names.push_back(spec.name + "/" + node.id);
                 t.plan_names.push_back(plan_name(spec, node));
-                if (node.input) evidence_read.insert(node.input->evidence);
+                if (node.input && (node.input->evidence == "group_formed" || node.input->evidence == "group_broken"))
+                    groups_are_evidence = true;
             }
             if (threat) t.threat_node = spec.node("threat");
             templates.push_back(std::move(t));
@@ -139,8 +141,6 @@ struct Planner::Impl {
 
     void update_hiding(const PlannerFrame& f) {
         if (!f.views) return;
-        std::set<std::uint32_t> vessels;
-        for (const auto& [v, unused] : instances) vessels.insert(v);
         for (const HidingEvent& e : hiding.update(f.sim_time_s, f.poses, *f.views, vessels)) {
             std::string text = name(e.ship);
             switch (e.why) {
@@ -169,10 +169,9 @@ struct Planner::Impl {
         const std::vector<GroupEvent> events = groups.update(follows);
         if (events.empty()) return;
         // As evidence only where a network reads it (the shipped ones do not: alerts only).
-        const bool as_evidence = evidence_read.count("group_formed") != 0 || evidence_read.count("group_broken") != 0;
         PointGrid vessel_grid(options.group_radius_m);  // the vessels where they are
         std::vector<std::uint32_t> vessel_ids;
-        for (auto it = instances.begin(); as_evidence && it != instances.end(); ++it) {
+        for (auto it = instances.begin(); groups_are_evidence && it != instances.end(); ++it) {
             const auto vp = f.poses.find(it->first);
             if (vp == f.poses.end()) continue;
             vessel_grid.add(vp->second.position);
@@ -185,7 +184,7 @@ struct Planner::Impl {
                   e.ships.empty() ? 0 : e.ships.front(), 0, e.members,
                   (formed ? "group formed: " : "group broke up: ") + join(e.members) +
                       (formed ? " (joined: " : " (left: ") + join(e.ships) + ")");
-            if (!as_evidence) continue;
+            if (!groups_are_evidence) continue;
             // The vessels near a member: those in the cells around each member's, within the radius.
             std::fill(near.begin(), near.end(), 0);
             for (const std::uint32_t m : e.members) {
@@ -273,7 +272,8 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
     auto& d = *impl_;
     d.names.clear();
     d.hiding.set_agents(agents);
-    std::set<std::uint32_t> vessels;
+    std::set<std::uint32_t>& vessels = d.vessels;
+    vessels.clear();
     for (const AgentSpec& a : agents) {
         d.names[a.id] = a.name;
         if (a.agent_class == AgentClass::navy) vessels.insert(a.id);

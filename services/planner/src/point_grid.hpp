@@ -20,7 +20,6 @@ public:
         cells_[key(cell(p.x_m), cell(p.y_m))].push_back(at_.size());
         at_.push_back(p);
     }
-    std::size_t size() const { return at_.size(); }
 
     /// Calls visit(k) for every point k within the radius of p.
     template <class Visit>
