@@ -35,6 +35,10 @@ add_test(NAME cli.bench_planner_small COMMAND ${_expect} 0
          -- $<TARGET_FILE:navint> bench planner --agents 100 --pairs 200 --seconds 0.05 --views --json)
 add_test(NAME cli.bench_planner_bad_seconds COMMAND ${_expect} 2 "--seconds"
          -- $<TARGET_FILE:navint> bench planner --seconds 0)
+foreach(_bench sim recognize visibility planner pipeline)
+  add_test(NAME cli.bench_${_bench}_no_ships COMMAND ${_expect} 2 "--agents: Value 0 not in range 2 to 100000"
+           -- $<TARGET_FILE:navint> bench ${_bench} --agents 0)
+endforeach()
 add_test(NAME cli.navint_help_lists_subcommands COMMAND ${_expect} 0 "run.*demo|demo.*run" -- $<TARGET_FILE:navint> --help)
 add_test(NAME cli.scenarios_generate COMMAND ${_expect} 0 "wrote 3 scenarios to"
          -- $<TARGET_FILE:navint> scenarios generate --intention intercept --count 3 --seed 5

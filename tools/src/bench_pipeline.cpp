@@ -487,7 +487,7 @@ void add_bench_pipeline_command(CLI::App& bench) {
     auto* cmd = bench.add_subcommand(
         "pipeline", "latency and dropped frames of simulator -> visibility -> recognizer -> planner as processes");
     cmd->add_option("--agents", c->agents, "ships in the generated world")
-        ->check(CLI::Range(2, 100000))
+        ->check(navint::cli::fleet_size)
         ->capture_default_str();
     cmd->add_option("--duration", c->duration_s, "simulated (= wall) seconds to run")
         ->check(navint::cli::positive)

@@ -47,8 +47,7 @@ int run_bench_planner(const BenchPlannerOptions& o) {
         planner::Planner planner(networks);
         planner.set_agents(s.agents);
         const std::vector<std::uint32_t> vessels = planner.vessels();
-        if (vessels.empty())
-            throw navint::Error("bench planner: " + std::to_string(agents) + " ships hold no naval vessel");
+        if (vessels.empty()) throw navint::Error(std::to_string(agents) + " ships hold no naval vessel");
         std::optional<visibility::Visibility> sight;
         if (o.views) sight.emplace(s.land, s.agents);
         SplitMix64 rng(o.seed);
@@ -113,6 +112,7 @@ void add_bench_planner_command(CLI::App& bench) {
     auto o = std::make_shared<BenchPlannerOptions>();
     auto* cmd = bench.add_subcommand("planner", "milliseconds per step of the plan recognizer (no DDS)");
     cmd->add_option("--agents", o->agents, "ship counts to measure (one in ten a naval vessel)")
+        ->check(navint::cli::fleet_size)
         ->delimiter(',')
         ->capture_default_str();
     cmd->add_option("--pairs", o->pairs, "low-level intentions toward the vessels each step")->capture_default_str();

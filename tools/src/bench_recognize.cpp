@@ -327,7 +327,10 @@ void add_bench_recognize_command(CLI::App& bench) {
     auto* cmd = bench.add_subcommand(
         "recognize", "frames per second of one recognition frame (all ordered pairs) per backend and fleet size");
     cmd->add_option("--backends", o->backends, "serial, cpu, cuda")->delimiter(',')->capture_default_str();
-    cmd->add_option("--agents", o->agents, "fleet sizes")->delimiter(',')->capture_default_str();
+    cmd->add_option("--agents", o->agents, "fleet sizes")
+        ->check(navint::cli::fleet_size)
+        ->delimiter(',')
+        ->capture_default_str();
     cmd->add_option("--models", o->models, "model file (default: scenarios/models/default.json)");
     cmd->add_option("--seconds", o->seconds, "wall time per measurement")
         ->check(navint::cli::positive)

@@ -214,7 +214,10 @@ void add_bench_commands(CLI::App& app) {
     bench->require_subcommand(1);
     auto o = std::make_shared<BenchSimOptions>();
     auto* sim = bench->add_subcommand("sim", "simulator steps per second, without and with DDS publishing (one core)");
-    sim->add_option("--agents", o->agents, "ship counts to measure")->delimiter(',')->capture_default_str();
+    sim->add_option("--agents", o->agents, "ship counts to measure")
+        ->check(navint::cli::fleet_size)
+        ->delimiter(',')
+        ->capture_default_str();
     sim->add_option("--seconds", o->seconds, "wall time per measurement")
         ->check(navint::cli::positive)
         ->capture_default_str();

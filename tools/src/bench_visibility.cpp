@@ -95,7 +95,10 @@ int run_bench_visibility(const BenchVisibilityOptions& o) {
 void add_bench_visibility_command(CLI::App& bench) {
     auto o = std::make_shared<BenchVisibilityOptions>();
     auto* cmd = bench.add_subcommand("visibility", "milliseconds per frame of every ship's local view");
-    cmd->add_option("--agents", o->agents, "ship counts to measure")->delimiter(',')->capture_default_str();
+    cmd->add_option("--agents", o->agents, "ship counts to measure")
+        ->check(navint::cli::fleet_size)
+        ->delimiter(',')
+        ->capture_default_str();
     auto* seconds = cmd->add_option("--seconds", o->seconds, "wall time per measurement (at least 5 frames)")
                         ->check(navint::cli::positive)
                         ->capture_default_str();

@@ -31,6 +31,8 @@ inline CLI::Validator number_check(bool allow_zero) {
 inline const CLI::Validator positive = detail::number_check(false);
 /// A finite number, zero or above.
 inline const CLI::Validator non_negative = detail::number_check(true);
+/// A fleet size of the benchmarks' generated worlds: two ships (one pair) to 100,000.
+inline const CLI::Validator fleet_size = CLI::Range(2, 100000);
 
 }  // namespace navint::cli
 
