@@ -34,6 +34,18 @@ inline AgentSpec test_ship(std::uint32_t id, AgentClass cls, const Hull& hull, V
     return a;
 }
 
+/// A ship of which a test needs only the class and the hull's size (left 0 where it does not matter), not
+/// where it is: planner and visibility tests place it through their own states.
+inline AgentSpec test_ship(std::uint32_t id, AgentClass cls, double length_m = 0.0, double beam_m = 0.0) {
+    AgentSpec a;
+    a.id = id;
+    a.name = "ship " + std::to_string(id);
+    a.agent_class = cls;
+    a.length_m = length_m;
+    a.beam_m = beam_m;
+    return a;
+}
+
 /// A square of open water, `half_size_m` each way from the origin, with these ships.
 inline Scenario open_sea(std::vector<AgentSpec> agents, double half_size_m = 20000.0) {
     Scenario s;

@@ -3,6 +3,7 @@
 // too low or naval), and how hiding ends.
 
 #include "navint/planner/hiding.hpp"
+#include "test_ships.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,15 +17,7 @@ namespace {
 constexpr double kEast = std::numbers::pi / 2.0;
 constexpr double kWest = 3.0 * std::numbers::pi / 2.0;
 
-AgentSpec ship(std::uint32_t id, AgentClass c, double length_m, double beam_m) {
-    AgentSpec a;
-    a.id = id;
-    a.name = "ship " + std::to_string(id);
-    a.agent_class = c;
-    a.length_m = length_m;
-    a.beam_m = beam_m;
-    return a;
-}
+using test_support::test_ship;
 
 /// Vessel 1 (navy) lying still at the origin; container ship 3 (300 × 50 m, 35 m high) 3 km north of
 /// it steaming east at 7 m/s; boat 4 (10 m, 2 m high) 400 m astern of the ship and 200 m farther
@@ -32,9 +25,9 @@ AgentSpec ship(std::uint32_t id, AgentClass c, double length_m, double beam_m) {
 /// about 49 s to 140 s.
 struct Scene {
     Scene() {
-        tracker.set_agents(
-            std::vector<AgentSpec>{ship(1, AgentClass::navy, 140, 23), ship(3, AgentClass::merchant, 300, 50),
-                                   ship(4, AgentClass::small_boat, 10, 1.7), ship(5, AgentClass::tanker, 240, 40)});
+        tracker.set_agents(std::vector<AgentSpec>{
+            test_ship(1, AgentClass::navy, 140, 23), test_ship(3, AgentClass::merchant, 300, 50),
+            test_ship(4, AgentClass::small_boat, 10, 1.7), test_ship(5, AgentClass::tanker, 240, 40)});
     }
     std::map<std::uint32_t, Pose> poses(double t, double boat_heading = kEast) const {
         std::map<std::uint32_t, Pose> p;
@@ -124,8 +117,9 @@ TEST(Hiding, MakingForCoverAndThenLostThereIsStillHiding) {
 
 TEST(Hiding, ANavalVesselIsNoCover) {
     Scene s;
-    s.tracker.set_agents(std::vector<AgentSpec>{ship(1, AgentClass::navy, 140, 23), ship(3, AgentClass::navy, 300, 50),
-                                                ship(4, AgentClass::small_boat, 10, 1.7)});
+    s.tracker.set_agents(std::vector<AgentSpec>{test_ship(1, AgentClass::navy, 140, 23),
+                                                test_ship(3, AgentClass::navy, 300, 50),
+                                                test_ship(4, AgentClass::small_boat, 10, 1.7)});
     for (double t = 0.0; t <= 40.0; t += 2.0) {
         EXPECT_TRUE(s.tracker.update(t, s.poses(t), std::vector<VesselView>{{1, {3, 4}, {}}}, {1, 3}).empty());
     }

@@ -4,6 +4,7 @@
 
 #include "navint/common/error.hpp"
 #include "navint/planner/planner.hpp"
+#include "test_ships.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -21,19 +22,13 @@ namespace {
 
 const std::filesystem::path kNetworks = std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks";
 
-AgentSpec ship(std::uint32_t id, AgentClass c) {
-    AgentSpec a;
-    a.id = id;
-    a.name = "ship " + std::to_string(id);
-    a.agent_class = c;
-    return a;
-}
+using test_support::test_ship;
 
 /// Vessel 1 (navy) at the origin heading north; ships 2..13 (small boats) 2 km ahead of it.
 struct Harness {
     Harness() : planner_(load_networks(kNetworks)) {
-        std::vector<AgentSpec> agents{ship(1, AgentClass::navy)};
-        for (std::uint32_t id = 2; id <= 13; ++id) agents.push_back(ship(id, AgentClass::small_boat));
+        std::vector<AgentSpec> agents{test_ship(1, AgentClass::navy)};
+        for (std::uint32_t id = 2; id <= 13; ++id) agents.push_back(test_ship(id, AgentClass::small_boat));
         planner_.set_agents(agents);
     }
 
@@ -232,7 +227,7 @@ TEST(PlannerEvidence, AnInputMaySayHowLongAnIntentionMustHold) {
     NetworkSet set;
     set.plans.push_back(std::move(spec));
     Planner planner(std::move(set));
-    planner.set_agents(std::vector<AgentSpec>{ship(1, AgentClass::navy), ship(2, AgentClass::small_boat)});
+    planner.set_agents(std::vector<AgentSpec>{test_ship(1, AgentClass::navy), test_ship(2, AgentClass::small_boat)});
     std::vector<double> activation;
     for (int k = 0; k < 4; ++k) {
         PlannerFrame f;
@@ -262,8 +257,8 @@ TEST(PlannerGroups, AGroupIsEvidenceForTheVesselsWithinTheRadiusOfAMemberOnly) {
     Planner planner(load_networks(dir));
     std::filesystem::remove_all(dir);
     std::vector<AgentSpec> agents;
-    for (std::uint32_t id = 1; id <= 4; ++id) agents.push_back(ship(id, AgentClass::navy));
-    for (std::uint32_t id = 10; id <= 11; ++id) agents.push_back(ship(id, AgentClass::small_boat));
+    for (std::uint32_t id = 1; id <= 4; ++id) agents.push_back(test_ship(id, AgentClass::navy));
+    for (std::uint32_t id = 10; id <= 11; ++id) agents.push_back(test_ship(id, AgentClass::small_boat));
     planner.set_agents(agents);
     PlannerFrame f;
     f.frame = 1;

@@ -3,6 +3,7 @@
 #include "navint/common/scenario.hpp"
 #include "navint/simulator/runner.hpp"
 #include "navint/visibility/visibility.hpp"
+#include "test_ships.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,15 +16,7 @@ using namespace navint::visibility;
 
 namespace {
 
-AgentSpec ship(std::uint32_t id, AgentClass c, double length, double beam) {
-    AgentSpec a;
-    a.id = id;
-    a.name = "ship " + std::to_string(id);
-    a.agent_class = c;
-    a.length_m = length;
-    a.beam_m = beam;
-    return a;
-}
+using test_support::test_ship;
 
 LandMass square_island(double half_m) {
     LandMass l;
@@ -38,7 +31,8 @@ constexpr double kNorth = 0.0;
 
 TEST(Visibility, ShipBehindAnIslandIsHiddenUntilItClearsIt) {
     const std::vector<LandMass> land{square_island(200.0)};
-    const std::vector<AgentSpec> agents{ship(1, AgentClass::navy, 120, 15), ship(2, AgentClass::merchant, 200, 30)};
+    const std::vector<AgentSpec> agents{test_ship(1, AgentClass::navy, 120, 15),
+                                        test_ship(2, AgentClass::merchant, 200, 30)};
     Visibility v(land, agents);
     v.update(0.0, std::vector<ShipState>{{1, {-2000, 0}, kNorth, 0.0}, {2, {2000, 0}, kNorth, 5.0}});
     EXPECT_FALSE(v.sees(1, 2));
@@ -53,8 +47,9 @@ TEST(Visibility, ShipBehindAnIslandIsHiddenUntilItClearsIt) {
 
 TEST(Visibility, SmallBoatBehindAContainerShipIsHiddenFromTheFarSideOnly) {
     // The container ship lies north–south at the origin (beam ±20 m); the boat just east of it.
-    const std::vector<AgentSpec> agents{ship(1, AgentClass::navy, 120, 15), ship(2, AgentClass::navy, 120, 15),
-                                        ship(3, AgentClass::merchant, 300, 40), ship(4, AgentClass::small_boat, 10, 3)};
+    const std::vector<AgentSpec> agents{
+        test_ship(1, AgentClass::navy, 120, 15), test_ship(2, AgentClass::navy, 120, 15),
+        test_ship(3, AgentClass::merchant, 300, 40), test_ship(4, AgentClass::small_boat, 10, 3)};
     Visibility v({}, agents);
     v.update(0.0, std::vector<ShipState>{{1, {-3000, 0}, kNorth, 5.0},
                                          {2, {3000, 0}, kNorth, 5.0},
@@ -68,7 +63,8 @@ TEST(Visibility, SmallBoatBehindAContainerShipIsHiddenFromTheFarSideOnly) {
 }
 
 TEST(Visibility, OutOfRangeIsNotVisible) {
-    const std::vector<AgentSpec> agents{ship(1, AgentClass::small_boat, 10, 3), ship(2, AgentClass::navy, 120, 15)};
+    const std::vector<AgentSpec> agents{test_ship(1, AgentClass::small_boat, 10, 3),
+                                        test_ship(2, AgentClass::navy, 120, 15)};
     Visibility v({}, agents);
     v.update(0.0, std::vector<ShipState>{{1, {0, 0}, kNorth, 5.0}, {2, {0, 5000}, kNorth, 5.0}});
     EXPECT_FALSE(v.sees(1, 2)) << "5 km is beyond a small boat's 4 km";
@@ -80,7 +76,8 @@ TEST(Visibility, OutOfRangeIsNotVisible) {
 
 TEST(Visibility, LostContactIsProjectedFromItsLastSpeedAndHeading) {
     const std::vector<LandMass> land{square_island(200.0)};
-    const std::vector<AgentSpec> agents{ship(1, AgentClass::navy, 120, 15), ship(2, AgentClass::merchant, 200, 30)};
+    const std::vector<AgentSpec> agents{test_ship(1, AgentClass::navy, 120, 15),
+                                        test_ship(2, AgentClass::merchant, 200, 30)};
     Visibility v(land, agents);
     const double east = std::numbers::pi / 2.0;
     v.update(0.0, std::vector<ShipState>{{1, {-2000, 0}, kNorth, 0.0}, {2, {1000, -1500}, east, 5.0}});
@@ -146,7 +143,7 @@ TEST(Visibility, ManyThreadsSeeExactlyWhatOneDoes) {
     std::vector<ShipState> ships;
     for (std::uint32_t id = 1; id <= 300; ++id) {
         const AgentClass c = classes[id % std::size(classes)];
-        agents.push_back(ship(id, c, c == AgentClass::merchant || c == AgentClass::tanker ? 300.0 : 40.0, 20.0));
+        agents.push_back(test_ship(id, c, c == AgentClass::merchant || c == AgentClass::tanker ? 300.0 : 40.0, 20.0));
         ships.push_back({id, {where(rng), where(rng)}, heading(rng), 5.0});
     }
     std::vector<LandMass> land;
@@ -222,7 +219,7 @@ TEST(Visibility, ACrowdedWorldSeesWhatTestingEveryHullAndCoastSees) {
     std::vector<ShipState> ships;
     for (std::uint32_t id = 1; id <= 160; ++id) {
         const AgentClass c = classes[id % std::size(classes)];
-        agents.push_back(ship(id, c, c == AgentClass::merchant || c == AgentClass::tanker ? 300.0 : 40.0, 25.0));
+        agents.push_back(test_ship(id, c, c == AgentClass::merchant || c == AgentClass::tanker ? 300.0 : 40.0, 25.0));
         ships.push_back({id, {where(rng), where(rng)}, unit(rng) * 2.0 * std::numbers::pi, 5.0});
     }
     std::vector<LandMass> land;  // irregular islands of 3 to 9 corners
