@@ -196,6 +196,18 @@ TEST_F(PlannerTest, AGroupFormsAndBreaksUpFromFollows) {
     EXPECT_EQ(alerts(broken, PlannerAlert::Kind::group_broken, false), 1U);
 }
 
+TEST_F(PlannerTest, AGroupAlertNamesTwelveShipsInItsTextAndKeepsEveryMember) {
+    std::vector<Recognized> follows;
+    for (std::uint32_t id = 2; id <= 13; ++id) follows.push_back({id, id - 1, Intention::follow});  // 1 ← 2 ← … ← 13
+    const auto& formed = planner_.step(frame(follows));
+    ASSERT_EQ(alerts(formed, PlannerAlert::Kind::group_formed, true), 1U);
+    const PlannerAlert& a = formed.alerts.front();
+    EXPECT_EQ(a.members.size(), 13U);
+    EXPECT_EQ(a.text,
+              "group formed: 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12 and 1 more "
+              "(joined: 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12 and 1 more)");
+}
+
 TEST_F(PlannerTest, ThreatRisesWithHostileIntentionsAndLawViolations) {
     Harness one, three, violation;
     double t1 = 0, t3 = 0, tv = 0;

@@ -70,9 +70,12 @@ std::string plan_name(const NetworkSpec& spec, const NodeSpec& node) {
     return node.id == spec.name ? node.id : spec.name + "/" + node.id;
 }
 
-std::string join(const std::vector<std::uint32_t>& ids) {
+/// The ids for an alert's text, the first `shown` of them and how many more: a group of thousands
+/// (at 10,000 ships) would make every alert sample as long; the alert's member list keeps them all.
+std::string join(const std::vector<std::uint32_t>& ids, std::size_t shown = 12) {
     std::ostringstream s;
-    for (std::size_t i = 0; i < ids.size(); ++i) s << (i ? ", " : "") << ids[i];
+    for (std::size_t i = 0; i < ids.size() && i < shown; ++i) s << (i ? ", " : "") << ids[i];
+    if (ids.size() > shown) s << " and " << ids.size() - shown << " more";
     return s.str();
 }
 
