@@ -133,6 +133,12 @@ add_test(NAME cli.planner_help COMMAND ${_expect} 0 "plans, abnormal behaviours 
          -- $<TARGET_FILE:navint-planner> --help)
 add_test(NAME cli.eval_highlevel_json COMMAND ${_expect} 0 "\"hammer_and_anvil\":\\{\"accuracy\":100"
          -- $<TARGET_FILE:navint> eval highlevel --json)
+add_test(NAME cli.eval_complex_symbol_phase COMMAND ${_expect} 0
+         "\"blockade\":\\{\"accuracy\":100.0,\"early_detection\":0\\.[0-9]*[1-9].*\"symbol_phase_s\":0.5"
+         -- $<TARGET_FILE:navint> eval complex blockade --symbol-phase 0.5 --json)
+add_test(NAME cli.eval_complex_bad_symbol_phase COMMAND ${_expect} 1
+         "--symbol-phase 2: must be less than the models' symbol period \\(2 s\\)"
+         -- $<TARGET_FILE:navint> eval complex blockade --symbol-phase 2)
 
 
 # Record a live run to MCAP, check it with the MCAP project's reader and Foxglove's IDL decoder, replay

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -57,6 +58,17 @@ void FrameRecognizer::gather(std::span<const AgentSample> agents) {
     }
 }
 
+void FrameRecognizer::set_symbol_phase(double phase_s) {
+    if (next_symbol_s_) throw std::invalid_argument("symbol phase: set before the first frame");
+    if (!(phase_s >= 0.0 && phase_s < models_.symbol_period_s)) {
+        char what[160];
+        std::snprintf(what, sizeof what, "symbol phase %g s: must be at least 0 and less than the symbol period (%g s)",
+                      phase_s, models_.symbol_period_s);
+        throw std::invalid_argument(what);
+    }
+    phase_s_ = phase_s;
+}
+
 bool FrameRecognizer::steps_at(double sim_time_s) const {
     return next_symbol_s_ && sim_time_s + 1e-6 >= *next_symbol_s_;
 }
@@ -68,9 +80,10 @@ FrameRecognizer::Due FrameRecognizer::begin_step(double sim_time_s, std::span<co
         gather(agents);
         previous_ = now_;
         have_previous_ = true;
-        // Symbol steps fall on multiples of the period in simulation time, wherever the first frame
-        // falls: a recognizer that starts late, restarts, or sees a replay is in step with the others.
-        next_symbol_s_ = (std::floor(sim_time_s / period + 1e-9) + 1.0) * period;
+        // Symbol steps fall on multiples of the period (plus the phase) in simulation time, wherever
+        // the first frame falls: a recognizer that starts late, restarts, or sees a replay is in step
+        // with the others.
+        next_symbol_s_ = (std::floor((sim_time_s - phase_s_) / period + 1e-9) + 1.0) * period + phase_s_;
         return Due::no;
     }
     // Frame times are multiples of the physics step in floating point: allow a hair of slack.

@@ -274,6 +274,35 @@ TEST(FrameRecognizer, SaysAtWhichStepsTheManoeuvreMarginHeldAPair) {
     EXPECT_TRUE(bound_at(0.0).empty()) << "no manoeuvre margin";
 }
 
+TEST(FrameRecognizer, SymbolStepsFallAtThePhasePastEachPeriod) {
+    FilterConfig filter;
+    filter.mode = FilterConfig::Mode::forgetting;
+    ModelSet models = random_set(0, filter, 7);
+    models.symbol_period_s = 2.0;
+    const std::vector<AgentSample> agents{{1, {{0.0, 0.0}, 0.0, 5.0}}, {2, {{500.0, 0.0}, 0.0, 5.0}}};
+    const auto steps_with = [&](double phase_s) {
+        FrameRecognizer recognizer(models, CoreKind::cpu);
+        recognizer.set_symbol_phase(phase_s);
+        EXPECT_EQ(recognizer.symbol_phase(), phase_s);
+        std::vector<double> steps;
+        for (int frame = 3; frame <= 30; ++frame) {  // 0.3 to 3.0 s, a frame every 0.1 s; starts late
+            const double t = frame / 10.0;
+            if (recognizer.observe(t, agents)) steps.push_back(t);
+        }
+        return steps;
+    };
+    // The first frame (0.3 s) only starts the layout; steps then at each phase + k × 2 s after it.
+    EXPECT_EQ(steps_with(0.0), (std::vector<double>{2.0}));
+    EXPECT_EQ(steps_with(0.5), (std::vector<double>{0.5, 2.5}));
+    EXPECT_EQ(steps_with(1.5), (std::vector<double>{1.5}));
+
+    FrameRecognizer recognizer(models, CoreKind::cpu);
+    EXPECT_THROW(recognizer.set_symbol_phase(2.0), std::invalid_argument) << "not less than the period";
+    EXPECT_THROW(recognizer.set_symbol_phase(-0.5), std::invalid_argument);
+    recognizer.observe(0.0, agents);
+    EXPECT_THROW(recognizer.set_symbol_phase(1.0), std::invalid_argument) << "after the first frame";
+}
+
 TEST(Cores, PairIndexingRoundTrips) {
     for (std::size_t n : {2U, 3U, 17U}) {
         std::size_t expected = 0;

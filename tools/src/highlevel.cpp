@@ -38,6 +38,7 @@ std::vector<PipelineStep> run_pipeline(const Scenario& scenario, const ModelSet&
                                        const std::function<void(const PipelineStep&)>& on_step) {
     sim::Runner runner(scenario);
     kernels::FrameRecognizer recognizer(models, kernels::CoreKind::cpu);
+    recognizer.set_symbol_phase(options.symbol_phase_s);
     std::optional<visibility::Visibility> sight;
     if (options.visibility) sight.emplace(scenario.land, scenario.agents);
     planner::Planner planner(networks);

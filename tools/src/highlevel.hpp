@@ -23,7 +23,8 @@
 namespace navint::tools {
 
 struct PipelineOptions {
-    bool visibility = true;  // false: the recognizer sees every pair, no hiding evidence
+    bool visibility = true;       // false: the recognizer sees every pair, no hiding evidence
+    double symbol_phase_s = 0.0;  // FrameRecognizer::set_symbol_phase
 };
 
 /// One frame into the recognizer as `navint run` wires it: with `sight`, the views updated and only

@@ -164,13 +164,14 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
 }
 
 RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise,
-                           std::vector<SymbolStep>* steps) {
+                           std::vector<SymbolStep>* steps, double symbol_phase_s) {
     const TruthLabel& label = low_level_label(scenario);
     RunTrace trace;
     trace.scenario = scenario.name;
     trace.truth = label.intention;
     trace.duration_s = scenario.duration_s;
     kernels::FrameRecognizer recognizer(models, kernels::CoreKind::cpu);
+    recognizer.set_symbol_phase(symbol_phase_s);
     sim::Runner runner(scenario);
     Random rng(noise.seed * 1000003 + scenario.seed);
     std::vector<kernels::AgentSample> agents;

@@ -78,7 +78,7 @@ struct SymbolStep {
 /// Runs one scenario through the recognizer and judges its labelled pair; `steps`, when given,
 /// receives every symbol step of that pair.
 RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise,
-                           std::vector<SymbolStep>* steps = nullptr);
+                           std::vector<SymbolStep>* steps = nullptr, double symbol_phase_s = 0.0);
 
 struct IntentionScore {
     double accuracy = 0.0;          // % of runs whose final recognition is right

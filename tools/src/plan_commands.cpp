@@ -28,6 +28,7 @@ struct PlanEvalCli {
     std::vector<std::string> scenarios;
     bool json = false;
     bool no_visibility = false;
+    double symbol_phase_s = 0.0;
     std::string plot_dir;
     std::string report;
 };
@@ -47,7 +48,21 @@ Loaded load_inputs(const PlanEvalCli& c) {
     l.networks =
         planner::load_networks(c.networks.empty() ? scenarios_dir() / "networks" : std::filesystem::path(c.networks));
     l.options.visibility = !c.no_visibility;
+    if (c.symbol_phase_s >= l.models.symbol_period_s) {
+        throw Error(fmt::format("--symbol-phase {}: must be less than the models' symbol period ({} s)",
+                                c.symbol_phase_s, l.models.symbol_period_s));
+    }
+    l.options.symbol_phase_s = c.symbol_phase_s;
     return l;
+}
+
+/// What the figures were made under: local views or global knowledge, and the symbol steps' phase
+/// where it is not 0.
+std::string conditions(const Loaded& l) {
+    std::string out = l.options.visibility ? "local views" : "global knowledge";
+    if (l.options.symbol_phase_s > 0.0)
+        out += fmt::format(", symbol steps at {} s + k × {} s", l.options.symbol_phase_s, l.models.symbol_period_s);
+    return out;
 }
 
 Scenario load_named(const std::string& name) {
@@ -71,10 +86,9 @@ int run_complex(const PlanEvalCli& c) {
     std::vector<std::string> names = c.scenarios;
     // The thesis's five, and two with nothing hostile in them (false alarms only).
     if (names.empty()) names = {"hormuz", "san_diego", "hide", "blockade", "hammer_and_anvil", "harbour", "transit"};
-    nlohmann::json out = {{"visibility", l.options.visibility}};
+    nlohmann::json out = {{"visibility", l.options.visibility}, {"symbol_phase_s", l.options.symbol_phase_s}};
     if (!c.json) {
-        std::printf("Table 4.2 — key intentions of the complex scenarios (%s)\n",
-                    l.options.visibility ? "local views" : "global knowledge");
+        std::printf("Table 4.2 — key intentions of the complex scenarios (%s)\n", conditions(l).c_str());
         std::printf("%-18s %5s | %9s | %11s %9s | %s\n", "scenario", "keys", "accuracy", "early det.", "(thesis)",
                     "false alarms");
     }
@@ -148,8 +162,7 @@ int run_complex(const PlanEvalCli& c) {
         }
     }
     if (!c.report.empty()) {
-        report.paragraph(std::string("The whole pipeline in-process (") +
-                         (l.options.visibility ? "local views" : "global knowledge") +
+        report.paragraph(std::string("The whole pipeline in-process (") + conditions(l) +
                          "). Early detection: t*/T over each key intention's interval, lower is better. False alarms: "
                          "an approach or intercept toward a naval vessel or hiding from one, held 10 s or more, or a "
                          "plan, that neither a truth label nor the scenario's orders back.");
@@ -182,10 +195,9 @@ int run_highlevel(const PlanEvalCli& c) {
         scenarios.emplace(name, load_named(name));
         runs[name] = run_with_status(scenarios.at(name), l);
     }
-    nlohmann::json out;
+    nlohmann::json out = {{"visibility", l.options.visibility}, {"symbol_phase_s", l.options.symbol_phase_s}};
     if (!c.json) {
-        std::printf("Table 5.1 — plans recognized by the activation networks (%s)\n",
-                    l.options.visibility ? "local views" : "global knowledge");
+        std::printf("Table 5.1 — plans recognized by the activation networks (%s)\n", conditions(l).c_str());
         std::printf("%-30s %-18s | %9s | %11s %9s | %s\n", "plan", "scenario", "accuracy", "early det.", "(thesis)",
                     "truth interval, first detected");
     }
@@ -301,6 +313,11 @@ void common_options(CLI::App* cmd, PlanEvalCli& c) {
     cmd->add_option("--report", c.report, "also write one self-contained HTML report here (tables and plots)");
     cmd->add_flag("--no-visibility", c.no_visibility,
                   "recognize every pair (global knowledge) instead of the pairs in each target's view");
+    cmd->add_option("--symbol-phase", c.symbol_phase_s,
+                    "symbol steps at this many seconds past each multiple of the symbol period (less than it): how "
+                    "much a figure owes to where the steps fall against the scenario's events")
+        ->check(navint::cli::non_negative)
+        ->capture_default_str();
 }
 
 }  // namespace

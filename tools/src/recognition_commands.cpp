@@ -9,6 +9,7 @@
 #include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -283,6 +284,7 @@ struct TraceCli {
     std::string scenario;
     std::string models;
     std::string pair;  // ACTOR:TARGET, one of the scenario's truth labels
+    double symbol_phase_s = 0.0;
 };
 
 /// One line per symbol step of a scenario's labelled pair: distance, each evidence variable, the
@@ -318,7 +320,11 @@ int run_trace(const TraceCli& c) {
         }
     }
     std::vector<SymbolStep> steps;
-    const RunTrace run = evaluate_scenario(scenario, models, Noise{}, &steps);
+    if (c.symbol_phase_s >= models.symbol_period_s) {
+        throw ConfigError(fmt::format("--symbol-phase {}: must be less than the models' symbol period ({} s)",
+                                      c.symbol_phase_s, models.symbol_period_s));
+    }
+    const RunTrace run = evaluate_scenario(scenario, models, Noise{}, &steps, c.symbol_phase_s);
     std::printf("%s: truth %s over %.0f s; models %s\n", scenario.name.c_str(),
                 unlabelled ? "none (no label for this pair)" : std::string(to_string(run.truth)).c_str(),
                 run.duration_s, models_path.string().c_str());
@@ -459,6 +465,11 @@ void add_recognition_commands(CLI::App& app) {
     trace->add_option("--pair", tr->pair,
                       "ACTOR:TARGET to trace: its truth label, or any pair over the whole scenario (default: the first "
                       "label)");
+    trace
+        ->add_option("--symbol-phase", tr->symbol_phase_s,
+                     "symbol steps at this many seconds past each multiple of the symbol period (less than it)")
+        ->check(navint::cli::non_negative)
+        ->capture_default_str();
     trace->callback(
         [tr] { command_result() = app::guarded_main("navint eval trace", [&] { return run_trace(*tr); }); });
     low->callback([e] { command_result() = app::guarded_main("navint eval lowlevel", [&] { return run_eval(*e); }); });

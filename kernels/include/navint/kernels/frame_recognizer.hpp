@@ -55,6 +55,13 @@ public:
     /// actors are never observed: RecognitionCore::set_actors, once per layout.) Throws
     /// std::invalid_argument unless index < count.
     void set_shard(std::uint32_t index, std::uint32_t count);
+
+    /// Symbol steps fall at phase + k × the symbol period in simulation time (default phase 0), so
+    /// that every recognizer of a system steps together. Another phase shows how much a figure owes
+    /// to where the steps fall against the scenario's events (`navint eval complex --symbol-phase`).
+    /// Before the first frame only; throws std::invalid_argument unless 0 ≤ phase < the period.
+    void set_symbol_phase(double phase_s);
+    double symbol_phase() const { return phase_s_; }
     std::pair<std::uint32_t, std::uint32_t> shard() const { return {shard_index_, shard_count_}; }
 
     /// The pairs with an intention after the latest symbol step (actor-major order).
@@ -97,6 +104,7 @@ private:
     ModelSet models_;
     std::unique_ptr<RecognitionCore> core_;
     std::optional<double> next_symbol_s_;
+    double phase_s_ = 0.0;
     std::vector<std::uint32_t> ids_;  // agents of the current layout, sorted
     // Per ids_ entry. During a step: the state at the step before and now; after a step (recognize()
     // swaps them), the state at that step and at the one before it.
