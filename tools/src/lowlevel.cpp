@@ -7,6 +7,8 @@
 #include "navint/kernels/frame_recognizer.hpp"
 #include "navint/simulator/runner.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -161,6 +163,12 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
                      0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(total));
     }
     return report;
+}
+
+void check_symbol_phase(double symbol_phase_s, const ModelSet& models) {
+    if (symbol_phase_s < models.symbol_period_s) return;
+    throw ConfigError(fmt::format("--symbol-phase {}: must be less than the models' symbol period ({} s)",
+                                  symbol_phase_s, models.symbol_period_s));
 }
 
 RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise,

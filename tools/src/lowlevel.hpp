@@ -80,6 +80,10 @@ struct SymbolStep {
 RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise,
                            std::vector<SymbolStep>* steps = nullptr, double symbol_phase_s = 0.0);
 
+/// An evaluation's --symbol-phase (already checked ≥ 0) against the models' period: ConfigError
+/// unless less than it.
+void check_symbol_phase(double symbol_phase_s, const ModelSet& models);
+
 struct IntentionScore {
     double accuracy = 0.0;          // % of runs whose final recognition is right
     double early_detection = 0.0;   // mean t*/T, %

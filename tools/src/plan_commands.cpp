@@ -48,10 +48,7 @@ Loaded load_inputs(const PlanEvalCli& c) {
     l.networks =
         planner::load_networks(c.networks.empty() ? scenarios_dir() / "networks" : std::filesystem::path(c.networks));
     l.options.visibility = !c.no_visibility;
-    if (c.symbol_phase_s >= l.models.symbol_period_s) {
-        throw Error(fmt::format("--symbol-phase {}: must be less than the models' symbol period ({} s)",
-                                c.symbol_phase_s, l.models.symbol_period_s));
-    }
+    check_symbol_phase(c.symbol_phase_s, l.models);
     l.options.symbol_phase_s = c.symbol_phase_s;
     return l;
 }

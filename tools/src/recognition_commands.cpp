@@ -9,7 +9,6 @@
 #include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
 
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -320,10 +319,7 @@ int run_trace(const TraceCli& c) {
         }
     }
     std::vector<SymbolStep> steps;
-    if (c.symbol_phase_s >= models.symbol_period_s) {
-        throw ConfigError(fmt::format("--symbol-phase {}: must be less than the models' symbol period ({} s)",
-                                      c.symbol_phase_s, models.symbol_period_s));
-    }
+    check_symbol_phase(c.symbol_phase_s, models);
     const RunTrace run = evaluate_scenario(scenario, models, Noise{}, &steps, c.symbol_phase_s);
     std::printf("%s: truth %s over %.0f s; models %s\n", scenario.name.c_str(),
                 unlabelled ? "none (no label for this pair)" : std::string(to_string(run.truth)).c_str(),
