@@ -136,6 +136,11 @@ add_test(NAME cli.eval_highlevel_json COMMAND ${_expect} 0 "\"hammer_and_anvil\"
 add_test(NAME cli.eval_complex_symbol_phase COMMAND ${_expect} 0
          "\"blockade\":\\{\"accuracy\":100.0,\"early_detection\":0\\.[0-9]*[1-9].*\"symbol_phase_s\":0.5"
          -- $<TARGET_FILE:navint> eval complex blockade --symbol-phase 0.5 --json)
+add_test(NAME cli.eval_phases COMMAND ${_expect} 0 "\"phases_s\":\\[0.0,1.0\\]"
+         "\"san_diego\":\\{\"accuracy\":\\[100.0,100.0\\],\"early_detection\":\\[[0-9.]+,[0-9.]+\\]"
+         -- $<TARGET_FILE:navint> eval phases --phases 2 --json)
+add_test(NAME cli.eval_phases_bad_count COMMAND ${_expect} 2 "--phases: Value 0 not in range 1 to 20"
+         -- $<TARGET_FILE:navint> eval phases --phases 0)
 add_test(NAME cli.eval_complex_bad_symbol_phase COMMAND ${_expect} 2
          "--symbol-phase 2: must be less than the models' symbol period \\(2 s\\)"
          -- $<TARGET_FILE:navint> eval complex blockade --symbol-phase 2)

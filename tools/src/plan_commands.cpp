@@ -77,12 +77,26 @@ std::vector<PipelineStep> run_with_status(const Scenario& s, const Loaded& l) {
     return steps;
 }
 
+/// One row of Table 5.1 judged on its scenario's run: the plan's truth (at the naval vessel the
+/// scenario's intercepts are aimed at) and what the planner did.
+std::pair<PlanTruth, PlanResult> judge_plan(const ThesisPlan& row, const Scenario& s,
+                                            const std::vector<PipelineStep>& steps) {
+    std::optional<PlanTruth> truth;
+    for (const AgentSpec& a : s.agents) {
+        if (a.agent_class == AgentClass::navy && (truth = plan_truth(s, row.plan, a.id))) break;
+    }
+    if (!truth) throw Error("scenario '" + s.name + "': its truth labels hold no " + row.plan);
+    return {*truth, evaluate_plan(*truth, steps)};
+}
+
+// The scenarios of Table 4.2: the thesis's five, and two with nothing hostile in them (false alarms only).
+const std::vector<std::string> kComplexScenarios{"hormuz",           "san_diego", "hide",   "blockade",
+                                                 "hammer_and_anvil", "harbour",   "transit"};
+
 int run_complex(const PlanEvalCli& c) {
     logging::setup("warn");
     const Loaded l = load_inputs(c);
-    std::vector<std::string> names = c.scenarios;
-    // The thesis's five, and two with nothing hostile in them (false alarms only).
-    if (names.empty()) names = {"hormuz", "san_diego", "hide", "blockade", "hammer_and_anvil", "harbour", "transit"};
+    const std::vector<std::string> names = c.scenarios.empty() ? kComplexScenarios : c.scenarios;
     nlohmann::json out = {{"visibility", l.options.visibility}, {"symbol_phase_s", l.options.symbol_phase_s}};
     if (!c.json) {
         std::printf("Table 4.2 — key intentions of the complex scenarios (%s)\n", conditions(l).c_str());
@@ -199,30 +213,23 @@ int run_highlevel(const PlanEvalCli& c) {
                     "truth interval, first detected");
     }
     for (const ThesisPlan& row : rows) {
-        const Scenario& s = scenarios.at(row.scenario);
-        // The vessel the scenario's intercepts are aimed at.
-        std::optional<PlanTruth> truth;
-        for (const AgentSpec& a : s.agents) {
-            if (a.agent_class == AgentClass::navy && (truth = plan_truth(s, row.plan, a.id))) break;
-        }
-        if (!truth) throw Error("scenario '" + s.name + "': its truth labels hold no " + row.plan);
-        const PlanResult r = evaluate_plan(*truth, runs.at(row.scenario));
+        const auto [truth, r] = judge_plan(row, scenarios.at(row.scenario), runs.at(row.scenario));
         const double accuracy = r.judged.final_right ? 100.0 : 0.0;
         out["plans"][row.key] = {
             {"accuracy", accuracy},
             {"early_detection", round2(r.judged.early_detection)},
             {"correct_duration", round2(r.judged.correct_duration)},
             {"scenario", row.scenario},
-            {"vessel", truth->vessel},
-            {"truth_start_s", truth->start_s},
-            {"truth_end_s", truth->end_s},
+            {"vessel", truth.vessel},
+            {"truth_start_s", truth.start_s},
+            {"truth_end_s", truth.end_s},
             {"first_detected_s", r.first_detected_s ? nlohmann::json(*r.first_detected_s) : nlohmann::json(nullptr)},
             {"thesis_early_detection", row.early_detection}};
         if (!c.json) {
             std::printf(
                 "%-30s %-18s | %8.1f%% | %10.2f%% %8.2f%% | [%.0f, %.0f] s, %s\n", row.key.c_str(),
-                row.scenario.c_str(), accuracy, r.judged.early_detection, row.early_detection, truth->start_s,
-                truth->end_s,
+                row.scenario.c_str(), accuracy, r.judged.early_detection, row.early_detection, truth.start_s,
+                truth.end_s,
                 r.first_detected_s ? (std::to_string(static_cast<int>(*r.first_detected_s)) + " s").c_str() : "never");
         }
     }
@@ -303,6 +310,107 @@ int run_intents(const PlanEvalCli& c) {
     return 0;
 }
 
+struct PhasesCli {
+    PlanEvalCli eval;
+    int phases = 4;
+};
+
+/// Tables 4.2 and 5.1 at `phases` evenly spaced symbol phases: how much each figure owes to where
+/// the recognizer's steps fall against the scenarios' events (README, "Where the symbol steps fall").
+int run_phases(const PhasesCli& c) {
+    logging::setup("warn");
+    Loaded l = load_inputs(c.eval);
+    const double period = l.models.symbol_period_s;
+    std::vector<double> phases;
+    for (int k = 0; k < c.phases; ++k) phases.push_back(period * k / c.phases);
+    struct Row {
+        std::string name;
+        std::optional<double> thesis;
+        std::vector<std::optional<double>> early;  // per phase; nullopt: no key intention
+        std::vector<double> accuracy;
+        std::vector<std::size_t> false_alarms;
+    };
+    std::vector<Row> rows;
+    for (const std::string& name : kComplexScenarios) {
+        const auto t = thesis_complex().find(name);
+        rows.push_back({name, t == thesis_complex().end() ? std::nullopt : std::optional(t->second), {}, {}, {}});
+    }
+    for (const ThesisPlan& p : thesis_plans()) rows.push_back({"table 5.1: " + p.key, p.early_detection, {}, {}, {}});
+    for (const double phase : phases) {
+        l.options.symbol_phase_s = phase;
+        std::size_t i = 0;
+        std::map<std::string, std::pair<Scenario, std::vector<PipelineStep>>> runs;
+        for (const std::string& name : kComplexScenarios) {
+            Scenario s = load_named(name);
+            auto steps = run_with_status(s, l);
+            const ComplexResult r = evaluate_complex(s, steps);
+            Row& row = rows[i++];
+            row.early.push_back(r.keys.empty() ? std::nullopt : std::optional(r.early_detection));
+            row.accuracy.push_back(r.accuracy);
+            row.false_alarms.push_back(false_alarms(s, steps).size());
+            runs.emplace(name, std::pair(std::move(s), std::move(steps)));
+        }
+        for (const ThesisPlan& p : thesis_plans()) {
+            const auto& [s, steps] = runs.at(p.scenario);
+            const PlanResult r = judge_plan(p, s, steps).second;
+            Row& row = rows[i++];
+            row.early.push_back(r.judged.early_detection);
+            row.accuracy.push_back(r.judged.final_right ? 100.0 : 0.0);
+            row.false_alarms.push_back(0);  // counted with the scenario's row
+        }
+    }
+    const auto mean = [](const std::vector<std::optional<double>>& v) -> std::optional<double> {
+        double sum = 0.0;
+        for (const auto& x : v) {
+            if (!x) return std::nullopt;
+            sum += *x;
+        }
+        return v.empty() ? std::nullopt : std::optional(sum / static_cast<double>(v.size()));
+    };
+    const auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(round2(*v)) : nlohmann::json(); };
+    if (c.eval.json) {
+        nlohmann::json out = {{"visibility", l.options.visibility}, {"phases_s", phases}};
+        for (const Row& r : rows) {
+            nlohmann::json early = nlohmann::json::array(), accuracy = nlohmann::json::array();
+            for (const auto& e : r.early) early.push_back(opt(e));
+            for (const double a : r.accuracy) accuracy.push_back(round2(a));
+            out["rows"][r.name] = {{"early_detection", early},
+                                   {"mean_early_detection", opt(mean(r.early))},
+                                   {"accuracy", accuracy},
+                                   {"thesis_early_detection", opt(r.thesis)}};
+            if (r.name.rfind("table 5.1: ", 0) != 0) out["rows"][r.name]["false_alarms"] = r.false_alarms;
+        }
+        std::printf("%s\n", out.dump().c_str());
+        return 0;
+    }
+    std::printf("Early detection (%%) at each symbol phase (%s; symbol period %g s)\n",
+                l.options.visibility ? "local views" : "global knowledge", period);
+    std::printf("%-40s", "");
+    for (const double p : phases) std::printf(" %7s", fmt::format("{:g} s", p).c_str());
+    std::printf(" %7s %7s | %s\n", "mean", "thesis", "accuracy %, false alarms per phase");
+    for (const Row& r : rows) {
+        std::printf("%-40s", r.name.c_str());
+        for (const auto& e : r.early) std::printf(" %7s", e ? fmt::format("{:.2f}", *e).c_str() : "-");
+        const auto m = mean(r.early);
+        std::printf(" %7s %7s |", m ? fmt::format("{:.2f}", *m).c_str() : "-",
+                    r.thesis ? fmt::format("{:.2f}", *r.thesis).c_str() : "-");
+        std::string acc;
+        for (std::size_t k = 0; k < r.accuracy.size(); ++k) {
+            acc += " " + (r.early[k] ? fmt::format("{:.0f}", r.accuracy[k]) : std::string("-"));
+        }
+        std::printf("%s", acc.c_str());
+        if (r.name.rfind("table 5.1: ", 0) != 0) {
+            std::string fa;
+            for (const std::size_t n : r.false_alarms) fa += (fa.empty() ? "" : " ") + std::to_string(n);
+            std::printf(", %s", fa.c_str());
+        }
+        std::printf("\n");
+    }
+    std::printf(
+        "early detection: t*/T, lower is better (eval complex and eval highlevel at one phase: --symbol-phase)\n");
+    return 0;
+}
+
 void common_options(CLI::App* cmd, PlanEvalCli& c) {
     cmd->add_option("--models", c.models, "model file (default: scenarios/models/default.json)");
     cmd->add_option("--networks", c.networks, "directory of activation networks (default: scenarios/networks)");
@@ -337,6 +445,23 @@ void add_plan_eval_commands(CLI::App& eval) {
                      "directory for the plots of activation and threat over time (thesis Figures 5.3 and 5.4)");
     high->callback(
         [h] { command_result() = app::guarded_main("navint eval highlevel", [&] { return run_highlevel(*h); }); });
+
+    auto ph = std::make_shared<PhasesCli>();
+    auto* phases = eval.add_subcommand(
+        "phases",
+        "Tables 4.2 and 5.1 at evenly spaced symbol phases: how much each early detection owes to where the "
+        "recognizer's steps fall against the scenarios' events");
+    phases->add_option("--phases", ph->phases, "phases over one symbol period (0, P/N, 2P/N, ...)")
+        ->check(CLI::Range(1, 20))
+        ->capture_default_str();
+    phases->add_option("--models", ph->eval.models, "model file (default: scenarios/models/default.json)");
+    phases->add_option("--networks", ph->eval.networks,
+                       "directory of activation networks (default: scenarios/networks)");
+    phases->add_flag("--json", ph->eval.json, "one JSON object instead of the table");
+    phases->add_flag("--no-visibility", ph->eval.no_visibility,
+                     "recognize every pair (global knowledge) instead of the pairs in each target's view");
+    phases->callback(
+        [ph] { command_result() = app::guarded_main("navint eval phases", [&] { return run_phases(*ph); }); });
 
     auto i = std::make_shared<PlanEvalCli>();
     auto* intents = eval.add_subcommand(
