@@ -199,10 +199,13 @@ add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"d
 set_tests_properties(cli.bench_pipeline_small PROPERTIES TIMEOUT 120)
 # Two recognizer shards: every symbol step's intentions counted only once both shards' are in; each
 # shard's peak resident memory.
+# --gpus 2 on the cpu backend: each shard's CUDA_VISIBLE_DEVICES set, no device named (cuda: its log's card).
 add_test(NAME cli.bench_pipeline_shards COMMAND ${_expect} 0
-         "\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,.*\"recognizer_peak_rss_mb\":\\[[0-9.]+,[0-9.]+\\],.*\"shards\":2"
-         -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 6 --shards 2 --json)
+         "\"gpus\":2,.*\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,.*\"recognizer_devices\":\\[null,null\\],\"recognizer_peak_rss_mb\":\\[[0-9.]+,[0-9.]+\\],.*\"shards\":2"
+         -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 6 --shards 2 --gpus 2 --json)
 set_tests_properties(cli.bench_pipeline_shards PROPERTIES TIMEOUT 120)
+add_test(NAME cli.bench_pipeline_more_gpus_than_shards COMMAND ${_expect} 2
+         "--gpus 4: more GPUs than the 2 recognizer shards to put on them" -- $<TARGET_FILE:navint> bench pipeline --shards 2 --gpus 4)
 # Without the visibility service: every pair recognized, drops counted by the recognizer.
 add_test(NAME cli.bench_pipeline_no_visibility COMMAND ${_expect} 0
          "\"dropped_by\":\"recognizer.*\"processes\":3,.*\"recognition_steps\":[1-9][0-9]*,.*\"visibility\":false"

@@ -17,6 +17,8 @@ std::unique_ptr<RecognitionCore> make_cuda_core(const ModelSet& models);
 /// Whether a CUDA device answers; `why` says why not.
 bool cuda_device_present(std::string* why);
 CudaDeviceInfo measure_cuda_device();
+/// The current device's name, PCI bus id and memory (CudaDeviceInfo without the bandwidth).
+CudaDeviceInfo identify_cuda_device();
 #endif
 
 }  // namespace navint::kernels

@@ -4,6 +4,7 @@
 #include "navint/kernels/symbolizer.hpp"
 #include "packed_models.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -44,6 +45,17 @@ std::optional<CudaDeviceInfo> cuda_device_info() {
 #if defined(NAVINT_WITH_CUDA)
     if (!cuda_available()) return std::nullopt;
     return measure_cuda_device();
+#else
+    return std::nullopt;
+#endif
+}
+
+std::optional<std::string> cuda_device_summary() {
+#if defined(NAVINT_WITH_CUDA)
+    if (!cuda_available()) return std::nullopt;
+    const CudaDeviceInfo d = identify_cuda_device();
+    return fmt::format("{}, PCI {}, {:.1f} GiB", d.name, d.pci_bus_id,
+                       static_cast<double>(d.memory_bytes) / static_cast<double>(1ULL << 30));
 #else
     return std::nullopt;
 #endif

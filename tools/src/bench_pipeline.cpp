@@ -149,6 +149,21 @@ struct Arrivals {
     std::uint64_t last_state_frame = 0;
 };
 
+/// The CUDA device a recognizer's log says it runs on ("... cuda backend on NVIDIA H100 80GB HBM3,
+/// PCI 0000:1b:00.0, 79.2 GiB, symbol period ..."); nullopt for another backend or no such line.
+std::optional<std::string> logged_device(const std::string& log) {
+    std::ifstream in(log);
+    const std::string marker = " backend on ";
+    for (std::string line; std::getline(in, line);) {
+        const auto at = line.find(marker);
+        if (at == std::string::npos) continue;
+        const auto from = at + marker.size();
+        const auto end = line.find(", symbol period", from);
+        return line.substr(from, end == std::string::npos ? std::string::npos : end - from);
+    }
+    return std::nullopt;
+}
+
 /// A child process; SIGINT and a wait when it goes out of scope.
 class Child {
 public:
@@ -240,6 +255,10 @@ double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 int run_bench_pipeline(const PipelineCli& c) {
     logging::setup("warn");
+    if (c.gpus > c.shards) {
+        throw ConfigError(fmt::format("--gpus {}: more GPUs than the {} recognizer shard{} to put on them (--shards)",
+                                      c.gpus, c.shards, c.shards == 1 ? "" : "s"));
+    }
     app::install_signal_handlers();
     const std::filesystem::path bin = std::filesystem::canonical("/proc/self/exe").parent_path();
     for (const char* p : {"navint-simulator", "navint-visibility", "navint-recognizer", "navint-planner"}) {
@@ -323,6 +342,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         visibility.emplace(bin / "navint-visibility", std::vector<std::string>{"--threads", threads},
                            logs + "visibility.log", on("vis"));
     std::vector<std::unique_ptr<Child>> recognizers;
+    std::vector<std::string> recognizer_logs;
     for (unsigned k = 0; k < c.shards; ++k) {
         std::vector<std::string> args{"--backend", c.backend, "--threads", threads};
         args.insert(args.end(), model_args.begin(), model_args.end());
@@ -334,6 +354,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         }
         if (c.gpus > 0) prefix.insert(prefix.end(), {"env", fmt::format("CUDA_VISIBLE_DEVICES={}", k % c.gpus)});
         recognizers.push_back(std::make_unique<Child>(bin / "navint-recognizer", args, log, prefix));
+        recognizer_logs.push_back(log);
     }
     Child planner(bin / "navint-planner", {}, logs + "planner.log", on("plan"));
     // Waits for the services and this monitor before its first frame: as many readers as there are
@@ -370,6 +391,11 @@ int run_bench_pipeline(const PipelineCli& c) {
     simulator.stop();
     planner.stop();
     for (auto& r : recognizers) r->stop();
+    nlohmann::json recognizer_devices = nlohmann::json::array();  // per shard: the card it took, from its log
+    for (const std::string& log : recognizer_logs) {
+        const std::optional<std::string> d = logged_device(log);
+        recognizer_devices.push_back(d ? nlohmann::json(*d) : nlohmann::json(nullptr));
+    }
     if (visibility) visibility->stop();
     if (discovery) discovery->stop();
 
@@ -439,6 +465,8 @@ int run_bench_pipeline(const PipelineCli& c) {
           {"state_to_intent_high", stage(e2e_ms)}}},
         {"backend", c.backend},
         {"recognizer_peak_rss_mb", recognizer_rss},
+        {"recognizer_devices", recognizer_devices},
+        {"gpus", c.gpus},
         {"threads_per_service", c.threads},
         {"shards", c.shards},
         {"processes", processes},
@@ -471,6 +499,10 @@ int run_bench_pipeline(const PipelineCli& c) {
         for (const auto& mb : recognizer_rss)
             rss.push_back(mb.is_null() ? "?" : fmt::format("{:.0f}", mb.get<double>()));
         std::printf("  recognizer peak memory (resident): %s MB\n", fmt::format("{}", fmt::join(rss, ", ")).c_str());
+        for (std::size_t k = 0; k < recognizer_devices.size(); ++k) {
+            if (!recognizer_devices[k].is_null())
+                std::printf("  recognizer %zu on %s\n", k, recognizer_devices[k].get<std::string>().c_str());
+        }
         if (c.visibility) line("state -> views (visibility)", visibility_ms);
         line("state -> intent/low (recognizer)", recognizer_ms);
         line("intent/low -> intent/high (planner)", planner_ms);

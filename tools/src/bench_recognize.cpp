@@ -206,6 +206,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             header["device_memory_gb"] = round_to(static_cast<double>(device->memory_bytes) / 1e9, 1);
             header["multiprocessors"] = device->multiprocessors;
             header["copy_gb_per_s"] = round_to(device->copy_gb_per_s, 1);
+            header["pci_bus_id"] = device->pci_bus_id;
         } else if (want_cuda) {
             header["cuda"] = "unavailable: " + no_cuda;
         }

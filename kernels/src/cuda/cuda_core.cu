@@ -643,7 +643,7 @@ bool cuda_device_present(std::string* why) {
     return true;
 }
 
-CudaDeviceInfo measure_cuda_device() {
+CudaDeviceInfo identify_cuda_device() {
     CudaDeviceInfo info;
     int device = 0;
     NAVINT_CUDA(cudaGetDevice(&device));
@@ -652,6 +652,14 @@ CudaDeviceInfo measure_cuda_device() {
     info.name = prop.name;
     info.memory_bytes = prop.totalGlobalMem;
     info.multiprocessors = prop.multiProcessorCount;
+    char bus[32] = {};
+    NAVINT_CUDA(cudaDeviceGetPCIBusId(bus, sizeof bus, device));
+    info.pci_bus_id = bus;
+    return info;
+}
+
+CudaDeviceInfo measure_cuda_device() {
+    CudaDeviceInfo info = identify_cuda_device();
     constexpr std::size_t kBytes = std::size_t{1} << 30;
     DeviceArray<std::uint8_t> from, to;
     from.resize(kBytes);

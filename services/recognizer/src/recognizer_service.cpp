@@ -155,8 +155,13 @@ void RecognizerService::start() {
     impl_->views_reader.emplace(impl_->participant.reader(dds::topics::visibility_views));
     impl_->reader.emplace(impl_->participant.reader(dds::topics::world_state,
                                                     [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
-    spdlog::info("recognizer: {} models over {} symbols, {} backend, symbol period {:.1f} s{}",
-                 impl_->models.models.size(), impl_->models.symbols(), impl_->backend, impl_->models.symbol_period_s,
+    std::string device;  // which card, where several are (bench pipeline --gpus reads it from the log)
+    if (impl_->backend == "cuda") {
+        if (const auto d = kernels::cuda_device_summary()) device = " on " + *d;
+    }
+    spdlog::info("recognizer: {} models over {} symbols, {} backend{}, symbol period {:.1f} s{}",
+                 impl_->models.models.size(), impl_->models.symbols(), impl_->backend, device,
+                 impl_->models.symbol_period_s,
                  impl_->options.shard_count > 1
                      ? fmt::format(", shard {}/{} (actors whose id is {} mod {})", impl_->options.shard_index,
                                    impl_->options.shard_count, impl_->options.shard_index, impl_->options.shard_count)

@@ -113,9 +113,14 @@ struct CudaDeviceInfo {
     std::size_t memory_bytes = 0;
     int multiprocessors = 0;
     double copy_gb_per_s = 0.0;  // a 1 GiB device-to-device copy, bytes read plus written, median of 10
+    std::string pci_bus_id;      // which card of several, whatever CUDA_VISIBLE_DEVICES numbers it
 };
 /// The device, its copy bandwidth measured; nullopt where cuda_available() is false.
 std::optional<CudaDeviceInfo> cuda_device_info();
+/// The device the CUDA implementation runs on, in words, without measuring anything: "NVIDIA H100
+/// 80GB HBM3, PCI 0000:1b:00.0, 79.2 GiB" (what a recognizer logs at its start, so that shards on
+/// several GPUs show which card each took); nullopt where cuda_available() is false.
+std::optional<std::string> cuda_device_summary();
 
 /// Threads of the cpu implementation (OpenMP) in this process, whichever thread steps it: at most
 /// n (0: one per core).
