@@ -325,6 +325,7 @@ int run_phases(const PhasesCli& c) {
     for (int k = 0; k < c.phases; ++k) phases.push_back(period * k / c.phases);
     struct Row {
         std::string name;
+        bool plan = false;  // a Table 5.1 row (its false alarms are its scenario's)
         std::optional<double> thesis;
         std::vector<std::optional<double>> early;  // per phase; nullopt: no key intention
         std::vector<double> accuracy;
@@ -333,9 +334,11 @@ int run_phases(const PhasesCli& c) {
     std::vector<Row> rows;
     for (const std::string& name : kComplexScenarios) {
         const auto t = thesis_complex().find(name);
-        rows.push_back({name, t == thesis_complex().end() ? std::nullopt : std::optional(t->second), {}, {}, {}});
+        rows.push_back(
+            {name, false, t == thesis_complex().end() ? std::nullopt : std::optional(t->second), {}, {}, {}});
     }
-    for (const ThesisPlan& p : thesis_plans()) rows.push_back({"table 5.1: " + p.key, p.early_detection, {}, {}, {}});
+    for (const ThesisPlan& p : thesis_plans())
+        rows.push_back({"table 5.1: " + p.key, true, p.early_detection, {}, {}, {}});
     for (const double phase : phases) {
         l.options.symbol_phase_s = phase;
         std::size_t i = 0;
@@ -356,7 +359,6 @@ int run_phases(const PhasesCli& c) {
             Row& row = rows[i++];
             row.early.push_back(r.judged.early_detection);
             row.accuracy.push_back(r.judged.final_right ? 100.0 : 0.0);
-            row.false_alarms.push_back(0);  // counted with the scenario's row
         }
     }
     const auto mean = [](const std::vector<std::optional<double>>& v) -> std::optional<double> {
@@ -378,7 +380,7 @@ int run_phases(const PhasesCli& c) {
                                    {"mean_early_detection", opt(mean(r.early))},
                                    {"accuracy", accuracy},
                                    {"thesis_early_detection", opt(r.thesis)}};
-            if (r.name.rfind("table 5.1: ", 0) != 0) out["rows"][r.name]["false_alarms"] = r.false_alarms;
+            if (!r.plan) out["rows"][r.name]["false_alarms"] = r.false_alarms;
         }
         std::printf("%s\n", out.dump().c_str());
         return 0;
@@ -399,7 +401,7 @@ int run_phases(const PhasesCli& c) {
             acc += " " + (r.early[k] ? fmt::format("{:.0f}", r.accuracy[k]) : std::string("-"));
         }
         std::printf("%s", acc.c_str());
-        if (r.name.rfind("table 5.1: ", 0) != 0) {
+        if (!r.plan) {
             std::string fa;
             for (const std::size_t n : r.false_alarms) fa += (fa.empty() ? "" : " ") + std::to_string(n);
             std::printf(", %s", fa.c_str());
