@@ -14,8 +14,10 @@ target_include_directories(navint_kernels PUBLIC include)
 target_link_libraries(navint_kernels PUBLIC navint::common PRIVATE OpenMP::OpenMP_CXX)
 navint_strict(navint_kernels)
 # No fused multiply-adds where the source has none: the AVX2 build of the hot loop then rounds
-# exactly like the baseline one, so results do not depend on the machine.
-set_source_files_properties(src/cpu_core.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# exactly like the baseline one, so results do not depend on the machine. And -O2 whatever the build
+# type: GCC 12's -O3 code for the hot loop is 1.9x slower (100 ships: 1.10 against 0.58 ms a frame on
+# 2 cores; kernels/PERF.md, 2026-12-22).
+set_source_files_properties(src/cpu_core.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-O2")
 
 if(NAVINT_CUDA_ENABLED)
   # The device code: pair_math.hpp and packed_models.hpp compiled by nvcc, the CUB library of the
