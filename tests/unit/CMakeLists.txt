@@ -39,5 +39,6 @@ gtest_discover_tests(navint_unit_tests PROPERTIES TIMEOUT ${NAVINT_UNIT_TIMEOUT}
 # a GPU host with its few shared libraries, where the CUDA parity tests run.
 add_executable(navint_kernel_tests test_hmm.cpp test_cuda_core.cpp)
 target_link_libraries(navint_kernel_tests PRIVATE navint::kernels navint::common GTest::gtest_main)
+target_include_directories(navint_kernel_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 navint_strict(navint_kernel_tests)
 gtest_discover_tests(navint_kernel_tests PROPERTIES TIMEOUT ${NAVINT_UNIT_TIMEOUT} LABELS unit DISCOVERY_TIMEOUT 60)

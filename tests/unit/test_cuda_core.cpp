@@ -5,6 +5,7 @@
 #include "navint/kernels/hmm.hpp"
 #include "navint/kernels/random_fleet.hpp"
 #include "navint/kernels/recognizer.hpp"
+#include "test_shards.hpp"
 
 #include <gtest/gtest.h>
 
@@ -181,24 +182,13 @@ TEST(CudaCore, AShardsCoreHoldsOnlyItsRowsAndAgreesWithTheCpuOneAsTheyChange) {
     full->resize(kAgents);
     cpu->resize(kAgents);
     cuda->resize(kAgents);
-    auto flags = [](std::size_t k) {
-        std::vector<std::uint8_t> actors(kAgents);
-        for (std::size_t i = 0; i < kAgents; ++i) actors[i] = i % 4 == k;
-        return actors;
-    };
-    cpu->set_actors(flags(1));
-    cuda->set_actors(flags(1));
     RandomFleet fleet(kAgents, 3000.0, 5);
     std::vector<std::uint8_t> mask(cpu->pairs());
     std::size_t recognized = 0, ties = 0;
     for (int step = 0; step < 36; ++step) {
-        if (step == 12) {  // another shard's actors: the first's rows have histories and stay held
-            cpu->set_actors(flags(2));
-            cuda->set_actors(flags(2));
-        }
-        if (step == 24) {  // every actor
-            cpu->set_actors({});
-            cuda->set_actors({});
+        if (const auto actors = test_support::shard_change_at(step, kAgents)) {
+            cpu->set_actors(*actors);
+            cuda->set_actors(*actors);
         }
         const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
         fleet.advance(2.0, 0.3);

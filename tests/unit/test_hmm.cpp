@@ -3,6 +3,7 @@
 #include "navint/kernels/random_fleet.hpp"
 #include "navint/kernels/recognizer.hpp"
 #include "navint/kernels/symbolizer.hpp"
+#include "test_shards.hpp"
 
 #include <gtest/gtest.h>
 
@@ -329,8 +330,7 @@ TEST(Cores, ActorFlagsAreARowMask) {
         constexpr std::size_t kAgents = 19;
         flagged->resize(kAgents);
         masked->resize(kAgents);
-        std::vector<std::uint8_t> actors(kAgents);
-        for (std::size_t i = 0; i < kAgents; ++i) actors[i] = i % 4 == 2;
+        const std::vector<std::uint8_t> actors = test_support::shard_actors(kAgents, 2, 4);
         flagged->set_actors(actors);
         EXPECT_THROW(flagged->set_actors(std::vector<std::uint8_t>(kAgents + 1, 1)), std::invalid_argument);
         std::vector<std::uint8_t> rows(masked->pairs());
@@ -377,23 +377,12 @@ TEST(Cores, AShardsCpuCoreHoldsOnlyItsRowsAndAgreesWithTheSerialOneAsTheyChange)
     auto serial = make_core(CoreKind::serial, set);
     cpu->resize(kAgents);
     serial->resize(kAgents);
-    auto flags = [](std::size_t k) {
-        std::vector<std::uint8_t> actors(kAgents);
-        for (std::size_t i = 0; i < kAgents; ++i) actors[i] = i % 4 == k;
-        return actors;
-    };
-    cpu->set_actors(flags(1));
-    serial->set_actors(flags(1));
     RandomFleet fleet(kAgents, 3000.0, 11);
     std::size_t recognized = 0;
     for (int t = 0; t < 36; ++t) {
-        if (t == 12) {  // another shard's actors: the first's rows have histories and stay held
-            cpu->set_actors(flags(2));
-            serial->set_actors(flags(2));
-        }
-        if (t == 24) {  // every actor
-            cpu->set_actors({});
-            serial->set_actors({});
+        if (const auto actors = test_support::shard_change_at(t, kAgents)) {
+            cpu->set_actors(*actors);
+            serial->set_actors(*actors);
         }
         const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
         fleet.advance(2.0);

@@ -339,23 +339,24 @@ int run_phases(const PhasesCli& c) {
     }
     for (const ThesisPlan& p : thesis_plans())
         rows.push_back({"table 5.1: " + p.key, true, p.early_detection, {}, {}, {}});
+    std::map<std::string, Scenario> scenarios;  // read once, run at every phase
+    for (const std::string& name : kComplexScenarios) scenarios.emplace(name, load_named(name));
     for (const double phase : phases) {
         l.options.symbol_phase_s = phase;
         std::size_t i = 0;
-        std::map<std::string, std::pair<Scenario, std::vector<PipelineStep>>> runs;
+        std::map<std::string, std::vector<PipelineStep>> runs;
         for (const std::string& name : kComplexScenarios) {
-            Scenario s = load_named(name);
+            const Scenario& s = scenarios.at(name);
             auto steps = run_with_status(s, l);
             const ComplexResult r = evaluate_complex(s, steps);
             Row& row = rows[i++];
             row.early.push_back(r.keys.empty() ? std::nullopt : std::optional(r.early_detection));
             row.accuracy.push_back(r.accuracy);
             row.false_alarms.push_back(false_alarms(s, steps).size());
-            runs.emplace(name, std::pair(std::move(s), std::move(steps)));
+            runs.emplace(name, std::move(steps));
         }
         for (const ThesisPlan& p : thesis_plans()) {
-            const auto& [s, steps] = runs.at(p.scenario);
-            const PlanResult r = judge_plan(p, s, steps).second;
+            const PlanResult r = judge_plan(p, scenarios.at(p.scenario), runs.at(p.scenario)).second;
             Row& row = rows[i++];
             row.early.push_back(r.judged.early_detection);
             row.accuracy.push_back(r.judged.final_right ? 100.0 : 0.0);

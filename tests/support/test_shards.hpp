@@ -1,0 +1,29 @@
+#pragma once
+// Actor flags for the recognition cores' shard tests: what FrameRecognizer hands a core
+// (RecognitionCore::set_actors) for one shard of several, over a layout of `agents` ships.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace navint::test_support {
+
+/// 1 for the ships of shard `index` of `count` (layout position ≡ index mod count), 0 for the rest.
+inline std::vector<std::uint8_t> shard_actors(std::size_t agents, std::size_t index, std::size_t count) {
+    std::vector<std::uint8_t> actors(agents);
+    for (std::size_t i = 0; i < agents; ++i) actors[i] = i % count == index ? 1 : 0;
+    return actors;
+}
+
+/// The actor flags the shard tests move their cores through, at step `step` (nullopt: no change):
+/// shard 1 of 4 from the start, shard 2 from step 12 (the first's rows have histories and stay
+/// held), every actor (no flags) from step 24.
+inline std::optional<std::vector<std::uint8_t>> shard_change_at(int step, std::size_t agents) {
+    if (step == 0) return shard_actors(agents, 1, 4);
+    if (step == 12) return shard_actors(agents, 2, 4);
+    if (step == 24) return std::vector<std::uint8_t>{};
+    return std::nullopt;
+}
+
+}  // namespace navint::test_support
