@@ -31,9 +31,11 @@ export NAVINT_SCENARIOS="$PWD/scenarios"
 AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}  # BACKENDS (serial,cpu,cuda), SECS, SANITIZE=0, PROFILE=N (ncu at N ships) also
 nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.mem --format=csv | tee "$OUT/gpu.txt"
 if [[ "${ONLY:-}" != pipelines ]]; then  # ONLY=pipelines: the PIPELINE and EVERY runs alone (a second call)
+if [[ "${TESTS:-1}" != 0 ]]; then  # TESTS=0: no parity tests (nor compute-sanitizer)
 echo "== parity tests"
 .devbin/navint_kernel_tests 2>&1 | tee "$OUT/tests.log" | tail -5
-if [[ "${SANITIZE:-1}" != 0 ]]; then
+fi
+if [[ "${TESTS:-1}" != 0 && "${SANITIZE:-1}" != 0 ]]; then
     echo "== compute-sanitizer (memcheck) over the parity test"
     timeout 300 compute-sanitizer --tool memcheck --error-exitcode 9 .devbin/navint_kernel_tests \
         --gtest_filter='CudaCore.*' >"$OUT/sanitizer.log" 2>&1
@@ -43,10 +45,21 @@ echo "== bench recognize"
 FLEETS=$(mktemp -d)
 .devbin/navint bench recognize --backends "${BACKENDS:-serial,cpu,cuda}" --agents "$AGENTS" --seconds "${SECS:-0.5}" --json \
     --plot "$OUT/fig43.svg" --fleets "$FLEETS" | tee "$OUT/bench.jsonl"
+if [[ "${PEER:-1}" != 0 ]]; then  # PEER=0: not the PyTorch peer
 echo "== torch peer (the same fleets; its pairs recognized per step compared with navint's)"
 PYTHONUNBUFFERED=1 python3 tools/torch_peer.py --agents "$AGENTS" --seconds "${SECS:-0.5}" --fleets "$FLEETS" \
     --navint "$OUT/bench.jsonl" | tee "$OUT/torch.jsonl"
+fi
 rm -rf "$FLEETS"
+if [[ -n "${AB:-}" ]]; then  # AB=NAME: .devbin/navint against .devbin/NAME (a variant build), rounds interleaved
+    for round in 1 2 3; do
+        for b in navint "$AB"; do
+            echo "== A/B round $round: $b, bench recognize --backends cuda --agents ${AB_AGENTS:-1000,10000}"
+            .devbin/$b bench recognize --backends cuda --agents "${AB_AGENTS:-1000,10000}" --seconds 1 --json |
+                tee -a "$OUT/ab_$b.jsonl"
+        done
+    done
+fi
 if [[ -n "${PROFILE:-}" ]]; then
     echo "== ncu: two frames' kernels at ${PROFILE} ships (clocks left alone)"
     timeout 240 ncu --clock-control none --launch-skip 60 --launch-count 8 --section SpeedOfLight \
