@@ -17,10 +17,7 @@ int main(int argc, char** argv) {
     std::string log_level;
     cli.add_option("scenario", scenario_path, "scenario file (JSON), the same one the simulator runs")->required();
     cli.add_option("--policy", policy, "reaction policy file (JSON), e.g. scenarios/policies/evade.json");
-    cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
-        ->check(CLI::ExistingFile);
-    cli.add_option("--log-level", log_level,
-                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    navint::cli::add_service_options(cli, profiles, log_level);
     NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-controller", [&] {

@@ -24,10 +24,7 @@ int main(int argc, char** argv) {
                    "metres: group events count as evidence for naval vessels this close to a member")
         ->check(navint::cli::positive)
         ->capture_default_str();
-    cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
-        ->check(CLI::ExistingFile);
-    cli.add_option("--log-level", log_level,
-                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    navint::cli::add_service_options(cli, profiles, log_level);
     NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-planner", [&] {

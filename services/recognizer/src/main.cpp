@@ -33,10 +33,7 @@ int main(int argc, char** argv) {
     cli.add_option("--shard", shard,
                    "K/N: recognize only the pairs whose actor's id is K modulo N (N recognizers, one per GPU or "
                    "host, share the work; the planner merges them)");
-    cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
-        ->check(CLI::ExistingFile);
-    cli.add_option("--log-level", log_level,
-                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    navint::cli::add_service_options(cli, profiles, log_level);
     NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-recognizer", [&] {

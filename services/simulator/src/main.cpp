@@ -59,10 +59,7 @@ int main(int argc, char** argv) {
         "--wait-for-readers", wait_for_readers,
         "before the first step, wait (up to 60 s) for this many world-state readers (recognizers, viewers...)");
     cli.add_option("--save", save_path, "when stopping, save the world as a scenario file here");
-    cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
-        ->check(CLI::ExistingFile);
-    cli.add_option("--log-level", log_level,
-                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    navint::cli::add_service_options(cli, profiles, log_level);
     NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-simulator", [&] {

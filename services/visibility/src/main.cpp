@@ -15,10 +15,7 @@ int main(int argc, char** argv) {
     navint::visibility::VisibilityOptions options;
     cli.add_option("--threads", options.threads, "threads computing the views (0: one per core)")
         ->capture_default_str();
-    cli.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
-        ->check(CLI::ExistingFile);
-    cli.add_option("--log-level", log_level,
-                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    navint::cli::add_service_options(cli, profiles, log_level);
     NAVINT_PARSE(cli, argc, argv);
 
     return navint::app::guarded_main("navint-visibility", [&] {
