@@ -28,7 +28,7 @@ pack_results() {
 trap pack_results EXIT
 export LD_LIBRARY_PATH="$PWD/.devbin/lib"
 export NAVINT_SCENARIOS="$PWD/scenarios"
-AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}  # BACKENDS (serial,cpu,cuda), SECS, SANITIZE=0, PROFILE=N (ncu at N ships) also
+AGENTS=${AGENTS:-10,32,100,316,1000,3162,10000}  # BACKENDS (serial,cpu,cuda), SECS, SANITIZE=0, TESTS=0, PEER=0, AB=NAME, PROFILE=N (ncu at N ships) also
 nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.sm,clocks.mem --format=csv | tee "$OUT/gpu.txt"
 if [[ "${ONLY:-}" != pipelines ]]; then  # ONLY=pipelines: the PIPELINE and EVERY runs alone (a second call)
 if [[ "${TESTS:-1}" != 0 ]]; then  # TESTS=0: no parity tests (nor compute-sanitizer)
