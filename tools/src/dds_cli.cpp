@@ -1,5 +1,6 @@
 #include "dds_cli.hpp"
 
+#include "navint/common/cli.hpp"
 #include "navint/common/error.hpp"
 #include "navint/dds/qos.hpp"
 
@@ -14,7 +15,7 @@ namespace navint::tools {
 void add_connection_options(CLI::App* cmd, ConnectionCli& c) {
     cmd->add_option("--domain", c.domain, "DDS domain (default: $NAVINT_DOMAIN or 0)")->check(CLI::Range(0, 232));
     cmd->add_flag("--loopback", c.loopback, "loopback only: UDP on 127.0.0.1 and shared memory (as navint's tests)");
-    cmd->add_option("--profiles", c.profiles, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
+    navint::cli::add_profiles_option(*cmd, c.profiles);
     cmd->add_option("--discovery-server", c.discovery_server,
                     "discover through these servers (ADDRESS:PORT;…, as a super client that learns every endpoint; "
                     "default: $NAVINT_DISCOVERY_SERVER or $ROS_DISCOVERY_SERVER, else multicast)");

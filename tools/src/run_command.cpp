@@ -409,8 +409,7 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
         ->check(navint::cli::positive)
         ->capture_default_str();
     cmd.add_option("--save", o.save, "when stopping, save the world as a scenario file here");
-    cmd.add_option("--profiles", o.profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
-        ->check(CLI::ExistingFile);
+    navint::cli::add_profiles_option(cmd, o.profiles);
     cmd.add_option("--policy", o.policy, "controller reaction policy file, e.g. scenarios/policies/evade.json");
     cmd.add_option("--models", o.models, "recognizer model file (default: scenarios/models/default.json)");
     cmd.add_option("--backend", o.backend, "recognizer backend: cpu, serial, cuda or auto")

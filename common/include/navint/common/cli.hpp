@@ -34,11 +34,16 @@ inline const CLI::Validator non_negative = detail::number_check(true);
 /// A fleet size of the benchmarks' generated worlds: two ships (one pair) to 100,000.
 inline const CLI::Validator fleet_size = CLI::Range(2, 100000);
 
-/// The options every DDS service takes: a Fast DDS XML profiles file (QoS overrides by topic name)
-/// and the log level.
-inline void add_service_options(CLI::App& app, std::string& profiles, std::string& log_level) {
+/// --profiles: a Fast DDS XML profiles file (QoS overrides by topic name), which must exist. Every
+/// program that joins DDS takes it.
+inline void add_profiles_option(CLI::App& app, std::string& profiles) {
     app.add_option("--profiles", profiles, "Fast DDS XML profiles file (QoS overrides by topic name)")
         ->check(CLI::ExistingFile);
+}
+
+/// The options every DDS service takes: --profiles and the log level.
+inline void add_service_options(CLI::App& app, std::string& profiles, std::string& log_level) {
+    add_profiles_option(app, profiles);
     app.add_option("--log-level", log_level,
                    "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
 }
