@@ -91,7 +91,7 @@ add_test(NAME system.lockstep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/lockste
                                       ${PROJECT_SOURCE_DIR}/scenarios/blockade.json 187)
 set_tests_properties(system.lockstep PROPERTIES TIMEOUT 420 LABELS system)
 add_test(NAME cli.run_harbour_lockstep COMMAND ${_expect} 0 "lockstep: 0 frames stepped without a service"
-         -- env NAVINT_DOMAIN=192 $<TARGET_FILE:navint> run --mode lockstep --duration 300 --quiet-alerts
+         -- env NAVINT_DOMAIN=182 $<TARGET_FILE:navint> run --mode lockstep --duration 300 --quiet-alerts
             ${PROJECT_SOURCE_DIR}/scenarios/harbour.json)
 set_tests_properties(cli.run_harbour_lockstep PROPERTIES TIMEOUT 120 LABELS system)
 add_test(NAME cli.eval_intents COMMAND ${_expect} 0 "frame.:60,.pairs.:..+actor.:3,.intention.:.overtake"
