@@ -11,6 +11,11 @@
 //   count[p]                symbols seen since reset
 //   ring[k·P + p]           window mode: the pair's last W symbols (uint16)
 //   results[p]              PairIntent (its `pair` the global index), read by the compaction
+// P, the planes' stride, is the local pairs rounded up to kPlaneAlign, so that every plane starts
+// where plane 0 does within a 256-byte segment and a warp's 32 loads from a plane are one 128-byte
+// line. With P the pair count itself, 10,000 ships' planes start 64 bytes off (P·4 = 2⁶·…) and each
+// warp's loads of every other plane straddle two lines: measured on an H100, 3.58 G pairs/s there
+// against 4.79 G at 12,000 ships, where P·4 happens to be a multiple of 128 (kernels/PERF.md).
 // Model parameters (π, A, features) travel as the kernel's by-value argument (constant bank,
 // broadcast to a warp); the emission table B, 6 × 2592 × 6 floats, is read through the read-only
 // cache. Compiled with --fmad=false so that the float64 pair arithmetic rounds exactly as on the CPU;
@@ -36,6 +41,10 @@ namespace {
 constexpr int kMaxModels = 8;
 constexpr int kMaxStates = 8;
 constexpr int kBlock = 256;
+constexpr std::size_t kPlaneAlign = 64;  // elements: 256 bytes of float, 128 of uint16
+
+/// The stride of the per-pair planes for n local pairs (see the layout above).
+constexpr std::size_t plane_stride(std::size_t n) { return (n + kPlaneAlign - 1) / kPlaneAlign * kPlaneAlign; }
 
 void check(cudaError_t e, const char* what, const char* file, int line) {
     if (e != cudaSuccess) {
@@ -59,7 +68,8 @@ struct StepParams {
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::uint32_t agents = 0;
-    std::uint32_t pairs = 0;  // local pairs: rows held × (agents − 1)
+    std::uint32_t pairs = 0;   // local pairs: rows held × (agents − 1)
+    std::uint32_t stride = 0;  // of the planes: plane_stride(pairs)
     int weight_count = 0;
     SelectParams select;
     float pi[kMaxModels * kMaxStates];
@@ -110,7 +120,7 @@ __global__ void __launch_bounds__(kBlock)
                 int* __restrict__ symbol_out, PairIntent* __restrict__ results, const double* __restrict__ weights) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= prm.pairs) return;
-    const std::size_t P = prm.pairs;
+    const std::size_t P = prm.stride;
     const std::uint32_t row = p / (prm.agents - 1);
     const std::uint32_t t = p - row * (prm.agents - 1);
     const std::uint32_t actor = rows == nullptr ? row : rows[row];  // nullptr: every row held
@@ -190,14 +200,16 @@ struct StateArrays {
     int* symbol;
     PairIntent* results;
     std::uint32_t pairs;
+    std::uint32_t stride;  // of the planes
 };
 
 /// A value per pair for `width` planes (plane k of pair p at k·P + p), from local pair `from` of
 /// one layout to `to` of another.
 template <typename T>
-__device__ __forceinline__ void move_planes(const T* __restrict__ from_array, std::size_t from_pairs, std::size_t from,
-                                            T* __restrict__ to_array, std::size_t to_pairs, std::size_t to, int width) {
-    for (int k = 0; k < width; ++k) to_array[k * to_pairs + to] = from_array[k * from_pairs + from];
+__device__ __forceinline__ void move_planes(const T* __restrict__ from_array, std::size_t from_stride, std::size_t from,
+                                            T* __restrict__ to_array, std::size_t to_stride, std::size_t to,
+                                            int width) {
+    for (int k = 0; k < width; ++k) to_array[k * to_stride + to] = from_array[k * from_stride + from];
 }
 
 /// The new layout's pair p: its row's pair in the old layout where the row was held
@@ -217,9 +229,9 @@ __global__ void __launch_bounds__(kBlock)
         return;
     }
     const std::size_t q = static_cast<std::size_t>(old_row) * per_row + k;
-    move_planes(from.alpha, from.pairs, q, to.alpha, to.pairs, p, alpha_width);
-    move_planes(from.score, from.pairs, q, to.score, to.pairs, p, models);
-    move_planes(from.ring, from.pairs, q, to.ring, to.pairs, p, window);
+    move_planes(from.alpha, from.stride, q, to.alpha, to.stride, p, alpha_width);
+    move_planes(from.score, from.stride, q, to.score, to.stride, p, models);
+    move_planes(from.ring, from.stride, q, to.ring, to.stride, p, window);
     to.count[p] = from.count[q];
     to.symbol[p] = from.symbol[q];
     to.results[p] = from.results[q];
@@ -382,6 +394,7 @@ public:
         }
         prm_.agents = static_cast<std::uint32_t>(agents_);
         prm_.pairs = static_cast<std::uint32_t>(n);
+        prm_.stride = static_cast<std::uint32_t>(plane_stride(n));
         const auto blocks = static_cast<unsigned>((n + kBlock - 1) / kBlock);
         launch(blocks, observe.empty() ? nullptr : mask_.data());
         std::size_t temp = temp_.size();
@@ -435,7 +448,7 @@ public:
         if (!local) return out;
         for (int m = 0; m < p_.models; ++m)
             out[static_cast<std::size_t>(m)] =
-                read_one(score_.data() + static_cast<std::size_t>(m) * local_pairs() + *local);
+                read_one(score_.data() + static_cast<std::size_t>(m) * plane_stride(local_pairs()) + *local);
         return out;
     }
     std::size_t device_bytes() const override {
@@ -497,10 +510,11 @@ private:
     /// Holds the state of `rows`' pairs: a row held before keeps its pairs' state, a new one starts
     /// from none. Refused up front, with the sizes, where the device has not the memory for it.
     void relayout(const std::vector<std::uint32_t>& rows) {
-        const std::size_t per = per_row(), n = rows.size() * per;
+        const std::size_t per = per_row(), n = rows.size() * per, stride = plane_stride(n);
         const std::size_t nm = static_cast<std::size_t>(p_.models);
-        const std::size_t bytes = n * (alpha_width() * sizeof(float) + nm * sizeof(float) + sizeof(int) +
-                                       window() * sizeof(std::uint16_t) + sizeof(int) + 2 * sizeof(PairIntent));
+        const std::size_t bytes =
+            stride * (alpha_width() * sizeof(float) + nm * sizeof(float) + window() * sizeof(std::uint16_t)) +
+            n * (sizeof(int) + sizeof(int) + 2 * sizeof(PairIntent));
         std::size_t free = 0, total = 0;
         NAVINT_CUDA(cudaMemGetInfo(&free, &total));
         if (static_cast<double>(bytes) > 0.95 * static_cast<double>(free)) {
@@ -513,10 +527,10 @@ private:
         DeviceArray<int> count, symbol;
         DeviceArray<std::uint16_t> ring;
         DeviceArray<PairIntent> results;
-        alpha.resize(n * alpha_width());
-        score.resize(n * nm);
+        alpha.resize(stride * alpha_width());
+        score.resize(stride * nm);
         count.resize(n);
-        ring.resize(n * window());
+        ring.resize(stride * window());
         symbol.resize(n);
         results.resize(n);
         DeviceArray<std::uint32_t> rows_device;
@@ -536,14 +550,16 @@ private:
                                  ring.data(),
                                  symbol.data(),
                                  results.data(),
-                                 static_cast<std::uint32_t>(n)};
+                                 static_cast<std::uint32_t>(n),
+                                 static_cast<std::uint32_t>(stride)};
             const StateArrays from{alpha_.data(),
                                    score_.data(),
                                    count_.data(),
                                    ring_.data(),
                                    symbol_.data(),
                                    results_.data(),
-                                   static_cast<std::uint32_t>(local_pairs())};
+                                   static_cast<std::uint32_t>(local_pairs()),
+                                   static_cast<std::uint32_t>(plane_stride(local_pairs()))};
             relayout_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
                 to, from, static_cast<std::uint32_t>(per), rows_device.data(), from_row_device.data(),
                 static_cast<int>(alpha_width()), p_.models, static_cast<int>(window()));
