@@ -13,9 +13,10 @@
 //   results[p]              PairIntent (its `pair` the global index), read by the compaction
 // P, the planes' stride, is the local pairs rounded up to kPlaneAlign, so that every plane starts
 // where plane 0 does within a 256-byte segment and a warp's 32 loads from a plane are one 128-byte
-// line. With P the pair count itself, 10,000 ships' planes start 64 bytes off (P·4 = 2⁶·…) and each
-// warp's loads of every other plane straddle two lines: measured on an H100, 3.58 G pairs/s there
-// against 4.79 G at 12,000 ships, where P·4 happens to be a multiple of 128 (kernels/PERF.md).
+// line. With P the pair count itself, every other plane of 10,000 ships starts 64 bytes off a line
+// (P·4 = 2⁶·…) and a warp's loads from it span two: measured on an H100, 3.58 G pairs/s there
+// against 4.79 G at 12,000 ships, where P·4 happens to be a multiple of 128, and 4.97 G at every
+// size once padded (kernels/PERF.md, 2026-12-22).
 // Model parameters (π, A, features) travel as the kernel's by-value argument (constant bank,
 // broadcast to a warp); the emission table B, 6 × 2592 × 6 floats, is read through the read-only
 // cache. Compiled with --fmad=false so that the float64 pair arithmetic rounds exactly as on the CPU;
