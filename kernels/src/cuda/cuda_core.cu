@@ -46,6 +46,8 @@ constexpr std::size_t kPlaneAlign = 64;  // elements: 256 bytes of float, 128 of
 
 /// The stride of the per-pair planes for n local pairs (see the layout above).
 constexpr std::size_t plane_stride(std::size_t n) { return (n + kPlaneAlign - 1) / kPlaneAlign * kPlaneAlign; }
+static_assert(plane_stride(0) == 0 && plane_stride(1) == 64 && plane_stride(64) == 64 && plane_stride(65) == 128 &&
+              plane_stride(99990000) % 64 == 0 && plane_stride(99990000) - 99990000 < 64);
 
 void check(cudaError_t e, const char* what, const char* file, int line) {
     if (e != cudaSuccess) {
