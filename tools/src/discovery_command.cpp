@@ -46,7 +46,7 @@ void add_discovery_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--listen", c->listen, "UDPv4 address and port to listen on (the clients name this address)")
         ->capture_default_str();
-    cmd->add_option("--log-level", c->log_level, "trace, debug, info, warn, error, off");
+    navint::cli::add_log_level_option(*cmd, c->log_level);
     cmd->callback([c] { command_result() = app::guarded_main("navint discovery", [&] { return run_discovery(*c); }); });
 }
 

@@ -421,7 +421,7 @@ void add_common_run_options(CLI::App& cmd, RunOptions& o) {
     cmd.add_flag("--no-planner", o.no_planner, "run without the plan recognizer (plans, threat levels)");
     cmd.add_option("--networks", o.networks, "planner's activation networks (default: scenarios/networks)");
     cmd.add_flag("--quiet-alerts", o.quiet_alerts, "count alerts without printing each one");
-    cmd.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off");
+    navint::cli::add_log_level_option(cmd, o.log_level);
     cmd.add_option("--secure", o.secure,
                    "DDS-Security on (authentication, access control, encryption) with the files "
                    "deploy/security/make_certs.sh made here (role 'run'; default: $NAVINT_SECURITY_DIR, else off)")

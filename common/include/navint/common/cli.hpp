@@ -41,11 +41,16 @@ inline void add_profiles_option(CLI::App& app, std::string& profiles) {
         ->check(CLI::ExistingFile);
 }
 
+/// --log-level, as logging::setup reads it (empty: $NAVINT_LOG_LEVEL, else info).
+inline void add_log_level_option(CLI::App& app, std::string& log_level) {
+    app.add_option("--log-level", log_level,
+                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+}
+
 /// The options every DDS service takes: --profiles and the log level.
 inline void add_service_options(CLI::App& app, std::string& profiles, std::string& log_level) {
     add_profiles_option(app, profiles);
-    app.add_option("--log-level", log_level,
-                   "trace, debug, info, warn, error, off (default: $NAVINT_LOG_LEVEL or info)");
+    add_log_level_option(app, log_level);
 }
 
 }  // namespace navint::cli
