@@ -62,12 +62,18 @@ std::string filter_name(const ModelSet& m) {
     return s.str();
 }
 
+/// The most hidden states of any model.
+int max_states(const ModelSet& m) {
+    int states = 0;
+    for (const auto& h : m.models) states = std::max(states, h.states);
+    return states;
+}
+
 /// Bytes one frame must move through device memory per pair (the floor's numerator): each pair's
 /// filter state read and written, its count, symbol and result written, the result read once by the
 /// compaction. The emission table is read through the cache (it fits in L2) and not counted.
 double bytes_per_pair(const ModelSet& m) {
-    int states = 0;
-    for (const auto& h : m.models) states = std::max(states, h.states);
+    const int states = max_states(m);
     const double models = static_cast<double>(m.models.size());
     const double common = 8.0 /* count */ + 4.0 /* symbol */ + 16.0 + 16.0 /* result, written and read */;
     if (m.filter.mode == FilterConfig::Mode::window) {
@@ -78,11 +84,22 @@ double bytes_per_pair(const ModelSet& m) {
 
 /// Host bytes the CPU implementations hold per pair (to refuse sizes that do not fit in memory).
 double host_bytes_per_pair(const ModelSet& m, bool serial) {
-    int states = 0;
-    for (const auto& h : m.models) states = std::max(states, h.states);
+    const int states = max_states(m);
     const double models = static_cast<double>(m.models.size());
     if (serial) return 160.0 + 8.0 * models * (states + 1) + 24.0 * models + 4.0 * m.filter.window_symbols;
     return 40.0 + 4.0 * models * (states + 1) + 2.0 * m.filter.window_symbols;
+}
+
+/// Device bytes the CUDA implementation holds per pair (its relayout(): α or the symbol ring, the
+/// scores, count, symbol, result and its compacted copy), to refuse sizes that do not fit on the
+/// card. Not bytes_per_pair, which is the traffic of a frame (α and the scores read and written).
+double device_bytes_per_pair(const ModelSet& m) {
+    const int states = max_states(m);
+    const double models = static_cast<double>(m.models.size());
+    const double per_pair =
+        m.filter.mode == FilterConfig::Mode::window ? 2.0 * m.filter.window_symbols : 4.0 * models * states;
+    return per_pair + 4.0 * models + 4.0 /* count */ + 4.0 /* symbol */ +
+           2.0 * sizeof(kernels::PairIntent) /* result, compacted */;
 }
 
 double physical_memory_bytes() {
@@ -251,7 +268,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
                        host_bytes_per_pair(m, *kind == kernels::CoreKind::serial) * static_cast<double>(pairs) >
                            0.7 * physical_memory_bytes()) {
                 skip = "does not fit in this machine's memory";
-            } else if (*kind == kernels::CoreKind::cuda && (bytes_per_pair(m) + 16.0) * static_cast<double>(pairs) >
+            } else if (*kind == kernels::CoreKind::cuda && device_bytes_per_pair(m) * static_cast<double>(pairs) >
                                                                0.9 * static_cast<double>(device->memory_bytes)) {
                 skip = "does not fit in the device's memory";
             }
