@@ -21,7 +21,8 @@ using namespace navint::kernels;
 
 namespace {
 
-/// Six random models over the default evidence variables (7776 symbols), the last the background.
+/// Six random models over the default evidence variables and the actor's speed trend (7776 symbols),
+/// the last the background.
 /// A manoeuvre margin, where given, binds at turns of more than 8° (the fleet turns up to 17°).
 ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switch_margin = 0.0,
                        double manoeuvre_margin = 0.0) {
