@@ -61,8 +61,8 @@ if [[ -n "${AB:-}" ]]; then  # AB=NAME: .devbin/navint against .devbin/NAME (a v
     done
 fi
 if [[ -n "${PROFILE:-}" ]]; then
-    echo "== ncu: two frames' kernels at ${PROFILE} ships (clocks left alone)"
-    timeout 240 ncu --clock-control none --launch-skip 60 --launch-count 8 --section SpeedOfLight \
+    echo "== ncu: 8 kernels after the first 9 (three warm-up frames) at ${PROFILE} ships (clocks left alone)"
+    timeout 240 ncu --clock-control none --launch-skip 9 --launch-count 8 --section SpeedOfLight --section Occupancy \
         .devbin/navint bench recognize --backends cuda --agents "$PROFILE" --seconds 0.05 >"$OUT/ncu.txt" 2>&1
     echo "ncu exit $?"
     grep -E "step_kernel|hand_out|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput" "$OUT/ncu.txt" | head -60

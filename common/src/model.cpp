@@ -18,7 +18,7 @@ struct FeatureInfo {
     double default_threshold;
 };
 
-constexpr std::array<FeatureInfo, 9> kFeatures{{
+constexpr std::array<FeatureInfo, 8> kFeatures{{
     {Feature::distance_trend, "distance_trend", 3, 5.0},
     {Feature::bearing_trend, "bearing_trend", 3, 0.5},
     {Feature::actor_faces_target, "actor_faces_target", 2, 30.0},
@@ -27,7 +27,6 @@ constexpr std::array<FeatureInfo, 9> kFeatures{{
     {Feature::relative_speed, "relative_speed", 3, 0.5},
     {Feature::target_aspect, "target_aspect", 4, 0.0},
     {Feature::closest_approach, "closest_approach", 3, 60.0},
-    {Feature::actor_speed_trend, "actor_speed_trend", 3, 0.5},
 }};
 
 const FeatureInfo& info(Feature f) {

@@ -38,7 +38,6 @@ enum Code : int {
     relative_speed = 5,
     target_aspect = 6,
     closest_approach = 7,
-    actor_speed_trend = 8,
 };
 
 /// One feature as the kernels use it: its code, alphabet size, threshold (metres, m/s or degrees as
@@ -74,7 +73,6 @@ NAVINT_HD double length(double x, double y) { return sqrt(x * x + y * y); }
 struct PairGeometry {
     double r0x, r0y, r1x, r1y;  // target − actor, before and now
     double d0, d1;              // their lengths
-    double actor_dv;            // the actor's speed now − before
 };
 
 NAVINT_HD PairGeometry geometry(const Ship& a0, const Ship& t0, const Ship& a1, const Ship& t1) {
@@ -85,7 +83,6 @@ NAVINT_HD PairGeometry geometry(const Ship& a0, const Ship& t0, const Ship& a1, 
     g.r1y = t1.y - a1.y;
     g.d0 = length(g.r0x, g.r0y);
     g.d1 = length(g.r1x, g.r1y);
-    g.actor_dv = a1.speed - a0.speed;
     return g;
 }
 
@@ -135,8 +132,6 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
             if (cpa < 10.0 * f.threshold) return 1;
             return 2;
         }
-        case actor_speed_trend:
-            return trend(g.actor_dv, f.threshold);
         default:
             return 0;
     }
