@@ -14,19 +14,20 @@ namespace {
 struct FeatureInfo {
     Feature feature;
     std::string_view name;
+    std::string_view abbreviation;  // four letters at most, unique
     int alphabet;
     double default_threshold;
 };
 
 constexpr std::array<FeatureInfo, 8> kFeatures{{
-    {Feature::distance_trend, "distance_trend", 3, 5.0},
-    {Feature::bearing_trend, "bearing_trend", 3, 0.5},
-    {Feature::actor_faces_target, "actor_faces_target", 2, 30.0},
-    {Feature::target_faces_actor, "target_faces_actor", 2, 30.0},
-    {Feature::headings_alike, "headings_alike", 2, 45.0},
-    {Feature::relative_speed, "relative_speed", 3, 0.5},
-    {Feature::target_aspect, "target_aspect", 4, 0.0},
-    {Feature::closest_approach, "closest_approach", 3, 60.0},
+    {Feature::distance_trend, "distance_trend", "dist", 3, 5.0},
+    {Feature::bearing_trend, "bearing_trend", "bear", 3, 0.5},
+    {Feature::actor_faces_target, "actor_faces_target", "afac", 2, 30.0},
+    {Feature::target_faces_actor, "target_faces_actor", "tfac", 2, 30.0},
+    {Feature::headings_alike, "headings_alike", "head", 2, 45.0},
+    {Feature::relative_speed, "relative_speed", "rspd", 3, 0.5},
+    {Feature::target_aspect, "target_aspect", "aspc", 4, 0.0},
+    {Feature::closest_approach, "closest_approach", "cpa", 3, 60.0},
 }};
 
 const FeatureInfo& info(Feature f) {
@@ -85,6 +86,8 @@ std::vector<double> read_matrix(const nlohmann::json& value, const std::string& 
 }  // namespace
 
 std::string_view to_string(Feature feature) { return info(feature).name; }
+
+std::string_view abbreviation(Feature feature) { return info(feature).abbreviation; }
 
 std::optional<Feature> feature_from_string(std::string_view name) {
     for (const auto& i : kFeatures) {

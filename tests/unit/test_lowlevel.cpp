@@ -11,6 +11,7 @@
 #include <unistd.h>
 #include <algorithm>
 #include <fstream>
+#include <set>
 
 using namespace navint;
 using namespace navint::tools;
@@ -56,6 +57,21 @@ TEST(Models, CommittedModelsAreWhatTrainingGivesNow) {
                             [](const HmmModel& h) { return h.background; }),
               1);
     EXPECT_TRUE(report.models == committed) << "scenarios/models/default.json is stale: run `navint train`";
+}
+
+TEST(Models, EachFeatureHasItsOwnShortName) {
+    // The trace's column headings: four letters at most, none shared (the first four letters of the
+    // names were: "targ" for both target_faces_actor and target_aspect).
+    std::set<std::string_view> seen;
+    for (std::string_view name : {"distance_trend", "bearing_trend", "actor_faces_target", "target_faces_actor",
+                                  "headings_alike", "relative_speed", "target_aspect", "closest_approach"}) {
+        const auto f = feature_from_string(name);
+        ASSERT_TRUE(f) << name;
+        const std::string_view a = abbreviation(*f);
+        EXPECT_FALSE(a.empty()) << name;
+        EXPECT_LE(a.size(), 4U) << name;
+        EXPECT_TRUE(seen.insert(a).second) << name << ": " << a << " is taken";
+    }
 }
 
 TEST(Models, RoundTripThroughTheFile) {

@@ -325,7 +325,7 @@ int run_trace(const TraceCli& c) {
                 unlabelled ? "none (no label for this pair)" : std::string(to_string(run.truth)).c_str(),
                 run.duration_s, models_path.string().c_str());
     std::printf("%7s %8s ", "t_s", "range_m");
-    for (const FeatureSpec& f : models.features) std::printf(" %.4s", std::string(to_string(f.kind)).c_str());
+    for (const FeatureSpec& f : models.features) std::printf(" %4s", std::string(abbreviation(f.kind)).c_str());
     std::printf(" |");
     for (const HmmModel& m : models.models)
         std::printf(" %9.9s", m.background ? "none" : to_string(m.intention).data());
@@ -350,6 +350,11 @@ int run_trace(const TraceCli& c) {
                 : "none";
         std::printf(" | %s %.2f%s\n", chosen.c_str(), s.result.confidence, s.manoeuvre ? "  (manoeuvre margin)" : "");
     }
+    std::string legend;
+    for (const FeatureSpec& f : models.features)
+        legend +=
+            (legend.empty() ? "" : ", ") + std::string(abbreviation(f.kind)) + " " + std::string(to_string(f.kind));
+    std::printf("evidence: %s\n", legend.c_str());
     if (models.filter.mode == FilterConfig::Mode::forgetting && models.filter.manoeuvre_margin > 0.0) {
         std::printf(
             "(manoeuvre margin): the actor turned more than %g deg or changed speed by more than %g m/s, so no "

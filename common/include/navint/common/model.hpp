@@ -30,6 +30,8 @@ enum class Feature : std::uint8_t {
 };
 
 std::string_view to_string(Feature feature);
+/// Four letters at most, one per feature: the column headings of `navint eval trace`.
+std::string_view abbreviation(Feature feature);
 std::optional<Feature> feature_from_string(std::string_view name);
 std::string feature_names();
 /// Number of values the feature takes.
