@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 using namespace navint;
 using namespace navint::tools;
@@ -63,8 +64,8 @@ TEST(Models, EachFeatureHasItsOwnShortName) {
     // The trace's column headings: four letters at most, none shared (the first four letters of the
     // names were: "targ" for both target_faces_actor and target_aspect).
     std::set<std::string_view> seen;
-    for (std::string_view name : {"distance_trend", "bearing_trend", "actor_faces_target", "target_faces_actor",
-                                  "headings_alike", "relative_speed", "target_aspect", "closest_approach"}) {
+    std::stringstream names(feature_names());  // "distance_trend, bearing_trend, ..."
+    for (std::string name; std::getline(names >> std::ws, name, ',');) {
         const auto f = feature_from_string(name);
         ASSERT_TRUE(f) << name;
         const std::string_view a = abbreviation(*f);
@@ -72,6 +73,7 @@ TEST(Models, EachFeatureHasItsOwnShortName) {
         EXPECT_LE(a.size(), 4U) << name;
         EXPECT_TRUE(seen.insert(a).second) << name << ": " << a << " is taken";
     }
+    EXPECT_EQ(seen.size(), 8U);  // every feature was read from the list
 }
 
 TEST(Models, RoundTripThroughTheFile) {

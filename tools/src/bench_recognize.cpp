@@ -90,16 +90,12 @@ double host_bytes_per_pair(const ModelSet& m, bool serial) {
     return 40.0 + 4.0 * models * (states + 1) + 2.0 * m.filter.window_symbols;
 }
 
-/// Device bytes the CUDA implementation holds per pair (its relayout(): α or the symbol ring, the
-/// scores, count, symbol, result and its compacted copy), to refuse sizes that do not fit on the
-/// card. Not bytes_per_pair, which is the traffic of a frame (α and the scores read and written).
-double device_bytes_per_pair(const ModelSet& m) {
-    const int states = max_states(m);
-    const double models = static_cast<double>(m.models.size());
-    const double per_pair =
-        m.filter.mode == FilterConfig::Mode::window ? 2.0 * m.filter.window_symbols : 4.0 * models * states;
-    return per_pair + 4.0 * models + 4.0 /* count */ + 4.0 /* symbol */ +
-           2.0 * sizeof(kernels::PairIntent) /* result, compacted */;
+/// Device bytes the CUDA implementation would hold for `pairs` pairs (not bytes_per_pair, which is
+/// the traffic of a frame: α and the scores read and written).
+double cuda_bytes(const ModelSet& m, std::size_t pairs) {
+    const int window = m.filter.mode == FilterConfig::Mode::window ? m.filter.window_symbols : 0;
+    return static_cast<double>(
+        kernels::cuda_state_bytes(pairs, static_cast<int>(m.models.size()), max_states(m), window));
 }
 
 double physical_memory_bytes() {
@@ -268,8 +264,8 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
                        host_bytes_per_pair(m, *kind == kernels::CoreKind::serial) * static_cast<double>(pairs) >
                            0.7 * physical_memory_bytes()) {
                 skip = "does not fit in this machine's memory";
-            } else if (*kind == kernels::CoreKind::cuda && device_bytes_per_pair(m) * static_cast<double>(pairs) >
-                                                               0.9 * static_cast<double>(device->memory_bytes)) {
+            } else if (*kind == kernels::CoreKind::cuda &&
+                       cuda_bytes(m, pairs) > 0.9 * static_cast<double>(device->memory_bytes)) {
                 skip = "does not fit in the device's memory";
             }
             if (!skip.empty()) {

@@ -11,7 +11,7 @@
 //   count[p]                symbols seen since reset
 //   ring[k·P + p]           window mode: the pair's last W symbols (uint16)
 //   results[p]              PairIntent (its `pair` the global index), read by the compaction
-// P, the planes' stride, is the local pairs rounded up to kPlaneAlign, so that every plane starts
+// P, the planes' stride, is the local pairs rounded up to 64 elements, so that every plane starts
 // where plane 0 does within a 256-byte segment and a warp's 32 loads from a plane are one 128-byte
 // line. With P the pair count itself, every other plane of 10,000 ships starts 64 bytes off a line
 // (P·4 = 2⁶·…) and a warp's loads from it span two: measured on an H100, 3.58 G pairs/s there
@@ -42,10 +42,9 @@ namespace {
 constexpr int kMaxModels = 8;
 constexpr int kMaxStates = 8;
 constexpr int kBlock = 256;
-constexpr std::size_t kPlaneAlign = 64;  // elements: 256 bytes of float, 128 of uint16
-
-/// The stride of the per-pair planes for n local pairs (see the layout above).
-constexpr std::size_t plane_stride(std::size_t n) { return (n + kPlaneAlign - 1) / kPlaneAlign * kPlaneAlign; }
+/// The stride of the per-pair planes for n local pairs (see the layout above): 64 elements, 256
+/// bytes of float, 128 of uint16.
+constexpr std::size_t plane_stride(std::size_t n) { return cuda_plane_stride(n); }
 static_assert(plane_stride(0) == 0 && plane_stride(1) == 64 && plane_stride(64) == 64 && plane_stride(65) == 128 &&
               plane_stride(99990000) % 64 == 0 && plane_stride(99990000) - 99990000 < 64);
 
@@ -515,9 +514,7 @@ private:
     void relayout(const std::vector<std::uint32_t>& rows) {
         const std::size_t per = per_row(), n = rows.size() * per, stride = plane_stride(n);
         const std::size_t nm = static_cast<std::size_t>(p_.models);
-        const std::size_t bytes =
-            stride * (alpha_width() * sizeof(float) + nm * sizeof(float) + window() * sizeof(std::uint16_t)) +
-            n * (sizeof(int) + sizeof(int) + 2 * sizeof(PairIntent));
+        const std::size_t bytes = cuda_state_bytes(n, p_.models, p_.states, static_cast<int>(window()));
         std::size_t free = 0, total = 0;
         NAVINT_CUDA(cudaMemGetInfo(&free, &total));
         if (static_cast<double>(bytes) > 0.95 * static_cast<double>(free)) {

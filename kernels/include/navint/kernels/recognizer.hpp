@@ -21,6 +21,7 @@
 #include "navint/common/model.hpp"
 #include "navint/kernels/pair_math.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -106,6 +107,22 @@ std::optional<CoreKind> core_kind_from_string(std::string_view name);
 
 /// Whether this build has the CUDA implementation and a device answers; `why` says why not.
 bool cuda_available(std::string* why = nullptr);
+
+/// The CUDA implementation's per-pair planes (α, the scores, the window's symbols) are `pairs`
+/// long rounded up to 64 elements, so that every plane is aligned as the first (cuda_core.cu).
+constexpr std::size_t cuda_plane_stride(std::size_t pairs) { return (pairs + 63) / 64 * 64; }
+
+/// Device bytes the CUDA implementation holds for `pairs` pairs of `models` models of at most
+/// `states` states (`window_symbols` > 0: the window filter's symbol ring instead of α): the planes
+/// above, each pair's count, symbol, result and its compacted copy. What it allocates for a layout
+/// and refuses past the free memory; what `bench recognize` refuses past the card's.
+constexpr std::size_t cuda_state_bytes(std::size_t pairs, int models, int states, int window_symbols) {
+    const auto m = static_cast<std::size_t>(models);
+    const std::size_t per_plane_pair = window_symbols > 0 ? static_cast<std::size_t>(window_symbols) * 2  // uint16
+                                                          : m * static_cast<std::size_t>(states) * 4;     // float α
+    return cuda_plane_stride(pairs) * (per_plane_pair + m * 4 /* scores */) +
+           pairs * (4 /* count */ + 4 /* symbol */ + 2 * sizeof(PairIntent) /* result, compacted */);
+}
 
 /// The device the CUDA implementation runs on.
 struct CudaDeviceInfo {
