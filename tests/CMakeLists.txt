@@ -143,6 +143,17 @@ add_test(NAME cli.eval_phases COMMAND ${_expect} 0 "\"phases_s\":\\[0.0,1.0\\]"
          -- $<TARGET_FILE:navint> eval phases --phases 2 --json)
 add_test(NAME cli.eval_phases_bad_count COMMAND ${_expect} 2 "--phases: Value 0 not in range 1 to 20"
          -- $<TARGET_FILE:navint> eval phases --phases 0)
+# `navint eval seeds`: the three tables with the models trained again at another seed; the models
+# it keeps are model files the other commands read.
+add_test(NAME cli.eval_seeds COMMAND ${_expect} 0 "\"seeds\":\\[2\\]"
+         "\"measure\":\"early_detection\",\"name\":\"san_diego\",\"seeds_meeting_thesis\":[01],\"table\":\"4.2\",\"thesis\":2.31,\"values\":\\[[0-9.]+\\]"
+         "\"measure\":\"correct_duration\",\"name\":\"follow\",\"seeds_meeting_thesis\":[01],\"table\":\"4.1\""
+         -- $<TARGET_FILE:navint> eval seeds --seeds 2:1 --json --keep ${CMAKE_CURRENT_BINARY_DIR}/seeds)
+add_test(NAME cli.eval_seeds_kept_models COMMAND ${_expect} 0 "\"follow\":\\{\"accuracy\":[0-9.]+"
+         -- $<TARGET_FILE:navint> eval lowlevel --models ${CMAKE_CURRENT_BINARY_DIR}/seeds/seed_2.json --json)
+set_tests_properties(cli.eval_seeds_kept_models PROPERTIES DEPENDS cli.eval_seeds)
+add_test(NAME cli.eval_seeds_bad_range COMMAND ${_expect} 2 "--seeds: expected FIRST:COUNT \\(COUNT at least 1\\), e.g. 1:5, got '3:0'"
+         -- $<TARGET_FILE:navint> eval seeds --seeds 3:0)
 add_test(NAME cli.eval_complex_bad_symbol_phase COMMAND ${_expect} 2
          "--symbol-phase 2: must be less than the models' symbol period \\(2 s\\)"
          -- $<TARGET_FILE:navint> eval complex blockade --symbol-phase 2)

@@ -21,18 +21,6 @@ namespace {
 
 std::filesystem::path models_path() { return std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json"; }
 
-TrainOptions committed_options(const ModelSet& committed) {
-    TrainOptions o;
-    o.features = committed.features;
-    o.symbol_period_s = committed.symbol_period_s;
-    o.filter = committed.filter;
-    o.threshold_per_symbol = committed.threshold_per_symbol;
-    o.min_symbols = committed.min_symbols;
-    o.baum_welch.restarts = 3;
-    o.baum_welch.seed = 1;
-    return o;
-}
-
 void expect_model_error(const std::function<void(nlohmann::json&)>& mutate, const std::string& field,
                         const std::string& needle) {
     nlohmann::json doc = read_json_file(models_path());
@@ -52,12 +40,57 @@ TEST(Models, CommittedModelsAreWhatTrainingGivesNow) {
     const ModelSet committed = load_model_set(models_path());
     const auto scenarios =
         load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "training");
-    const TrainReport report = train(scenarios, committed_options(committed));
+    const TrainReport report = train(scenarios, train_options_of(committed));
     ASSERT_EQ(report.models.models.size(), 6U);  // five intentions and the background
     EXPECT_EQ(std::count_if(report.models.models.begin(), report.models.models.end(),
                             [](const HmmModel& h) { return h.background; }),
               1);
     EXPECT_TRUE(report.models == committed) << "scenarios/models/default.json is stale: run `navint train`";
+}
+
+TEST(Models, TrainingOptionsAreReadBackFromTheRecord) {
+    ModelSet m;
+    m.features = {{Feature::distance_trend, 7.0}, {Feature::closest_approach, 80.0}};
+    m.symbol_period_s = 1.5;
+    m.threshold_per_symbol = -7.5;
+    m.min_symbols = 2;
+    m.filter.forgetting = 0.9;
+    m.training_info =
+        R"({"seed": 7, "restarts": 5, "folds": 3, "background_runs": 10,
+            "cross_validation": {"pass": {"4": -1.2, "2": -1.5, "3": -1.3}}})";
+    TrainOptions o = train_options_of(m);
+    EXPECT_EQ(o.features, m.features);
+    EXPECT_EQ(o.symbol_period_s, 1.5);
+    EXPECT_EQ(o.threshold_per_symbol, -7.5);
+    EXPECT_EQ(o.min_symbols, 2);
+    EXPECT_EQ(o.filter, m.filter);
+    EXPECT_EQ(o.baum_welch.seed, 7U);
+    EXPECT_EQ(o.baum_welch.restarts, 5);
+    EXPECT_EQ(o.folds, 3);
+    EXPECT_EQ(o.background_runs, 10U);
+    EXPECT_EQ(o.state_candidates, (std::vector<int>{2, 3, 4}));
+    // No record, or one that is not an object: navint train's defaults.
+    for (const std::string info : {"", "[1, 2]", "not json"}) {
+        m.training_info = info;
+        o = train_options_of(m);
+        EXPECT_EQ(o.baum_welch.restarts, 3) << info;
+        EXPECT_EQ(o.folds, 4) << info;
+        EXPECT_EQ(o.baum_welch.seed, 1U) << info;
+        EXPECT_EQ(o.state_candidates, (std::vector<int>{2, 3, 4, 5, 6})) << info;
+    }
+}
+
+TEST(Evaluation, SeedRangesAreFirstAndCount) {
+    EXPECT_EQ(parse_seed_range("1:5", "--seeds"), std::make_pair(std::uint64_t{1}, std::uint64_t{5}));
+    EXPECT_EQ(parse_seed_range("200001:40", "--seeds"), std::make_pair(std::uint64_t{200001}, std::uint64_t{40}));
+    for (const std::string bad : {"", "5", "1:", ":3", "1:0", "-1:2", "1:-2", "1:2x", "a:b"}) {
+        try {
+            parse_seed_range(bad, "--seeds");
+            ADD_FAILURE() << "accepted '" << bad << "'";
+        } catch (const ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find("--seeds: expected FIRST:COUNT"), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(Models, EachFeatureHasItsOwnShortName) {

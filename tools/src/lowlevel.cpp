@@ -8,6 +8,7 @@
 #include "navint/simulator/runner.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -98,6 +99,23 @@ kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& lik
                         like);
 }
 
+std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text, const std::string& option) {
+    const auto colon = text.find(':');
+    try {
+        if (colon == std::string::npos) throw std::invalid_argument("no colon");
+        std::size_t used = 0;
+        const std::string first = text.substr(0, colon), count = text.substr(colon + 1);
+        const auto f = std::stoull(first, &used);
+        if (used != first.size()) throw std::invalid_argument("trailing characters");
+        const auto n = std::stoull(count, &used);
+        if (used != count.size() || n == 0 || first.front() == '-' || count.front() == '-')
+            throw std::invalid_argument("bad count");
+        return {f, n};
+    } catch (const std::exception&) {
+        throw ConfigError(option + ": expected FIRST:COUNT (COUNT at least 1), e.g. 1:5, got '" + text + "'");
+    }
+}
+
 std::vector<Scenario> load_labelled_scenarios(const std::filesystem::path& dir) {
     if (!std::filesystem::is_directory(dir)) throw FileError(dir.string(), "", "not a directory of scenario files");
     std::vector<std::filesystem::path> files;
@@ -163,6 +181,47 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
                      0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(total));
     }
     return report;
+}
+
+TrainOptions train_options_of(const ModelSet& models) {
+    TrainOptions o;
+    o.features = models.features;
+    o.symbol_period_s = models.symbol_period_s;
+    o.filter = models.filter;
+    o.threshold_per_symbol = models.threshold_per_symbol;
+    o.min_symbols = models.min_symbols;
+    o.baum_welch.restarts = 3;  // navint train's defaults
+    o.folds = 4;
+    o.background_runs = models.models.empty() || std::any_of(models.models.begin(), models.models.end(),
+                                                             [](const HmmModel& h) { return h.background; })
+                            ? kBackgroundSeeds.count
+                            : 0;
+    if (models.training_info.empty()) return o;
+    const auto info = nlohmann::json::parse(models.training_info, nullptr, false);
+    if (!info.is_object()) return o;
+    const auto integer = [&](const char* key, auto fallback) {
+        const auto it = info.find(key);
+        return it != info.end() && it->is_number_unsigned() ? static_cast<decltype(fallback)>(it->get<std::uint64_t>())
+                                                            : fallback;
+    };
+    o.baum_welch.restarts = integer("restarts", o.baum_welch.restarts);
+    o.baum_welch.seed = integer("seed", o.baum_welch.seed);
+    o.folds = integer("folds", o.folds);
+    o.background_runs = integer("background_runs", o.background_runs);
+    // The state counts cross-validated: the keys of any intention's curve.
+    if (const auto cv = info.find("cross_validation"); cv != info.end() && cv->is_object() && !cv->empty()) {
+        std::vector<int> states;
+        for (const auto& [key, value] : cv->begin().value().items()) {
+            try {
+                states.push_back(std::stoi(key));
+            } catch (const std::exception&) {
+                return o;  // not a curve over state counts: keep the defaults
+            }
+        }
+        std::sort(states.begin(), states.end());
+        if (!states.empty()) o.state_candidates = states;
+    }
+    return o;
 }
 
 void check_symbol_phase(double symbol_phase_s, const ModelSet& models) {

@@ -32,6 +32,9 @@ kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& fea
 kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, double start_s,
                                double end_s, const ModelSet& features_and_period);
 
+/// A range of seeds given as FIRST:COUNT (`option` names the option in the error).
+std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text, const std::string& option);
+
 /// Scenarios with exactly one low-level truth label, from a directory (sorted by file name).
 std::vector<Scenario> load_labelled_scenarios(const std::filesystem::path& dir);
 
@@ -56,6 +59,12 @@ struct TrainReport {
 
 TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& options,
                   const std::function<void(const std::string&, double)>& progress = {});
+
+/// The options a model set was trained with, read back from it: evidence variables, symbol period,
+/// filter and thresholds from the models, restarts, folds, state counts and background pairs from
+/// its training record (`navint train`'s defaults where the record lacks one). Training these at
+/// the record's seed gives the same models; at other seeds, what the figures owe to the seed.
+TrainOptions train_options_of(const ModelSet& models);
 
 struct RunTrace {
     std::string scenario;

@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "highlevel.hpp"
+#include "lowlevel.hpp"
 #include "report.hpp"
 
 #include "navint/common/app.hpp"
@@ -414,6 +415,167 @@ int run_phases(const PhasesCli& c) {
     return 0;
 }
 
+struct SeedsCli {
+    PlanEvalCli eval;  // --models: the configuration trained again; --networks, --json, --no-visibility
+    std::string seeds = "1:5";
+    std::string training;
+    std::string test;
+    std::string keep;
+};
+
+/// Tables 4.1, 4.2 and 5.1 with the models trained again at each of several seeds (the shipped
+/// models' configuration, training set and options; only Baum-Welch's initialisations change): how
+/// much each figure owes to the seed rather than to the method.
+int run_seeds(const SeedsCli& c) {
+    logging::setup("warn");
+    const auto [first, count] = parse_seed_range(c.seeds, "--seeds");
+    const Loaded configuration = load_inputs(c.eval);
+    TrainOptions options = train_options_of(configuration.models);
+    const std::filesystem::path training_dir =
+        c.training.empty() ? scenarios_dir() / "generated" / "training" : std::filesystem::path(c.training);
+    const std::filesystem::path test_dir =
+        c.test.empty() ? scenarios_dir() / "generated" / "test" : std::filesystem::path(c.test);
+    const auto training = load_labelled_scenarios(training_dir);
+    const auto test = load_labelled_scenarios(test_dir);
+    std::map<std::string, Scenario> complex;
+    for (const std::string& name : kComplexScenarios) complex.emplace(name, load_named(name));
+    if (!c.keep.empty()) std::filesystem::create_directories(c.keep);
+
+    struct Row {
+        std::string table, name, measure;
+        std::optional<double> thesis;
+        bool lower_is_better = false;
+        std::vector<double> values;  // per seed
+    };
+    std::vector<Row> rows;  // in the order the first seed fills them
+    std::vector<std::uint64_t> seeds;
+    for (std::uint64_t seed = first; seed < first + count; ++seed) {
+        seeds.push_back(seed);
+        std::size_t next = 0;
+        const auto add = [&](Row row, double value) {
+            if (rows.size() <= next) rows.push_back(std::move(row));
+            rows[next++].values.push_back(value);
+        };
+        options.baum_welch.seed = seed;
+        app::StatusLine status(stderr, std::chrono::seconds(2));
+        const std::string label = fmt::format("seed {} ({} of {})", seed, seed - first + 1, count);
+        Loaded l = configuration;
+        l.models = train(training, options, [&](const std::string& what, double f) {
+                       status.update(label + ": " + what, 0.5 * f);
+                   }).models;
+        l.models.min_actor_speed_mps = configuration.models.min_actor_speed_mps;
+        l.models.max_range_m = configuration.models.max_range_m;
+        if (!c.keep.empty()) {
+            l.models.training_info =
+                nlohmann::json{{"scenarios", training_dir.string()},
+                               {"seed", seed},
+                               {"restarts", options.baum_welch.restarts},
+                               {"folds", options.folds},
+                               {"background_runs", options.background_runs},
+                               {"configuration_of", c.eval.models.empty() ? "default.json" : c.eval.models}}
+                    .dump();
+            save_model_set(l.models, std::filesystem::path(c.keep) / fmt::format("seed_{}.json", seed));
+        }
+        std::map<Intention, std::vector<RunTrace>> traces;
+        for (std::size_t i = 0; i < test.size(); ++i) {
+            RunTrace t = evaluate_scenario(test[i], l.models, {});
+            traces[t.truth].push_back(std::move(t));
+            status.update(label + ": Table 4.1",
+                          0.5 + 0.25 * static_cast<double>(i + 1) / static_cast<double>(test.size()));
+        }
+        for (const auto& [intention, runs] : traces) {
+            const IntentionScore sc = score(runs);
+            const auto t = thesis_lowlevel().find(intention);
+            const auto thesis = [&](int k) {
+                return t == thesis_lowlevel().end() ? std::nullopt : std::optional(t->second[k]);
+            };
+            const std::string name(to_string(intention));
+            add({"4.1", name, "accuracy", thesis(0), false, {}}, sc.accuracy);
+            add({"4.1", name, "early_detection", thesis(1), true, {}}, sc.early_detection);
+            add({"4.1", name, "correct_duration", thesis(2), false, {}}, sc.correct_duration);
+        }
+        std::map<std::string, std::vector<PipelineStep>> runs;
+        double alarms = 0.0;
+        for (std::size_t i = 0; i < kComplexScenarios.size(); ++i) {
+            const Scenario& s = complex.at(kComplexScenarios[i]);
+            auto steps = run_pipeline(s, l.models, l.networks, l.options, [&](const PipelineStep& step) {
+                const double f = s.duration_s > 0 ? step.time_s / s.duration_s : 0.0;
+                status.update(label + ": " + s.name, 0.75 + 0.25 * (static_cast<double>(i) + f) /
+                                                                static_cast<double>(kComplexScenarios.size()));
+            });
+            const ComplexResult r = evaluate_complex(s, steps);
+            alarms += static_cast<double>(false_alarms(s, steps).size());
+            if (!r.keys.empty()) {
+                const auto t = thesis_complex().find(s.name);
+                const auto thesis = t == thesis_complex().end() ? std::nullopt : std::optional(t->second);
+                add({"4.2", s.name, "accuracy", thesis ? std::optional(100.0) : std::nullopt, false, {}}, r.accuracy);
+                add({"4.2", s.name, "early_detection", thesis, true, {}}, r.early_detection);
+            }
+            runs.emplace(s.name, std::move(steps));
+        }
+        add({"4.2",
+             "all " + std::to_string(kComplexScenarios.size()) + " scenarios",
+             "false_alarms",
+             std::nullopt,
+             true,
+             {}},
+            alarms);
+        for (const ThesisPlan& p : thesis_plans()) {
+            const PlanResult r = judge_plan(p, complex.at(p.scenario), runs.at(p.scenario)).second;
+            add({"5.1", p.key, "accuracy", 100.0, false, {}}, r.judged.final_right ? 100.0 : 0.0);
+            add({"5.1", p.key, "early_detection", p.early_detection, true, {}}, r.judged.early_detection);
+        }
+        status.finish();
+    }
+    const auto meets = [](const Row& r, double v) {
+        return !r.thesis || (r.lower_is_better ? round2(v) <= *r.thesis : round2(v) >= *r.thesis);
+    };
+    const auto meeting = [&](const Row& r) {
+        return static_cast<std::size_t>(
+            std::count_if(r.values.begin(), r.values.end(), [&](double v) { return meets(r, v); }));
+    };
+    const std::string configuration_name = c.eval.models.empty() ? "scenarios/models/default.json" : c.eval.models;
+    if (c.eval.json) {
+        nlohmann::json out = {{"configuration", configuration_name},
+                              {"seeds", seeds},
+                              {"visibility", configuration.options.visibility},
+                              {"rows", nlohmann::json::array()}};
+        for (const Row& r : rows) {
+            nlohmann::json values = nlohmann::json::array();
+            for (const double v : r.values) values.push_back(round2(v));
+            nlohmann::json row = {{"table", r.table}, {"name", r.name}, {"measure", r.measure}, {"values", values}};
+            row["thesis"] = r.thesis ? nlohmann::json(*r.thesis) : nlohmann::json();
+            if (r.thesis) row["seeds_meeting_thesis"] = meeting(r);
+            out["rows"].push_back(row);
+        }
+        std::printf("%s\n", out.dump().c_str());
+        return 0;
+    }
+    std::printf("Tables 4.1, 4.2 and 5.1 with the models trained at seeds %llu to %llu (the configuration of %s; %s)\n",
+                static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + count - 1),
+                configuration_name.c_str(), configuration.options.visibility ? "local views" : "global knowledge");
+    std::printf("%-5s %-30s %-17s", "table", "intention, scenario or plan", "measure (%)");
+    for (const std::uint64_t seed : seeds) std::printf(" %8s", fmt::format("seed {}", seed).c_str());
+    std::printf(" %8s  %s\n", "thesis", "seeds meeting it");
+    for (const Row& r : rows) {
+        std::printf("%-5s %-30s %-17s", r.table.c_str(), r.name.c_str(), r.measure.c_str());
+        for (const double v : r.values) {
+            std::printf(" %7s%s",
+                        (r.measure == "false_alarms" ? fmt::format("{:.0f}", v) : fmt::format("{:.2f}", v)).c_str(),
+                        meets(r, v) ? " " : "*");
+        }
+        if (r.thesis) {
+            std::printf(" %8.2f  %zu of %zu\n", *r.thesis, meeting(r), r.values.size());
+        } else {
+            std::printf(" %8s\n", "-");
+        }
+    }
+    std::printf(
+        "*: short of the thesis's figure; early detection and false alarms: lower is better, the others "
+        "higher\n");
+    return 0;
+}
+
 void common_options(CLI::App* cmd, PlanEvalCli& c) {
     cmd->add_option("--models", c.models, "model file (default: scenarios/models/default.json)");
     cmd->add_option("--networks", c.networks, "directory of activation networks (default: scenarios/networks)");
@@ -465,6 +627,26 @@ void add_plan_eval_commands(CLI::App& eval) {
                      "recognize every pair (global knowledge) instead of the pairs in each target's view");
     phases->callback(
         [ph] { command_result() = app::guarded_main("navint eval phases", [&] { return run_phases(*ph); }); });
+
+    auto sd = std::make_shared<SeedsCli>();
+    auto* seeds = eval.add_subcommand(
+        "seeds",
+        "Tables 4.1, 4.2 and 5.1 with the models trained again at several seeds (the same configuration, "
+        "training set and options): how much each figure owes to Baum-Welch's initialisation");
+    seeds->add_option("--seeds", sd->seeds, "FIRST:COUNT, the Baum-Welch seeds to train at")->capture_default_str();
+    seeds->add_option("--models", sd->eval.models,
+                      "the model file whose configuration is trained again (default: scenarios/models/default.json)");
+    seeds->add_option("--training", sd->training,
+                      "training scenarios (default: scenarios/generated/training, as navint train)");
+    seeds->add_option("--test", sd->test, "Table 4.1's scenarios (default: scenarios/generated/test)");
+    seeds->add_option("--networks", sd->eval.networks,
+                      "directory of activation networks (default: scenarios/networks)");
+    seeds->add_option("--keep", sd->keep, "also write each seed's models here (seed_N.json)");
+    seeds->add_flag("--json", sd->eval.json, "one JSON object instead of the table");
+    seeds->add_flag("--no-visibility", sd->eval.no_visibility,
+                    "recognize every pair (global knowledge) instead of the pairs in each target's view");
+    seeds->callback(
+        [sd] { command_result() = app::guarded_main("navint eval seeds", [&] { return run_seeds(*sd); }); });
 
     auto i = std::make_shared<PlanEvalCli>();
     auto* intents = eval.add_subcommand(

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "generators.hpp"
 #include "lowlevel.hpp"
+#include "report.hpp"
 #include "svg_plot.hpp"
 
 #include "navint/common/app.hpp"
@@ -61,16 +62,6 @@ struct EvalCli {
     std::string plot;
     Noise noise;
 };
-
-/// The thesis's Table 4.1, for comparison.
-const std::map<Intention, std::array<double, 3>>& thesis_table() {
-    static const std::map<Intention, std::array<double, 3>> table{{Intention::approach, {100, 8.95, 90.9}},
-                                                                  {Intention::pass, {100, 68.0, 96.5}},
-                                                                  {Intention::overtake, {100, 56.8, 64.6}},
-                                                                  {Intention::follow, {100, 1.92, 99.3}},
-                                                                  {Intention::intercept, {100, 11.3, 88.8}}};
-    return table;
-}
 
 std::vector<FeatureSpec> parse_features(const std::vector<std::string>& names) {
     std::vector<FeatureSpec> out;
@@ -189,15 +180,7 @@ int run_eval(const EvalCli& c) {
     std::vector<Scenario> scenarios;
     std::string source;
     if (!c.seeds.empty()) {
-        const auto colon = c.seeds.find(':');
-        std::uint64_t first = 0, count = 0;
-        try {
-            if (colon == std::string::npos) throw std::invalid_argument("no colon");
-            first = std::stoull(c.seeds.substr(0, colon));
-            count = std::stoull(c.seeds.substr(colon + 1));
-        } catch (const std::exception&) {
-            throw ConfigError("--seeds: expected FIRST:COUNT, e.g. 200001:40, got '" + c.seeds + "'");
-        }
+        const auto [first, count] = parse_seed_range(c.seeds, "--seeds");
         for (Intention i : generated_intentions()) {
             for (std::uint64_t s = first; s < first + count; ++s) scenarios.push_back(generate_scenario(i, s));
         }
@@ -234,7 +217,7 @@ int run_eval(const EvalCli& c) {
         std::printf("%-10s %5s | %9s %9s | %11s %11s | %11s %11s\n", "intention", "runs", "accuracy", "(thesis)",
                     "early det.", "(thesis)", "correct dur", "(thesis)");
         for (const auto& [intention, sc] : scores) {
-            const auto& t = thesis_table().at(intention);
+            const auto& t = thesis_lowlevel().at(intention);
             std::printf("%-10s %5d | %8.1f%% %8.1f%% | %10.1f%% %10.1f%% | %10.1f%% %10.1f%%\n",
                         std::string(to_string(intention)).c_str(), sc.runs, sc.accuracy, t[0], sc.early_detection, t[1],
                         sc.correct_duration, t[2]);

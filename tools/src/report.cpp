@@ -118,6 +118,15 @@ std::string agent_label(const Scenario& scenario, std::uint32_t id) {
     return a != nullptr && !a->name.empty() ? a->name + " (" + std::to_string(id) + ")" : std::to_string(id);
 }
 
+const std::map<Intention, std::array<double, 3>>& thesis_lowlevel() {
+    static const std::map<Intention, std::array<double, 3>> t{{Intention::approach, {100, 8.95, 90.9}},
+                                                              {Intention::pass, {100, 68.0, 96.5}},
+                                                              {Intention::overtake, {100, 56.8, 64.6}},
+                                                              {Intention::follow, {100, 1.92, 99.3}},
+                                                              {Intention::intercept, {100, 11.3, 88.8}}};
+    return t;
+}
+
 const std::map<std::string, double>& thesis_complex() {
     static const std::map<std::string, double> t{
         {"hormuz", 1.50}, {"san_diego", 2.31}, {"hide", 3.03}, {"blockade", 0.0}, {"hammer_and_anvil", 5.04}};

@@ -10,6 +10,7 @@
 #include "navint/common/scenario.hpp"
 #include "navint/planner/planner.hpp"
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <set>
@@ -41,6 +42,9 @@ std::string fixed(double v, int digits = 2);
 
 /// A ship as the reports name it: "Boat 1 (10)", or the bare id when the scenario has no name for it.
 std::string agent_label(const Scenario& scenario, std::uint32_t id);
+
+/// Table 4.1 of the thesis: accuracy, early detection and correct duration (%) per intention.
+const std::map<Intention, std::array<double, 3>>& thesis_lowlevel();
 
 /// Table 4.2 of the thesis: early detection (%) of the key intentions per complex scenario.
 const std::map<std::string, double>& thesis_complex();
