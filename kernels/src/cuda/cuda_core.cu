@@ -112,7 +112,9 @@ __device__ __forceinline__ float advance(const StepParams& prm, int m, float (&a
     return c;
 }
 
-template <int S>
+/// M: the model count where known at compile time (every load of a pair's filter state can then be
+/// issued before the first model's arithmetic), 0 where it is prm.models.
+template <int S, int M>
 __global__ void __launch_bounds__(kBlock)
     step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
                 const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
@@ -159,19 +161,43 @@ __global__ void __launch_bounds__(kBlock)
             }
         } else {
             const bool first = n == 0;
-            for (int m = 0; m < prm.models; ++m) {
-                float al[S];
+            const int models = M > 0 ? M : prm.models;
+            if constexpr (M > 0) {
+                // Every load of the pair's filter state and scores first, then the arithmetic: M·S + M
+                // loads in flight per thread instead of S + 1 per model in turn.
+                float al[M][S];
+                float before[M];
 #pragma unroll
-                for (int j = 0; j < S; ++j) al[j] = first ? 0.0F : alpha[(static_cast<std::size_t>(m) * S + j) * P + p];
-                const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
-                const float l = logf(advance<S>(prm, m, al, b, first));
+                for (int m = 0; m < M; ++m) {
 #pragma unroll
-                for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
-                sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
+                    for (int j = 0; j < S; ++j)
+                        al[m][j] = first ? 0.0F : alpha[(static_cast<std::size_t>(m) * S + j) * P + p];
+                    before[m] = first ? 0.0F : score[m * P + p];
+                }
+#pragma unroll
+                for (int m = 0; m < M; ++m) {
+                    const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
+                    const float l = logf(advance<S>(prm, m, al[m], b, first));
+#pragma unroll
+                    for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[m][j];
+                    sc[m] = prm.forgetting * before[m] + l;
+                }
+            } else {
+                for (int m = 0; m < models; ++m) {
+                    float al[S];
+#pragma unroll
+                    for (int j = 0; j < S; ++j)
+                        al[j] = first ? 0.0F : alpha[(static_cast<std::size_t>(m) * S + j) * P + p];
+                    const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
+                    const float l = logf(advance<S>(prm, m, al, b, first));
+#pragma unroll
+                    for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
+                    sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
+                }
             }
             const bool manoeuvred = turned != nullptr && turned[actor] != 0 && n >= prm.manoeuvre_min_symbols;
-            clamp_to_leader(sc, 1, prm.models, manoeuvred ? prm.manoeuvre_margin : prm.switch_margin);
-            for (int m = 0; m < prm.models; ++m) score[m * P + p] = sc[m];
+            clamp_to_leader(sc, 1, models, manoeuvred ? prm.manoeuvre_margin : prm.switch_margin);
+            for (int m = 0; m < models; ++m) score[m * P + p] = sc[m];
             ++n;
         }
         count[p] = n;
@@ -591,11 +617,16 @@ private:
         const std::uint8_t* actors = actors_set_ ? actors_.data() : nullptr;
         const std::uint32_t* rows = rows_.size() == agents_ ? nullptr : rows_device_.data();
         const std::uint8_t* turned = turned_.size() > 0 ? turned_.data() : nullptr;
-#define NAVINT_STEP(S)                                                                                            \
-    case S:                                                                                                       \
-        step_kernel<S><<<blocks, kBlock, 0, stream_>>>(prm_, before, now, mask, actors, turned, rows, bt_.data(), \
-                                                       alpha_.data(), score_.data(), count_.data(), ring_.data(), \
-                                                       symbol_.data(), results_.data(), weights_.data());         \
+#define NAVINT_STEP(S)                                                                                   \
+    case S:                                                                                              \
+        if (p_.models == 6 && prm_.window == 0)                                                          \
+            step_kernel<S, 6><<<blocks, kBlock, 0, stream_>>>(                                           \
+                prm_, before, now, mask, actors, turned, rows, bt_.data(), alpha_.data(), score_.data(), \
+                count_.data(), ring_.data(), symbol_.data(), results_.data(), weights_.data());          \
+        else                                                                                             \
+            step_kernel<S, 0><<<blocks, kBlock, 0, stream_>>>(                                           \
+                prm_, before, now, mask, actors, turned, rows, bt_.data(), alpha_.data(), score_.data(), \
+                count_.data(), ring_.data(), symbol_.data(), results_.data(), weights_.data());          \
         break;
         switch (p_.states) {
             NAVINT_STEP(1)
