@@ -21,10 +21,11 @@ using namespace navint::kernels;
 
 namespace {
 
-/// Six random models over the default evidence variables (2592 symbols), the last the background.
-/// A manoeuvre margin, where given, binds at turns of more than 8° (the fleet turns up to 17°).
+/// `count` random models (six, as shipped, unless told; the CUDA core has a kernel of its own for
+/// six) over the default evidence variables (2592 symbols), the last the background. A manoeuvre
+/// margin, where given, binds at turns of more than 8° (the fleet turns up to 17°).
 ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switch_margin = 0.0,
-                       double manoeuvre_margin = 0.0) {
+                       double manoeuvre_margin = 0.0, int count = 6) {
     ModelSet s;
     s.features = {{Feature::distance_trend, 5.0},     {Feature::bearing_trend, 0.15},
                   {Feature::actor_faces_target, 1.0}, {Feature::target_faces_actor, 30.0},
@@ -40,8 +41,8 @@ ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switc
     s.threshold_per_symbol = -7.9;  // between random models' typical scores: both outcomes occur
     s.max_range_m = 2500.0;
     s.min_actor_speed_mps = 1.0;
-    const int states[] = {6, 5, 6, 3, 6, 4};
-    for (int i = 0; i < 6; ++i) {
+    const int states[] = {6, 5, 6, 3, 6, 4, 2, 5};
+    for (int i = 0; i < count; ++i) {
         s.models.push_back(random_model(static_cast<Intention>(i % 5), states[i], s.symbols(),
                                         seed * 31 + static_cast<std::uint64_t>(i)));
     }
@@ -119,13 +120,17 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
         GTEST_SKIP() << "no CUDA device here (" << why << "): the parity test runs on a GPU host";
     std::uint64_t seed = 1;
     // Forgetting, forgetting with a switching margin that binds, with a wide one and a manoeuvre
-    // margin that binds, window.
-    const std::pair<double, double> margins[] = {{0.0, 0.0}, {3.0, 0.0}, {30.0, 2.0}, {-1.0, 0.0}};
-    for (const auto& [margin, manoeuvre] : margins) {
+    // margin that binds (with six models, then four), window.
+    struct Filter {
+        double margin, manoeuvre;
+        int models;
+    };
+    const Filter filters[] = {{0.0, 0.0, 6}, {3.0, 0.0, 6}, {30.0, 2.0, 6}, {30.0, 2.0, 4}, {-1.0, 0.0, 6}};
+    for (const auto& [margin, manoeuvre, count] : filters) {
         const auto mode = margin < 0.0 ? FilterConfig::Mode::window : FilterConfig::Mode::forgetting;
         for (const std::size_t agents : {2U, 3U, 17U, 33U, 130U, 701U}) {
             ++seed;
-            const ModelSet models = random_models(mode, seed, std::max(margin, 0.0), manoeuvre);
+            const ModelSet models = random_models(mode, seed, std::max(margin, 0.0), manoeuvre, count);
             auto cpu = make_core(CoreKind::cpu, models);
             auto cuda = make_core(CoreKind::cuda, models);
             ASSERT_EQ(cuda->name(), "cuda");
@@ -151,7 +156,8 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                 const auto a = cpu->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
                 const std::vector<PairIntent> expected(a.begin(), a.end());
                 const auto b = cuda->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
-                const std::string where = "agents " + std::to_string(agents) + ", step " + std::to_string(step);
+                const std::string where = std::to_string(count) + " models, agents " + std::to_string(agents) +
+                                          ", step " + std::to_string(step);
                 ASSERT_NO_FATAL_FAILURE(expect_same_step(*cpu, *cuda, expected, b, models, where, 97, ties));
                 recognized += b.size();
                 unrecognized += cpu->pairs() - b.size();

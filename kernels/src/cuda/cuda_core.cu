@@ -17,6 +17,9 @@
 // (P·4 = 2⁶·…) and a warp's loads from it span two: measured on an H100, 3.58 G pairs/s there
 // against 4.79 G at 12,000 ships, where P·4 happens to be a multiple of 128, and 4.97 G at every
 // size once padded (kernels/PERF.md, 2026-12-22).
+// With the shipped six models the forward step is specialised (step_kernel<S, 6>): a pair's 6·S α
+// values and 6 scores are all loaded before the first model's arithmetic, which keeps more bytes in
+// flight per SM than a model at a time does at its higher occupancy (9% at 10,000 ships, PERF.md).
 // Model parameters (π, A, features) travel as the kernel's by-value argument (constant bank,
 // broadcast to a warp); the emission table B, 6 × 2592 × 6 floats, is read through the read-only
 // cache. Compiled with --fmad=false so that the float64 pair arithmetic rounds exactly as on the CPU;
@@ -166,13 +169,13 @@ __global__ void __launch_bounds__(kBlock)
                 // Every load of the pair's filter state and scores first, then the arithmetic: M·S + M
                 // loads in flight per thread instead of S + 1 per model in turn.
                 float al[M][S];
-                float before[M];
+                float previous[M];
 #pragma unroll
                 for (int m = 0; m < M; ++m) {
 #pragma unroll
                     for (int j = 0; j < S; ++j)
                         al[m][j] = first ? 0.0F : alpha[(static_cast<std::size_t>(m) * S + j) * P + p];
-                    before[m] = first ? 0.0F : score[m * P + p];
+                    previous[m] = first ? 0.0F : score[m * P + p];
                 }
 #pragma unroll
                 for (int m = 0; m < M; ++m) {
@@ -180,7 +183,7 @@ __global__ void __launch_bounds__(kBlock)
                     const float l = logf(advance<S>(prm, m, al[m], b, first));
 #pragma unroll
                     for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[m][j];
-                    sc[m] = prm.forgetting * before[m] + l;
+                    sc[m] = prm.forgetting * previous[m] + l;
                 }
             } else {
                 for (int m = 0; m < models; ++m) {
