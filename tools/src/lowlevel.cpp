@@ -224,6 +224,18 @@ TrainOptions train_options_of(const ModelSet& models) {
     return o;
 }
 
+std::map<Intention, std::vector<RunTrace>> evaluate_scenarios(
+    const std::vector<Scenario>& scenarios, const ModelSet& models, const Noise& noise,
+    const std::function<void(const Scenario&, std::size_t)>& progress) {
+    std::map<Intention, std::vector<RunTrace>> traces;
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+        RunTrace t = evaluate_scenario(scenarios[i], models, noise);
+        traces[t.truth].push_back(std::move(t));
+        if (progress) progress(scenarios[i], i + 1);
+    }
+    return traces;
+}
+
 void check_symbol_phase(double symbol_phase_s, const ModelSet& models) {
     if (symbol_phase_s < models.symbol_period_s) return;
     throw ConfigError(fmt::format("--symbol-phase {}: must be less than the models' symbol period ({} s)",

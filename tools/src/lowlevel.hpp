@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -88,6 +89,12 @@ struct SymbolStep {
 /// receives every symbol step of that pair.
 RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, const Noise& noise,
                            std::vector<SymbolStep>* steps = nullptr, double symbol_phase_s = 0.0);
+
+/// Every scenario through the recognizer (evaluate_scenario), its trace filed under its truth;
+/// `progress`, when given, after each (the scenario, how many are done).
+std::map<Intention, std::vector<RunTrace>> evaluate_scenarios(
+    const std::vector<Scenario>& scenarios, const ModelSet& models, const Noise& noise,
+    const std::function<void(const Scenario&, std::size_t)>& progress = {});
 
 /// An evaluation's --symbol-phase (already checked ≥ 0) against the models' period: ConfigError
 /// unless less than it.

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
 
 namespace navint::tools {
@@ -93,6 +94,39 @@ std::pair<PlanTruth, PlanResult> judge_plan(const ThesisPlan& row, const Scenari
 // The scenarios of Table 4.2: the thesis's five, and two with nothing hostile in them (false alarms only).
 const std::vector<std::string> kComplexScenarios{"hormuz",           "san_diego", "hide",   "blockade",
                                                  "hammer_and_anvil", "harbour",   "transit"};
+
+/// Tables 4.2 and 5.1 of one configuration: each complex scenario (in kComplexScenarios' order, from
+/// `scenarios`) through the pipeline and judged, with its false alarms, and each thesis plan (in
+/// thesis_plans()' order) judged on its scenario's run. `progress` sees every step of every run.
+/// The scenarios of kComplexScenarios, read once, by name.
+std::map<std::string, Scenario> load_complex_scenarios() {
+    std::map<std::string, Scenario> out;
+    for (const std::string& name : kComplexScenarios) out.emplace(name, load_named(name));
+    return out;
+}
+
+struct PlanTables {
+    std::vector<ComplexResult> complex;
+    std::vector<std::size_t> false_alarms;
+    std::vector<PlanResult> plans;
+};
+
+PlanTables run_plan_tables(const Loaded& l, const std::map<std::string, Scenario>& scenarios,
+                           const std::function<void(const Scenario&, std::size_t, const PipelineStep&)>& progress) {
+    PlanTables t;
+    std::map<std::string, std::vector<PipelineStep>> runs;
+    for (std::size_t i = 0; i < kComplexScenarios.size(); ++i) {
+        const Scenario& s = scenarios.at(kComplexScenarios[i]);
+        auto steps =
+            run_pipeline(s, l.models, l.networks, l.options, [&](const PipelineStep& step) { progress(s, i, step); });
+        t.complex.push_back(evaluate_complex(s, steps));
+        t.false_alarms.push_back(false_alarms(s, steps).size());
+        runs.emplace(kComplexScenarios[i], std::move(steps));
+    }
+    for (const ThesisPlan& p : thesis_plans())
+        t.plans.push_back(judge_plan(p, scenarios.at(p.scenario), runs.at(p.scenario)).second);
+    return t;
+}
 
 int run_complex(const PlanEvalCli& c) {
     logging::setup("warn");
@@ -340,24 +374,24 @@ int run_phases(const PhasesCli& c) {
     }
     for (const ThesisPlan& p : thesis_plans())
         rows.push_back({"table 5.1: " + p.key, true, p.early_detection, {}, {}, {}});
-    std::map<std::string, Scenario> scenarios;  // read once, run at every phase
-    for (const std::string& name : kComplexScenarios) scenarios.emplace(name, load_named(name));
+    const auto scenarios = load_complex_scenarios();  // read once, run at every phase
     for (const double phase : phases) {
         l.options.symbol_phase_s = phase;
+        app::StatusLine status(stderr, std::chrono::seconds(2));
+        const PlanTables t =
+            run_plan_tables(l, scenarios, [&](const Scenario& s, std::size_t, const PipelineStep& step) {
+                status.update(s.name, s.duration_s > 0 ? step.time_s / s.duration_s : 0.0);
+            });
+        status.finish();
         std::size_t i = 0;
-        std::map<std::string, std::vector<PipelineStep>> runs;
-        for (const std::string& name : kComplexScenarios) {
-            const Scenario& s = scenarios.at(name);
-            auto steps = run_with_status(s, l);
-            const ComplexResult r = evaluate_complex(s, steps);
+        for (std::size_t k = 0; k < t.complex.size(); ++k) {
+            const ComplexResult& r = t.complex[k];
             Row& row = rows[i++];
             row.early.push_back(r.keys.empty() ? std::nullopt : std::optional(r.early_detection));
             row.accuracy.push_back(r.accuracy);
-            row.false_alarms.push_back(false_alarms(s, steps).size());
-            runs.emplace(name, std::move(steps));
+            row.false_alarms.push_back(t.false_alarms[k]);
         }
-        for (const ThesisPlan& p : thesis_plans()) {
-            const PlanResult r = judge_plan(p, scenarios.at(p.scenario), runs.at(p.scenario)).second;
+        for (const PlanResult& r : t.plans) {
             Row& row = rows[i++];
             row.early.push_back(r.judged.early_detection);
             row.accuracy.push_back(r.judged.final_right ? 100.0 : 0.0);
@@ -437,8 +471,7 @@ int run_seeds(const SeedsCli& c) {
         c.test.empty() ? scenarios_dir() / "generated" / "test" : std::filesystem::path(c.test);
     const auto training = load_labelled_scenarios(training_dir);
     const auto test = load_labelled_scenarios(test_dir);
-    std::map<std::string, Scenario> complex;
-    for (const std::string& name : kComplexScenarios) complex.emplace(name, load_named(name));
+    const auto complex = load_complex_scenarios();
     if (!c.keep.empty()) std::filesystem::create_directories(c.keep);
 
     struct Row {
@@ -476,13 +509,10 @@ int run_seeds(const SeedsCli& c) {
                     .dump();
             save_model_set(l.models, std::filesystem::path(c.keep) / fmt::format("seed_{}.json", seed));
         }
-        std::map<Intention, std::vector<RunTrace>> traces;
-        for (std::size_t i = 0; i < test.size(); ++i) {
-            RunTrace t = evaluate_scenario(test[i], l.models, {});
-            traces[t.truth].push_back(std::move(t));
+        const auto traces = evaluate_scenarios(test, l.models, {}, [&](const Scenario&, std::size_t done) {
             status.update(label + ": Table 4.1",
-                          0.5 + 0.25 * static_cast<double>(i + 1) / static_cast<double>(test.size()));
-        }
+                          0.5 + 0.25 * static_cast<double>(done) / static_cast<double>(test.size()));
+        });
         for (const auto& [intention, runs] : traces) {
             const IntentionScore sc = score(runs);
             const auto t = thesis_lowlevel().find(intention);
@@ -494,24 +524,22 @@ int run_seeds(const SeedsCli& c) {
             add({"4.1", name, "early_detection", thesis(1), true, {}}, sc.early_detection);
             add({"4.1", name, "correct_duration", thesis(2), false, {}}, sc.correct_duration);
         }
-        std::map<std::string, std::vector<PipelineStep>> runs;
-        double alarms = 0.0;
-        for (std::size_t i = 0; i < kComplexScenarios.size(); ++i) {
-            const Scenario& s = complex.at(kComplexScenarios[i]);
-            auto steps = run_pipeline(s, l.models, l.networks, l.options, [&](const PipelineStep& step) {
+        const PlanTables t =
+            run_plan_tables(l, complex, [&](const Scenario& s, std::size_t i, const PipelineStep& step) {
                 const double f = s.duration_s > 0 ? step.time_s / s.duration_s : 0.0;
                 status.update(label + ": " + s.name, 0.75 + 0.25 * (static_cast<double>(i) + f) /
                                                                 static_cast<double>(kComplexScenarios.size()));
             });
-            const ComplexResult r = evaluate_complex(s, steps);
-            alarms += static_cast<double>(false_alarms(s, steps).size());
-            if (!r.keys.empty()) {
-                const auto t = thesis_complex().find(s.name);
-                const auto thesis = t == thesis_complex().end() ? std::nullopt : std::optional(t->second);
-                add({"4.2", s.name, "accuracy", thesis ? std::optional(100.0) : std::nullopt, false, {}}, r.accuracy);
-                add({"4.2", s.name, "early_detection", thesis, true, {}}, r.early_detection);
-            }
-            runs.emplace(s.name, std::move(steps));
+        double alarms = 0.0;
+        for (std::size_t k = 0; k < t.complex.size(); ++k) {
+            const ComplexResult& r = t.complex[k];
+            alarms += static_cast<double>(t.false_alarms[k]);
+            if (r.keys.empty()) continue;
+            const std::string& name = complex.at(kComplexScenarios[k]).name;
+            const auto th = thesis_complex().find(name);
+            const auto thesis = th == thesis_complex().end() ? std::nullopt : std::optional(th->second);
+            add({"4.2", name, "accuracy", thesis ? std::optional(100.0) : std::nullopt, false, {}}, r.accuracy);
+            add({"4.2", name, "early_detection", thesis, true, {}}, r.early_detection);
         }
         add({"4.2",
              "all " + std::to_string(kComplexScenarios.size()) + " scenarios",
@@ -520,10 +548,10 @@ int run_seeds(const SeedsCli& c) {
              true,
              {}},
             alarms);
-        for (const ThesisPlan& p : thesis_plans()) {
-            const PlanResult r = judge_plan(p, complex.at(p.scenario), runs.at(p.scenario)).second;
-            add({"5.1", p.key, "accuracy", 100.0, false, {}}, r.judged.final_right ? 100.0 : 0.0);
-            add({"5.1", p.key, "early_detection", p.early_detection, true, {}}, r.judged.early_detection);
+        for (std::size_t k = 0; k < t.plans.size(); ++k) {
+            const ThesisPlan& p = thesis_plans()[k];
+            add({"5.1", p.key, "accuracy", 100.0, false, {}}, t.plans[k].judged.final_right ? 100.0 : 0.0);
+            add({"5.1", p.key, "early_detection", p.early_detection, true, {}}, t.plans[k].judged.early_detection);
         }
         status.finish();
     }

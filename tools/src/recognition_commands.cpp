@@ -191,13 +191,10 @@ int run_eval(const EvalCli& c) {
         scenarios = load_labelled_scenarios(dir);
         source = dir.string();
     }
-    std::map<Intention, std::vector<RunTrace>> traces;
     app::StatusLine status(stderr, std::chrono::seconds(2));
-    for (std::size_t i = 0; i < scenarios.size(); ++i) {
-        RunTrace t = evaluate_scenario(scenarios[i], models, c.noise);
-        traces[t.truth].push_back(std::move(t));
-        status.update(scenarios[i].name, static_cast<double>(i + 1) / static_cast<double>(scenarios.size()));
-    }
+    const auto traces = evaluate_scenarios(scenarios, models, c.noise, [&](const Scenario& s, std::size_t done) {
+        status.update(s.name, static_cast<double>(done) / static_cast<double>(scenarios.size()));
+    });
     status.finish();
     std::map<Intention, IntentionScore> scores;
     for (const auto& [intention, runs] : traces) scores[intention] = score(runs);

@@ -115,6 +115,19 @@ __device__ __forceinline__ float advance(const StepParams& prm, int m, float (&a
     return c;
 }
 
+/// One forward step of model m for pair p from its state `al` (in registers): advances it, stores
+/// it back to the pair's α planes and returns the step's log-likelihood.
+template <int S>
+__device__ __forceinline__ float forward(const StepParams& prm, int m, float (&al)[S], const float* __restrict__ bt,
+                                         int symbol, bool first, float* __restrict__ alpha, std::size_t P,
+                                         std::uint32_t p) {
+    const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
+    const float l = logf(advance<S>(prm, m, al, b, first));
+#pragma unroll
+    for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
+    return l;
+}
+
 /// M: the model count where known at compile time (every load of a pair's filter state can then be
 /// issued before the first model's arithmetic), 0 where it is prm.models.
 template <int S, int M>
@@ -178,23 +191,15 @@ __global__ void __launch_bounds__(kBlock)
                     previous[m] = first ? 0.0F : score[m * P + p];
                 }
 #pragma unroll
-                for (int m = 0; m < M; ++m) {
-                    const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
-                    const float l = logf(advance<S>(prm, m, al[m], b, first));
-#pragma unroll
-                    for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[m][j];
-                    sc[m] = prm.forgetting * previous[m] + l;
-                }
+                for (int m = 0; m < M; ++m)
+                    sc[m] = prm.forgetting * previous[m] + forward(prm, m, al[m], bt, symbol, first, alpha, P, p);
             } else {
                 for (int m = 0; m < models; ++m) {
                     float al[S];
 #pragma unroll
                     for (int j = 0; j < S; ++j)
                         al[j] = first ? 0.0F : alpha[(static_cast<std::size_t>(m) * S + j) * P + p];
-                    const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
-                    const float l = logf(advance<S>(prm, m, al, b, first));
-#pragma unroll
-                    for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
+                    const float l = forward(prm, m, al, bt, symbol, first, alpha, P, p);
                     sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
                 }
             }
@@ -620,16 +625,13 @@ private:
         const std::uint8_t* actors = actors_set_ ? actors_.data() : nullptr;
         const std::uint32_t* rows = rows_.size() == agents_ ? nullptr : rows_device_.data();
         const std::uint8_t* turned = turned_.size() > 0 ? turned_.data() : nullptr;
-#define NAVINT_STEP(S)                                                                                   \
-    case S:                                                                                              \
-        if (p_.models == 6 && prm_.window == 0)                                                          \
-            step_kernel<S, 6><<<blocks, kBlock, 0, stream_>>>(                                           \
-                prm_, before, now, mask, actors, turned, rows, bt_.data(), alpha_.data(), score_.data(), \
-                count_.data(), ring_.data(), symbol_.data(), results_.data(), weights_.data());          \
-        else                                                                                             \
-            step_kernel<S, 0><<<blocks, kBlock, 0, stream_>>>(                                           \
-                prm_, before, now, mask, actors, turned, rows, bt_.data(), alpha_.data(), score_.data(), \
-                count_.data(), ring_.data(), symbol_.data(), results_.data(), weights_.data());          \
+        // The six-model specialisation where it applies (forgetting), the general kernel otherwise.
+        const bool six = p_.models == 6 && prm_.window == 0;
+#define NAVINT_STEP(S)                                                                                              \
+    case S:                                                                                                         \
+        (six ? step_kernel<S, 6> : step_kernel<S, 0>)<<<blocks, kBlock, 0, stream_>>>(                              \
+            prm_, before, now, mask, actors, turned, rows, bt_.data(), alpha_.data(), score_.data(), count_.data(), \
+            ring_.data(), symbol_.data(), results_.data(), weights_.data());                                        \
         break;
         switch (p_.states) {
             NAVINT_STEP(1)
