@@ -94,10 +94,34 @@ run_fuzzers() {
   ctest --test-dir build-fuzz -L fuzz --output-on-failure --parallel 2
 }
 
+# The soak (system.soak: ten minutes of real time at ~7% of one core) runs beside the other tests
+# rather than in one of ctest's --parallel slots, where it would leave a core idle for ten minutes.
+# start_soak DIR starts it in the background; finish_soak waits for it and prints its output.
+soak_pid=""
+soak_log=""
+start_soak() {
+  local dir=$1
+  ctest --test-dir "$dir" -N -L soak 2>/dev/null | grep -q "Total Tests: [1-9]" || return 0
+  soak_log="$dir/soak.log"
+  say "starting the soak in $dir beside the other tests (its output comes after theirs)"
+  setsid -w ctest --test-dir "$dir" --output-on-failure -L soak > "$soak_log" 2>&1 &
+  soak_pid=$!
+  trap 'if [ -n "$soak_pid" ]; then kill -TERM -- "-$soak_pid" 2>/dev/null; fi' EXIT
+}
+finish_soak() {
+  [ -n "$soak_pid" ] || return 0
+  say "waiting for the soak"
+  local rc=0
+  wait "$soak_pid" || rc=$?
+  soak_pid=""
+  cat "$soak_log"
+  return "$rc"
+}
+
 run_tests() {
   local dir=$1
   say "running tests in $dir"
-  ctest --test-dir "$dir" --output-on-failure --parallel "$(nproc)" --timeout 300
+  ctest --test-dir "$dir" --output-on-failure --parallel "$(nproc)" --timeout 300 -LE soak
 }
 
 command=${1:-help}
@@ -115,12 +139,14 @@ case "$command" in
     install_js_test_deps
     check_format
     build build
+    start_soak build
     run_tests build
     if install_missing "${FUZZ_PACKAGES[@]}"; then
       run_fuzzers 60
     else
       say "no clang/libFuzzer: the fuzz targets are skipped"
     fi
+    finish_soak
     ;;
   fuzz)
     install_missing "${FUZZ_PACKAGES[@]}"
@@ -134,7 +160,10 @@ case "$command" in
     install_missing
     build build-asan -DNAVINT_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=Debug
     # new_delete_type_mismatch: Fast DDS 2.9's own RTPSReader destructor trips it (inside libfastrtps).
-    ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1 run_tests build-asan
+    export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1
+    start_soak build-asan
+    run_tests build-asan
+    finish_soak
     ;;
   format)
     # shellcheck disable=SC2046

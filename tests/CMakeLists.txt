@@ -121,7 +121,8 @@ set_tests_properties(cli.run_solent_report_content PROPERTIES DEPENDS cli.run_so
 add_test(NAME cli.ais_missing_file COMMAND ${_expect} 1 "/ais/file: no such file: .*nowhere.csv"
          -- $<TARGET_FILE:navint> scenarios check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/ais_missing_file.json)
 # Soak: the five services for 10 minutes; memory, descriptors and threads flat after warm-up, no
-# reliable sample lost. Scheduled first (COST) so that it runs beside the rest.
+# reliable sample lost. `./navint.sh test` runs it (label soak) in the background beside the rest;
+# in a plain `ctest` run, COST schedules it first so that it still runs beside the rest.
 add_test(NAME system.soak COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/soak.sh ${CMAKE_BINARY_DIR}/bin
                                   ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 186 600)
 set_tests_properties(system.soak PROPERTIES TIMEOUT 900 LABELS "system;soak" COST 10000)
