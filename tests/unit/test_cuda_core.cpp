@@ -1,6 +1,6 @@
 // Parity of the CUDA implementation with the CPU one, on fresh random models and ship states at
-// several sizes (pair counts that are not multiples of the block size). Skips, saying why, where
-// no CUDA device answers (CI has none); runs on the GPU machines.
+// several sizes (pair counts that are not multiples of the block size), in one piece and in chunks.
+// Skips, saying why, where no CUDA device answers (CI has none); runs on the GPU machines.
 
 #include "navint/kernels/hmm.hpp"
 #include "navint/kernels/random_fleet.hpp"
@@ -134,6 +134,10 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
             auto cpu = make_core(CoreKind::cpu, models);
             auto cuda = make_core(CoreKind::cuda, models);
             ASSERT_EQ(cuda->name(), "cuda");
+            // In chunks (set_chunk_pairs) at 33 ships (five, the last of 32 pairs) and 701 (eight),
+            // in one piece at 130; the default chunks only past 4 million pairs.
+            if (agents == 33 || agents == 701) cuda->set_chunk_pairs(64);
+            if (agents == 130) cuda->set_chunk_pairs(0);
             cpu->resize(agents);
             cuda->resize(agents);
             RandomFleet fleet(agents, 3000.0, seed);

@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -46,7 +47,8 @@ struct BenchRecognizeOptions {
     std::uint64_t seed = 1;
     bool json = false;
     std::string plot;
-    std::string fleets;  // write each size's frames here (for tools/torch_peer.py)
+    std::string fleets;                           // write each size's frames here (for tools/torch_peer.py)
+    std::optional<std::size_t> cuda_chunk_pairs;  // the CUDA core's default where not given
 };
 
 constexpr int kFrames = 16;
@@ -246,6 +248,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
         }
         const ModelSet& m = *kind == kernels::CoreKind::serial ? serial_models : models;
         auto core = kernels::make_core(*kind, m);
+        if (o.cuda_chunk_pairs) core->set_chunk_pairs(*o.cuda_chunk_pairs);
         double last_ms = 0.0;
         std::size_t last_pairs = 0;
         series[backend].name = backend;
@@ -299,6 +302,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             if (*kind == kernels::CoreKind::cuda) {
                 const double bytes = bytes_per_pair(m) * static_cast<double>(pairs) + 16.0 * r.recognized;
                 const double floor_ms = bytes / (device->copy_gb_per_s * 1e9) * 1000.0;
+                if (o.cuda_chunk_pairs) row["chunk_pairs"] = *o.cuda_chunk_pairs;
                 row["device_bytes"] = r.device_bytes;
                 row["bytes_per_frame"] = std::round(bytes);
                 row["floor_ms"] = round_to(floor_ms, 4);
@@ -356,6 +360,9 @@ void add_bench_recognize_command(CLI::App& bench) {
         ->check(navint::cli::positive)
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "seed of the generated fleets")->capture_default_str();
+    cmd->add_option("--cuda-chunk-pairs", o->cuda_chunk_pairs,
+                    "cuda: a frame of at least twice this many pairs runs in chunks of at least this many, each "
+                    "chunk's intentions crossing to the host while the next computes (0: one piece; default 4194304)");
     cmd->add_flag("--json", o->json, "one JSON object per line (the first describes the machine)");
     cmd->add_option("--plot", o->plot, "write frames/s against ships as an SVG plot");
     cmd->add_option("--fleets", o->fleets,

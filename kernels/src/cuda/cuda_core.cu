@@ -3,6 +3,10 @@
 // same float64 arithmetic as the CPU), one forward step of every model from the filter state that
 // stays on the device between steps, and the selection (packed_models.hpp). CUB's DeviceSelect then
 // compacts the pairs with an intention, in pair order, and only that list comes back to the host.
+// A large frame runs in chunks of pairs (kernel, compaction, chunk after chunk on one stream), and
+// each chunk's list crosses to the host on a second stream while the next chunk computes: at
+// 10,000 ships the list is ~200 MB, ~4 ms over PCIe, which one piece would add to the kernel's
+// time (PERF.md, 2026-12-22).
 //
 // Layout on the device, structure-of-arrays so that a warp's loads are coalesced, over the "local"
 // pairs p of the rows held (a shard's actors, set_actors; every actor otherwise), row after row:
@@ -45,6 +49,12 @@ namespace {
 constexpr int kMaxModels = 8;
 constexpr int kMaxStates = 8;
 constexpr int kBlock = 256;
+/// A frame of at least twice this many local pairs runs in chunks of at least this many, at most
+/// kMaxChunks of them: below, the list's copy is short anyway; each chunk more costs ~25 µs of
+/// launches, waits and partial waves (3,162 ships on an H200: 1.42 ms in three chunks, 1.47 in
+/// five, 1.57 in eight, 1.64 in one piece; PERF.md).
+constexpr std::size_t kDefaultChunkPairs = std::size_t{1} << 22;
+constexpr int kMaxChunks = 8;
 /// The stride of the per-pair planes for n local pairs (see the layout above): 64 elements, 256
 /// bytes of float, 128 of uint16.
 constexpr std::size_t plane_stride(std::size_t n) { return cuda_plane_stride(n); }
@@ -73,8 +83,9 @@ struct StepParams {
     double max_range_m = 0.0;
     double min_actor_speed_mps = 0.0;
     std::uint32_t agents = 0;
-    std::uint32_t pairs = 0;   // local pairs: rows held × (agents − 1)
-    std::uint32_t stride = 0;  // of the planes: plane_stride(pairs)
+    std::uint32_t first = 0;   // this launch's local pairs, [first, pairs), of the rows held ×
+    std::uint32_t pairs = 0;   // (agents − 1) local pairs
+    std::uint32_t stride = 0;  // of the planes: plane_stride(every local pair)
     int weight_count = 0;
     SelectParams select;
     float pi[kMaxModels * kMaxStates];
@@ -138,7 +149,7 @@ __global__ void __launch_bounds__(kBlock)
                 const std::uint32_t* __restrict__ rows, const float* __restrict__ bt, float* __restrict__ alpha,
                 float* __restrict__ score, int* __restrict__ count, std::uint16_t* __restrict__ ring,
                 int* __restrict__ symbol_out, PairIntent* __restrict__ results, const double* __restrict__ weights) {
-    const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+    const std::uint32_t p = prm.first + blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= prm.pairs) return;
     const std::size_t P = prm.stride;
     const std::uint32_t row = p / (prm.agents - 1);
@@ -315,14 +326,22 @@ public:
     ~PinnedArray() {
         if (data_ != nullptr) cudaFreeHost(data_);
     }
-    void reserve(std::size_t n) {
+    /// Room for n (the contents not kept).
+    void reserve(std::size_t n) { grow(n, 0); }
+    /// Room for n, the first `keep` elements kept (no copy into the buffer may be in flight).
+    void grow(std::size_t n, std::size_t keep) {
         if (n <= capacity_) return;
-        if (data_ != nullptr) cudaFreeHost(data_);
-        data_ = nullptr;
-        capacity_ = std::max(n, capacity_ * 2);
-        NAVINT_CUDA(cudaMallocHost(&data_, capacity_ * sizeof(T)));
+        T* old = data_;
+        const std::size_t capacity = std::max(n, capacity_ * 2);
+        NAVINT_CUDA(cudaMallocHost(&data_, capacity * sizeof(T)));
+        if (old != nullptr) {
+            std::memcpy(data_, old, keep * sizeof(T));
+            cudaFreeHost(old);
+        }
+        capacity_ = capacity;
     }
     T* data() const { return data_; }
+    std::size_t capacity() const { return capacity_; }
 
 private:
     T* data_ = nullptr;
@@ -352,17 +371,24 @@ public:
         std::copy(p_.a.begin(), p_.a.end(), prm_.a);
         std::copy(p_.features.begin(), p_.features.end(), prm_.feature);
         NAVINT_CUDA(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+        NAVINT_CUDA(cudaStreamCreateWithFlags(&copy_stream_, cudaStreamNonBlocking));
+        for (cudaEvent_t& e : chunk_done_) NAVINT_CUDA(cudaEventCreateWithFlags(&e, cudaEventDisableTiming));
         prm_.weight_count = static_cast<int>(p_.weights.size());
         weights_.resize(p_.weights.size());
         NAVINT_CUDA(cudaMemcpy(weights_.data(), p_.weights.data(), weights_.bytes(), cudaMemcpyHostToDevice));
         bt_.resize(p_.bt.size());
         NAVINT_CUDA(cudaMemcpy(bt_.data(), p_.bt.data(), bt_.bytes(), cudaMemcpyHostToDevice));
-        NAVINT_CUDA(cudaMallocHost(&found_, sizeof(int)));
+        NAVINT_CUDA(cudaMallocHost(&found_, kMaxChunks * sizeof(int)));
     }
     ~CudaCore() override {
         if (found_ != nullptr) cudaFreeHost(found_);
+        for (cudaEvent_t e : chunk_done_) {
+            if (e != nullptr) cudaEventDestroy(e);
+        }
+        if (copy_stream_ != nullptr) cudaStreamDestroy(copy_stream_);
         if (stream_ != nullptr) cudaStreamDestroy(stream_);
     }
+    void set_chunk_pairs(std::size_t pairs) override { chunk_pairs_ = pairs; }
     std::string_view name() const override { return "cuda"; }
 
     void resize(std::size_t agents) override {
@@ -373,7 +399,7 @@ public:
         const bool manoeuvres = !p_.window && p_.manoeuvre_margin > 0.0F;
         turned_.resize(manoeuvres ? agents : 0);
         turned_staging_.reserve(manoeuvres ? agents : 0);
-        found_device_.resize(1);
+        found_device_.resize(kMaxChunks);
         actors_set_ = false;
         rows_.resize(agents);
         for (std::size_t i = 0; i < agents; ++i) rows_[i] = static_cast<std::uint32_t>(i);
@@ -429,24 +455,42 @@ public:
             NAVINT_CUDA(cudaMemcpyAsync(mask_.data(), observe.data(), pairs(), cudaMemcpyHostToDevice, stream_));
         }
         prm_.agents = static_cast<std::uint32_t>(agents_);
-        prm_.pairs = static_cast<std::uint32_t>(n);
         prm_.stride = static_cast<std::uint32_t>(plane_stride(n));
-        const auto blocks = static_cast<unsigned>((n + kBlock - 1) / kBlock);
-        launch(blocks, observe.empty() ? nullptr : mask_.data());
-        std::size_t temp = temp_.size();
-        NAVINT_CUDA(cub::DeviceSelect::If(temp_.data(), temp, results_.data(), compact_.data(), found_device_.data(),
-                                          static_cast<std::int64_t>(n), HasIntent{}, stream_));
-        NAVINT_CUDA(cudaMemcpyAsync(found_, found_device_.data(), sizeof(int), cudaMemcpyDeviceToHost, stream_));
-        NAVINT_CUDA(cudaStreamSynchronize(stream_));
-        const auto found = static_cast<std::size_t>(*found_);
-        if (found == 0) return intents_;
-        // Straight into page-locked memory, and handed out from there (valid until the next step,
-        // as the interface says): no second copy on the host, which at 10,000 ships (12 million
-        // pairs with an intention, 196 MB) cost more than the copy across PCIe.
-        out_.reserve(found);
-        NAVINT_CUDA(
-            cudaMemcpyAsync(out_.data(), compact_.data(), found * sizeof(PairIntent), cudaMemcpyDeviceToHost, stream_));
-        NAVINT_CUDA(cudaStreamSynchronize(stream_));
+        // Every chunk's kernel and compaction queued on stream_, each chunk's count marked by an event.
+        const std::size_t chunk = chunk_size(n);
+        const int chunks = static_cast<int>((n + chunk - 1) / chunk);
+        for (int c = 0; c < chunks; ++c) {
+            const std::size_t lo = static_cast<std::size_t>(c) * chunk;
+            const std::size_t hi = std::min(n, lo + chunk);
+            prm_.first = static_cast<std::uint32_t>(lo);
+            prm_.pairs = static_cast<std::uint32_t>(hi);
+            launch(static_cast<unsigned>((hi - lo + kBlock - 1) / kBlock), observe.empty() ? nullptr : mask_.data());
+            std::size_t temp = temp_.size();
+            NAVINT_CUDA(cub::DeviceSelect::If(temp_.data(), temp, results_.data() + lo, compact_.data() + lo,
+                                              found_device_.data() + c, static_cast<std::int64_t>(hi - lo), HasIntent{},
+                                              stream_));
+            NAVINT_CUDA(
+                cudaMemcpyAsync(found_ + c, found_device_.data() + c, sizeof(int), cudaMemcpyDeviceToHost, stream_));
+            NAVINT_CUDA(cudaEventRecord(chunk_done_[c], stream_));
+        }
+        // Each chunk's list, as soon as its count is known, straight into page-locked memory on the
+        // copy stream while the next chunks compute, and handed out from there (valid until the next
+        // step, as the interface says): no second copy on the host, which at 10,000 ships (12
+        // million pairs with an intention, 196 MB) cost more than the copy across PCIe.
+        std::size_t found = 0;
+        for (int c = 0; c < chunks; ++c) {
+            NAVINT_CUDA(cudaEventSynchronize(chunk_done_[c]));
+            const auto k = static_cast<std::size_t>(found_[c]);
+            if (k == 0) continue;
+            if (found + k > out_.capacity()) {  // rarely (it doubles): the lists copied so far kept
+                NAVINT_CUDA(cudaStreamSynchronize(copy_stream_));
+                out_.grow(found + k, found);
+            }
+            NAVINT_CUDA(cudaMemcpyAsync(out_.data() + found, compact_.data() + static_cast<std::size_t>(c) * chunk,
+                                        k * sizeof(PairIntent), cudaMemcpyDeviceToHost, copy_stream_));
+            found += k;
+        }
+        NAVINT_CUDA(cudaStreamSynchronize(copy_stream_));
         return {out_.data(), found};
     }
 
@@ -619,6 +663,13 @@ private:
         for (std::size_t r = 0; r < rows_.size(); ++r) row_of_[rows_[r]] = static_cast<std::int32_t>(r);
         allocated_ = true;
     }
+    /// Local pairs per chunk of a step over n: all of them below twice chunk_pairs_ (0: always),
+    /// else at least chunk_pairs_ and at most kMaxChunks chunks, whole blocks.
+    std::size_t chunk_size(std::size_t n) const {
+        if (chunk_pairs_ == 0 || n < 2 * chunk_pairs_) return n;
+        const std::size_t size = std::max(chunk_pairs_, (n + kMaxChunks - 1) / kMaxChunks);
+        return (size + kBlock - 1) / kBlock * kBlock;
+    }
     void launch(unsigned blocks, const std::uint8_t* mask) {
         const pair_math::Ship* before = ships_.data();
         const pair_math::Ship* now = ships_.data() + agents_;
@@ -652,6 +703,9 @@ private:
     PackedModels p_;
     StepParams prm_{};
     cudaStream_t stream_ = nullptr;
+    cudaStream_t copy_stream_ = nullptr;  // the lists' copies to the host, beside stream_'s work
+    cudaEvent_t chunk_done_[kMaxChunks] = {};
+    std::size_t chunk_pairs_ = kDefaultChunkPairs;
     std::size_t agents_ = 0;
     DeviceArray<float> bt_;
     DeviceArray<double> weights_;
@@ -678,7 +732,7 @@ private:
     DeviceArray<std::uint8_t> temp_;  // CUB's scratch
     PinnedArray<pair_math::Ship> staging_;
     PinnedArray<PairIntent> out_;
-    int* found_ = nullptr;
+    int* found_ = nullptr;  // page-locked, a count per chunk
     std::vector<PairIntent> intents_;
 };
 

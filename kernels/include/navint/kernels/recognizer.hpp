@@ -93,6 +93,11 @@ public:
     virtual std::vector<double> log_likelihoods(std::size_t pair) const = 0;
     /// Symbols the pair has seen since it was reset.
     virtual int symbol_count(std::size_t pair) const = 0;
+    /// CUDA: a step over at least twice this many local pairs runs in chunks of at least this many
+    /// (at most eight), each chunk's intentions crossing to the host while the next computes; 0: in
+    /// one piece. The default, 2²² (4,194,304), was the best of 2¹⁹–2²³ at 3,162 ships on an H200
+    /// (`navint bench recognize --cuda-chunk-pairs N`, kernels/PERF.md). Others ignore it.
+    virtual void set_chunk_pairs(std::size_t pairs) { static_cast<void>(pairs); }
     /// Device memory held (CUDA), bytes.
     virtual std::size_t device_bytes() const { return 0; }
     /// Host memory held for the pairs' state (cpu), bytes.
