@@ -96,6 +96,19 @@ private:
     void* map_ = nullptr;
 };
 
+/// A's alerts reach b: the two discover each other, match, and a sample flows.
+void expect_to_meet(dds::Participant& a, dds::Participant& b, const std::string& who) {
+    auto reader = b.reader(dds::topics::alerts);
+    auto writer = a.writer(dds::topics::alerts);
+    ASSERT_TRUE(reader.wait_for_matched(1, 10s)) << who << ": discover each other and match";
+    msg::Alert alert;
+    alert.sequence_number(7);
+    writer.write(alert);
+    msg::Alert got;
+    ASSERT_TRUE(test::eventually([&] { return reader.take_latest(got); }, 10s)) << who << ": samples flow";
+    EXPECT_EQ(got.sequence_number(), 7U);
+}
+
 TEST(ParticipantIds, ANewParticipantKeepsOffADeadOnesPortThatPeersStillHoldAndStillMeetsItsPeers) {
     if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm: Fast DDS's shared memory lives elsewhere";
     const int domain = test::private_domain();
@@ -114,15 +127,25 @@ TEST(ParticipantIds, ANewParticipantKeepsOffADeadOnesPortThatPeersStillHoldAndSt
     EXPECT_NE(b.participant_id(), a.participant_id()) << "two participants of one process, two ids";
     EXPECT_GT(b.participant_id(), free_id);
 
-    auto reader = b.reader(dds::topics::alerts);
-    auto writer = a.writer(dds::topics::alerts);
-    ASSERT_TRUE(reader.wait_for_matched(1, 10s)) << "participants past the dead one's id discover and match";
-    msg::Alert alert;
-    alert.sequence_number(7);
-    writer.write(alert);
-    msg::Alert got;
-    ASSERT_TRUE(test::eventually([&] { return reader.take_latest(got); }, 10s)) << "and samples flow";
-    EXPECT_EQ(got.sequence_number(), 7U);
+    expect_to_meet(a, b, "participants past the dead one's id");
+}
+
+// Loopback participants find each other through the well-known ports of every id of the domain: two
+// pushed past the first sixteen by dead participants' ports that peers still hold (a long run of
+// crashes and restarts) still discover each other.
+TEST(ParticipantIds, TwoParticipantsPastTheFirstSixteenIdsStillMeet) {
+    if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+    const int domain = test::private_domain();
+    std::vector<std::unique_ptr<LeftOverPort>> dead;
+    for (std::int32_t id = 0; id < 17; ++id) {
+        if (!fs::exists(metatraffic_port_file(domain, id)))
+            dead.push_back(std::make_unique<LeftOverPort>(metatraffic_port_file(domain, id), /*held=*/true));
+    }
+    dds::Participant a(test::participant_options("a"));
+    dds::Participant b(test::participant_options("b"));
+    ASSERT_GE(a.participant_id(), 17);
+    ASSERT_GE(b.participant_id(), 17);
+    expect_to_meet(a, b, "ids " + std::to_string(a.participant_id()) + " and " + std::to_string(b.participant_id()));
 }
 
 TEST(ParticipantIds, TheIdOfAKilledProcessIsReusedOnceNoOneHoldsItsPorts) {

@@ -120,6 +120,12 @@ std::set<ino_t> held_shared_memory_ports() {
 /// (its listener, or a peer that still writes into the port of a listener that died), or it is
 /// half made: remove_half_made_shared_memory_ports, run just before, left it to a maker at work. A
 /// whole file no one maps is what a killed process left: Fast DDS resets it, safely.
+/// The highest participant id of a domain: past it, an id's ports would run into the next domain's
+/// (RTPS 9.6.1.1's default gains: 119).
+std::int32_t last_participant_id(const eprosima::fastrtps::rtps::PortParameters& ports) {
+    return static_cast<std::int32_t>((ports.domainIDGain - ports.offsetd3) / ports.participantIDGain);
+}
+
 bool shared_memory_port_in_use(std::uint32_t port, std::optional<std::set<ino_t>>& mapped) {
     const std::string path = std::string(kPortPrefix) + std::to_string(port);
     struct stat file {};
@@ -225,8 +231,7 @@ ParticipantIdClaim::ParticipantIdClaim(fdds::DomainParticipantQos& qos, int doma
     // Every participant: any of the domain's ports it opens (its own, or a peer's) must be whole.
     remove_half_made_shared_memory_ports(base, base + ports.domainIDGain);
     if (wire.participant_id >= 0) return;
-    // Ids past this one's ports would run into the next domain's (RTPS 9.6.1.1's default gains: 119).
-    const auto last = static_cast<std::int32_t>((ports.domainIDGain - ports.offsetd3) / ports.participantIDGain);
+    const std::int32_t last = last_participant_id(ports);
     std::optional<std::set<ino_t>> mapped;  // read once, when a whole port file is found
     std::int32_t skipped = 0;
     for (std::int32_t id = 0; id <= last; ++id) {
@@ -402,12 +407,16 @@ void restrict_to_loopback(fdds::DomainParticipantQos& qos, int domain_id) {
     qos.transport().user_transports.push_back(udp);
     qos.transport().user_transports.push_back(shared_memory());
     qos.transport().use_builtin_transports = false;
-    // Unicast discovery on loopback: the well-known metatraffic ports (RTPS 9.6.1.1) of the first
-    // participants of the domain, as Fast DDS computes them for a port-less initial peer.
+    // Unicast discovery on loopback: the well-known metatraffic ports (RTPS 9.6.1.1) of every
+    // participant id of the domain, as Fast DDS computes them for a port-less initial peer. Every id,
+    // not the first few: dead participants' ports that peers still hold push new ones up
+    // (detail::ParticipantIdClaim), and two past the list would never meet. 120 small datagrams an
+    // announcement on loopback.
     auto& builtin = qos.wire_protocol().builtin;
     builtin.avoid_builtin_multicast = true;
     const auto& ports = qos.wire_protocol().port;
-    for (std::uint32_t participant_id = 0; participant_id < 16; ++participant_id) {
+    const auto last = static_cast<std::uint32_t>(detail::last_participant_id(ports));
+    for (std::uint32_t participant_id = 0; participant_id <= last; ++participant_id) {
         eprosima::fastrtps::rtps::Locator_t peer;
         eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
         peer.port = ports.portBase + ports.domainIDGain * static_cast<std::uint32_t>(domain_id) + ports.offsetd1 +
