@@ -1,8 +1,10 @@
 // The CUDA implementation of the recognition core. One kernel per symbol step does, for every
 // ordered pair (one thread each): gating, the symbol from the two ships' states (pair_math.hpp, the
 // same float64 arithmetic as the CPU), one forward step of every model from the filter state that
-// stays on the device between steps, and the selection (packed_models.hpp). CUB's DeviceSelect then
-// compacts the pairs with an intention, in pair order, and only that list comes back to the host.
+// stays on the device between steps, and the selection (packed_models.hpp); each warp also writes
+// a word of which of its 32 pairs have an intention. Those words' counts, scanned (CUB), place each
+// such pair in a compact list in pair order, which a gather fills from the results it marks (a
+// pair without an intention is not read again), and only that list comes back to the host.
 // A large frame runs in chunks of pairs (kernel, compaction, chunk after chunk on one stream), and
 // each chunk's list crosses to the host on a second stream while the next chunk computes: at
 // 10,000 ships the list is ~200 MB, ~4 ms over PCIe, which one piece would add to the kernel's
@@ -14,7 +16,8 @@
 //   score[m·P + p]          score of pair p under model m
 //   count[p]                symbols seen since reset
 //   ring[k·P + p]           window mode: the pair's last W symbols (uint16)
-//   results[p]              PairIntent (its `pair` the global index), read by the compaction
+//   results[p]              PairIntent (its `pair` the global index), read by the gather
+//   chosen[p / 32]          bit p % 32: pair p has an intention (a warp's ballot)
 // P, the planes' stride, is the local pairs rounded up to 64 elements, so that every plane starts
 // where plane 0 does within a 256-byte segment and a warp's 32 loads from a plane are one 128-byte
 // line. With P the pair count itself, every other plane of 10,000 ships starts 64 bytes off a line
@@ -33,7 +36,7 @@
 #include "packed_models.hpp"
 
 #include <cuda_runtime.h>
-#include <cub/device/device_select.cuh>
+#include <cub/device/device_scan.cuh>
 
 #include <algorithm>
 #include <cstring>
@@ -94,9 +97,27 @@ struct StepParams {
 };
 static_assert(sizeof(StepParams) < 4096, "kernel parameters are limited to 4 KB");
 
-struct HasIntent {
-    __host__ __device__ bool operator()(const PairIntent& r) const { return r.model >= 0; }
-};
+/// counts[i] = the intentions of warp w0 + i (`words` of them); counts[words] = 0, so that the
+/// exclusive scan's last element is the chunk's total.
+__global__ void __launch_bounds__(kBlock) count_kernel(const std::uint32_t* __restrict__ chosen, std::uint32_t w0,
+                                                       std::uint32_t words, int* __restrict__ counts) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < words) counts[i] = __popc(chosen[w0 + i]);
+    if (i == words) counts[i] = 0;
+}
+
+/// out[offsets[warp − w0] + rank among the warp's chosen] = results[p] for each chosen pair p of
+/// [lo, hi), lo a multiple of 32.
+__global__ void __launch_bounds__(kBlock)
+    gather_kernel(const PairIntent* __restrict__ results, const std::uint32_t* __restrict__ chosen,
+                  const int* __restrict__ offsets, std::uint32_t lo, std::uint32_t hi, PairIntent* __restrict__ out) {
+    const std::uint32_t p = lo + blockIdx.x * blockDim.x + threadIdx.x;
+    if (p >= hi) return;
+    const std::uint32_t bits = chosen[p >> 5U];
+    const std::uint32_t lane = p & 31U;
+    if (((bits >> lane) & 1U) == 0U) return;
+    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = results[p];
+}
 
 /// α ← normalise((α A or π) ∘ B[:, s]) in registers; returns the normaliser.
 template <int S>
@@ -148,8 +169,10 @@ __global__ void __launch_bounds__(kBlock)
                 const std::uint8_t* __restrict__ actors, const std::uint8_t* __restrict__ turned,
                 const std::uint32_t* __restrict__ rows, const float* __restrict__ bt, float* __restrict__ alpha,
                 float* __restrict__ score, int* __restrict__ count, std::uint16_t* __restrict__ ring,
-                int* __restrict__ symbol_out, PairIntent* __restrict__ results, const double* __restrict__ weights) {
+                int* __restrict__ symbol_out, PairIntent* __restrict__ results, std::uint32_t* __restrict__ chosen,
+                const double* __restrict__ weights) {
     const std::uint32_t p = prm.first + blockIdx.x * blockDim.x + threadIdx.x;
+    const unsigned live = __ballot_sync(0xFFFFFFFFU, p < prm.pairs);  // every lane of the warp is here
     if (p >= prm.pairs) return;
     const std::size_t P = prm.stride;
     const std::uint32_t row = p / (prm.agents - 1);
@@ -227,6 +250,8 @@ __global__ void __launch_bounds__(kBlock)
     const Selected r = select_scores(sc, 1, n, score_weight(n, prm.select, weights, prm.weight_count), prm.select);
     symbol_out[p] = symbol;
     results[p] = PairIntent{global, r.model, r.confidence, r.log_likelihood_per_symbol};
+    const unsigned bits = __ballot_sync(live, r.model >= 0);  // the live lanes, each once
+    if (threadIdx.x % 32U == static_cast<unsigned>(__ffs(static_cast<int>(live)) - 1)) chosen[p >> 5U] = bits;
 }
 
 /// history[row] = 1 where a pair of the row has a symbol or a result (others left as they are).
@@ -399,7 +424,6 @@ public:
         const bool manoeuvres = !p_.window && p_.manoeuvre_margin > 0.0F;
         turned_.resize(manoeuvres ? agents : 0);
         turned_staging_.reserve(manoeuvres ? agents : 0);
-        found_device_.resize(kMaxChunks);
         actors_set_ = false;
         rows_.resize(agents);
         for (std::size_t i = 0; i < agents; ++i) rows_[i] = static_cast<std::uint32_t>(i);
@@ -464,13 +488,23 @@ public:
             const std::size_t hi = std::min(n, lo + chunk);
             prm_.first = static_cast<std::uint32_t>(lo);
             prm_.pairs = static_cast<std::uint32_t>(hi);
-            launch(static_cast<unsigned>((hi - lo + kBlock - 1) / kBlock), observe.empty() ? nullptr : mask_.data());
+            const auto blocks = static_cast<unsigned>((hi - lo + kBlock - 1) / kBlock);
+            launch(blocks, observe.empty() ? nullptr : mask_.data());
+            // The chunk's warps' counts, scanned into each warp's place in the list (and the total),
+            // then the gather of the pairs their words mark.
+            const auto w0 = static_cast<std::uint32_t>(lo / 32);
+            const auto words = static_cast<std::uint32_t>((hi - lo + 31) / 32);
+            count_kernel<<<(words + kBlock) / kBlock, kBlock, 0, stream_>>>(chosen_.data(), w0, words, counts_.data());
+            NAVINT_CUDA_LAUNCHED("count_kernel");
             std::size_t temp = temp_.size();
-            NAVINT_CUDA(cub::DeviceSelect::If(temp_.data(), temp, results_.data() + lo, compact_.data() + lo,
-                                              found_device_.data() + c, static_cast<std::int64_t>(hi - lo), HasIntent{},
-                                              stream_));
+            NAVINT_CUDA(cub::DeviceScan::ExclusiveSum(temp_.data(), temp, counts_.data(), offsets_.data(),
+                                                      static_cast<std::int64_t>(words) + 1, stream_));
+            gather_kernel<<<blocks, kBlock, 0, stream_>>>(results_.data(), chosen_.data(), offsets_.data(),
+                                                          static_cast<std::uint32_t>(lo),
+                                                          static_cast<std::uint32_t>(hi), compact_.data() + lo);
+            NAVINT_CUDA_LAUNCHED("gather_kernel");
             NAVINT_CUDA(
-                cudaMemcpyAsync(found_ + c, found_device_.data() + c, sizeof(int), cudaMemcpyDeviceToHost, stream_));
+                cudaMemcpyAsync(found_ + c, offsets_.data() + words, sizeof(int), cudaMemcpyDeviceToHost, stream_));
             NAVINT_CUDA(cudaEventRecord(chunk_done_[c], stream_));
         }
         // Each chunk's list, as soon as its count is known, straight into page-locked memory on the
@@ -533,8 +567,9 @@ public:
     }
     std::size_t device_bytes() const override {
         return bt_.bytes() + weights_.bytes() + alpha_.bytes() + score_.bytes() + count_.bytes() + ring_.bytes() +
-               symbol_.bytes() + results_.bytes() + compact_.bytes() + found_device_.bytes() + ships_.bytes() +
-               mask_.bytes() + actors_.bytes() + turned_.bytes() + rows_device_.bytes() + temp_.bytes();
+               symbol_.bytes() + results_.bytes() + compact_.bytes() + chosen_.bytes() + counts_.bytes() +
+               offsets_.bytes() + ships_.bytes() + mask_.bytes() + actors_.bytes() + turned_.bytes() +
+               rows_device_.bytes() + temp_.bytes();
     }
 
 private:
@@ -583,6 +618,9 @@ private:
         symbol_.resize(0);
         results_.resize(0);
         compact_.resize(0);
+        chosen_.resize(0);
+        counts_.resize(0);
+        offsets_.resize(0);
         temp_.resize(0);
         rows_device_.resize(0);
         row_of_.clear();
@@ -652,10 +690,14 @@ private:
         results_.swap(results);
         rows_device_.swap(rows_device);
         compact_.resize(n);
+        const std::size_t words = (n + 31) / 32;  // of every local pair; a chunk's are fewer
+        chosen_.resize(words);
+        counts_.resize(words + 1);
+        offsets_.resize(words + 1);
         std::size_t temp = 0;
         if (n > 0) {
-            NAVINT_CUDA(cub::DeviceSelect::If(nullptr, temp, results_.data(), compact_.data(), found_device_.data(),
-                                              static_cast<std::int64_t>(n), HasIntent{}, stream_));
+            NAVINT_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, temp, counts_.data(), offsets_.data(),
+                                                      static_cast<std::int64_t>(words) + 1, stream_));
         }
         temp_.resize(temp);
         if (&rows != &rows_) rows_ = rows;
@@ -682,7 +724,7 @@ private:
     case S:                                                                                                         \
         (six ? step_kernel<S, 6> : step_kernel<S, 0>)<<<blocks, kBlock, 0, stream_>>>(                              \
             prm_, before, now, mask, actors, turned, rows, bt_.data(), alpha_.data(), score_.data(), count_.data(), \
-            ring_.data(), symbol_.data(), results_.data(), weights_.data());                                        \
+            ring_.data(), symbol_.data(), results_.data(), chosen_.data(), weights_.data());                        \
         break;
         switch (p_.states) {
             NAVINT_STEP(1)
@@ -722,14 +764,16 @@ private:
     DeviceArray<int> symbol_;
     DeviceArray<PairIntent> results_;
     DeviceArray<PairIntent> compact_;
-    DeviceArray<int> found_device_;
+    DeviceArray<std::uint32_t> chosen_;   // a word per warp of local pairs: which have an intention
+    DeviceArray<int> counts_;             // a chunk's words' intentions, and a 0
+    DeviceArray<int> offsets_;            // their exclusive scan: each word's place in the list, the total
     DeviceArray<pair_math::Ship> ships_;  // before, then now
     DeviceArray<std::uint8_t> mask_;      // global pairs
     DeviceArray<std::uint8_t> actors_;    // set_actors(), while actors_set_
     DeviceArray<std::uint8_t> turned_;    // per ship, 1 where it manoeuvred this step (manoeuvre margin only)
     PinnedArray<std::uint8_t> turned_staging_;
     bool actors_set_ = false;
-    DeviceArray<std::uint8_t> temp_;  // CUB's scratch
+    DeviceArray<std::uint8_t> temp_;  // CUB's scratch (the scan)
     PinnedArray<pair_math::Ship> staging_;
     PinnedArray<PairIntent> out_;
     int* found_ = nullptr;  // page-locked, a count per chunk

@@ -126,7 +126,8 @@ constexpr std::size_t cuda_state_bytes(std::size_t pairs, int models, int states
     const std::size_t per_plane_pair = window_symbols > 0 ? static_cast<std::size_t>(window_symbols) * 2  // uint16
                                                           : m * static_cast<std::size_t>(states) * 4;     // float α
     return cuda_plane_stride(pairs) * (per_plane_pair + m * 4 /* scores */) +
-           pairs * (4 /* count */ + 4 /* symbol */ + 2 * sizeof(PairIntent) /* result, compacted */);
+           pairs * (4 /* count */ + 4 /* symbol */ + 2 * sizeof(PairIntent) /* result, compacted */) +
+           ((pairs + 31) / 32 + 1) * 12 /* a word per warp: which pairs have an intention, count, place */;
 }
 
 /// The device the CUDA implementation runs on.
