@@ -70,11 +70,15 @@ Scenario load_named(const std::string& name) {
     return load_scenario(scenarios_dir() / (name + ".json"));
 }
 
+/// How far a run of `s` is at `step`, 0–1 (for a status line).
+double run_fraction(const Scenario& s, const PipelineStep& step) {
+    return s.duration_s > 0 ? step.time_s / s.duration_s : 0.0;
+}
+
 std::vector<PipelineStep> run_with_status(const Scenario& s, const Loaded& l) {
     app::StatusLine status(stderr, std::chrono::seconds(2));
-    auto steps = run_pipeline(s, l.models, l.networks, l.options, [&](const PipelineStep& step) {
-        status.update(s.name, s.duration_s > 0 ? step.time_s / s.duration_s : 0.0);
-    });
+    auto steps = run_pipeline(s, l.models, l.networks, l.options,
+                              [&](const PipelineStep& step) { status.update(s.name, run_fraction(s, step)); });
     status.finish();
     return steps;
 }
@@ -95,9 +99,6 @@ std::pair<PlanTruth, PlanResult> judge_plan(const ThesisPlan& row, const Scenari
 const std::vector<std::string> kComplexScenarios{"hormuz",           "san_diego", "hide",   "blockade",
                                                  "hammer_and_anvil", "harbour",   "transit"};
 
-/// Tables 4.2 and 5.1 of one configuration: each complex scenario (in kComplexScenarios' order, from
-/// `scenarios`) through the pipeline and judged, with its false alarms, and each thesis plan (in
-/// thesis_plans()' order) judged on its scenario's run. `progress` sees every step of every run.
 /// The scenarios of kComplexScenarios, read once, by name.
 std::map<std::string, Scenario> load_complex_scenarios() {
     std::map<std::string, Scenario> out;
@@ -111,6 +112,9 @@ struct PlanTables {
     std::vector<PlanResult> plans;
 };
 
+/// Tables 4.2 and 5.1 of one configuration: each complex scenario (in kComplexScenarios' order, from
+/// `scenarios`) through the pipeline and judged, with its false alarms, and each thesis plan (in
+/// thesis_plans()' order) judged on its scenario's run. `progress` sees every step of every run.
 PlanTables run_plan_tables(const Loaded& l, const std::map<std::string, Scenario>& scenarios,
                            const std::function<void(const Scenario&, std::size_t, const PipelineStep&)>& progress) {
     PlanTables t;
@@ -380,7 +384,7 @@ int run_phases(const PhasesCli& c) {
         app::StatusLine status(stderr, std::chrono::seconds(2));
         const PlanTables t =
             run_plan_tables(l, scenarios, [&](const Scenario& s, std::size_t, const PipelineStep& step) {
-                status.update(s.name, s.duration_s > 0 ? step.time_s / s.duration_s : 0.0);
+                status.update(s.name, run_fraction(s, step));
             });
         status.finish();
         std::size_t i = 0;
@@ -526,7 +530,7 @@ int run_seeds(const SeedsCli& c) {
         }
         const PlanTables t =
             run_plan_tables(l, complex, [&](const Scenario& s, std::size_t i, const PipelineStep& step) {
-                const double f = s.duration_s > 0 ? step.time_s / s.duration_s : 0.0;
+                const double f = run_fraction(s, step);
                 status.update(label + ": " + s.name, 0.75 + 0.25 * (static_cast<double>(i) + f) /
                                                                 static_cast<double>(kComplexScenarios.size()));
             });
