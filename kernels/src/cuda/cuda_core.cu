@@ -87,7 +87,7 @@ struct StepParams {
     double min_actor_speed_mps = 0.0;
     std::uint32_t agents = 0;
     std::uint32_t first = 0;   // this launch's local pairs, [first, pairs), of the rows held ×
-    std::uint32_t pairs = 0;   // (agents − 1) local pairs
+    std::uint32_t pairs = 0;   // (agents − 1) local pairs; first on a block's edge
     std::uint32_t stride = 0;  // of the planes: plane_stride(every local pair)
     int weight_count = 0;
     SelectParams select;
@@ -172,7 +172,6 @@ __global__ void __launch_bounds__(kBlock)
                 int* __restrict__ symbol_out, PairIntent* __restrict__ results, std::uint32_t* __restrict__ chosen,
                 const double* __restrict__ weights) {
     const std::uint32_t p = prm.first + blockIdx.x * blockDim.x + threadIdx.x;
-    const unsigned live = __ballot_sync(0xFFFFFFFFU, p < prm.pairs);  // every lane of the warp is here
     if (p >= prm.pairs) return;
     const std::size_t P = prm.stride;
     const std::uint32_t row = p / (prm.agents - 1);
@@ -250,8 +249,14 @@ __global__ void __launch_bounds__(kBlock)
     const Selected r = select_scores(sc, 1, n, score_weight(n, prm.select, weights, prm.weight_count), prm.select);
     symbol_out[p] = symbol;
     results[p] = PairIntent{global, r.model, r.confidence, r.log_likelihood_per_symbol};
-    const unsigned bits = __ballot_sync(live, r.model >= 0);  // the live lanes, each once
-    if (threadIdx.x % 32U == static_cast<unsigned>(__ffs(static_cast<int>(live)) - 1)) chosen[p >> 5U] = bits;
+    // The warp's live lanes from its first pair (launches start on a block's edge, so lane 0's pair
+    // is p & ~31): worked out here rather than held from the start, where it cost the general
+    // kernel a block per SM in registers.
+    const std::uint32_t lane = p & 31U;
+    const std::uint32_t left = prm.pairs - (p - lane);
+    const unsigned live = left >= 32U ? 0xFFFFFFFFU : (1U << left) - 1U;
+    const unsigned bits = __ballot_sync(live, r.model >= 0);
+    if (lane == 0) chosen[p >> 5U] = bits;
 }
 
 /// history[row] = 1 where a pair of the row has a symbol or a result (others left as they are).
