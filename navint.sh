@@ -45,9 +45,9 @@ cxx_files() {
   local files
   if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
     # Tracked files and new ones not yet added (but not ignored ones).
-    files=$(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp' '*.h' '*.cu' '*.cuh')
+    files=$(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp' '*.h' '*.cu' '*.cuh' '*.inc')
   else
-    files=$(find common kernels services tools tests -name '*.cpp' -o -name '*.hpp' -o -name '*.cu' -o -name '*.cuh')
+    files=$(find common kernels services tools tests -name '*.cpp' -o -name '*.hpp' -o -name '*.cu' -o -name '*.cuh' -o -name '*.inc')
   fi
   echo "$files"
 }

@@ -130,7 +130,8 @@ class Peer:
         # Ordered pairs actor-major, the target skipping the actor (navint's pair numbering).
         off = ~torch.eye(agents, dtype=torch.bool, device=device)
         self.actor, self.target = off.nonzero(as_tuple=True)
-        self.alpha = torch.zeros(P, models["M"], models["S"], device=device)
+        # α held in half precision between frames, as navint holds it (float arithmetic).
+        self.alpha = torch.zeros(P, models["M"], models["S"], device=device, dtype=torch.float16)
         self.score = torch.zeros(P, models["M"], device=device)
         self.count = torch.zeros(P, dtype=torch.int64, device=device)
 
@@ -144,7 +145,7 @@ class Peer:
         observed = in_range & (a1[:, 4] >= m["min_speed"])
         first = self.count == 0
         b = m["Bt"][:, sym, :].permute(1, 0, 2)  # (P, M, S): each pair's emission row per model
-        nxt = torch.where(first[:, None, None], m["pi"].unsqueeze(0), torch.einsum("pms,mst->pmt", self.alpha, m["A"]))
+        nxt = torch.where(first[:, None, None], m["pi"].unsqueeze(0), torch.einsum("pms,mst->pmt", self.alpha.float(), m["A"]))
         nxt = nxt * b
         c = nxt.sum(-1)
         alpha = nxt / c.unsqueeze(-1)
@@ -159,7 +160,7 @@ class Peer:
         elif m["margin"] > 0.0:
             score = torch.maximum(score, score.max(-1, keepdim=True).values - m["margin"])
         # Observed pairs step; out of range ones forget; the rest keep their history.
-        self.alpha = torch.where(observed[:, None, None], alpha, self.alpha)
+        self.alpha = torch.where(observed[:, None, None], alpha.half(), self.alpha)
         self.score = torch.where(observed[:, None], score, torch.where(in_range[:, None], self.score, 0.0))
         self.count = torch.where(observed, self.count + 1, torch.where(in_range, self.count, 0))
         # Selection: the best model, its mean log-likelihood per symbol over the decayed weights.

@@ -1,15 +1,24 @@
-// The batched CPU implementation: float32; each pair's filter state of every model contiguous, the
+// The batched CPU implementation: float32 arithmetic, the filter state (α) kept between steps in
+// IEEE half precision, rounded to nearest even as the CUDA core rounds it, from the same float
+// operations in the same order (the update's multiply-adds fused, as there), so that the two hold
+// the same α bit for bit; each pair's filter state of every model contiguous, the
 // states padded to a multiple of 4 (zeros) so that a forward step is whole SIMD vectors; every
 // pair × model of a step in one pass, the pairs split into contiguous chunks, a few per core, taken
 // in turn (OpenMP, dynamic).
-// The hot loop is compiled twice (AVX2+FMA and baseline x86-64) and chosen at run time.
+// The hot loop (cpu_step.inc) is compiled twice (x86-64-v3: AVX2, FMA, F16C; and baseline x86-64)
+// and chosen at run time.
 
 #include "cores.hpp"
+#include "navint/kernels/half_state.hpp"
 #include "packed_models.hpp"
 
 #include <omp.h>
 
 #include <fmt/format.h>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <atomic>
@@ -36,11 +45,16 @@ double available_memory_bytes() {
     return 0.0;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define NAVINT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define NAVINT_CPU_V3 1  // the hot loop built a second time for x86-64-v3 (AVX2, FMA, F16C)
 #else
-#define NAVINT_CLONES
+#define NAVINT_CPU_V3 0
 #endif
+
+/// A filter state value as held between steps: half precision's bits (half_state.hpp). α is
+/// normalised (its states sum to one), so half's 11 significant bits are its relative precision; no
+/// figure of Tables 4.1, 4.2 or 5.1 changes against float (README, "Benchmarks").
+using StateValue = std::uint16_t;
 
 /// The state stride of the hot loop: 4, 8 or 16 (one, two or four SIMD rows).
 int padded_states(const ModelSet& m) {
@@ -61,7 +75,7 @@ struct StepView {
     std::span<const std::uint8_t> observe;
     const std::uint8_t* actors;  // per agent (nullptr: all observed)
     const std::uint8_t* turned;  // per agent, 1 where it manoeuvred (nullptr: no manoeuvre margin)
-    float* alpha;                // local pairs × models × SP
+    StateValue* alpha;           // local pairs × models × SP
     float* score;                // local pairs × models
     int* count;                  // local pairs
     std::uint16_t* ring;         // local pairs × W
@@ -69,106 +83,47 @@ struct StepView {
     PairIntent* results;         // local pairs (their `pair` the global index)
 };
 
-/// α ← normalise((α A or π) ∘ B[:, s]); returns the normaliser.
-template <int SP>
-inline float advance(const float* __restrict pi, const float* __restrict a, const float* __restrict b,
-                     float* __restrict alpha, bool first) {
-    float next[SP];
-    if (first) {
-        for (int j = 0; j < SP; ++j) next[j] = pi[j] * b[j];
-    } else {
-        for (int j = 0; j < SP; ++j) next[j] = 0.0F;
-        for (int i = 0; i < SP; ++i) {
-            const float ai = alpha[i];
-            for (int j = 0; j < SP; ++j) next[j] += ai * a[i * SP + j];
-        }
-        for (int j = 0; j < SP; ++j) next[j] *= b[j];
-    }
-    float c = 0.0F;
-    for (int j = 0; j < SP; ++j) c += next[j];
-    const float inv = 1.0F / c;
-    for (int j = 0; j < SP; ++j) alpha[j] = next[j] * inv;
-    return c;
+// The hot loop, built for baseline x86-64 and (on GCC for x86-64) again for x86-64-v3: the v3 build
+// where the processor has it (CpuCore::step), the baseline one elsewhere. A pragma region rather
+// than target_clones, so that the v3 build can use F16C's conversions, which a clone cannot name.
+namespace baseline {
+#define NAVINT_CPU_F16C 0
+#include "cpu_step.inc"
+#undef NAVINT_CPU_F16C
+}  // namespace baseline
+#if NAVINT_CPU_V3
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v3")
+namespace v3 {
+#define NAVINT_CPU_F16C 1
+#include "cpu_step.inc"
+#undef NAVINT_CPU_F16C
+}  // namespace v3
+#pragma GCC pop_options
+#endif
+
+bool processor_has_v3() {
+#if NAVINT_CPU_V3
+    static const bool has = __builtin_cpu_supports("x86-64-v3");
+    return has;
+#else
+    return false;
+#endif
 }
 
+std::atomic<bool> g_cpu_baseline{false};  // set_cpu_build(baseline)
+
+/// One chunk of a step through `build`.
 template <int SP>
-NAVINT_CLONES void step_range(const StepView& v, std::size_t begin, std::size_t end, std::vector<PairIntent>& out) {
-    const PackedModels& p = *v.p;
-    const int models = p.models;
-    const auto nm = static_cast<std::size_t>(models);
-    const int window = p.window ? p.window_symbols : 0;
-    float c[32];
-    // The held row and the target of `begin`, then stepped along (no division per pair).
-    const std::size_t per_row = v.agents - 1;
-    std::size_t row = begin / per_row, k = begin % per_row;
-    for (std::size_t pair = begin; pair < end; ++pair, ++k) {  // `pair`: the local index
-        if (k == per_row) {                                    // the next held row
-            ++row;
-            k = 0;
-        }
-        const std::size_t ai = v.rows[row];
-        const std::size_t ti = k >= ai ? k + 1 : k;
-        const pair_math::Ship& a = v.now[ai];
-        const pair_math::Ship& t = v.now[ti];
-        float* score = v.score + pair * nm;
-        int& n = v.count[pair];
-        int symbol = -1;
-        // A pair whose history does not change keeps the result selected from it (a pair that
-        // never had one has none, unless the model set recognizes from zero symbols).
-        const bool settled = n > 0 || p.select.min_symbols > 0;
-        if (!in_range(a, t, p.max_range_m)) {
-            if (n == 0 && settled) {  // nothing to forget
-                v.symbol[pair] = -1;
-                continue;
-            }
-            std::fill_n(score, nm, 0.0F);  // forget: the next step starts from π
-            n = 0;
-        } else if (a.speed < p.min_actor_speed_mps || (!v.observe.empty() && v.observe[ai * per_row + k] == 0) ||
-                   (v.actors != nullptr && v.actors[ai] == 0)) {
-            if (settled) {  // not observed: the history stands
-                v.symbol[pair] = -1;
-                if (v.results[pair].model >= 0) out.push_back(v.results[pair]);
-                continue;
-            }
-        } else {
-            symbol = pair_math::symbol(p.features.data(), static_cast<int>(p.features.size()), v.before[ai],
-                                       v.before[ti], a, t);
-            const auto s = static_cast<std::size_t>(symbol);
-            if (window > 0) {
-                std::uint16_t* ring = v.ring + pair * static_cast<std::size_t>(window);
-                ring[n % window] = static_cast<std::uint16_t>(symbol);
-                ++n;
-                const int length = std::min(n, window);
-                for (std::size_t m = 0; m < nm; ++m) {
-                    alignas(32) float alpha[SP];
-                    float ll = 0.0F;
-                    for (int i = 0; i < length; ++i) {
-                        const auto si = static_cast<std::size_t>(ring[(n - length + i) % window]);
-                        ll += std::log(advance<SP>(p.pi.data() + m * SP, p.a.data() + m * SP * SP,
-                                                   v.emission + (si * nm + m) * SP, alpha, i == 0));
-                    }
-                    score[m] = ll;
-                }
-            } else {
-                const bool first = n == 0;
-                float* alpha = v.alpha + pair * nm * SP;
-                for (std::size_t m = 0; m < nm; ++m) {
-                    c[m] = advance<SP>(p.pi.data() + m * SP, p.a.data() + m * SP * SP, v.emission + (s * nm + m) * SP,
-                                       alpha + m * SP, first);
-                }
-                for (std::size_t m = 0; m < nm; ++m)
-                    score[m] = (first ? 0.0F : p.forgetting * score[m]) + std::log(c[m]);
-                const bool manoeuvred = v.turned != nullptr && v.turned[ai] != 0 && n >= p.manoeuvre_min_symbols;
-                clamp_to_leader(score, 1, p.models, manoeuvred ? p.manoeuvre_margin : p.switch_margin);
-                ++n;
-            }
-        }
-        v.symbol[pair] = symbol;
-        const double weight = score_weight(n, p.select, p.weights.data(), static_cast<int>(p.weights.size()));
-        const Selected r = select_scores(score, 1, n, weight, p.select);
-        v.results[pair] = {v.results[pair].pair, r.model, r.confidence, r.log_likelihood_per_symbol};
-        if (r.model >= 0) out.push_back(v.results[pair]);
+void step_range(CpuBuild build, const StepView& v, std::size_t begin, std::size_t end, std::vector<PairIntent>& out) {
+#if NAVINT_CPU_V3
+    if (build == CpuBuild::x86_64_v3) {
+        v3::step_range<SP>(v, begin, end, out);
+        return;
     }
+#endif
+    static_cast<void>(build);
+    baseline::step_range<SP>(v, begin, end, out);
 }
 
 class CpuCore final : public RecognitionCore {
@@ -244,6 +199,7 @@ public:
                          symbol_.data(),
                          results_.data()};
         const int threads = std::max(1, std::min(cpu_threads(), static_cast<int>(n / 512) + 1));
+        const CpuBuild build = cpu_build();
         // A few contiguous chunks per thread, taken in turn: a thread that shares its core with
         // another process takes fewer, instead of holding the step up with an equal share.
         const std::size_t chunks = threads == 1 ? 1 : static_cast<std::size_t>(threads) * 8;
@@ -256,13 +212,13 @@ public:
             out.clear();
             switch (p_.states) {
                 case 4:
-                    step_range<4>(v, begin, end, out);
+                    step_range<4>(build, v, begin, end, out);
                     break;
                 case 8:
-                    step_range<8>(v, begin, end, out);
+                    step_range<8>(build, v, begin, end, out);
                     break;
                 default:
-                    step_range<16>(v, begin, end, out);
+                    step_range<16>(build, v, begin, end, out);
                     break;
             }
         }
@@ -296,9 +252,9 @@ public:
         return local ? count_[*local] : 0;
     }
     std::size_t host_bytes() const override {
-        return alpha_.capacity() * sizeof(float) + score_.capacity() * sizeof(float) + count_.capacity() * sizeof(int) +
-               ring_.capacity() * sizeof(std::uint16_t) + symbol_.capacity() * sizeof(int) +
-               results_.capacity() * sizeof(PairIntent);
+        return alpha_.capacity() * sizeof(StateValue) + score_.capacity() * sizeof(float) +
+               count_.capacity() * sizeof(int) + ring_.capacity() * sizeof(std::uint16_t) +
+               symbol_.capacity() * sizeof(int) + results_.capacity() * sizeof(PairIntent);
     }
 
 private:
@@ -324,7 +280,7 @@ private:
     }
     void release() {
         allocated_ = false;
-        std::vector<float>().swap(alpha_);
+        std::vector<StateValue>().swap(alpha_);
         std::vector<float>().swap(score_);
         std::vector<int>().swap(count_);
         std::vector<std::uint16_t>().swap(ring_);
@@ -341,7 +297,7 @@ private:
         const std::size_t alpha_per_pair = p_.window ? 0 : nm * sp;
         // Refused up front, with the sizes, rather than killed by the kernel half-way through.
         const double bytes =
-            static_cast<double>(n) * static_cast<double>(alpha_per_pair * sizeof(float) + nm * sizeof(float) +
+            static_cast<double>(n) * static_cast<double>(alpha_per_pair * sizeof(StateValue) + nm * sizeof(float) +
                                                          sizeof(int) + window * 2 + sizeof(int) + sizeof(PairIntent));
         if (const double available = available_memory_bytes(); available > 0.0 && bytes > 0.9 * available) {
             throw std::runtime_error(fmt::format(
@@ -350,7 +306,8 @@ private:
                 "host",
                 bytes / 1e9, n, agents_, available / 1e9));
         }
-        std::vector<float> alpha(n * alpha_per_pair, 0.0F), score(n * nm, 0.0F);
+        std::vector<StateValue> alpha(n * alpha_per_pair, StateValue{0});
+        std::vector<float> score(n * nm, 0.0F);
         std::vector<int> count(n, 0), symbol(n, -1);
         std::vector<std::uint16_t> ring(n * window, 0);
         std::vector<PairIntent> results(n);
@@ -393,7 +350,7 @@ private:
     std::vector<std::uint32_t> rows_;
     std::vector<std::int32_t> row_of_;  // agent → its row in rows_, -1: not held
     bool allocated_ = false;
-    std::vector<float> alpha_;
+    std::vector<StateValue> alpha_;
     std::vector<float> score_;
     std::vector<int> count_;
     std::vector<std::uint16_t> ring_;
@@ -413,5 +370,14 @@ int cpu_threads() {
 }
 
 void set_cpu_threads(int n) { g_cpu_threads.store(n > 0 ? n : 0, std::memory_order_relaxed); }
+
+CpuBuild cpu_build() {
+    return processor_has_v3() && !g_cpu_baseline.load(std::memory_order_relaxed) ? CpuBuild::x86_64_v3
+                                                                                 : CpuBuild::baseline;
+}
+
+void set_cpu_build(CpuBuild build) { g_cpu_baseline.store(build == CpuBuild::baseline, std::memory_order_relaxed); }
+
+std::string_view to_string(CpuBuild build) { return build == CpuBuild::baseline ? "baseline" : "x86-64-v3"; }
 
 }  // namespace navint::kernels

@@ -1,4 +1,5 @@
 #include "navint/kernels/frame_recognizer.hpp"
+#include "navint/kernels/half_state.hpp"
 #include "navint/kernels/hmm.hpp"
 #include "navint/kernels/random_fleet.hpp"
 #include "navint/kernels/recognizer.hpp"
@@ -7,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <thread>
@@ -173,6 +175,11 @@ TEST(Cores, BatchedAndSerialAgree) {
         filter.manoeuvre_margin = manoeuvre;
         filter.manoeuvre_turn_deg = 8.0;
         filter.manoeuvre_min_symbols = 2;
+        // The batched core holds α in half precision between steps (the serial one in double): each
+        // step's log-likelihood is off by at most ~2⁻¹¹ from that, summed over the forgetting's
+        // 1/(1 − λ) = 10 steps of memory. The window recomputes α in float at every step.
+        const double held = filter.mode == FilterConfig::Mode::window ? 0.0 : 10.0 / 2048.0;
+        int ties = 0;           // selections that differ at a tie
         int clamped = 0;        // pairs whose lowest score sits at the margin
         int manoeuvre_cut = 0;  // pairs whose lowest score sits at the manoeuvre margin
         ModelSet set = random_set(0, filter, 77);
@@ -211,7 +218,7 @@ TEST(Cores, BatchedAndSerialAgree) {
                 const auto lb = cpu->log_likelihoods(p);
                 ASSERT_EQ(la.size(), lb.size());
                 for (std::size_t m = 0; m < la.size(); ++m)
-                    ASSERT_NEAR(la[m], lb[m], 1e-5 * std::max(1.0, std::abs(la[m]))) << "pair " << p;
+                    ASSERT_NEAR(la[m], lb[m], held + 1e-5 * std::max(1.0, std::abs(la[m]))) << "pair " << p;
                 if (filter.switch_margin > 0.0 && !la.empty()) {
                     const auto [lo, hi] = std::minmax_element(la.begin(), la.end());
                     ASSERT_GE(*lo, *hi - filter.switch_margin - 1e-9) << "a score below the margin, pair " << p;
@@ -228,13 +235,21 @@ TEST(Cores, BatchedAndSerialAgree) {
             }
             ASSERT_EQ(a_copy.size(), b.size()) << "step " << t;
             for (std::size_t i = 0; i < b.size(); ++i) {
-                EXPECT_EQ(a_copy[i].pair, b[i].pair);
-                EXPECT_EQ(a_copy[i].model, b[i].model);
-                EXPECT_NEAR(a_copy[i].confidence, b[i].confidence, 1e-4);
+                ASSERT_EQ(a_copy[i].pair, b[i].pair);
+                EXPECT_NEAR(a_copy[i].confidence, b[i].confidence, 1e-4 + held / 2.0);  // softmax: ≤ ½ per nat
+                if (a_copy[i].model == b[i].model) continue;
+                // Only a tie within the held state's precision may select the other model.
+                const auto ll = serial->log_likelihoods(b[i].pair);
+                ASSERT_TRUE(a_copy[i].model >= 0 && b[i].model >= 0);
+                EXPECT_NEAR(ll[static_cast<std::size_t>(a_copy[i].model)], ll[static_cast<std::size_t>(b[i].model)],
+                            2.0 * held)
+                    << "pair " << b[i].pair << " step " << t << ": another model selected, not at a tie";
+                ++ties;
             }
             recognized += static_cast<int>(b.size());
         }
         EXPECT_GT(recognized, 0) << "nothing recognized: the comparison of selections would be empty";
+        EXPECT_LE(ties * 200, recognized) << "ties that select another model: at most one in 200";
         if (filter.switch_margin > 0.0) {
             EXPECT_GT(clamped, 0) << "the switching margin never bound";
         }
@@ -242,6 +257,130 @@ TEST(Cores, BatchedAndSerialAgree) {
             EXPECT_GT(manoeuvre_cut, 0) << "the manoeuvre margin never bound";
         }
     }
+}
+
+TEST(Cores, TheCpuCoresTwoBuildsAgreeBitForBit) {
+    // The hot loop's baseline x86-64 build (half_state.hpp's conversions, separate multiplies and
+    // adds where the CPU has no FMA) and its x86-64-v3 build (F16C, FMA): the same α, scores and
+    // selections, in the forgetting filter (with a manoeuvre margin) and the window.
+    if (cpu_build() != CpuBuild::x86_64_v3) GTEST_SKIP() << "this processor or build has no x86-64-v3 hot loop";
+    for (const bool window : {false, true}) {
+        FilterConfig filter;
+        filter.mode = window ? FilterConfig::Mode::window : FilterConfig::Mode::forgetting;
+        filter.window_symbols = 8;
+        filter.forgetting = 0.9;
+        filter.manoeuvre_margin = window ? 0.0 : 3.0;
+        filter.manoeuvre_turn_deg = 8.0;
+        const ModelSet set = random_set(0, filter, 29);
+        auto v3 = make_core(CoreKind::cpu, set);
+        auto base = make_core(CoreKind::cpu, set);
+        constexpr std::size_t kAgents = 40;
+        v3->resize(kAgents);
+        base->resize(kAgents);
+        RandomFleet fleet(kAgents, 3000.0, 9);
+        for (int t = 0; t < 20; ++t) {
+            const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+            fleet.advance(2.0);
+            v3->step(before, fleet.ships(), {});
+            set_cpu_build(CpuBuild::baseline);
+            ASSERT_EQ(cpu_build(), CpuBuild::baseline);
+            base->step(before, fleet.ships(), {});
+            set_cpu_build(CpuBuild::x86_64_v3);
+            const auto a = v3->all_results();
+            const auto b = base->all_results();
+            for (std::size_t p = 0; p < a.size(); ++p) {
+                ASSERT_EQ(a[p].model, b[p].model) << "pair " << p << " step " << t;
+                ASSERT_EQ(a[p].confidence, b[p].confidence) << "pair " << p << " step " << t;
+                ASSERT_EQ(v3->log_likelihoods(p), base->log_likelihoods(p)) << "pair " << p << " step " << t;
+            }
+        }
+    }
+}
+
+TEST(HalfState, RoundsToNearestEvenAsTheIeeeConversionDoes) {
+    // Against GCC's _Float16 conversion (IEEE, nearest even): every 997th bit pattern of the
+    // non-negative floats below 65520, and every float within a few units of the last place of a
+    // half's value or of a midpoint between two (where rounding decides), normal and subnormal.
+    const auto expect_same = [](std::uint32_t f) {
+        const float x = std::bit_cast<float>(f);
+        ASSERT_EQ(half_bits(x), std::bit_cast<std::uint16_t>(static_cast<_Float16>(x)))
+            << "float bits " << std::hex << f;
+    };
+    for (std::uint32_t f = 0; f < 0x477FF000U; f += 997U) ASSERT_NO_FATAL_FAILURE(expect_same(f));
+    for (std::uint32_t h = 0; h < 0x7BFFU; ++h) {
+        const float v = static_cast<float>(std::bit_cast<_Float16>(static_cast<std::uint16_t>(h)));
+        const float next = static_cast<float>(std::bit_cast<_Float16>(static_cast<std::uint16_t>(h + 1)));
+        const auto mid = std::bit_cast<std::uint32_t>(v + (next - v) / 2.0F);  // exact: a half has 11 bits
+        for (std::uint32_t d = 0; d < 3; ++d) {
+            ASSERT_NO_FATAL_FAILURE(expect_same(mid + d));
+            if (mid >= d) {
+                ASSERT_NO_FATAL_FAILURE(expect_same(mid - d));
+            }
+            ASSERT_NO_FATAL_FAILURE(expect_same(std::bit_cast<std::uint32_t>(v) + d));
+        }
+    }
+}
+
+TEST(HalfState, EveryNonNegativeHalfReadsBackToItsValue) {
+    for (std::uint32_t h = 0; h < 0x7C00U; ++h) {  // zero, subnormals, normals; not infinity or NaN
+        const auto bits = static_cast<std::uint16_t>(h);
+        const float v = half_value(bits);
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(v),
+                  std::bit_cast<std::uint32_t>(static_cast<float>(std::bit_cast<_Float16>(bits))))
+            << "half bits " << std::hex << h;
+        ASSERT_EQ(half_bits(v), bits) << "half bits " << std::hex << h;
+    }
+}
+
+TEST(Cores, TheBatchedCoreHoldsItsFilterStateInHalfPrecision) {
+    // Two steps of one pair by hand, in the batched core's float operations: the second step's
+    // score is what α rounded to the nearest half after the first gives (as the CUDA core holds
+    // it), not what float α would.
+    FilterConfig filter;
+    filter.mode = FilterConfig::Mode::forgetting;
+    filter.forgetting = 0.9;
+    const ModelSet set = random_set(0, filter, 11);
+    auto cpu = make_core(CoreKind::cpu, set);
+    cpu->resize(2);
+    RandomFleet fleet(2, 1500.0, 3);
+    int symbols[2] = {-1, -1};
+    for (int& s : symbols) {
+        const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+        fleet.advance(2.0);
+        cpu->step(before, fleet.ships(), {});
+        s = cpu->symbol(0);
+        ASSERT_GE(s, 0);
+    }
+    const auto got = cpu->log_likelihoods(0);
+    const auto k = static_cast<std::size_t>(set.symbols());
+    int told_apart = 0;
+    for (std::size_t m = 0; m < set.models.size(); ++m) {
+        const HmmModel& h = set.models[m];
+        const auto n = static_cast<std::size_t>(h.states);
+        const auto b = [&](std::size_t j, int symbol) {
+            return static_cast<float>(h.b[j * k + static_cast<std::size_t>(symbol)]);
+        };
+        std::vector<float> alpha(n);
+        float c1 = 0.0F;
+        for (std::size_t j = 0; j < n; ++j) c1 += alpha[j] = static_cast<float>(h.pi[j]) * b(j, symbols[0]);
+        const float inv = 1.0F / c1;
+        for (float& x : alpha) x *= inv;
+        const auto second = [&](bool half) {
+            float c2 = 0.0F;
+            for (std::size_t j = 0; j < n; ++j) {
+                float next = 0.0F;
+                for (std::size_t i = 0; i < n; ++i) {
+                    const float held = half ? static_cast<float>(static_cast<_Float16>(alpha[i])) : alpha[i];
+                    next = std::fma(held, static_cast<float>(h.a[i * n + j]), next);
+                }
+                c2 += next * b(j, symbols[1]);
+            }
+            return static_cast<float>(filter.forgetting) * std::log(c1) + std::log(c2);
+        };
+        EXPECT_NEAR(got[m], second(true), 1e-6 * std::abs(got[m])) << "model " << m;
+        told_apart += std::abs(second(true) - second(false)) > 1e-5 * std::abs(got[m]) ? 1 : 0;
+    }
+    EXPECT_GT(told_apart, 0) << "half and float α gave the same scores: the test tells nothing";
 }
 
 TEST(FrameRecognizer, SaysAtWhichStepsTheManoeuvreMarginHeldAPair) {

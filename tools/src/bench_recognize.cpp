@@ -49,6 +49,7 @@ struct BenchRecognizeOptions {
     std::string plot;
     std::string fleets;                           // write each size's frames here (for tools/torch_peer.py)
     std::optional<std::size_t> cuda_chunk_pairs;  // the CUDA core's default where not given
+    bool cpu_baseline = false;                    // the cpu core's baseline x86-64 build
 };
 
 constexpr int kFrames = 16;
@@ -72,8 +73,9 @@ int max_states(const ModelSet& m) {
 }
 
 /// Bytes one frame must move through device memory per pair (the floor's numerator): each pair's
-/// filter state read and written, its count, symbol and result written, the result read once by the
-/// compaction. The emission table is read through the cache (it fits in L2) and not counted.
+/// filter state (α in half precision, the scores in float) read and written, its count, symbol and
+/// result written, the result read once by the compaction. The emission table is read through the
+/// cache (it fits in L2) and not counted.
 double bytes_per_pair(const ModelSet& m) {
     const int states = max_states(m);
     const double models = static_cast<double>(m.models.size());
@@ -81,7 +83,7 @@ double bytes_per_pair(const ModelSet& m) {
     if (m.filter.mode == FilterConfig::Mode::window) {
         return common + 2.0 * m.filter.window_symbols /* ring read */ + 2.0 + 4.0 * models /* score written */;
     }
-    return common + 2.0 * 4.0 * models * states /* α */ + 2.0 * 4.0 * models /* score */;
+    return common + 2.0 * 4.0 * models * ((states + 1) / 2) /* α: two halves a word */ + 2.0 * 4.0 * models /* score */;
 }
 
 /// Host bytes the CPU implementations hold per pair (to refuse sizes that do not fit in memory).
@@ -89,7 +91,7 @@ double host_bytes_per_pair(const ModelSet& m, bool serial) {
     const int states = max_states(m);
     const double models = static_cast<double>(m.models.size());
     if (serial) return 160.0 + 8.0 * models * (states + 1) + 24.0 * models + 4.0 * m.filter.window_symbols;
-    return 40.0 + 4.0 * models * (states + 1) + 2.0 * m.filter.window_symbols;
+    return 40.0 + 2.0 * models * states /* α */ + 4.0 * models /* score */ + 2.0 * m.filter.window_symbols;
 }
 
 /// Device bytes the CUDA implementation would hold for `pairs` pairs (not bytes_per_pair, which is
@@ -201,6 +203,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             throw ConfigError("--backends: unknown backend '" + backend + "' (expected serial, cpu or cuda)");
         }
     }
+    if (o.cpu_baseline) kernels::set_cpu_build(kernels::CpuBuild::baseline);
     const ModelSet models = load_model_set(models_path);
     ModelSet serial_models = models;
     serial_models.filter.mode = FilterConfig::Mode::window;
@@ -215,7 +218,8 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
         nlohmann::json header = {{"models", models_path.string()},
                                  {"symbols", models.symbols()},
                                  {"hmms", models.models.size()},
-                                 {"threads", kernels::cpu_threads()}};
+                                 {"threads", kernels::cpu_threads()},
+                                 {"cpu_build", kernels::to_string(kernels::cpu_build())}};
         if (device) {
             header["device"] = device->name;
             header["device_memory_gb"] = round_to(static_cast<double>(device->memory_bytes) / 1e9, 1);
@@ -228,8 +232,9 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
         if (o.json) {
             std::printf("%s\n", header.dump().c_str());
         } else {
-            std::printf("%zu HMMs over %d symbols, %d CPU threads%s\n", models.models.size(), models.symbols(),
-                        kernels::cpu_threads(),
+            std::printf("%zu HMMs over %d symbols, %d CPU threads (%s build)%s\n", models.models.size(),
+                        models.symbols(), kernels::cpu_threads(),
+                        std::string(kernels::to_string(kernels::cpu_build())).c_str(),
                         device ? (", " + device->name + ", " + std::to_string(static_cast<int>(device->copy_gb_per_s)) +
                                   " GB/s device copy")
                                      .c_str()
@@ -363,6 +368,9 @@ void add_bench_recognize_command(CLI::App& bench) {
     cmd->add_option("--cuda-chunk-pairs", o->cuda_chunk_pairs,
                     "cuda: a frame of at least twice this many pairs runs in chunks of at least this many, each "
                     "chunk's intentions crossing to the host while the next computes (0: one piece; default 4194304)");
+    cmd->add_flag("--cpu-baseline", o->cpu_baseline,
+                  "cpu: the hot loop's baseline x86-64 build instead of the x86-64-v3 one (AVX2, FMA, F16C) the "
+                  "processor has (the same results, bit for bit)");
     cmd->add_flag("--json", o->json, "one JSON object per line (the first describes the machine)");
     cmd->add_option("--plot", o->plot, "write frames/s against ships as an SVG plot");
     cmd->add_option("--fleets", o->fleets,

@@ -12,7 +12,12 @@
 //
 // Layout on the device, structure-of-arrays so that a warp's loads are coalesced, over the "local"
 // pairs p of the rows held (a shard's actors, set_actors; every actor otherwise), row after row:
-//   alpha[(m·S + j)·P + p]  filter state of pair p, model m, state j (forgetting mode)
+//   alpha[(m·W + k)·P + p]  filter state of pair p, model m, states 2k and 2k + 1 (forgetting
+//                           mode; W = ⌈S/2⌉ words): two IEEE half-precision values in a 32-bit word,
+//                           rounded to nearest even as the CPU core rounds them. The arithmetic is
+//                           float and α is normalised; its bytes were most of a frame's traffic
+//                           (PERF.md, 2026-12-22 (night)), and a word per load keeps a warp's
+//                           request 128 bytes
 //   score[m·P + p]          score of pair p under model m
 //   count[p]                symbols seen since reset
 //   ring[k·P + p]           window mode: the pair's last W symbols (uint16)
@@ -35,6 +40,7 @@
 #include "cores.hpp"
 #include "packed_models.hpp"
 
+#include <cuda_fp16.h>
 #include <cuda_runtime.h>
 #include <cub/device/device_scan.cuh>
 
@@ -119,6 +125,39 @@ __global__ void __launch_bounds__(kBlock)
     out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = results[p];
 }
 
+/// Words of α per model and pair: two states' half-precision values each.
+constexpr int state_words(int states) { return (states + 1) / 2; }
+
+/// Model m's α of pair p from its words (a word's high half past the last state unused).
+template <int S>
+__device__ __forceinline__ void load_states(const std::uint32_t* __restrict__ alpha, int m, std::size_t P,
+                                            std::uint32_t p, float (&al)[S]) {
+    constexpr int W = state_words(S);
+#pragma unroll
+    for (int k = 0; k < W; ++k) {
+        const std::uint32_t w = alpha[(static_cast<std::size_t>(m) * W + k) * P + p];
+        __half2 h;
+        memcpy(&h, &w, sizeof h);
+        const float2 v = __half22float2(h);
+        al[2 * k] = v.x;
+        if (2 * k + 1 < S) al[2 * k + 1] = v.y;
+    }
+}
+
+/// Model m's α of pair p into its words, each value rounded to the nearest half.
+template <int S>
+__device__ __forceinline__ void store_states(std::uint32_t* __restrict__ alpha, int m, std::size_t P, std::uint32_t p,
+                                             const float (&al)[S]) {
+    constexpr int W = state_words(S);
+#pragma unroll
+    for (int k = 0; k < W; ++k) {
+        const __half2 h = __floats2half2_rn(al[2 * k], 2 * k + 1 < S ? al[2 * k + 1] : 0.0F);
+        std::uint32_t w = 0;
+        memcpy(&w, &h, sizeof w);
+        alpha[(static_cast<std::size_t>(m) * W + k) * P + p] = w;
+    }
+}
+
 /// α ← normalise((α A or π) ∘ B[:, s]) in registers; returns the normaliser.
 template <int S>
 __device__ __forceinline__ float advance(const StepParams& prm, int m, float (&alpha)[S], const float* __restrict__ b,
@@ -151,12 +190,11 @@ __device__ __forceinline__ float advance(const StepParams& prm, int m, float (&a
 /// it back to the pair's α planes and returns the step's log-likelihood.
 template <int S>
 __device__ __forceinline__ float forward(const StepParams& prm, int m, float (&al)[S], const float* __restrict__ bt,
-                                         int symbol, bool first, float* __restrict__ alpha, std::size_t P,
+                                         int symbol, bool first, std::uint32_t* __restrict__ alpha, std::size_t P,
                                          std::uint32_t p) {
     const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
     const float l = logf(advance<S>(prm, m, al, b, first));
-#pragma unroll
-    for (int j = 0; j < S; ++j) alpha[(static_cast<std::size_t>(m) * S + j) * P + p] = al[j];
+    store_states<S>(alpha, m, P, p, al);
     return l;
 }
 
@@ -167,7 +205,7 @@ __global__ void __launch_bounds__(kBlock)
     step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
                 const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
                 const std::uint8_t* __restrict__ actors, const std::uint8_t* __restrict__ turned,
-                const std::uint32_t* __restrict__ rows, const float* __restrict__ bt, float* __restrict__ alpha,
+                const std::uint32_t* __restrict__ rows, const float* __restrict__ bt, std::uint32_t* __restrict__ alpha,
                 float* __restrict__ score, int* __restrict__ count, std::uint16_t* __restrict__ ring,
                 int* __restrict__ symbol_out, PairIntent* __restrict__ results, std::uint32_t* __restrict__ chosen,
                 const double* __restrict__ weights) {
@@ -212,26 +250,24 @@ __global__ void __launch_bounds__(kBlock)
             const bool first = n == 0;
             const int models = M > 0 ? M : prm.models;
             if constexpr (M > 0) {
-                // Every load of the pair's filter state and scores first, then the arithmetic: M·S + M
-                // loads in flight per thread instead of S + 1 per model in turn.
-                float al[M][S];
-                float previous[M];
+                // Every load of the pair's filter state and scores first, then the arithmetic: M·W + M
+                // loads in flight per thread instead of W + 1 per model in turn.
+                float al[M][S] = {};
+                float previous[M] = {};
+                if (!first) {
 #pragma unroll
-                for (int m = 0; m < M; ++m) {
-#pragma unroll
-                    for (int j = 0; j < S; ++j)
-                        al[m][j] = first ? 0.0F : alpha[(static_cast<std::size_t>(m) * S + j) * P + p];
-                    previous[m] = first ? 0.0F : score[m * P + p];
+                    for (int m = 0; m < M; ++m) {
+                        load_states<S>(alpha, m, P, p, al[m]);
+                        previous[m] = score[m * P + p];
+                    }
                 }
 #pragma unroll
                 for (int m = 0; m < M; ++m)
                     sc[m] = prm.forgetting * previous[m] + forward(prm, m, al[m], bt, symbol, first, alpha, P, p);
             } else {
                 for (int m = 0; m < models; ++m) {
-                    float al[S];
-#pragma unroll
-                    for (int j = 0; j < S; ++j)
-                        al[j] = first ? 0.0F : alpha[(static_cast<std::size_t>(m) * S + j) * P + p];
+                    float al[S] = {};
+                    if (!first) load_states<S>(alpha, m, P, p, al);
                     const float l = forward(prm, m, al, bt, symbol, first, alpha, P, p);
                     sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
                 }
@@ -270,7 +306,7 @@ __global__ void __launch_bounds__(kBlock)
 
 /// The state arrays of one layout of rows, `pairs` local pairs: what moves when the rows change.
 struct StateArrays {
-    float* alpha;
+    std::uint32_t* alpha;
     float* score;
     int* count;
     std::uint16_t* ring;
@@ -586,7 +622,9 @@ private:
     }
     std::size_t per_row() const { return agents_ < 2 ? 0 : agents_ - 1; }
     std::size_t local_pairs() const { return rows_.size() * per_row(); }
-    std::size_t alpha_width() const { return p_.window ? 0 : static_cast<std::size_t>(p_.models * p_.states); }
+    std::size_t alpha_width() const {
+        return p_.window ? 0 : static_cast<std::size_t>(p_.models * state_words(p_.states));
+    }
     std::size_t window() const { return p_.window ? static_cast<std::size_t>(p_.window_symbols) : 0; }
     /// A global pair's index in the state arrays; nullopt where its actor's row is not held.
     std::optional<std::size_t> local_of(std::size_t pair) const {
@@ -644,7 +682,8 @@ private:
                 std::to_string(n) + " pairs of " + std::to_string(agents_) + " ships it holds, more than the " +
                 std::to_string(free / 1000000) + " MB free on the device: fewer ships or more recognizer shards");
         }
-        DeviceArray<float> alpha, score;
+        DeviceArray<std::uint32_t> alpha;
+        DeviceArray<float> score;
         DeviceArray<int> count, symbol;
         DeviceArray<std::uint16_t> ring;
         DeviceArray<PairIntent> results;
@@ -762,7 +801,7 @@ private:
     std::vector<std::int32_t> row_of_;  // agent → its row in rows_, -1: not held
     bool allocated_ = false;
     DeviceArray<std::uint32_t> rows_device_;
-    DeviceArray<float> alpha_;
+    DeviceArray<std::uint32_t> alpha_;  // two half-precision values a word
     DeviceArray<float> score_;
     DeviceArray<int> count_;
     DeviceArray<std::uint16_t> ring_;

@@ -123,8 +123,9 @@ constexpr std::size_t cuda_plane_stride(std::size_t pairs) { return (pairs + 63)
 /// and refuses past the free memory; what `bench recognize` refuses past the card's.
 constexpr std::size_t cuda_state_bytes(std::size_t pairs, int models, int states, int window_symbols) {
     const auto m = static_cast<std::size_t>(models);
+    const std::size_t alpha_words = m * ((static_cast<std::size_t>(states) + 1) / 2);  // two halves a word
     const std::size_t per_plane_pair = window_symbols > 0 ? static_cast<std::size_t>(window_symbols) * 2  // uint16
-                                                          : m * static_cast<std::size_t>(states) * 4;     // float α
+                                                          : alpha_words * 4;
     return cuda_plane_stride(pairs) * (per_plane_pair + m * 4 /* scores */) +
            pairs * (4 /* count */ + 4 /* symbol */ + 2 * sizeof(PairIntent) /* result, compacted */) +
            ((pairs + 31) / 32 + 1) * 12 /* a word per warp: which pairs have an intention, count, place */;
@@ -150,6 +151,16 @@ std::optional<std::string> cuda_device_summary();
 void set_cpu_threads(int n);
 /// What set_cpu_threads() gave, one per core resolved.
 int cpu_threads();
+
+/// The builds of the cpu implementation's hot loop: baseline x86-64, and x86-64-v3 (AVX2, FMA,
+/// F16C) where the compiler can make it. Both give the same results bit for bit.
+enum class CpuBuild { baseline, x86_64_v3 };
+/// The build this process's cpu implementation runs: the best the processor has, unless
+/// set_cpu_build() asked for the baseline (for benchmarks and tests of both).
+CpuBuild cpu_build();
+/// Asks for `build` where the processor and this binary have it (the baseline otherwise).
+void set_cpu_build(CpuBuild build);
+std::string_view to_string(CpuBuild build);
 
 /// The implementation asked for. `cuda` where no device answers (or the build has no CUDA) falls
 /// back to `cpu` with one log line saying so.
