@@ -60,9 +60,26 @@ void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda, c
                       std::span<const PairIntent> got, const ModelSet& models, const std::string& where,
                       std::size_t sampled, std::size_t& ties) {
     ASSERT_EQ(cpu.all_symbols(), cuda.all_symbols()) << where;
-    const auto all = cuda.all_results();
-    ASSERT_EQ(all.size(), cpu.pairs());
-    for (std::size_t p = 0; p < all.size(); ++p) ASSERT_EQ(all[p].pair, p) << "unwritten result, " << where;
+    // Each core's every-pair results are its list's, pair for pair, and none for the pairs not in it.
+    const auto same_as_list = [&](const RecognitionCore& core, std::span<const PairIntent> list, const char* name) {
+        const auto all = core.all_results();
+        ASSERT_EQ(all.size(), cpu.pairs()) << name;
+        std::size_t listed = 0;
+        for (std::size_t p = 0; p < all.size(); ++p) {
+            ASSERT_EQ(all[p].pair, p) << name << ": unwritten result, " << where;
+            if (listed < list.size() && list[listed].pair == p) {
+                const PairIntent& x = list[listed++];
+                ASSERT_EQ(all[p].model, x.model) << name << ", " << where << ", pair " << p;
+                ASSERT_EQ(all[p].confidence, x.confidence) << name << ", " << where << ", pair " << p;
+                ASSERT_EQ(all[p].log_likelihood_per_symbol, x.log_likelihood_per_symbol) << name << ", " << where;
+            } else {
+                ASSERT_LT(all[p].model, 0) << name << ", " << where << ", pair " << p << ": a result not in the list";
+            }
+        }
+        ASSERT_EQ(listed, list.size()) << name << ", " << where << ": the list out of pair order";
+    };
+    ASSERT_NO_FATAL_FAILURE(same_as_list(cpu, expected, "cpu"));
+    ASSERT_NO_FATAL_FAILURE(same_as_list(cuda, got, "cuda"));
     std::map<std::uint32_t, PairIntent> on_cpu, on_gpu;
     for (const PairIntent& x : expected) on_cpu[x.pair] = x;
     for (const PairIntent& x : got) on_gpu[x.pair] = x;
@@ -195,10 +212,19 @@ TEST(CudaCore, AShardsCoreHoldsOnlyItsRowsAndAgreesWithTheCpuOneAsTheyChange) {
     RandomFleet fleet(kAgents, 3000.0, 5);
     std::vector<std::uint8_t> mask(cpu->pairs());
     std::size_t recognized = 0, ties = 0;
+    const auto models_of = [](const std::vector<PairIntent>& all) {
+        std::vector<int> out;
+        for (const PairIntent& r : all) out.push_back(r.model);
+        return out;
+    };
     for (int step = 0; step < 36; ++step) {
         if (const auto actors = test_support::shard_change_at(step, kAgents)) {
+            const auto held_cpu = models_of(cpu->all_results()), held_cuda = models_of(cuda->all_results());
             cpu->set_actors(*actors);
             cuda->set_actors(*actors);
+            // What the last step recognized stands across the change of the rows held.
+            ASSERT_EQ(models_of(cpu->all_results()), held_cpu) << "step " << step;
+            ASSERT_EQ(models_of(cuda->all_results()), held_cuda) << "step " << step;
         }
         const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
         fleet.advance(2.0, 0.3);
