@@ -44,6 +44,17 @@ int feature_value(const FeatureSpec& f, const Kinematics& a0, const Kinematics& 
     return pair_math::feature_value(p[0], to_ship(a0), to_ship(t0), to_ship(a1), to_ship(t1));
 }
 
+std::optional<double> closest_approach_m(const Kinematics& actor, const Kinematics& target) {
+    const Vec2 r = actor.position - target.position;  // the actor as seen from the target
+    const Vec2 v =
+        heading_vector(actor.heading_rad) * actor.speed_mps - heading_vector(target.heading_rad) * target.speed_mps;
+    const double vv = dot(v, v);
+    if (vv <= 1e-9) return std::nullopt;
+    const double t = -dot(r, v) / vv;  // until the closest point
+    if (t <= 0.0) return std::nullopt;
+    return norm(r + v * t);
+}
+
 int symbolize(std::span<const FeatureSpec> features, const Kinematics& a0, const Kinematics& t0, const Kinematics& a1,
               const Kinematics& t1) {
     const auto p = feature_params(features);

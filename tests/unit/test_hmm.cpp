@@ -1,3 +1,4 @@
+#include "navint/common/random.hpp"
 #include "navint/kernels/frame_recognizer.hpp"
 #include "navint/kernels/half_state.hpp"
 #include "navint/kernels/hmm.hpp"
@@ -148,6 +149,35 @@ TEST(Symbolizer, EachEvidenceVariable) {
     const int symbol = symbolize(thesis, a0, t0, a1, t1);
     EXPECT_EQ(symbol, (((1 * 3 + 0) * 2 + 1) * 2 + 0) * 2 + 0);
     EXPECT_LT(symbol, 72);
+}
+
+TEST(Symbolizer, ClosestApproachInMetresIsWhatTheEvidenceVariableThresholds) {
+    // By hand: the target lies still at the origin; the actor 1 km west, 100 m north, heading east
+    // at 10 m/s passes 100 m off it in 100 s; heading west it is opening.
+    const Kinematics target{{0, 0}, 0.0, 0.0};
+    const auto east = closest_approach_m({{-1000, 100}, deg_to_rad(90.0), 10.0}, target);
+    ASSERT_TRUE(east.has_value());
+    EXPECT_NEAR(*east, 100.0, 1e-9);
+    EXPECT_FALSE(closest_approach_m({{-1000, 100}, deg_to_rad(270.0), 10.0}, target).has_value());
+    EXPECT_FALSE(closest_approach_m({{-1000, 100}, 0.0, 0.0}, target).has_value()) << "no relative motion";
+    // Random pairs: the evidence variable's value is the distance against its threshold (0 below it,
+    // 1 below ten times it, 2 beyond or opening), so the trace's metres and the symbols agree.
+    SplitMix64 rng(17);
+    int near = 0, collision = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Kinematics t{
+            {rng.uniform(-3000.0, 3000.0), rng.uniform(-3000.0, 3000.0)}, rng.uniform(0.0, 6.3), rng.uniform(0.0, 8.0)};
+        const Kinematics a{{0, 0}, rng.uniform(0.0, 6.3), rng.uniform(0.0, 12.0)};
+        const double threshold = 200.0;
+        const int value = feature_value({Feature::closest_approach, threshold}, a, t, a, t);
+        const auto cpa = closest_approach_m(a, t);
+        const int expected = !cpa ? 2 : *cpa < threshold ? 0 : *cpa < 10.0 * threshold ? 1 : 2;
+        ASSERT_EQ(value, expected) << "pair " << i << ", cpa " << cpa.value_or(-1.0);
+        near += value == 1;
+        collision += value == 0;
+    }
+    EXPECT_GT(near, 100);
+    EXPECT_GT(collision, 100);
 }
 
 TEST(Symbolizer, ConstantDistanceWithinTheThreshold) {

@@ -5,6 +5,7 @@
 #include "navint/common/error.hpp"
 #include "navint/common/random.hpp"
 #include "navint/kernels/frame_recognizer.hpp"
+#include "navint/kernels/symbolizer.hpp"
 #include "navint/simulator/runner.hpp"
 
 #include <fmt/format.h>
@@ -63,6 +64,8 @@ void record_step(const kernels::FrameRecognizer& recognizer, std::span<const ker
     const auto target = find(label.target);
     if (actor != agents.end() && target != agents.end()) {
         step.distance_m = distance(actor->kinematics.position, target->kinematics.position);
+        step.closest_approach_m = kernels::closest_approach_m(actor->kinematics, target->kinematics);
+        step.speed_difference_mps = actor->kinematics.speed_mps - target->kinematics.speed_mps;
     }
     step.symbol = recognizer.last_symbol(label.actor, label.target);
     step.result = recognizer.result(label.actor, label.target).value_or(kernels::PairResult{});

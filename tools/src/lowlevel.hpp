@@ -79,10 +79,12 @@ struct RunTrace {
 struct SymbolStep {
     double time_s = 0.0;
     double distance_m = 0.0;
-    int symbol = -1;                      // -1: no symbol this step (out of range, actor still…)
-    std::vector<double> log_likelihoods;  // per model
-    kernels::PairResult result;           // what was selected
-    bool manoeuvre = false;               // the manoeuvre margin held the scores (FilterConfig)
+    std::optional<double> closest_approach_m;  // at present course and speed (none: opening)
+    double speed_difference_mps = 0.0;         // the actor's speed less the target's
+    int symbol = -1;                           // -1: no symbol this step (out of range, actor still…)
+    std::vector<double> log_likelihoods;       // per model
+    kernels::PairResult result;                // what was selected
+    bool manoeuvre = false;                    // the manoeuvre margin held the scores (FilterConfig)
 };
 
 /// Runs one scenario through the recognizer and judges its labelled pair; `steps`, when given,

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -304,7 +305,7 @@ int run_trace(const TraceCli& c) {
     std::printf("%s: truth %s over %.0f s; models %s\n", scenario.name.c_str(),
                 unlabelled ? "none (no label for this pair)" : std::string(to_string(run.truth)).c_str(),
                 run.duration_s, models_path.string().c_str());
-    std::printf("%7s %8s ", "t_s", "range_m");
+    std::printf("%7s %8s %7s %6s ", "t_s", "range_m", "cpa_m", "dv_mps");
     for (const FeatureSpec& f : models.features) std::printf(" %4s", std::string(abbreviation(f.kind)).c_str());
     std::printf(" |");
     for (const HmmModel& m : models.models)
@@ -312,6 +313,9 @@ int run_trace(const TraceCli& c) {
     std::printf(" | selected\n");
     for (const SymbolStep& s : steps) {
         std::printf("%7.1f %8.0f ", s.time_s, s.distance_m);
+        s.closest_approach_m ? std::printf("%7.0f ", *s.closest_approach_m) : std::printf("%7s ", "-");
+        // (a difference that prints as 0.0 without its sign: no "-0.0")
+        std::printf("%6.1f ", std::abs(s.speed_difference_mps) < 0.05 ? 0.0 : s.speed_difference_mps);
         std::vector<int> values(models.features.size(), -1);
         if (s.symbol >= 0) {
             int rest = s.symbol;
@@ -335,6 +339,9 @@ int run_trace(const TraceCli& c) {
         legend +=
             (legend.empty() ? "" : ", ") + std::string(abbreviation(f.kind)) + " " + std::string(to_string(f.kind));
     std::printf("evidence: %s\n", legend.c_str());
+    std::printf(
+        "cpa_m: the distance at the closest point of approach if both hold course and speed (-: opening); dv_mps: "
+        "the actor's speed less the target's\n");
     if (models.filter.mode == FilterConfig::Mode::forgetting && models.filter.manoeuvre_margin > 0.0) {
         std::printf(
             "(manoeuvre margin): the actor turned more than %g deg or changed speed by more than %g m/s, so no "

@@ -8,6 +8,7 @@
 #include "navint/common/model.hpp"
 #include "navint/kernels/pair_math.hpp"
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -29,6 +30,12 @@ std::vector<pair_math::FeatureParams> feature_params(std::span<const FeatureSpec
 /// The value of one feature (0 .. alphabet_size - 1).
 int feature_value(const FeatureSpec& feature, const Kinematics& actor_before, const Kinematics& target_before,
                   const Kinematics& actor_now, const Kinematics& target_now);
+
+/// For people reading a trace (`navint eval trace`): the distance between the ships at their
+/// closest point of approach if both hold their present course and speed, or nullopt where they are
+/// opening or have no relative motion. The closest_approach evidence variable is this distance
+/// against its threshold (tested against each other: Symbolizer.ClosestApproachInMetres…).
+std::optional<double> closest_approach_m(const Kinematics& actor, const Kinematics& target);
 
 /// The symbol of the pair over one symbol step.
 int symbolize(std::span<const FeatureSpec> features, const Kinematics& actor_before, const Kinematics& target_before,
