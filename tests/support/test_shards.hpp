@@ -2,6 +2,8 @@
 // Actor flags for the recognition cores' shard tests: what FrameRecognizer hands a core
 // (RecognitionCore::set_actors) for one shard of several, over a layout of `agents` ships.
 
+#include "navint/kernels/recognizer.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -24,6 +26,15 @@ inline std::optional<std::vector<std::uint8_t>> shard_change_at(int step, std::s
     if (step == 12) return shard_actors(agents, 2, 4);
     if (step == 24) return std::vector<std::uint8_t>{};
     return std::nullopt;
+}
+
+/// The model of every pair's result (all_results()), to compare what a core holds before and
+/// after a change of its actors.
+inline std::vector<int> models_of(const std::vector<kernels::PairIntent>& all) {
+    std::vector<int> out;
+    out.reserve(all.size());
+    for (const kernels::PairIntent& r : all) out.push_back(r.model);
+    return out;
 }
 
 }  // namespace navint::test_support

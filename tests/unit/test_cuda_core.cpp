@@ -212,19 +212,15 @@ TEST(CudaCore, AShardsCoreHoldsOnlyItsRowsAndAgreesWithTheCpuOneAsTheyChange) {
     RandomFleet fleet(kAgents, 3000.0, 5);
     std::vector<std::uint8_t> mask(cpu->pairs());
     std::size_t recognized = 0, ties = 0;
-    const auto models_of = [](const std::vector<PairIntent>& all) {
-        std::vector<int> out;
-        for (const PairIntent& r : all) out.push_back(r.model);
-        return out;
-    };
     for (int step = 0; step < 36; ++step) {
         if (const auto actors = test_support::shard_change_at(step, kAgents)) {
-            const auto held_cpu = models_of(cpu->all_results()), held_cuda = models_of(cuda->all_results());
+            const auto held_cpu = test_support::models_of(cpu->all_results()),
+                       held_cuda = test_support::models_of(cuda->all_results());
             cpu->set_actors(*actors);
             cuda->set_actors(*actors);
             // What the last step recognized stands across the change of the rows held.
-            ASSERT_EQ(models_of(cpu->all_results()), held_cpu) << "step " << step;
-            ASSERT_EQ(models_of(cuda->all_results()), held_cuda) << "step " << step;
+            ASSERT_EQ(test_support::models_of(cpu->all_results()), held_cpu) << "step " << step;
+            ASSERT_EQ(test_support::models_of(cuda->all_results()), held_cuda) << "step " << step;
         }
         const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
         fleet.advance(2.0, 0.3);

@@ -548,19 +548,15 @@ TEST(Cores, AShardsCpuCoreHoldsOnlyItsRowsAndAgreesWithTheSerialOneAsTheyChange)
     serial->resize(kAgents);
     RandomFleet fleet(kAgents, 3000.0, 11);
     std::size_t recognized = 0;
-    const auto models_of = [](const std::vector<PairIntent>& all) {
-        std::vector<int> out;
-        for (const PairIntent& r : all) out.push_back(r.model);
-        return out;
-    };
     for (int t = 0; t < 36; ++t) {
         if (const auto actors = test_support::shard_change_at(t, kAgents)) {
-            const auto held_cpu = models_of(cpu->all_results()), held_serial = models_of(serial->all_results());
+            const auto held_cpu = test_support::models_of(cpu->all_results()),
+                       held_serial = test_support::models_of(serial->all_results());
             cpu->set_actors(*actors);
             serial->set_actors(*actors);
             // What the last step recognized stands across the change of the rows held.
-            ASSERT_EQ(models_of(cpu->all_results()), held_cpu) << "step " << t;
-            ASSERT_EQ(models_of(serial->all_results()), held_serial) << "step " << t;
+            ASSERT_EQ(test_support::models_of(cpu->all_results()), held_cpu) << "step " << t;
+            ASSERT_EQ(test_support::models_of(serial->all_results()), held_serial) << "step " << t;
         }
         const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
         fleet.advance(2.0);

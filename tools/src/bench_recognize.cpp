@@ -83,7 +83,8 @@ double bytes_per_pair(const ModelSet& m) {
     if (m.filter.mode == FilterConfig::Mode::window) {
         return common + 2.0 * m.filter.window_symbols /* ring read */ + 2.0 + 4.0 * models /* score written */;
     }
-    return common + 2.0 * 4.0 * models * ((states + 1) / 2) /* α: two halves a word */ + 2.0 * 4.0 * models /* score */;
+    return common + 2.0 * 4.0 * models * kernels::cuda_state_words(states) /* α: two halves a word */ +
+           2.0 * 4.0 * models /* score */;
 }
 
 /// Host bytes the CPU implementations hold per pair (to refuse sizes that do not fit in memory).

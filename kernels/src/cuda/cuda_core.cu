@@ -125,14 +125,11 @@ __global__ void __launch_bounds__(kBlock)
     out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = results[p];
 }
 
-/// Words of α per model and pair: two states' half-precision values each.
-constexpr int state_words(int states) { return (states + 1) / 2; }
-
 /// Model m's α of pair p from its words (a word's high half past the last state unused).
 template <int S>
 __device__ __forceinline__ void load_states(const std::uint32_t* __restrict__ alpha, int m, std::size_t P,
                                             std::uint32_t p, float (&al)[S]) {
-    constexpr int W = state_words(S);
+    constexpr int W = cuda_state_words(S);
 #pragma unroll
     for (int k = 0; k < W; ++k) {
         const std::uint32_t w = alpha[(static_cast<std::size_t>(m) * W + k) * P + p];
@@ -148,7 +145,7 @@ __device__ __forceinline__ void load_states(const std::uint32_t* __restrict__ al
 template <int S>
 __device__ __forceinline__ void store_states(std::uint32_t* __restrict__ alpha, int m, std::size_t P, std::uint32_t p,
                                              const float (&al)[S]) {
-    constexpr int W = state_words(S);
+    constexpr int W = cuda_state_words(S);
 #pragma unroll
     for (int k = 0; k < W; ++k) {
         const __half2 h = __floats2half2_rn(al[2 * k], 2 * k + 1 < S ? al[2 * k + 1] : 0.0F);
@@ -623,7 +620,7 @@ private:
     std::size_t per_row() const { return agents_ < 2 ? 0 : agents_ - 1; }
     std::size_t local_pairs() const { return rows_.size() * per_row(); }
     std::size_t alpha_width() const {
-        return p_.window ? 0 : static_cast<std::size_t>(p_.models * state_words(p_.states));
+        return p_.window ? 0 : static_cast<std::size_t>(p_.models * cuda_state_words(p_.states));
     }
     std::size_t window() const { return p_.window ? static_cast<std::size_t>(p_.window_symbols) : 0; }
     /// A global pair's index in the state arrays; nullopt where its actor's row is not held.

@@ -117,13 +117,17 @@ bool cuda_available(std::string* why = nullptr);
 /// long rounded up to 64 elements, so that every plane is aligned as the first (cuda_core.cu).
 constexpr std::size_t cuda_plane_stride(std::size_t pairs) { return (pairs + 63) / 64 * 64; }
 
+/// The CUDA implementation's 32-bit words of α per model and pair: two states' half-precision
+/// values each.
+constexpr int cuda_state_words(int states) { return (states + 1) / 2; }
+
 /// Device bytes the CUDA implementation holds for `pairs` pairs of `models` models of at most
 /// `states` states (`window_symbols` > 0: the window filter's symbol ring instead of α): the planes
 /// above, each pair's count, symbol, result and its compacted copy. What it allocates for a layout
 /// and refuses past the free memory; what `bench recognize` refuses past the card's.
 constexpr std::size_t cuda_state_bytes(std::size_t pairs, int models, int states, int window_symbols) {
     const auto m = static_cast<std::size_t>(models);
-    const std::size_t alpha_words = m * ((static_cast<std::size_t>(states) + 1) / 2);  // two halves a word
+    const std::size_t alpha_words = m * static_cast<std::size_t>(cuda_state_words(states));
     const std::size_t per_plane_pair = window_symbols > 0 ? static_cast<std::size_t>(window_symbols) * 2  // uint16
                                                           : alpha_words * 4;
     return cuda_plane_stride(pairs) * (per_plane_pair + m * 4 /* scores */) +
