@@ -45,14 +45,10 @@ int feature_value(const FeatureSpec& f, const Kinematics& a0, const Kinematics& 
 }
 
 std::optional<double> closest_approach_m(const Kinematics& actor, const Kinematics& target) {
-    const Vec2 r = actor.position - target.position;  // the actor as seen from the target
-    const Vec2 v =
-        heading_vector(actor.heading_rad) * actor.speed_mps - heading_vector(target.heading_rad) * target.speed_mps;
-    const double vv = dot(v, v);
-    if (vv <= 1e-9) return std::nullopt;
-    const double t = -dot(r, v) / vv;  // until the closest point
-    if (t <= 0.0) return std::nullopt;
-    return norm(r + v * t);
+    const Vec2 r = target.position - actor.position;  // the line of sight, actor → target
+    const double cpa = pair_math::closest_approach_m(r.x_m, r.y_m, to_ship(actor), to_ship(target));
+    if (cpa < 0.0) return std::nullopt;
+    return cpa;
 }
 
 int symbolize(std::span<const FeatureSpec> features, const Kinematics& a0, const Kinematics& t0, const Kinematics& a1,

@@ -86,6 +86,19 @@ NAVINT_HD PairGeometry geometry(const Ship& a0, const Ship& t0, const Ship& a1, 
     return g;
 }
 
+/// The distance at the closest point of approach if both ships hold course and speed, from the line
+/// of sight (r1x, r1y) = target − actor now: the relative motion of the actor seen from the target.
+/// Negative when they are opening or not moving relative to each other (no closest point ahead).
+NAVINT_HD double closest_approach_m(double r1x, double r1y, const Ship& a1, const Ship& t1) {
+    const double rx = -r1x, ry = -r1y;
+    const double vx = a1.hx * a1.speed - t1.hx * t1.speed;
+    const double vy = a1.hy * a1.speed - t1.hy * t1.speed;
+    const double vv = vx * vx + vy * vy;
+    const double tcpa = vv > 1e-9 ? -(rx * vx + ry * vy) / vv : 0.0;
+    if (tcpa <= 0.0) return -1.0;
+    return length(rx + vx * tcpa, ry + vy * tcpa);
+}
+
 NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const Ship& a1, const Ship& t1) {
     switch (f.code) {
         case distance_trend:
@@ -120,14 +133,8 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
             return starboard > 0.0 ? 1 : 3;
         }
         case closest_approach: {
-            // Relative motion of the actor seen from the target; CPA = the distance at its closest point.
-            const double rx = -g.r1x, ry = -g.r1y;
-            const double vx = a1.hx * a1.speed - t1.hx * t1.speed;
-            const double vy = a1.hy * a1.speed - t1.hy * t1.speed;
-            const double vv = vx * vx + vy * vy;
-            const double tcpa = vv > 1e-9 ? -(rx * vx + ry * vy) / vv : 0.0;
-            if (tcpa <= 0.0) return 2;  // opening, or no relative motion
-            const double cpa = length(rx + vx * tcpa, ry + vy * tcpa);
+            const double cpa = closest_approach_m(g.r1x, g.r1y, a1, t1);
+            if (cpa < 0.0) return 2;  // opening, or no relative motion
             if (cpa < f.threshold) return 0;
             if (cpa < 10.0 * f.threshold) return 1;
             return 2;

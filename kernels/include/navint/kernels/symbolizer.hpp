@@ -33,8 +33,8 @@ int feature_value(const FeatureSpec& feature, const Kinematics& actor_before, co
 
 /// For people reading a trace (`navint eval trace`): the distance between the ships at their
 /// closest point of approach if both hold their present course and speed, or nullopt where they are
-/// opening or have no relative motion. The closest_approach evidence variable is this distance
-/// against its threshold (tested against each other: Symbolizer.ClosestApproachInMetres…).
+/// opening or have no relative motion: pair_math::closest_approach_m, which the closest_approach
+/// evidence variable thresholds (Symbolizer.ClosestApproachInMetres… checks that they agree).
 std::optional<double> closest_approach_m(const Kinematics& actor, const Kinematics& target);
 
 /// The symbol of the pair over one symbol step.
