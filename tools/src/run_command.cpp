@@ -321,6 +321,8 @@ int run_system(const RunOptions& o) {
             fps = static_cast<double>(snap.frames_received - last_frames) / wall;
             last_frames = snap.frames_received;
             last_wall = now;
+        } else if (last_frames == 0 && wall > 0.0) {
+            fps = static_cast<double>(snap.frames_received) / wall;  // within the first second: the rate so far
         }
         std::string text =
             fmt::format("t={:7.1f}s  frame {:>7}  {:6.1f} fps  agents {:>4} ({} moving, {} aground)  alerts {}",
