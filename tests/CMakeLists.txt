@@ -104,6 +104,9 @@ add_test(NAME cli.eval_trace_manoeuvre COMMAND ${_expect} 0 "^ +41[0-9][.]0 .*[|
          "^ +41[46][.]0 +48[0-9][0-9] +([0-9]+|-) +2[.][0-9] "
          "^evidence: dist distance_trend, bear bearing_trend, afac actor_faces_target, tfac target_faces_actor,"
          -- $<TARGET_FILE:navint> eval trace ${PROJECT_SOURCE_DIR}/scenarios/san_diego.json)
+add_test(NAME cli.eval_trace_unknown_ship COMMAND ${_expect} 2
+         "--pair: .*san_diego.json has no ship 99 [(]its ships: 1, 2, 3, 10, "
+         -- $<TARGET_FILE:navint> eval trace ${PROJECT_SOURCE_DIR}/scenarios/san_diego.json --pair 99:1)
 # AIS: the Solent recording through the recognizers in-process and as a live world over DDS.
 add_test(NAME cli.eval_ais COMMAND ${_expect} 0 "\"vessels\":91" "\"close_passes\":[1-9]" "\"pair_steps\":.*\"pass\":[1-9]"
          -- $<TARGET_FILE:navint> eval ais --duration 900 --json)

@@ -280,8 +280,21 @@ int run_trace(const TraceCli& c) {
     if (!c.pair.empty()) {
         // The label of that pair goes first: it is the one traced.
         unsigned actor = 0, target = 0;
-        if (std::sscanf(c.pair.c_str(), "%u:%u", &actor, &target) != 2)
+        int used = 0;
+        if (std::sscanf(c.pair.c_str(), "%u:%u%n", &actor, &target, &used) != 2 ||
+            used != static_cast<int>(c.pair.size()))
             throw ConfigError("--pair: expected ACTOR:TARGET, e.g. 12:1, got '" + c.pair + "'");
+        if (actor == target) throw ConfigError("--pair: a ship has no intention toward itself ('" + c.pair + "')");
+        for (const unsigned id : {actor, target}) {
+            const bool known = std::any_of(scenario.agents.begin(), scenario.agents.end(),
+                                           [&](const AgentSpec& a) { return a.id == id; });
+            if (!known) {
+                std::string ids;
+                for (const AgentSpec& a : scenario.agents) ids += (ids.empty() ? "" : ", ") + std::to_string(a.id);
+                throw ConfigError("--pair: " + c.scenario + " has no ship " + std::to_string(id) +
+                                  " (its ships: " + ids + ")");
+            }
+        }
         const auto it = std::find_if(scenario.truth.begin(), scenario.truth.end(), [&](const TruthLabel& l) {
             return l.actor == actor && l.target == target && is_low_level(l.intention);
         });
