@@ -197,8 +197,12 @@ __device__ __forceinline__ float forward(const StepParams& prm, int m, float (&a
 
 /// M: the model count where known at compile time (every load of a pair's filter state can then be
 /// issued before the first model's arithmetic), 0 where it is prm.models.
+/// The shipped models' kernel (six models of six states) is held to 64 registers, four blocks an SM
+/// (left to itself: 70 registers, three blocks; held: 8 bytes of spill): 1-2.5% faster on an H100
+/// (kernels/PERF.md, 2026-12-23). The others keep what ptxas chooses (a minimum of 0 blocks; 1 would
+/// not: the general kernel then takes 69 registers, and four more registers cost it 15%).
 template <int S, int M>
-__global__ void __launch_bounds__(kBlock)
+__global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
     step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
                 const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
                 const std::uint8_t* __restrict__ actors, const std::uint8_t* __restrict__ turned,
