@@ -61,11 +61,17 @@ if [[ -n "${AB:-}" ]]; then  # AB=NAME: .devbin/navint against .devbin/NAME (a v
     done
 fi
 if [[ -n "${PROFILE:-}" ]]; then
-    echo "== ncu: 8 kernels after the first 9 (three warm-up frames) at ${PROFILE} ships (clocks left alone)"
-    timeout 240 ncu --clock-control none --launch-skip 9 --launch-count 8 --section SpeedOfLight --section Occupancy \
+    # A frame is up to eight chunks of five kernels each (step, count, the scan's two, gather): 40
+    # step kernels skipped are at least five frames, past the first (no filter state to read yet).
+    echo "== ncu: 2 step kernels after the first 40 (five frames or more) at ${PROFILE} ships, then the other kernels of one chunk (clocks left alone)"
+    timeout 240 ncu --clock-control none --kernel-name regex:step_kernel --launch-skip 40 --launch-count 2 \
+        --section SpeedOfLight --section Occupancy --section MemoryWorkloadAnalysis \
         .devbin/navint bench recognize --backends cuda --agents "$PROFILE" --seconds 0.05 >"$OUT/ncu.txt" 2>&1
+    timeout 240 ncu --clock-control none --kernel-name regex:"count_kernel|gather_kernel|DeviceScan" --launch-skip 160 \
+        --launch-count 4 --section SpeedOfLight .devbin/navint bench recognize --backends cuda --agents "$PROFILE" \
+        --seconds 0.05 >>"$OUT/ncu.txt" 2>&1
     echo "ncu exit $?"
-    grep -E "step_kernel|hand_out|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput" "$OUT/ncu.txt" | head -60
+    grep -E "step_kernel|gather_kernel|count_kernel|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput|L2 Hit|Achieved Occupancy" "$OUT/ncu.txt" | head -60
 fi
 fi
 # The device memory each process holds while a pipeline runs, sampled every second:
