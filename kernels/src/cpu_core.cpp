@@ -115,7 +115,8 @@ std::atomic<bool> g_cpu_baseline{false};  // set_cpu_build(baseline)
 
 /// One chunk of a step through `build`.
 template <int SP>
-void step_range(CpuBuild build, const StepView& v, std::size_t begin, std::size_t end, std::vector<PairIntent>& out) {
+void step_range(CpuBuild build, const StepView& v, std::size_t begin, std::size_t end,
+                std::vector<RecognizedPair>& out) {
 #if NAVINT_CPU_V3
     if (build == CpuBuild::x86_64_v3) {
         v3::step_range<SP>(v, begin, end, out);
@@ -169,8 +170,8 @@ public:
         }
     }
 
-    std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
-                                     std::span<const std::uint8_t> observe) override {
+    std::span<const RecognizedPair> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
+                                         std::span<const std::uint8_t> observe) override {
         if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != pairs())) {
             throw std::invalid_argument("recognition step: states or mask do not match the layout");
         }
@@ -356,8 +357,8 @@ private:
     std::vector<std::uint16_t> ring_;
     std::vector<int> symbol_;
     std::vector<PairIntent> results_;
-    std::vector<std::vector<PairIntent>> per_chunk_;
-    std::vector<PairIntent> intents_;
+    std::vector<std::vector<RecognizedPair>> per_chunk_;
+    std::vector<RecognizedPair> intents_;
 };
 
 }  // namespace

@@ -67,7 +67,7 @@ template <int SP, typename A>
 }
 
 template <int SP>
-void step_range(const StepView& v, std::size_t begin, std::size_t end, std::vector<PairIntent>& out) {
+void step_range(const StepView& v, std::size_t begin, std::size_t end, std::vector<RecognizedPair>& out) {
     const PackedModels& p = *v.p;
     const int models = p.models;
     const auto nm = static_cast<std::size_t>(models);
@@ -102,7 +102,7 @@ void step_range(const StepView& v, std::size_t begin, std::size_t end, std::vect
                    (v.actors != nullptr && v.actors[ai] == 0)) {
             if (settled) {  // not observed: the history stands
                 v.symbol[pair] = -1;
-                if (v.results[pair].model >= 0) out.push_back(v.results[pair]);
+                if (v.results[pair].model >= 0) out.push_back(recognized(v.results[pair]));
                 continue;
             }
         } else {
@@ -142,6 +142,6 @@ void step_range(const StepView& v, std::size_t begin, std::size_t end, std::vect
         const double weight = score_weight(n, p.select, p.weights.data(), static_cast<int>(p.weights.size()));
         const Selected r = select_scores(score, 1, n, weight, p.select);
         v.results[pair] = {v.results[pair].pair, r.model, r.confidence, r.log_likelihood_per_symbol};
-        if (r.model >= 0) out.push_back(v.results[pair]);
+        if (r.model >= 0) out.push_back(recognized(v.results[pair]));
     }
 }

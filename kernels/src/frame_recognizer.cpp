@@ -111,9 +111,9 @@ bool FrameRecognizer::recognize(bool masked) {
     const auto intents = core_->step(
         previous_, now_, masked && n > 1 ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>());
     recognitions_.clear();
-    for (const PairIntent& i : intents) {
+    for (const RecognizedPair& i : intents) {
         const auto [ai, ti] = pair_agents(n, i.pair);
-        recognitions_.push_back({ids_[ai], ids_[ti], {i.model, i.confidence, i.log_likelihood_per_symbol}});
+        recognitions_.push_back({ids_[ai], ids_[ti], i.result()});
     }
     previous_.swap(now_);
     ++steps_;
@@ -163,7 +163,8 @@ std::vector<Recognition> FrameRecognizer::all_pairs() const {
     for (const PairIntent& i : results) {
         const auto [ai, ti] = pair_agents(ids_.size(), i.pair);
         if (ids_[ai] % shard_count_ != shard_index_) continue;
-        out.push_back({ids_[ai], ids_[ti], {i.model, i.confidence, i.log_likelihood_per_symbol}});
+        // As a step hands them out (the confidence to 1/65535), so that both views agree.
+        out.push_back({ids_[ai], ids_[ti], i.model >= 0 ? recognized(i).result() : PairResult{}});
     }
     return out;
 }

@@ -134,8 +134,8 @@ PackedModels pack(const ModelSet& m, int padded_states) {
     return p;
 }
 
-PairResult select(const ModelSet& models, std::span<const double> ll, int symbol_count) {
-    PairResult r;
+PairIntent select(const ModelSet& models, std::span<const double> ll, int symbol_count) {
+    PairIntent r;
     if (symbol_count < models.min_symbols || ll.empty()) return r;
     const auto best = std::max_element(ll.begin(), ll.end());
     if (!std::isfinite(*best)) return r;

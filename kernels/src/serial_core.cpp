@@ -44,8 +44,8 @@ public:
         actors_.assign(actors.begin(), actors.end());
     }
     std::size_t agents() const override { return agents_; }
-    std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
-                                     std::span<const std::uint8_t> observe) override {
+    std::span<const RecognizedPair> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
+                                         std::span<const std::uint8_t> observe) override {
         const std::size_t nm = models_.models.size();
         std::vector<int> window;
         intents_.clear();
@@ -85,9 +85,9 @@ public:
                                     manoeuvred ? f.manoeuvre_margin : f.switch_margin);
                 }
             }
-            const PairResult r = select(models_, std::span(ll_).subspan(p * nm, nm), count_[p]);
-            results_[p] = {static_cast<std::uint32_t>(p), r.model, r.confidence, r.log_likelihood_per_symbol};
-            if (r.model >= 0) intents_.push_back(results_[p]);
+            results_[p] = select(models_, std::span(ll_).subspan(p * nm, nm), count_[p]);
+            results_[p].pair = static_cast<std::uint32_t>(p);
+            if (results_[p].model >= 0) intents_.push_back(recognized(results_[p]));
         }
         return intents_;
     }
@@ -148,7 +148,7 @@ private:
     std::vector<double> ll_;
     std::vector<std::vector<std::vector<double>>> alpha_;  // per pair, per model
     std::vector<PairIntent> results_;
-    std::vector<PairIntent> intents_;
+    std::vector<RecognizedPair> intents_;
 };
 
 }  // namespace

@@ -61,6 +61,10 @@ for t, name, rss, fds, threads in rows:
 ok = True
 print(f"soak.sh: after {warm:.0f} s of warm-up, per process: RSS (kB) first→last, growth per 10 min; fds; threads")
 for name, s in sorted(by.items()):
+    # The simulator ends the run itself: its last sample may fall while it tears its participant
+    # down (seen once: fds 20 -> 10, threads 10 -> 5, on a machine busy building the fuzzers).
+    if name == "simulator":
+        s = s[:-1]
     s = [x for x in s if x[0] >= warm]
     if len(s) < 2:
         print(f"soak.sh: {name}: too few samples"); ok = False; continue
@@ -70,6 +74,9 @@ for name, s in sorted(by.items()):
     bad = per10 >= 1024 or len(fds) > 1 or len(threads) > 1
     ok = ok and not bad
     print(f"soak.sh: {name:11s} RSS {r0}→{r1} ({per10:+.0f} kB/10 min); fds {fds}; threads {threads}{'  <-- FAIL' if bad else ''}")
+    if bad:  # when the counts changed
+        changes = [x for i, x in enumerate(s) if i > 0 and x[2:] != s[i - 1][2:]]
+        print(f"soak.sh: {name}: samples (s, RSS, fds, threads) {s[0]} then, where fds or threads changed, {changes}")
 sys.exit(0 if ok else 1)
 PY
 check_alerts_recorded

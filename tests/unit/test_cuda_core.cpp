@@ -56,22 +56,22 @@ ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switc
 /// models' scores equal to 1e-4 or at the switching or manoeuvre margin, or the score per symbol at the
 /// threshold — may go either way (counted in `ties`). Anything else is a real difference, and the
 /// scores themselves must always agree.
-void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda, const std::vector<PairIntent>& expected,
-                      std::span<const PairIntent> got, const ModelSet& models, const std::string& where,
-                      std::size_t sampled, std::size_t& ties) {
+void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda,
+                      const std::vector<RecognizedPair>& expected, std::span<const RecognizedPair> got,
+                      const ModelSet& models, const std::string& where, std::size_t sampled, std::size_t& ties) {
     ASSERT_EQ(cpu.all_symbols(), cuda.all_symbols()) << where;
     // Each core's every-pair results are its list's, pair for pair, and none for the pairs not in it.
-    const auto same_as_list = [&](const RecognitionCore& core, std::span<const PairIntent> list, const char* name) {
+    const auto same_as_list = [&](const RecognitionCore& core, std::span<const RecognizedPair> list, const char* name) {
         const auto all = core.all_results();
         ASSERT_EQ(all.size(), cpu.pairs()) << name;
         std::size_t listed = 0;
         for (std::size_t p = 0; p < all.size(); ++p) {
             ASSERT_EQ(all[p].pair, p) << name << ": unwritten result, " << where;
             if (listed < list.size() && list[listed].pair == p) {
-                const PairIntent& x = list[listed++];
+                const RecognizedPair& x = list[listed++];
                 ASSERT_EQ(all[p].model, x.model) << name << ", " << where << ", pair " << p;
-                ASSERT_EQ(all[p].confidence, x.confidence) << name << ", " << where << ", pair " << p;
-                ASSERT_EQ(all[p].log_likelihood_per_symbol, x.log_likelihood_per_symbol) << name << ", " << where;
+                ASSERT_EQ(quantize_confidence(all[p].confidence), x.confidence_q)
+                    << name << ", " << where << ", pair " << p;
             } else {
                 ASSERT_LT(all[p].model, 0) << name << ", " << where << ", pair " << p << ": a result not in the list";
             }
@@ -80,12 +80,12 @@ void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda, c
     };
     ASSERT_NO_FATAL_FAILURE(same_as_list(cpu, expected, "cpu"));
     ASSERT_NO_FATAL_FAILURE(same_as_list(cuda, got, "cuda"));
-    std::map<std::uint32_t, PairIntent> on_cpu, on_gpu;
-    for (const PairIntent& x : expected) on_cpu[x.pair] = x;
-    for (const PairIntent& x : got) on_gpu[x.pair] = x;
+    std::map<std::uint32_t, RecognizedPair> on_cpu, on_gpu;
+    for (const RecognizedPair& x : expected) on_cpu[x.pair] = x;
+    for (const RecognizedPair& x : got) on_gpu[x.pair] = x;
     ASSERT_EQ(on_gpu.size(), got.size()) << where << ": a pair twice in the compact list";
     ASSERT_TRUE(std::is_sorted(got.begin(), got.end(),
-                               [](const PairIntent& x, const PairIntent& y) { return x.pair < y.pair; }))
+                               [](const RecognizedPair& x, const RecognizedPair& y) { return x.pair < y.pair; }))
         << where << ": the compact list out of pair order";
     std::set<std::uint32_t> pairs_seen;
     for (const auto& [pair, x] : on_cpu) pairs_seen.insert(pair);
@@ -94,7 +94,7 @@ void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda, c
         const auto c = on_cpu.find(pair);
         const auto g = on_gpu.find(pair);
         if (c != on_cpu.end() && g != on_gpu.end() && c->second.model == g->second.model) {
-            ASSERT_NEAR(c->second.confidence, g->second.confidence, 1e-4) << where;
+            ASSERT_NEAR(c->second.confidence(), g->second.confidence(), 1e-4) << where;
             continue;
         }
         const auto la = cpu.log_likelihoods(pair);
@@ -109,12 +109,12 @@ void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda, c
         const double manoeuvring = models.filter.manoeuvre_margin;
         const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol) ||
                                 (manoeuvring > 0.0 && gap <= manoeuvring + tol);
-        const PairIntent& shown = c != on_cpu.end() ? c->second : g->second;
+        const PairIntent shown = (c != on_cpu.end() ? cpu : cuda).all_results()[pair];
         const bool threshold_tie = std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=
                                    1e-3 * std::max(1.0, std::abs(models.threshold_per_symbol));
         ASSERT_TRUE(models_tie || threshold_tie)
-            << where << ", pair " << pair << ": cpu model " << (c != on_cpu.end() ? c->second.model : -1)
-            << ", cuda model " << (g != on_gpu.end() ? g->second.model : -1) << ", top scores " << gap
+            << where << ", pair " << pair << ": cpu model " << (c != on_cpu.end() ? int{c->second.model} : -1)
+            << ", cuda model " << (g != on_gpu.end() ? int{g->second.model} : -1) << ", top scores " << gap
             << " apart, per symbol " << shown.log_likelihood_per_symbol << ": not a tie";
         ++ties;
     }
@@ -175,7 +175,7 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                     cuda->set_actors(actors);
                 }
                 const auto a = cpu->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
-                const std::vector<PairIntent> expected(a.begin(), a.end());
+                const std::vector<RecognizedPair> expected(a.begin(), a.end());
                 const auto b = cuda->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
                 const std::string where = std::to_string(count) + " models, agents " + std::to_string(agents) +
                                           ", step " + std::to_string(step);
@@ -228,7 +228,7 @@ TEST(CudaCore, AShardsCoreHoldsOnlyItsRowsAndAgreesWithTheCpuOneAsTheyChange) {
         const auto observe = step % 2 == 1 ? std::span<const std::uint8_t>(mask) : std::span<const std::uint8_t>();
         full->step(before, fleet.ships(), observe);
         const auto a = cpu->step(before, fleet.ships(), observe);
-        const std::vector<PairIntent> expected(a.begin(), a.end());
+        const std::vector<RecognizedPair> expected(a.begin(), a.end());
         const auto b = cuda->step(before, fleet.ships(), observe);
         if (step == 1) {
             EXPECT_GT(cuda->device_bytes(), 0U);

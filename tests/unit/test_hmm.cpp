@@ -233,7 +233,7 @@ TEST(Cores, BatchedAndSerialAgree) {
                 cpu->set_actors(actors);
             }
             const auto a = serial->step(before, fleet.ships(), mask);
-            const std::vector<PairIntent> a_copy(a.begin(), a.end());
+            const std::vector<RecognizedPair> a_copy(a.begin(), a.end());
             const auto b = cpu->step(before, fleet.ships(), mask);
             std::vector<bool> turned(kAgents);  // a turn of more than 8° at this step
             for (std::size_t i = 0; i < kAgents; ++i) {
@@ -266,11 +266,10 @@ TEST(Cores, BatchedAndSerialAgree) {
             ASSERT_EQ(a_copy.size(), b.size()) << "step " << t;
             for (std::size_t i = 0; i < b.size(); ++i) {
                 ASSERT_EQ(a_copy[i].pair, b[i].pair);
-                EXPECT_NEAR(a_copy[i].confidence, b[i].confidence, 1e-4 + held / 2.0);  // softmax: ≤ ½ per nat
+                EXPECT_NEAR(a_copy[i].confidence(), b[i].confidence(), 1e-4 + held / 2.0);  // softmax: ≤ ½ per nat
                 if (a_copy[i].model == b[i].model) continue;
                 // Only a tie within the held state's precision may select the other model.
                 const auto ll = serial->log_likelihoods(b[i].pair);
-                ASSERT_TRUE(a_copy[i].model >= 0 && b[i].model >= 0);
                 EXPECT_NEAR(ll[static_cast<std::size_t>(a_copy[i].model)], ll[static_cast<std::size_t>(b[i].model)],
                             2.0 * held)
                     << "pair " << b[i].pair << " step " << t << ": another model selected, not at a tie";
@@ -510,7 +509,7 @@ TEST(Cores, ActorFlagsAreARowMask) {
             const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
             fleet.advance(2.0);
             const auto a = flagged->step(before, fleet.ships());
-            const std::vector<PairIntent> a_copy(a.begin(), a.end());
+            const std::vector<RecognizedPair> a_copy(a.begin(), a.end());
             const auto b = masked->step(before, fleet.ships(), rows);
             ASSERT_EQ(a_copy.size(), b.size()) << to_string(kind) << " step " << t;
             for (std::size_t i = 0; i < b.size(); ++i) {
@@ -562,7 +561,7 @@ TEST(Cores, AShardsCpuCoreHoldsOnlyItsRowsAndAgreesWithTheSerialOneAsTheyChange)
         fleet.advance(2.0);
         full->step(before, fleet.ships());
         const auto a = serial->step(before, fleet.ships());
-        const std::vector<PairIntent> a_copy(a.begin(), a.end());
+        const std::vector<RecognizedPair> a_copy(a.begin(), a.end());
         const auto b = cpu->step(before, fleet.ships());
         if (t == 0) {
             EXPECT_GT(cpu->host_bytes(), 0U);
@@ -573,7 +572,7 @@ TEST(Cores, AShardsCpuCoreHoldsOnlyItsRowsAndAgreesWithTheSerialOneAsTheyChange)
         for (std::size_t i = 0; i < b.size(); ++i) {
             ASSERT_EQ(a_copy[i].pair, b[i].pair) << "step " << t;
             ASSERT_EQ(a_copy[i].model, b[i].model);
-            EXPECT_NEAR(a_copy[i].confidence, b[i].confidence, 1e-4);
+            EXPECT_NEAR(a_copy[i].confidence(), b[i].confidence(), 1e-4);
         }
         ASSERT_EQ(serial->all_symbols(), cpu->all_symbols()) << "step " << t;
         const auto ra = serial->all_results(), rb = cpu->all_results();
@@ -592,6 +591,50 @@ TEST(Cores, AShardsCpuCoreHoldsOnlyItsRowsAndAgreesWithTheSerialOneAsTheyChange)
     EXPECT_GT(recognized, 0U);
     EXPECT_EQ(cpu->host_bytes(), full->host_bytes()) << "every actor again: every row held";
     EXPECT_THROW(cpu->symbol(cpu->pairs()), std::out_of_range);
+}
+
+// A step hands out 8 bytes a pair with an intention: the pair, the model and the confidence to
+// 1/65535, rounded to nearest (even at a tie); each core's list is its every-pair results so.
+TEST(Cores, AStepsListIsEachResultInEightBytes) {
+    EXPECT_EQ(quantize_confidence(0.0F), 0U);
+    EXPECT_EQ(quantize_confidence(1.0F), 65535U);
+    EXPECT_EQ(quantize_confidence(0.5F), 32768U);  // 32767.5: to the even neighbour
+    EXPECT_EQ(quantize_confidence(2.0F / 65535.0F), 2U);
+    SplitMix64 rng(5);
+    for (int i = 0; i < 100000; ++i) {
+        const auto c = static_cast<float>(rng.uniform(0.0, 1.0));
+        const RecognizedPair r{7, 3, quantize_confidence(c)};
+        ASSERT_LE(std::abs(r.confidence() - c), 0.5F / 65535.0F + 1e-7F) << c;
+        ASSERT_EQ(r.result().model, 3);
+    }
+    FilterConfig filter;
+    filter.forgetting = 0.9;
+    const ModelSet set = random_set(0, filter, 41);
+    for (const CoreKind kind : {CoreKind::serial, CoreKind::cpu}) {
+        auto core = make_core(kind, set);
+        constexpr std::size_t kAgents = 20;
+        core->resize(kAgents);
+        RandomFleet fleet(kAgents, 3000.0, 3);
+        std::size_t listed = 0;
+        for (int t = 0; t < 12; ++t) {
+            const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+            fleet.advance(2.0);
+            const auto list = core->step(before, fleet.ships());
+            const auto all = core->all_results();
+            std::size_t i = 0;
+            for (const PairIntent& r : all) {
+                if (r.model < 0) continue;
+                ASSERT_LT(i, list.size()) << to_string(kind) << " step " << t;
+                ASSERT_EQ(list[i].pair, r.pair);
+                ASSERT_EQ(list[i].model, r.model);
+                ASSERT_EQ(list[i].confidence_q, quantize_confidence(r.confidence));
+                ++i;
+            }
+            ASSERT_EQ(i, list.size()) << to_string(kind) << " step " << t << ": a listed pair without a result";
+            listed += list.size();
+        }
+        EXPECT_GT(listed, 0U) << to_string(kind);
+    }
 }
 
 // The services step the core on a worker thread of their own; OpenMP's omp_set_num_threads() would

@@ -306,7 +306,8 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             std::string note;
             if (window > 0 && r.warm_steps < window + 1) note = "window not yet full (warm-up budget)";
             if (*kind == kernels::CoreKind::cuda) {
-                const double bytes = bytes_per_pair(m) * static_cast<double>(pairs) + 16.0 * r.recognized;
+                const double bytes = bytes_per_pair(m) * static_cast<double>(pairs) +
+                                     static_cast<double>(sizeof(kernels::RecognizedPair)) * r.recognized;
                 const double floor_ms = bytes / (device->copy_gb_per_s * 1e9) * 1000.0;
                 if (o.cuda_chunk_pairs) row["chunk_pairs"] = *o.cuda_chunk_pairs;
                 row["device_bytes"] = r.device_bytes;

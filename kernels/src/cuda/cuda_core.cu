@@ -112,17 +112,22 @@ __global__ void __launch_bounds__(kBlock) count_kernel(const std::uint32_t* __re
     if (i == words) counts[i] = 0;
 }
 
-/// out[offsets[warp − w0] + rank among the warp's chosen] = results[p] for each chosen pair p of
-/// [lo, hi), lo a multiple of 32.
+/// out[offsets[warp − w0] + rank among the warp's chosen] = results[p], as the 8 bytes a step hands
+/// out (RecognizedPair, the confidence rounded as quantize_confidence does), for each chosen pair p
+/// of [lo, hi), lo a multiple of 32.
 __global__ void __launch_bounds__(kBlock)
     gather_kernel(const PairIntent* __restrict__ results, const std::uint32_t* __restrict__ chosen,
-                  const int* __restrict__ offsets, std::uint32_t lo, std::uint32_t hi, PairIntent* __restrict__ out) {
+                  const int* __restrict__ offsets, std::uint32_t lo, std::uint32_t hi,
+                  RecognizedPair* __restrict__ out) {
     const std::uint32_t p = lo + blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= hi) return;
     const std::uint32_t bits = chosen[p >> 5U];
     const std::uint32_t lane = p & 31U;
     if (((bits >> lane) & 1U) == 0U) return;
-    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = results[p];
+    const PairIntent r = results[p];
+    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] =
+        RecognizedPair{r.pair, static_cast<std::uint16_t>(r.model),
+                       static_cast<std::uint16_t>(__float2uint_rn(r.confidence * 65535.0F))};
 }
 
 /// Model m's α of pair p from its words (a word's high half past the last state unused).
@@ -470,7 +475,6 @@ public:
         rows_.resize(agents);
         for (std::size_t i = 0; i < agents; ++i) rows_[i] = static_cast<std::uint32_t>(i);
         release();  // allocated at the first step, for the rows held then (set_actors may shrink them)
-        intents_.clear();
     }
     std::size_t agents() const override { return agents_; }
     void set_actors(std::span<const std::uint8_t> actors) override {
@@ -497,16 +501,15 @@ public:
         NAVINT_CUDA(cudaStreamSynchronize(stream_));
     }
 
-    std::span<const PairIntent> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
-                                     std::span<const std::uint8_t> observe) override {
-        intents_.clear();
-        if (pairs() == 0) return intents_;
+    std::span<const RecognizedPair> step(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
+                                         std::span<const std::uint8_t> observe) override {
+        if (pairs() == 0) return {};
         if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != pairs())) {
             throw std::invalid_argument("recognition step: states or mask do not match the layout");
         }
         if (!allocated_) relayout(rows_);
         const std::size_t n = local_pairs();
-        if (n == 0) return intents_;
+        if (n == 0) return {};
         std::memcpy(staging_.data(), before.data(), agents_ * sizeof(pair_math::Ship));
         std::memcpy(staging_.data() + agents_, now.data(), agents_ * sizeof(pair_math::Ship));
         NAVINT_CUDA(cudaMemcpyAsync(ships_.data(), staging_.data(), 2 * agents_ * sizeof(pair_math::Ship),
@@ -563,7 +566,7 @@ public:
                 out_.grow(found + k, found);
             }
             NAVINT_CUDA(cudaMemcpyAsync(out_.data() + found, compact_.data() + static_cast<std::size_t>(c) * chunk,
-                                        k * sizeof(PairIntent), cudaMemcpyDeviceToHost, copy_stream_));
+                                        k * sizeof(RecognizedPair), cudaMemcpyDeviceToHost, copy_stream_));
             found += k;
         }
         NAVINT_CUDA(cudaStreamSynchronize(copy_stream_));
@@ -808,7 +811,7 @@ private:
     DeviceArray<std::uint16_t> ring_;
     DeviceArray<int> symbol_;
     DeviceArray<PairIntent> results_;
-    DeviceArray<PairIntent> compact_;
+    DeviceArray<RecognizedPair> compact_;
     DeviceArray<std::uint32_t> chosen_;   // a word per warp of local pairs: which have an intention
     DeviceArray<int> counts_;             // a chunk's words' intentions, and a 0
     DeviceArray<int> offsets_;            // their exclusive scan: each word's place in the list, the total
@@ -820,9 +823,8 @@ private:
     bool actors_set_ = false;
     DeviceArray<std::uint8_t> temp_;  // CUB's scratch (the scan)
     PinnedArray<pair_math::Ship> staging_;
-    PinnedArray<PairIntent> out_;
+    PinnedArray<RecognizedPair> out_;
     int* found_ = nullptr;  // page-locked, a count per chunk
-    std::vector<PairIntent> intents_;
 };
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "navint/common/model.hpp"
 #include "navint/kernels/pair_math.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -37,16 +38,38 @@ namespace navint::kernels {
 struct PairResult {
     int model = -1;           // index into ModelSet::models, -1: none
     float confidence = 0.0F;  // posterior of that model among all (softmax of log-likelihoods)
-    float log_likelihood_per_symbol = 0.0F;
 };
 
-/// The result of one pair, by pair index (see pair_index).
+/// The result of one pair, by pair index (see pair_index), as a core holds it for every pair.
 struct PairIntent {
     std::uint32_t pair = 0;
     std::int32_t model = -1;
     float confidence = 0.0F;
-    float log_likelihood_per_symbol = 0.0F;
+    float log_likelihood_per_symbol = 0.0F;  // the best model's mean per symbol, against the threshold
 };
+
+/// A confidence in [0, 1] in 16 bits: round(confidence · 65535), to nearest even (one float
+/// multiplication, then the rounding: every core gives the same bits for the same float).
+inline std::uint16_t quantize_confidence(float confidence) {
+    return static_cast<std::uint16_t>(std::lrint(confidence * 65535.0F));
+}
+
+/// A pair with an intention as a step hands it out: 8 bytes, half a PairIntent, because at 10,000
+/// ships some 12 million of them cross from the GPU every frame (at 16 bytes a tenth of the frame,
+/// a quarter at 1,000 ships: kernels/PERF.md, 2026-12-23). The confidence to 1/65535.
+struct RecognizedPair {
+    std::uint32_t pair = 0;
+    std::uint16_t model = 0;         // index into ModelSet::models
+    std::uint16_t confidence_q = 0;  // quantize_confidence(confidence)
+    float confidence() const { return static_cast<float>(confidence_q) / 65535.0F; }
+    PairResult result() const { return {model, confidence()}; }
+};
+static_assert(sizeof(RecognizedPair) == 8);
+
+/// The step's record of a pair that has an intention (r.model >= 0).
+inline RecognizedPair recognized(const PairIntent& r) {
+    return {r.pair, static_cast<std::uint16_t>(r.model), quantize_confidence(r.confidence)};
+}
 
 /// Ordered pairs of N agents are numbered actor-major: actor·(N−1) + (target, skipping the actor).
 constexpr std::size_t pair_index(std::size_t agents, std::size_t actor, std::size_t target) {
@@ -71,9 +94,9 @@ public:
     /// observed this step (no symbol; it keeps its history). A pair farther apart than the model
     /// set's max_range_m forgets its history; an actor slower than min_actor_speed_mps is not
     /// observed. Returns the pairs with an intention, in pair order (valid until the next call).
-    virtual std::span<const PairIntent> step(std::span<const pair_math::Ship> before,
-                                             std::span<const pair_math::Ship> now,
-                                             std::span<const std::uint8_t> observe = {}) = 0;
+    virtual std::span<const RecognizedPair> step(std::span<const pair_math::Ship> before,
+                                                 std::span<const pair_math::Ship> now,
+                                                 std::span<const std::uint8_t> observe = {}) = 0;
     /// The actors whose pairs this core observes (a recognizer shard's): one byte per agent, 0 for
     /// an actor whose pairs are never observed, as if masked out at every step. Empty: every actor.
     /// Holds for the following steps, until the next call or resize() (which clears it). A shard
@@ -131,7 +154,8 @@ constexpr std::size_t cuda_state_bytes(std::size_t pairs, int models, int states
     const std::size_t per_plane_pair = window_symbols > 0 ? static_cast<std::size_t>(window_symbols) * 2  // uint16
                                                           : alpha_words * 4;
     return cuda_plane_stride(pairs) * (per_plane_pair + m * 4 /* scores */) +
-           pairs * (4 /* count */ + 4 /* symbol */ + 2 * sizeof(PairIntent) /* result, compacted */) +
+           pairs * (4 /* count */ + 4 /* symbol */ + sizeof(PairIntent) /* result */ +
+                    sizeof(RecognizedPair) /* compacted */) +
            ((pairs + 31) / 32 + 1) * 12 /* a word per warp: which pairs have an intention, count, place */;
 }
 
@@ -173,6 +197,7 @@ std::unique_ptr<RecognitionCore> make_core(CoreKind kind, const ModelSet& models
 /// Selection: the most likely model for a pair, or none while it has fewer than min_symbols
 /// symbols, when the best mean log-likelihood per symbol is below the threshold, or when the
 /// background model is the most likely. The float64 reference of what every core does.
-PairResult select(const ModelSet& models, std::span<const double> log_likelihoods, int symbol_count);
+/// Its pair index is the caller's to fill in.
+PairIntent select(const ModelSet& models, std::span<const double> log_likelihoods, int symbol_count);
 
 }  // namespace navint::kernels
