@@ -67,10 +67,11 @@ if [[ -n "${PROFILE:-}" ]]; then
     timeout 240 ncu --clock-control none --kernel-name regex:step_kernel --launch-skip 40 --launch-count 2 \
         --section SpeedOfLight --section Occupancy --section MemoryWorkloadAnalysis \
         .devbin/navint bench recognize --backends cuda --agents "$PROFILE" --seconds 0.05 >"$OUT/ncu.txt" 2>&1
+    step_rc=$?
     timeout 240 ncu --clock-control none --kernel-name regex:"count_kernel|gather_kernel|DeviceScan" --launch-skip 160 \
         --launch-count 4 --section SpeedOfLight .devbin/navint bench recognize --backends cuda --agents "$PROFILE" \
         --seconds 0.05 >>"$OUT/ncu.txt" 2>&1
-    echo "ncu exit $?"
+    echo "ncu exit $step_rc (step kernels), $? (the others)"
     grep -E "step_kernel|gather_kernel|count_kernel|Device[A-Za-z]*Kernel|Duration|DRAM Throughput|Memory Throughput|L2 Hit|Achieved Occupancy" "$OUT/ncu.txt" | head -60
 fi
 fi

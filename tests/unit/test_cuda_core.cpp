@@ -61,8 +61,9 @@ void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda,
                       const ModelSet& models, const std::string& where, std::size_t sampled, std::size_t& ties) {
     ASSERT_EQ(cpu.all_symbols(), cuda.all_symbols()) << where;
     // Each core's every-pair results are its list's, pair for pair, and none for the pairs not in it.
-    const auto same_as_list = [&](const RecognitionCore& core, std::span<const RecognizedPair> list, const char* name) {
-        const auto all = core.all_results();
+    const std::vector<PairIntent> all_cpu = cpu.all_results(), all_cuda = cuda.all_results();
+    const auto same_as_list = [&](const std::vector<PairIntent>& all, std::span<const RecognizedPair> list,
+                                  const char* name) {
         ASSERT_EQ(all.size(), cpu.pairs()) << name;
         std::size_t listed = 0;
         for (std::size_t p = 0; p < all.size(); ++p) {
@@ -78,8 +79,8 @@ void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda,
         }
         ASSERT_EQ(listed, list.size()) << name << ", " << where << ": the list out of pair order";
     };
-    ASSERT_NO_FATAL_FAILURE(same_as_list(cpu, expected, "cpu"));
-    ASSERT_NO_FATAL_FAILURE(same_as_list(cuda, got, "cuda"));
+    ASSERT_NO_FATAL_FAILURE(same_as_list(all_cpu, expected, "cpu"));
+    ASSERT_NO_FATAL_FAILURE(same_as_list(all_cuda, got, "cuda"));
     std::map<std::uint32_t, RecognizedPair> on_cpu, on_gpu;
     for (const RecognizedPair& x : expected) on_cpu[x.pair] = x;
     for (const RecognizedPair& x : got) on_gpu[x.pair] = x;
@@ -109,7 +110,7 @@ void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda,
         const double manoeuvring = models.filter.manoeuvre_margin;
         const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol) ||
                                 (manoeuvring > 0.0 && gap <= manoeuvring + tol);
-        const PairIntent shown = (c != on_cpu.end() ? cpu : cuda).all_results()[pair];
+        const PairIntent& shown = (c != on_cpu.end() ? all_cpu : all_cuda)[pair];
         const bool threshold_tie = std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=
                                    1e-3 * std::max(1.0, std::abs(models.threshold_per_symbol));
         ASSERT_TRUE(models_tie || threshold_tie)

@@ -112,9 +112,8 @@ __global__ void __launch_bounds__(kBlock) count_kernel(const std::uint32_t* __re
     if (i == words) counts[i] = 0;
 }
 
-/// out[offsets[warp − w0] + rank among the warp's chosen] = results[p], as the 8 bytes a step hands
-/// out (RecognizedPair, the confidence rounded as quantize_confidence does), for each chosen pair p
-/// of [lo, hi), lo a multiple of 32.
+/// out[offsets[warp − w0] + rank among the warp's chosen] = recognized(results[p]) (the 8 bytes a
+/// step hands out) for each chosen pair p of [lo, hi), lo a multiple of 32.
 __global__ void __launch_bounds__(kBlock)
     gather_kernel(const PairIntent* __restrict__ results, const std::uint32_t* __restrict__ chosen,
                   const int* __restrict__ offsets, std::uint32_t lo, std::uint32_t hi,
@@ -124,10 +123,7 @@ __global__ void __launch_bounds__(kBlock)
     const std::uint32_t bits = chosen[p >> 5U];
     const std::uint32_t lane = p & 31U;
     if (((bits >> lane) & 1U) == 0U) return;
-    const PairIntent r = results[p];
-    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] =
-        RecognizedPair{r.pair, static_cast<std::uint16_t>(r.model),
-                       static_cast<std::uint16_t>(__float2uint_rn(r.confidence * 65535.0F))};
+    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = recognized(results[p]);
 }
 
 /// Model m's α of pair p from its words (a word's high half past the last state unused).

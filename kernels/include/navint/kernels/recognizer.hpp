@@ -49,9 +49,13 @@ struct PairIntent {
 };
 
 /// A confidence in [0, 1] in 16 bits: round(confidence · 65535), to nearest even (one float
-/// multiplication, then the rounding: every core gives the same bits for the same float).
-inline std::uint16_t quantize_confidence(float confidence) {
+/// multiplication, then the rounding: the host and the card give the same bits for the same float).
+NAVINT_HD std::uint16_t quantize_confidence(float confidence) {
+#if defined(__CUDA_ARCH__)
+    return static_cast<std::uint16_t>(__float2uint_rn(confidence * 65535.0F));
+#else
     return static_cast<std::uint16_t>(std::lrint(confidence * 65535.0F));
+#endif
 }
 
 /// A pair with an intention as a step hands it out: 8 bytes, half a PairIntent, because at 10,000
@@ -66,8 +70,8 @@ struct RecognizedPair {
 };
 static_assert(sizeof(RecognizedPair) == 8);
 
-/// The step's record of a pair that has an intention (r.model >= 0).
-inline RecognizedPair recognized(const PairIntent& r) {
+/// The step's record of a pair that has an intention (r.model >= 0), on the host and on the card.
+NAVINT_HD RecognizedPair recognized(const PairIntent& r) {
     return {r.pair, static_cast<std::uint16_t>(r.model), quantize_confidence(r.confidence)};
 }
 
