@@ -38,7 +38,10 @@ sample() {
     echo "$((SECONDS - start)) $name $rss $fds $threads" >> "$out/samples.txt"
   done
 }
-while kill -0 "${pid[simulator]}" 2>/dev/null; do
+# Sampled within the run's duration only: the simulator ends the run itself and then tears its
+# participant down (half its fds and threads gone), which a sample taken then would call a change.
+# Its run starts once the others are up, so none of it falls before `start + duration`.
+while kill -0 "${pid[simulator]}" 2>/dev/null && ((SECONDS - start < duration)); do
   sample
   for s in controller visibility recognizer planner; do
     kill -0 "${pid[$s]}" 2>/dev/null || fail "the $s died"
@@ -61,10 +64,6 @@ for t, name, rss, fds, threads in rows:
 ok = True
 print(f"soak.sh: after {warm:.0f} s of warm-up, per process: RSS (kB) first→last, growth per 10 min; fds; threads")
 for name, s in sorted(by.items()):
-    # The simulator ends the run itself: its last sample may fall while it tears its participant
-    # down (seen once: fds 20 -> 10, threads 10 -> 5, on a machine busy building the fuzzers).
-    if name == "simulator":
-        s = s[:-1]
     s = [x for x in s if x[0] >= warm]
     if len(s) < 2:
         print(f"soak.sh: {name}: too few samples"); ok = False; continue
