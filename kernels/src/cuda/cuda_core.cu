@@ -10,25 +10,26 @@
 // 10,000 ships the list is ~200 MB, ~4 ms over PCIe, which one piece would add to the kernel's
 // time (PERF.md, 2026-12-22).
 //
-// Layout on the device, structure-of-arrays so that a warp's loads are coalesced, over the "local"
-// pairs p of the rows held (a shard's actors, set_actors; every actor otherwise), row after row:
-//   alpha[(m·W + k)·P + p]  filter state of pair p, model m, states 2k and 2k + 1 (forgetting
-//                           mode; W = ⌈S/2⌉ words): two IEEE half-precision values in a 32-bit word,
-//                           rounded to nearest even as the CPU core rounds them. The arithmetic is
-//                           float and α is normalised; its bytes were most of a frame's traffic
-//                           (PERF.md, 2026-12-22 (night)), and a word per load keeps a warp's
-//                           request 128 bytes
-//   score[m·P + p]          score of pair p under model m
-//   count[p]                symbols seen since reset
-//   ring[k·P + p]           window mode: the pair's last W symbols (uint16)
+// Layout on the device, over the "local" pairs p of the rows held (a shard's actors, set_actors;
+// every actor otherwise), row after row. A pair's filter state is T 32-bit words (cuda_tile_words),
+// held in tiles of 32 pairs, word-major within a tile: word w of pair p at
+//   state[(p / 32)·32·T + w·32 + p % 32]
+// so that a warp's load of one word is one 128-byte line and a warp's whole state is T consecutive
+// lines (one stream through DRAM instead of T planes of every pair; PERF.md, 2026-12-23 (fourth
+// session)). The words:
+//   [m·W + k]               forgetting mode: model m's states 2k and 2k + 1 (W = ⌈S/2⌉ words), two
+//                           IEEE half-precision values, rounded to nearest even as the CPU core
+//                           rounds them. The arithmetic is float and α is normalised; its bytes were
+//                           most of a frame's traffic (PERF.md, 2026-12-22 (night))
+//   [A + m]                 the score under model m, a float's bits (A = M·W, 0 in window mode)
+//   [A + M]                 symbols seen since reset
+// and beside them
+//   ring[k·P + p]           window mode: the pair's last W symbols (uint16), planes of stride P:
+//                           the local pairs rounded up to 64 elements, so that every plane starts
+//                           where plane 0 does within a 256-byte segment (unaligned planes cost 25%
+//                           at 10,000 ships, kernels/PERF.md, 2026-12-22)
 //   results[p]              PairIntent (its `pair` the global index), read by the gather
 //   chosen[p / 32]          bit p % 32: pair p has an intention (a warp's ballot)
-// P, the planes' stride, is the local pairs rounded up to 64 elements, so that every plane starts
-// where plane 0 does within a 256-byte segment and a warp's 32 loads from a plane are one 128-byte
-// line. With P the pair count itself, every other plane of 10,000 ships starts 64 bytes off a line
-// (P·4 = 2⁶·…) and a warp's loads from it span two: measured on an H100, 3.58 G pairs/s there
-// against 4.79 G at 12,000 ships, where P·4 happens to be a multiple of 128, and 4.97 G at every
-// size once padded (kernels/PERF.md, 2026-12-22).
 // With the shipped six models the forward step is specialised (step_kernel<S, 6>): a pair's 6·S α
 // values and 6 scores are all loaded before the first model's arithmetic, which keeps more bytes in
 // flight per SM than a model at a time does at its higher occupancy (9% at 10,000 ships, PERF.md).
@@ -64,11 +65,16 @@ constexpr int kBlock = 256;
 /// five, 1.57 in eight, 1.64 in one piece; PERF.md).
 constexpr std::size_t kDefaultChunkPairs = std::size_t{1} << 22;
 constexpr int kMaxChunks = 8;
-/// The stride of the per-pair planes for n local pairs (see the layout above): 64 elements, 256
-/// bytes of float, 128 of uint16.
+/// The stride of the window ring's planes for n local pairs (see the layout above): 64 elements,
+/// 128 bytes of uint16.
 constexpr std::size_t plane_stride(std::size_t n) { return cuda_plane_stride(n); }
 static_assert(plane_stride(0) == 0 && plane_stride(1) == 64 && plane_stride(64) == 64 && plane_stride(65) == 128 &&
               plane_stride(99990000) % 64 == 0 && plane_stride(99990000) - 99990000 < 64);
+
+/// Where local pair p's word 0 is in a layout of T words a pair (see the layout above); word w is
+/// 32·w further.
+NAVINT_HD constexpr std::size_t tile_base(std::size_t p, std::size_t T) { return (p >> 5U) * (T * 32) + (p & 31U); }
+static_assert(tile_base(0, 25) == 0 && tile_base(31, 25) == 31 && tile_base(32, 25) == 800 && tile_base(33, 1) == 33);
 
 void check(cudaError_t e, const char* what, const char* file, int line) {
     if (e != cudaSuccess) {
@@ -94,7 +100,8 @@ struct StepParams {
     std::uint32_t agents = 0;
     std::uint32_t first = 0;   // this launch's local pairs, [first, pairs), of the rows held ×
     std::uint32_t pairs = 0;   // (agents − 1) local pairs; first on a block's edge
-    std::uint32_t stride = 0;  // of the planes: plane_stride(every local pair)
+    std::uint32_t stride = 0;  // of the ring's planes: plane_stride(every local pair)
+    std::uint32_t words = 0;   // a pair's words of state: cuda_tile_words
     int weight_count = 0;
     SelectParams select;
     float pi[kMaxModels * kMaxStates];
@@ -126,14 +133,14 @@ __global__ void __launch_bounds__(kBlock)
     out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = recognized(results[p]);
 }
 
-/// Model m's α of pair p from its words (a word's high half past the last state unused).
+/// Model m's α of a pair from its words (`pair`: its word 0; a word's high half past the last state
+/// unused).
 template <int S>
-__device__ __forceinline__ void load_states(const std::uint32_t* __restrict__ alpha, int m, std::size_t P,
-                                            std::uint32_t p, float (&al)[S]) {
+__device__ __forceinline__ void load_states(const std::uint32_t* __restrict__ pair, int m, float (&al)[S]) {
     constexpr int W = cuda_state_words(S);
 #pragma unroll
     for (int k = 0; k < W; ++k) {
-        const std::uint32_t w = alpha[(static_cast<std::size_t>(m) * W + k) * P + p];
+        const std::uint32_t w = pair[(m * W + k) * 32];
         __half2 h;
         memcpy(&h, &w, sizeof h);
         const float2 v = __half22float2(h);
@@ -142,17 +149,16 @@ __device__ __forceinline__ void load_states(const std::uint32_t* __restrict__ al
     }
 }
 
-/// Model m's α of pair p into its words, each value rounded to the nearest half.
+/// Model m's α of a pair into its words, each value rounded to the nearest half.
 template <int S>
-__device__ __forceinline__ void store_states(std::uint32_t* __restrict__ alpha, int m, std::size_t P, std::uint32_t p,
-                                             const float (&al)[S]) {
+__device__ __forceinline__ void store_states(std::uint32_t* __restrict__ pair, int m, const float (&al)[S]) {
     constexpr int W = cuda_state_words(S);
 #pragma unroll
     for (int k = 0; k < W; ++k) {
         const __half2 h = __floats2half2_rn(al[2 * k], 2 * k + 1 < S ? al[2 * k + 1] : 0.0F);
         std::uint32_t w = 0;
         memcpy(&w, &h, sizeof w);
-        alpha[(static_cast<std::size_t>(m) * W + k) * P + p] = w;
+        pair[(m * W + k) * 32] = w;
     }
 }
 
@@ -184,15 +190,14 @@ __device__ __forceinline__ float advance(const StepParams& prm, int m, float (&a
     return c;
 }
 
-/// One forward step of model m for pair p from its state `al` (in registers): advances it, stores
-/// it back to the pair's α planes and returns the step's log-likelihood.
+/// One forward step of model m for a pair from its state `al` (in registers): advances it, stores
+/// it back to the pair's words (`pair`: its word 0) and returns the step's log-likelihood.
 template <int S>
 __device__ __forceinline__ float forward(const StepParams& prm, int m, float (&al)[S], const float* __restrict__ bt,
-                                         int symbol, bool first, std::uint32_t* __restrict__ alpha, std::size_t P,
-                                         std::uint32_t p) {
+                                         int symbol, bool first, std::uint32_t* __restrict__ pair) {
     const float* b = bt + (static_cast<std::size_t>(m) * prm.symbols + symbol) * S;
     const float l = logf(advance<S>(prm, m, al, b, first));
-    store_states<S>(alpha, m, P, p, al);
+    store_states<S>(pair, m, al);
     return l;
 }
 
@@ -207,10 +212,9 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
     step_kernel(const StepParams prm, const pair_math::Ship* __restrict__ before,
                 const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
                 const std::uint8_t* __restrict__ actors, const std::uint8_t* __restrict__ turned,
-                const std::uint32_t* __restrict__ rows, const float* __restrict__ bt, std::uint32_t* __restrict__ alpha,
-                float* __restrict__ score, int* __restrict__ count, std::uint16_t* __restrict__ ring,
-                int* __restrict__ symbol_out, PairIntent* __restrict__ results, std::uint32_t* __restrict__ chosen,
-                const double* __restrict__ weights) {
+                const std::uint32_t* __restrict__ rows, const float* __restrict__ bt, std::uint32_t* __restrict__ state,
+                std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out, PairIntent* __restrict__ results,
+                std::uint32_t* __restrict__ chosen, const double* __restrict__ weights) {
     const std::uint32_t p = prm.first + blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= prm.pairs) return;
     const std::size_t P = prm.stride;
@@ -221,18 +225,29 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
     const std::uint32_t target = t >= actor ? t + 1 : t;
     const pair_math::Ship a1 = now[actor];
     const pair_math::Ship t1 = now[target];
-    int n = count[p];
-    int symbol = -1;
+    const bool near = in_range(a1, t1, prm.max_range_m);
+    const bool observed = near && a1.speed >= prm.min_actor_speed_mps && (observe == nullptr || observe[global] != 0) &&
+                          (actors == nullptr || actors[actor] != 0);
+    // The symbol before the pair's state is addressed: its float64 arithmetic is where the registers
+    // run short, and an address held across it costs two.
+    const int symbol =
+        observed ? pair_math::symbol(prm.feature, prm.features, before[actor], before[target], a1, t1) : -1;
+    // The pair's words (see the layout): α, then the scores from word A, then the count.
+    constexpr int W = cuda_state_words(S);
+    const int models = M > 0 ? M : prm.models;
+    const int A = M > 0 ? M * W : prm.window > 0 ? 0 : models * W;  // the M kernel: forgetting only
+    std::uint32_t* const mine = state + tile_base(p, M > 0 ? static_cast<std::size_t>(M * W + M + 1) : prm.words);
+    const auto score_at = [&](int m) -> std::uint32_t& { return mine[(A + m) * 32]; };
+    std::uint32_t& counted = mine[(A + models) * 32];
+    int n = static_cast<int>(counted);
     float sc[kMaxModels];
-    if (!in_range(a1, t1, prm.max_range_m)) {
+    if (!near) {
         if (n > 0) {  // forget: the next step starts from π
-            for (int m = 0; m < prm.models; ++m) score[m * P + p] = 0.0F;
-            count[p] = 0;
+            for (int m = 0; m < prm.models; ++m) score_at(m) = 0U;
+            counted = 0U;
         }
         n = 0;
-    } else if (a1.speed >= prm.min_actor_speed_mps && (observe == nullptr || observe[global] != 0) &&
-               (actors == nullptr || actors[actor] != 0)) {
-        symbol = pair_math::symbol(prm.feature, prm.features, before[actor], before[target], a1, t1);
+    } else if (observed) {
         if (prm.window > 0) {
             ring[static_cast<std::size_t>(n % prm.window) * P + p] = static_cast<std::uint16_t>(symbol);
             ++n;
@@ -246,11 +261,10 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
                     ll += logf(advance<S>(prm, m, al, b, k == 0));
                 }
                 sc[m] = ll;
-                score[m * P + p] = ll;
+                score_at(m) = __float_as_uint(ll);
             }
         } else {
             const bool first = n == 0;
-            const int models = M > 0 ? M : prm.models;
             if constexpr (M > 0) {
                 // Every load of the pair's filter state and scores first, then the arithmetic: M·W + M
                 // loads in flight per thread instead of W + 1 per model in turn.
@@ -259,30 +273,30 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
                 if (!first) {
 #pragma unroll
                     for (int m = 0; m < M; ++m) {
-                        load_states<S>(alpha, m, P, p, al[m]);
-                        previous[m] = score[m * P + p];
+                        load_states<S>(mine, m, al[m]);
+                        previous[m] = __uint_as_float(score_at(m));
                     }
                 }
 #pragma unroll
                 for (int m = 0; m < M; ++m)
-                    sc[m] = prm.forgetting * previous[m] + forward(prm, m, al[m], bt, symbol, first, alpha, P, p);
+                    sc[m] = prm.forgetting * previous[m] + forward(prm, m, al[m], bt, symbol, first, mine);
             } else {
                 for (int m = 0; m < models; ++m) {
                     float al[S] = {};
-                    if (!first) load_states<S>(alpha, m, P, p, al);
-                    const float l = forward(prm, m, al, bt, symbol, first, alpha, P, p);
-                    sc[m] = (first ? 0.0F : prm.forgetting * score[m * P + p]) + l;
+                    if (!first) load_states<S>(mine, m, al);
+                    const float l = forward(prm, m, al, bt, symbol, first, mine);
+                    sc[m] = (first ? 0.0F : prm.forgetting * __uint_as_float(score_at(m))) + l;
                 }
             }
             const bool manoeuvred = turned != nullptr && turned[actor] != 0 && n >= prm.manoeuvre_min_symbols;
             clamp_to_leader(sc, 1, models, manoeuvred ? prm.manoeuvre_margin : prm.switch_margin);
-            for (int m = 0; m < models; ++m) score[m * P + p] = sc[m];
+            for (int m = 0; m < models; ++m) score_at(m) = __float_as_uint(sc[m]);
             ++n;
         }
-        count[p] = n;
+        counted = static_cast<std::uint32_t>(n);
     }
     if (symbol < 0) {
-        for (int m = 0; m < prm.models; ++m) sc[m] = n > 0 ? score[m * P + p] : 0.0F;
+        for (int m = 0; m < prm.models; ++m) sc[m] = n > 0 ? __uint_as_float(score_at(m)) : 0.0F;
     }
     const Selected r = select_scores(sc, 1, n, score_weight(n, prm.select, weights, prm.weight_count), prm.select);
     symbol_out[p] = symbol;
@@ -297,25 +311,25 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
     if (lane == 0) chosen[p >> 5U] = bits;
 }
 
-/// history[row] = 1 where a pair of the row has a symbol or a result (others left as they are).
+/// history[row] = 1 where a pair of the row has a symbol or a result (others left as they are);
+/// `count_word`: the count's word of a pair's `words`.
 __global__ void __launch_bounds__(kBlock)
-    history_kernel(std::uint32_t pairs, std::uint32_t per_row, const int* __restrict__ count,
-                   const PairIntent* __restrict__ results, std::uint8_t* __restrict__ history) {
+    history_kernel(std::uint32_t pairs, std::uint32_t per_row, const std::uint32_t* __restrict__ state,
+                   std::uint32_t words, std::uint32_t count_word, const PairIntent* __restrict__ results,
+                   std::uint8_t* __restrict__ history) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= pairs) return;
-    if (count[p] > 0 || results[p].model >= 0) history[p / per_row] = 1;
+    if (state[tile_base(p, words) + count_word * 32] > 0 || results[p].model >= 0) history[p / per_row] = 1;
 }
 
 /// The state arrays of one layout of rows, `pairs` local pairs: what moves when the rows change.
 struct StateArrays {
-    std::uint32_t* alpha;
-    float* score;
-    int* count;
+    std::uint32_t* state;  // tiles of `words` words a pair
     std::uint16_t* ring;
     int* symbol;
     PairIntent* results;
     std::uint32_t pairs;
-    std::uint32_t stride;  // of the planes
+    std::uint32_t stride;  // of the ring's planes
 };
 
 /// A value per pair for `width` planes (plane k of pair p at k·P + p), from local pair `from` of
@@ -331,23 +345,24 @@ __device__ __forceinline__ void move_planes(const T* __restrict__ from_array, st
 /// (from_row[row] ≥ 0), otherwise no history.
 __global__ void __launch_bounds__(kBlock)
     relayout_kernel(StateArrays to, StateArrays from, std::uint32_t per_row, const std::uint32_t* __restrict__ rows,
-                    const std::int32_t* __restrict__ from_row, int alpha_width, int models, int window) {
+                    const std::int32_t* __restrict__ from_row, std::uint32_t words, std::uint32_t count_word,
+                    int window) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= to.pairs) return;
     const std::uint32_t row = p / per_row;
     const std::uint32_t k = p - row * per_row;
     const std::int32_t old_row = from_row[row];
+    std::uint32_t* const mine = to.state + tile_base(p, words);
     if (old_row < 0) {
-        to.count[p] = 0;
+        mine[count_word * 32] = 0U;
         to.symbol[p] = -1;
         to.results[p] = PairIntent{rows[row] * per_row + k, -1, 0.0F, 0.0F};
         return;
     }
     const std::size_t q = static_cast<std::size_t>(old_row) * per_row + k;
-    move_planes(from.alpha, from.stride, q, to.alpha, to.stride, p, alpha_width);
-    move_planes(from.score, from.stride, q, to.score, to.stride, p, models);
+    const std::uint32_t* const theirs = from.state + tile_base(q, words);
+    for (std::uint32_t w = 0; w < words; ++w) mine[w * 32] = theirs[w * 32];
     move_planes(from.ring, from.stride, q, to.ring, to.stride, p, window);
-    to.count[p] = from.count[q];
     to.symbol[p] = from.symbol[q];
     to.results[p] = from.results[q];
 }
@@ -521,6 +536,7 @@ public:
         }
         prm_.agents = static_cast<std::uint32_t>(agents_);
         prm_.stride = static_cast<std::uint32_t>(plane_stride(n));
+        prm_.words = static_cast<std::uint32_t>(words());
         // Every chunk's kernel and compaction queued on stream_, each chunk's count marked by an event.
         const std::size_t chunk = chunk_size(n);
         const int chunks = static_cast<int>((n + chunk - 1) / chunk);
@@ -595,22 +611,24 @@ public:
     }
     int symbol_count(std::size_t pair) const override {
         const auto local = local_of(pair);
-        return local ? read_one(count_.data() + *local) : 0;
+        return local ? static_cast<int>(read_one(word_of(*local, count_word()))) : 0;
     }
     std::vector<double> log_likelihoods(std::size_t pair) const override {
         const auto local = local_of(pair);
         std::vector<double> out(static_cast<std::size_t>(p_.models), 0.0);
         if (!local) return out;
-        for (int m = 0; m < p_.models; ++m)
-            out[static_cast<std::size_t>(m)] =
-                read_one(score_.data() + static_cast<std::size_t>(m) * plane_stride(local_pairs()) + *local);
+        for (int m = 0; m < p_.models; ++m) {
+            const std::uint32_t bits = read_one(word_of(*local, score_word() + static_cast<std::size_t>(m)));
+            float v = 0.0F;
+            std::memcpy(&v, &bits, sizeof v);
+            out[static_cast<std::size_t>(m)] = v;
+        }
         return out;
     }
     std::size_t device_bytes() const override {
-        return bt_.bytes() + weights_.bytes() + alpha_.bytes() + score_.bytes() + count_.bytes() + ring_.bytes() +
-               symbol_.bytes() + results_.bytes() + compact_.bytes() + chosen_.bytes() + counts_.bytes() +
-               offsets_.bytes() + ships_.bytes() + mask_.bytes() + actors_.bytes() + turned_.bytes() +
-               rows_device_.bytes() + temp_.bytes();
+        return bt_.bytes() + weights_.bytes() + state_.bytes() + ring_.bytes() + symbol_.bytes() + results_.bytes() +
+               compact_.bytes() + chosen_.bytes() + counts_.bytes() + offsets_.bytes() + ships_.bytes() +
+               mask_.bytes() + actors_.bytes() + turned_.bytes() + rows_device_.bytes() + temp_.bytes();
     }
 
 private:
@@ -622,8 +640,17 @@ private:
     }
     std::size_t per_row() const { return agents_ < 2 ? 0 : agents_ - 1; }
     std::size_t local_pairs() const { return rows_.size() * per_row(); }
-    std::size_t alpha_width() const {
+    /// A pair's words of state (see the layout), where its scores start, where its count is.
+    std::size_t words() const {
+        return static_cast<std::size_t>(cuda_tile_words(p_.models, p_.states, static_cast<int>(window())));
+    }
+    std::size_t score_word() const {
         return p_.window ? 0 : static_cast<std::size_t>(p_.models * cuda_state_words(p_.states));
+    }
+    std::size_t count_word() const { return score_word() + static_cast<std::size_t>(p_.models); }
+    /// Word w of local pair p on the device.
+    const std::uint32_t* word_of(std::size_t p, std::size_t w) const {
+        return state_.data() + tile_base(p, words()) + w * 32;
     }
     std::size_t window() const { return p_.window ? static_cast<std::size_t>(p_.window_symbols) : 0; }
     /// A global pair's index in the state arrays; nullopt where its actor's row is not held.
@@ -643,7 +670,8 @@ private:
         history.resize(rows_.size());
         NAVINT_CUDA(cudaMemsetAsync(history.data(), 0, history.bytes(), stream_));
         history_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
-            static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(per_row()), count_.data(), results_.data(),
+            static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(per_row()), state_.data(),
+            static_cast<std::uint32_t>(words()), static_cast<std::uint32_t>(count_word()), results_.data(),
             history.data());
         NAVINT_CUDA_LAUNCHED("history_kernel");
         std::vector<std::uint8_t> by_row(rows_.size());
@@ -654,9 +682,7 @@ private:
     }
     void release() {
         allocated_ = false;
-        alpha_.resize(0);
-        score_.resize(0);
-        count_.resize(0);
+        state_.resize(0);
         ring_.resize(0);
         symbol_.resize(0);
         results_.resize(0);
@@ -672,7 +698,6 @@ private:
     /// from none. Refused up front, with the sizes, where the device has not the memory for it.
     void relayout(const std::vector<std::uint32_t>& rows) {
         const std::size_t per = per_row(), n = rows.size() * per, stride = plane_stride(n);
-        const std::size_t nm = static_cast<std::size_t>(p_.models);
         const std::size_t bytes = cuda_state_bytes(n, p_.models, p_.states, static_cast<int>(window()));
         std::size_t free = 0, total = 0;
         NAVINT_CUDA(cudaMemGetInfo(&free, &total));
@@ -682,14 +707,11 @@ private:
                 std::to_string(n) + " pairs of " + std::to_string(agents_) + " ships it holds, more than the " +
                 std::to_string(free / 1000000) + " MB free on the device: fewer ships or more recognizer shards");
         }
-        DeviceArray<std::uint32_t> alpha;
-        DeviceArray<float> score;
-        DeviceArray<int> count, symbol;
+        DeviceArray<std::uint32_t> state;
+        DeviceArray<int> symbol;
         DeviceArray<std::uint16_t> ring;
         DeviceArray<PairIntent> results;
-        alpha.resize(stride * alpha_width());
-        score.resize(stride * nm);
-        count.resize(n);
+        state.resize((n + 31) / 32 * 32 * words());
         ring.resize(stride * window());
         symbol.resize(n);
         results.resize(n);
@@ -704,17 +726,13 @@ private:
                 cudaMemcpyAsync(rows_device.data(), rows.data(), rows_device.bytes(), cudaMemcpyHostToDevice, stream_));
             NAVINT_CUDA(cudaMemcpyAsync(from_row_device.data(), from_row.data(), from_row_device.bytes(),
                                         cudaMemcpyHostToDevice, stream_));
-            const StateArrays to{alpha.data(),
-                                 score.data(),
-                                 count.data(),
+            const StateArrays to{state.data(),
                                  ring.data(),
                                  symbol.data(),
                                  results.data(),
                                  static_cast<std::uint32_t>(n),
                                  static_cast<std::uint32_t>(stride)};
-            const StateArrays from{alpha_.data(),
-                                   score_.data(),
-                                   count_.data(),
+            const StateArrays from{state_.data(),
                                    ring_.data(),
                                    symbol_.data(),
                                    results_.data(),
@@ -722,13 +740,12 @@ private:
                                    static_cast<std::uint32_t>(plane_stride(local_pairs()))};
             relayout_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
                 to, from, static_cast<std::uint32_t>(per), rows_device.data(), from_row_device.data(),
-                static_cast<int>(alpha_width()), p_.models, static_cast<int>(window()));
+                static_cast<std::uint32_t>(words()), static_cast<std::uint32_t>(count_word()),
+                static_cast<int>(window()));
             NAVINT_CUDA_LAUNCHED("relayout_kernel");
         }
         NAVINT_CUDA(cudaStreamSynchronize(stream_));  // before the old arrays and the uploads' sources go
-        alpha_.swap(alpha);
-        score_.swap(score);
-        count_.swap(count);
+        state_.swap(state);
         ring_.swap(ring);
         symbol_.swap(symbol);
         results_.swap(results);
@@ -767,8 +784,8 @@ private:
 #define NAVINT_STEP(S)                                                                                              \
     case S:                                                                                                         \
         (six ? step_kernel<S, 6> : step_kernel<S, 0>)<<<blocks, kBlock, 0, stream_>>>(                              \
-            prm_, before, now, mask, actors, turned, rows, bt_.data(), alpha_.data(), score_.data(), count_.data(), \
-            ring_.data(), symbol_.data(), results_.data(), chosen_.data(), weights_.data());                        \
+            prm_, before, now, mask, actors, turned, rows, bt_.data(), state_.data(), ring_.data(), symbol_.data(), \
+            results_.data(), chosen_.data(), weights_.data());                                                      \
         break;
         switch (p_.states) {
             NAVINT_STEP(1)
@@ -801,9 +818,7 @@ private:
     std::vector<std::int32_t> row_of_;  // agent → its row in rows_, -1: not held
     bool allocated_ = false;
     DeviceArray<std::uint32_t> rows_device_;
-    DeviceArray<std::uint32_t> alpha_;  // two half-precision values a word
-    DeviceArray<float> score_;
-    DeviceArray<int> count_;
+    DeviceArray<std::uint32_t> state_;  // tiles of 32 pairs' filter state (see the layout)
     DeviceArray<std::uint16_t> ring_;
     DeviceArray<int> symbol_;
     DeviceArray<PairIntent> results_;

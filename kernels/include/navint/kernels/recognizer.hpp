@@ -140,26 +140,30 @@ std::optional<CoreKind> core_kind_from_string(std::string_view name);
 /// Whether this build has the CUDA implementation and a device answers; `why` says why not.
 bool cuda_available(std::string* why = nullptr);
 
-/// The CUDA implementation's per-pair planes (α, the scores, the window's symbols) are `pairs`
-/// long rounded up to 64 elements, so that every plane is aligned as the first (cuda_core.cu).
+/// The CUDA implementation's window-mode symbol ring is a plane per symbol, `pairs` long rounded
+/// up to 64 elements, so that every plane is aligned as the first (cuda_core.cu).
 constexpr std::size_t cuda_plane_stride(std::size_t pairs) { return (pairs + 63) / 64 * 64; }
 
 /// The CUDA implementation's 32-bit words of α per model and pair: two states' half-precision
 /// values each.
 constexpr int cuda_state_words(int states) { return (states + 1) / 2; }
 
+/// The CUDA implementation's 32-bit words of filter state per pair (α's words in forgetting mode,
+/// `window_symbols` == 0; a score per model; the symbol count), held in tiles of 32 pairs.
+constexpr int cuda_tile_words(int models, int states, int window_symbols) {
+    return (window_symbols > 0 ? 0 : models * cuda_state_words(states)) + models + 1;
+}
+
 /// Device bytes the CUDA implementation holds for `pairs` pairs of `models` models of at most
-/// `states` states (`window_symbols` > 0: the window filter's symbol ring instead of α): the planes
-/// above, each pair's count, symbol, result and its compacted copy. What it allocates for a layout
-/// and refuses past the free memory; what `bench recognize` refuses past the card's.
+/// `states` states (`window_symbols` > 0: the window filter's symbol ring instead of α): the tiles
+/// and the ring above, each pair's symbol, result and its compacted copy. What it allocates for a
+/// layout and refuses past the free memory; what `bench recognize` refuses past the card's.
 constexpr std::size_t cuda_state_bytes(std::size_t pairs, int models, int states, int window_symbols) {
-    const auto m = static_cast<std::size_t>(models);
-    const std::size_t alpha_words = m * static_cast<std::size_t>(cuda_state_words(states));
-    const std::size_t per_plane_pair = window_symbols > 0 ? static_cast<std::size_t>(window_symbols) * 2  // uint16
-                                                          : alpha_words * 4;
-    return cuda_plane_stride(pairs) * (per_plane_pair + m * 4 /* scores */) +
-           pairs * (4 /* count */ + 4 /* symbol */ + sizeof(PairIntent) /* result */ +
-                    sizeof(RecognizedPair) /* compacted */) +
+    const std::size_t tiles = (pairs + 31) / 32;
+    const std::size_t ring =
+        window_symbols > 0 ? cuda_plane_stride(pairs) * static_cast<std::size_t>(window_symbols) * 2 : 0;  // uint16
+    return tiles * 32 * 4 * static_cast<std::size_t>(cuda_tile_words(models, states, window_symbols)) + ring +
+           pairs * (4 /* symbol */ + sizeof(PairIntent) /* result */ + sizeof(RecognizedPair) /* compacted */) +
            ((pairs + 31) / 32 + 1) * 12 /* a word per warp: which pairs have an intention, count, place */;
 }
 
