@@ -110,7 +110,7 @@ void expect_same_step(const RecognitionCore& cpu, const RecognitionCore& cuda,
         const double manoeuvring = models.filter.manoeuvre_margin;
         const bool models_tie = gap <= tol || (switching > 0.0 && gap <= switching + tol) ||
                                 (manoeuvring > 0.0 && gap <= manoeuvring + tol);
-        const PairIntent& shown = (c != on_cpu.end() ? all_cpu : all_cuda)[pair];
+        const PairIntent& shown = all_cpu[pair];  // the card does not hold the score per symbol
         const bool threshold_tie = std::abs(shown.log_likelihood_per_symbol - models.threshold_per_symbol) <=
                                    1e-3 * std::max(1.0, std::abs(models.threshold_per_symbol));
         ASSERT_TRUE(models_tie || threshold_tie)

@@ -79,7 +79,7 @@ int max_states(const ModelSet& m) {
 double bytes_per_pair(const ModelSet& m) {
     const int states = max_states(m);
     const double models = static_cast<double>(m.models.size());
-    const double common = 8.0 /* count */ + 4.0 /* symbol */ + 16.0 + 16.0 /* result, written and read */;
+    const double common = 8.0 /* count */ + 4.0 /* symbol */ + 4.0 + 4.0 /* result, written and read */;
     if (m.filter.mode == FilterConfig::Mode::window) {
         return common + 2.0 * m.filter.window_symbols /* ring read */ + 2.0 + 4.0 * models /* score written */;
     }

@@ -28,7 +28,8 @@
 //                           the local pairs rounded up to 64 elements, so that every plane starts
 //                           where plane 0 does within a 256-byte segment (unaligned planes cost 25%
 //                           at 10,000 ships, kernels/PERF.md, 2026-12-22)
-//   results[p]              PairIntent (its `pair` the global index), read by the gather
+//   results[p]              the pair's result as a step hands it out, 4 bytes (pack_result: the
+//                           model, the confidence to 1/65535), read by the gather
 //   chosen[p / 32]          bit p % 32: pair p has an intention (a warp's ballot)
 // With the shipped six models the forward step is specialised (step_kernel<S, 6>): a pair's 6·S α
 // values and 6 scores are all loaded before the first model's arithmetic, which keeps more bytes in
@@ -47,6 +48,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -119,18 +121,38 @@ __global__ void __launch_bounds__(kBlock) count_kernel(const std::uint32_t* __re
     if (i == words) counts[i] = 0;
 }
 
-/// out[offsets[warp − w0] + rank among the warp's chosen] = recognized(results[p]) (the 8 bytes a
+/// A pair's result as the card holds it: the model in the low 16 bits (kNoModel where none), the
+/// confidence quantized as a step hands it out (quantize_confidence) in the high 16. Four bytes a
+/// pair written every step instead of a PairIntent's sixteen (PERF.md, 2026-12-23, fourth session).
+constexpr std::uint32_t kNoModel = 0xFFFFU;
+NAVINT_HD std::uint32_t pack_result(int model, float confidence) {
+    return model < 0
+               ? kNoModel
+               : static_cast<std::uint32_t>(model) | static_cast<std::uint32_t>(quantize_confidence(confidence)) << 16U;
+}
+NAVINT_HD bool has_model(std::uint32_t result) { return (result & 0xFFFFU) != kNoModel; }
+
+/// The global pair of local pair p: row p / per_row's actor (rows: nullptr where every row is held).
+NAVINT_HD std::uint32_t global_pair(std::uint32_t p, std::uint32_t per_row, const std::uint32_t* rows) {
+    if (rows == nullptr) return p;
+    const std::uint32_t row = p / per_row;
+    return rows[row] * per_row + (p - row * per_row);
+}
+
+/// out[offsets[warp − w0] + rank among the warp's chosen] = the RecognizedPair of results[p] (the 8 bytes a
 /// step hands out) for each chosen pair p of [lo, hi), lo a multiple of 32.
 __global__ void __launch_bounds__(kBlock)
-    gather_kernel(const PairIntent* __restrict__ results, const std::uint32_t* __restrict__ chosen,
-                  const int* __restrict__ offsets, std::uint32_t lo, std::uint32_t hi,
-                  RecognizedPair* __restrict__ out) {
+    gather_kernel(const std::uint32_t* __restrict__ results, const std::uint32_t* __restrict__ chosen,
+                  const int* __restrict__ offsets, std::uint32_t lo, std::uint32_t hi, std::uint32_t per_row,
+                  const std::uint32_t* __restrict__ rows, RecognizedPair* __restrict__ out) {
     const std::uint32_t p = lo + blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= hi) return;
     const std::uint32_t bits = chosen[p >> 5U];
     const std::uint32_t lane = p & 31U;
     if (((bits >> lane) & 1U) == 0U) return;
-    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = recognized(results[p]);
+    const std::uint32_t r = results[p];
+    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = RecognizedPair{
+        global_pair(p, per_row, rows), static_cast<std::uint16_t>(r & 0xFFFFU), static_cast<std::uint16_t>(r >> 16U)};
 }
 
 /// Model m's α of a pair from its words (`pair`: its word 0; a word's high half past the last state
@@ -213,7 +235,7 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
                 const pair_math::Ship* __restrict__ now, const std::uint8_t* __restrict__ observe,
                 const std::uint8_t* __restrict__ actors, const std::uint8_t* __restrict__ turned,
                 const std::uint32_t* __restrict__ rows, const float* __restrict__ bt, std::uint32_t* __restrict__ state,
-                std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out, PairIntent* __restrict__ results,
+                std::uint16_t* __restrict__ ring, int* __restrict__ symbol_out, std::uint32_t* __restrict__ results,
                 std::uint32_t* __restrict__ chosen, const double* __restrict__ weights) {
     const std::uint32_t p = prm.first + blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= prm.pairs) return;
@@ -300,7 +322,7 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
     }
     const Selected r = select_scores(sc, 1, n, score_weight(n, prm.select, weights, prm.weight_count), prm.select);
     symbol_out[p] = symbol;
-    results[p] = PairIntent{global, r.model, r.confidence, r.log_likelihood_per_symbol};
+    results[p] = pack_result(r.model, r.confidence);
     // The warp's live lanes from its first pair (launches start on a block's edge, so lane 0's pair
     // is p & ~31): worked out here rather than held from the start, where it cost the general
     // kernel a block per SM in registers.
@@ -315,11 +337,11 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
 /// `count_word`: the count's word of a pair's `words`.
 __global__ void __launch_bounds__(kBlock)
     history_kernel(std::uint32_t pairs, std::uint32_t per_row, const std::uint32_t* __restrict__ state,
-                   std::uint32_t words, std::uint32_t count_word, const PairIntent* __restrict__ results,
+                   std::uint32_t words, std::uint32_t count_word, const std::uint32_t* __restrict__ results,
                    std::uint8_t* __restrict__ history) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= pairs) return;
-    if (state[tile_base(p, words) + count_word * 32] > 0 || results[p].model >= 0) history[p / per_row] = 1;
+    if (state[tile_base(p, words) + count_word * 32] > 0 || has_model(results[p])) history[p / per_row] = 1;
 }
 
 /// The state arrays of one layout of rows, `pairs` local pairs: what moves when the rows change.
@@ -327,7 +349,7 @@ struct StateArrays {
     std::uint32_t* state;  // tiles of `words` words a pair
     std::uint16_t* ring;
     int* symbol;
-    PairIntent* results;
+    std::uint32_t* results;  // pack_result
     std::uint32_t pairs;
     std::uint32_t stride;  // of the ring's planes
 };
@@ -344,9 +366,8 @@ __device__ __forceinline__ void move_planes(const T* __restrict__ from_array, st
 /// The new layout's pair p: its row's pair in the old layout where the row was held
 /// (from_row[row] ≥ 0), otherwise no history.
 __global__ void __launch_bounds__(kBlock)
-    relayout_kernel(StateArrays to, StateArrays from, std::uint32_t per_row, const std::uint32_t* __restrict__ rows,
-                    const std::int32_t* __restrict__ from_row, std::uint32_t words, std::uint32_t count_word,
-                    int window) {
+    relayout_kernel(StateArrays to, StateArrays from, std::uint32_t per_row, const std::int32_t* __restrict__ from_row,
+                    std::uint32_t words, std::uint32_t count_word, int window) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= to.pairs) return;
     const std::uint32_t row = p / per_row;
@@ -356,7 +377,7 @@ __global__ void __launch_bounds__(kBlock)
     if (old_row < 0) {
         mine[count_word * 32] = 0U;
         to.symbol[p] = -1;
-        to.results[p] = PairIntent{rows[row] * per_row + k, -1, 0.0F, 0.0F};
+        to.results[p] = kNoModel;
         return;
     }
     const std::size_t q = static_cast<std::size_t>(old_row) * per_row + k;
@@ -556,9 +577,10 @@ public:
             std::size_t temp = temp_.size();
             NAVINT_CUDA(cub::DeviceScan::ExclusiveSum(temp_.data(), temp, counts_.data(), offsets_.data(),
                                                       static_cast<std::int64_t>(words) + 1, stream_));
-            gather_kernel<<<blocks, kBlock, 0, stream_>>>(results_.data(), chosen_.data(), offsets_.data(),
-                                                          static_cast<std::uint32_t>(lo),
-                                                          static_cast<std::uint32_t>(hi), compact_.data() + lo);
+            gather_kernel<<<blocks, kBlock, 0, stream_>>>(
+                results_.data(), chosen_.data(), offsets_.data(), static_cast<std::uint32_t>(lo),
+                static_cast<std::uint32_t>(hi), static_cast<std::uint32_t>(per_row()),
+                rows_.size() == agents_ ? nullptr : rows_device_.data(), compact_.data() + lo);
             NAVINT_CUDA_LAUNCHED("gather_kernel");
             NAVINT_CUDA(
                 cudaMemcpyAsync(found_ + c, offsets_.data() + words, sizeof(int), cudaMemcpyDeviceToHost, stream_));
@@ -589,9 +611,18 @@ public:
         std::vector<PairIntent> out(pairs());
         for (std::size_t i = 0; i < out.size(); ++i) out[i].pair = static_cast<std::uint32_t>(i);
         if (!allocated_ || local_pairs() == 0) return out;
-        std::vector<PairIntent> local(local_pairs());
+        std::vector<std::uint32_t> local(local_pairs());
         NAVINT_CUDA(cudaMemcpy(local.data(), results_.data(), results_.bytes(), cudaMemcpyDeviceToHost));
-        for (const PairIntent& r : local) out[r.pair] = r;
+        // As a step hands the result out; the card does not hold the log-likelihood per symbol.
+        const std::size_t per = per_row();
+        for (std::size_t p = 0; p < local.size(); ++p) {
+            PairIntent& r = out[rows_[p / per] * per + p % per];
+            if (has_model(local[p])) {
+                r.model = static_cast<std::int32_t>(local[p] & 0xFFFFU);
+                r.confidence = static_cast<float>(local[p] >> 16U) / 65535.0F;
+            }
+            r.log_likelihood_per_symbol = std::numeric_limits<float>::quiet_NaN();
+        }
         return out;
     }
     int symbol(std::size_t pair) const override {
@@ -710,7 +741,7 @@ private:
         DeviceArray<std::uint32_t> state;
         DeviceArray<int> symbol;
         DeviceArray<std::uint16_t> ring;
-        DeviceArray<PairIntent> results;
+        DeviceArray<std::uint32_t> results;
         state.resize((n + 31) / 32 * 32 * words());
         ring.resize(stride * window());
         symbol.resize(n);
@@ -739,9 +770,8 @@ private:
                                    static_cast<std::uint32_t>(local_pairs()),
                                    static_cast<std::uint32_t>(plane_stride(local_pairs()))};
             relayout_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
-                to, from, static_cast<std::uint32_t>(per), rows_device.data(), from_row_device.data(),
-                static_cast<std::uint32_t>(words()), static_cast<std::uint32_t>(count_word()),
-                static_cast<int>(window()));
+                to, from, static_cast<std::uint32_t>(per), from_row_device.data(), static_cast<std::uint32_t>(words()),
+                static_cast<std::uint32_t>(count_word()), static_cast<int>(window()));
             NAVINT_CUDA_LAUNCHED("relayout_kernel");
         }
         NAVINT_CUDA(cudaStreamSynchronize(stream_));  // before the old arrays and the uploads' sources go
@@ -821,7 +851,7 @@ private:
     DeviceArray<std::uint32_t> state_;  // tiles of 32 pairs' filter state (see the layout)
     DeviceArray<std::uint16_t> ring_;
     DeviceArray<int> symbol_;
-    DeviceArray<PairIntent> results_;
+    DeviceArray<std::uint32_t> results_;  // pack_result
     DeviceArray<RecognizedPair> compact_;
     DeviceArray<std::uint32_t> chosen_;   // a word per warp of local pairs: which have an intention
     DeviceArray<int> counts_;             // a chunk's words' intentions, and a 0

@@ -110,7 +110,9 @@ public:
     /// k·(N−1) pairs. The other rows have no symbol, count or result.
     virtual void set_actors(std::span<const std::uint8_t> actors) = 0;
     /// Every pair's result after the latest step (model -1 where none), in pair order. The CUDA
-    /// implementation copies it from the device: for inspection, not for every frame.
+    /// implementation copies it from the device (for inspection, not for every frame) and holds a
+    /// result as a step hands it out: the confidence to 1/65535, the log-likelihood per symbol not
+    /// at all (NaN).
     virtual std::vector<PairIntent> all_results() const = 0;
     /// A pair's symbol at the latest step (-1: none).
     virtual int symbol(std::size_t pair) const = 0;
@@ -163,7 +165,7 @@ constexpr std::size_t cuda_state_bytes(std::size_t pairs, int models, int states
     const std::size_t ring =
         window_symbols > 0 ? cuda_plane_stride(pairs) * static_cast<std::size_t>(window_symbols) * 2 : 0;  // uint16
     return tiles * 32 * 4 * static_cast<std::size_t>(cuda_tile_words(models, states, window_symbols)) + ring +
-           pairs * (4 /* symbol */ + sizeof(PairIntent) /* result */ + sizeof(RecognizedPair) /* compacted */) +
+           pairs * (4 /* symbol */ + 4 /* result */ + sizeof(RecognizedPair) /* compacted */) +
            ((pairs + 31) / 32 + 1) * 12 /* a word per warp: which pairs have an intention, count, place */;
 }
 
