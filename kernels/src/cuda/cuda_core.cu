@@ -131,6 +131,16 @@ NAVINT_HD std::uint32_t pack_result(int model, float confidence) {
                : static_cast<std::uint32_t>(model) | static_cast<std::uint32_t>(quantize_confidence(confidence)) << 16U;
 }
 NAVINT_HD bool has_model(std::uint32_t result) { return (result & 0xFFFFU) != kNoModel; }
+/// What a step hands out for global pair `pair` from its held result (one with a model).
+NAVINT_HD RecognizedPair unpack_result(std::uint32_t pair, std::uint32_t result) {
+    return {pair, static_cast<std::uint16_t>(result & 0xFFFFU), static_cast<std::uint16_t>(result >> 16U)};
+}
+
+/// Of a pair's `words` words of state (cuda_tile_words; see the layout): the count is the last,
+/// the `models` scores come before it.
+NAVINT_HD constexpr std::uint32_t count_word(std::uint32_t words) { return words - 1; }
+NAVINT_HD constexpr std::uint32_t score_word(std::uint32_t words, std::uint32_t models) { return words - 1 - models; }
+static_assert(score_word(cuda_tile_words(6, 6, 0), 6) == 18 && score_word(cuda_tile_words(6, 6, 9), 6) == 0);
 
 /// The global pair of local pair p: row p / per_row's actor (rows: nullptr where every row is held).
 NAVINT_HD std::uint32_t global_pair(std::uint32_t p, std::uint32_t per_row, const std::uint32_t* rows) {
@@ -150,9 +160,8 @@ __global__ void __launch_bounds__(kBlock)
     const std::uint32_t bits = chosen[p >> 5U];
     const std::uint32_t lane = p & 31U;
     if (((bits >> lane) & 1U) == 0U) return;
-    const std::uint32_t r = results[p];
-    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] = RecognizedPair{
-        global_pair(p, per_row, rows), static_cast<std::uint16_t>(r & 0xFFFFU), static_cast<std::uint16_t>(r >> 16U)};
+    out[offsets[(p >> 5U) - (lo >> 5U)] + __popc(bits & ((1U << lane) - 1U))] =
+        unpack_result(global_pair(p, per_row, rows), results[p]);
 }
 
 /// Model m's α of a pair from its words (`pair`: its word 0; a word's high half past the last state
@@ -257,7 +266,7 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
     // The pair's words (see the layout): α, then the scores from word A, then the count.
     constexpr int W = cuda_state_words(S);
     const int models = M > 0 ? M : prm.models;
-    const int A = M > 0 ? M * W : prm.window > 0 ? 0 : models * W;  // the M kernel: forgetting only
+    const int A = M > 0 ? M * W : static_cast<int>(score_word(prm.words, models));  // the M kernel: forgetting
     std::uint32_t* const mine = state + tile_base(p, M > 0 ? static_cast<std::size_t>(M * W + M + 1) : prm.words);
     const auto score_at = [&](int m) -> std::uint32_t& { return mine[(A + m) * 32]; };
     std::uint32_t& counted = mine[(A + models) * 32];
@@ -333,15 +342,13 @@ __global__ void __launch_bounds__(kBlock, M == 6 && S == 6 ? 4 : 0)
     if (lane == 0) chosen[p >> 5U] = bits;
 }
 
-/// history[row] = 1 where a pair of the row has a symbol or a result (others left as they are);
-/// `count_word`: the count's word of a pair's `words`.
+/// history[row] = 1 where a pair of the row has a symbol or a result (others left as they are).
 __global__ void __launch_bounds__(kBlock)
     history_kernel(std::uint32_t pairs, std::uint32_t per_row, const std::uint32_t* __restrict__ state,
-                   std::uint32_t words, std::uint32_t count_word, const std::uint32_t* __restrict__ results,
-                   std::uint8_t* __restrict__ history) {
+                   std::uint32_t words, const std::uint32_t* __restrict__ results, std::uint8_t* __restrict__ history) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= pairs) return;
-    if (state[tile_base(p, words) + count_word * 32] > 0 || has_model(results[p])) history[p / per_row] = 1;
+    if (state[tile_base(p, words) + count_word(words) * 32] > 0 || has_model(results[p])) history[p / per_row] = 1;
 }
 
 /// The state arrays of one layout of rows, `pairs` local pairs: what moves when the rows change.
@@ -367,7 +374,7 @@ __device__ __forceinline__ void move_planes(const T* __restrict__ from_array, st
 /// (from_row[row] ≥ 0), otherwise no history.
 __global__ void __launch_bounds__(kBlock)
     relayout_kernel(StateArrays to, StateArrays from, std::uint32_t per_row, const std::int32_t* __restrict__ from_row,
-                    std::uint32_t words, std::uint32_t count_word, int window) {
+                    std::uint32_t words, int window) {
     const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
     if (p >= to.pairs) return;
     const std::uint32_t row = p / per_row;
@@ -375,7 +382,7 @@ __global__ void __launch_bounds__(kBlock)
     const std::int32_t old_row = from_row[row];
     std::uint32_t* const mine = to.state + tile_base(p, words);
     if (old_row < 0) {
-        mine[count_word * 32] = 0U;
+        mine[count_word(words) * 32] = 0U;
         to.symbol[p] = -1;
         to.results[p] = kNoModel;
         return;
@@ -618,8 +625,9 @@ public:
         for (std::size_t p = 0; p < local.size(); ++p) {
             PairIntent& r = out[rows_[p / per] * per + p % per];
             if (has_model(local[p])) {
-                r.model = static_cast<std::int32_t>(local[p] & 0xFFFFU);
-                r.confidence = static_cast<float>(local[p] >> 16U) / 65535.0F;
+                const RecognizedPair x = unpack_result(r.pair, local[p]);
+                r.model = x.model;
+                r.confidence = x.confidence();
             }
             r.log_likelihood_per_symbol = std::numeric_limits<float>::quiet_NaN();
         }
@@ -676,9 +684,9 @@ private:
         return static_cast<std::size_t>(cuda_tile_words(p_.models, p_.states, static_cast<int>(window())));
     }
     std::size_t score_word() const {
-        return p_.window ? 0 : static_cast<std::size_t>(p_.models * cuda_state_words(p_.states));
+        return navint::kernels::score_word(static_cast<std::uint32_t>(words()), static_cast<std::uint32_t>(p_.models));
     }
-    std::size_t count_word() const { return score_word() + static_cast<std::size_t>(p_.models); }
+    std::size_t count_word() const { return navint::kernels::count_word(static_cast<std::uint32_t>(words())); }
     /// Word w of local pair p on the device.
     const std::uint32_t* word_of(std::size_t p, std::size_t w) const {
         return state_.data() + tile_base(p, words()) + w * 32;
@@ -702,8 +710,7 @@ private:
         NAVINT_CUDA(cudaMemsetAsync(history.data(), 0, history.bytes(), stream_));
         history_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
             static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(per_row()), state_.data(),
-            static_cast<std::uint32_t>(words()), static_cast<std::uint32_t>(count_word()), results_.data(),
-            history.data());
+            static_cast<std::uint32_t>(words()), results_.data(), history.data());
         NAVINT_CUDA_LAUNCHED("history_kernel");
         std::vector<std::uint8_t> by_row(rows_.size());
         NAVINT_CUDA(cudaMemcpyAsync(by_row.data(), history.data(), by_row.size(), cudaMemcpyDeviceToHost, stream_));
@@ -771,7 +778,7 @@ private:
                                    static_cast<std::uint32_t>(plane_stride(local_pairs()))};
             relayout_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
                 to, from, static_cast<std::uint32_t>(per), from_row_device.data(), static_cast<std::uint32_t>(words()),
-                static_cast<std::uint32_t>(count_word()), static_cast<int>(window()));
+                static_cast<int>(window()));
             NAVINT_CUDA_LAUNCHED("relayout_kernel");
         }
         NAVINT_CUDA(cudaStreamSynchronize(stream_));  // before the old arrays and the uploads' sources go

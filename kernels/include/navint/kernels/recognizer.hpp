@@ -166,7 +166,7 @@ constexpr std::size_t cuda_state_bytes(std::size_t pairs, int models, int states
         window_symbols > 0 ? cuda_plane_stride(pairs) * static_cast<std::size_t>(window_symbols) * 2 : 0;  // uint16
     return tiles * 32 * 4 * static_cast<std::size_t>(cuda_tile_words(models, states, window_symbols)) + ring +
            pairs * (4 /* symbol */ + 4 /* result */ + sizeof(RecognizedPair) /* compacted */) +
-           ((pairs + 31) / 32 + 1) * 12 /* a word per warp: which pairs have an intention, count, place */;
+           (tiles + 1) * 12 /* a word per warp: which pairs have an intention, count, place */;
 }
 
 /// The device the CUDA implementation runs on.
