@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
 
 using namespace navint;
@@ -134,6 +135,31 @@ TEST(Collisions, ShipsOnACollisionCourseAreReported) {
     ASSERT_NE(first, events.end());
     EXPECT_EQ(first->other, 2U);
     EXPECT_LE(first->distance_m, 20.0 + 1e-6);
+}
+
+TEST(Collisions, ASideBySideOverlapEndsWhenTheHullsPart) {
+    // On a course of 40°, ship 2 slides past ship 1 (at rest) 3 m to its side: the 5 m beams
+    // overlap by 2 m while the 20 m hulls overlap lengthwise, |along| < 20 m. The contact normal is
+    // athwartships and the motion along the hulls, so a contact point kept from an earlier step would
+    // still read as touching after they part (as it did while the hulls' boxes, wider than the hulls
+    // on this course, still overlapped); the end must come within one step (1/6 m) of along = 20 m.
+    const double course_deg = 40.0;
+    const Vec2 ahead = heading_vector(deg_to_rad(course_deg));
+    const Vec2 beam{ahead.y_m, -ahead.x_m};
+    World w(open_sea({ship(1, AgentClass::merchant, {0, 0}, course_deg, 0.0),
+                      ship(2, AgentClass::merchant, beam * 3.0 - ahead * 30.0, course_deg, 5.0)}));
+    std::optional<double> start_along, end_along;
+    for (int i = 0; i < 30 * 20 && !end_along; ++i) {
+        w.step();
+        const Vec2 d = w.states()[1].position - w.states()[0].position;
+        for (const sim::Event& e : w.events()) {
+            if (e.kind == EventKind::collision) (e.active ? start_along : end_along) = dot(d, ahead);
+        }
+    }
+    ASSERT_TRUE(start_along.has_value());
+    ASSERT_TRUE(end_along.has_value());
+    EXPECT_NEAR(*start_along, -20.0, 5.0 / 30.0 + 1e-6);
+    EXPECT_NEAR(*end_along, 20.0, 5.0 / 30.0 + 1e-6);
 }
 
 TEST(Collisions, ShipsThatMissAreNot) {

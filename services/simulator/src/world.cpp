@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <unordered_map>
 #include <utility>
 
 namespace navint::sim {
@@ -43,6 +44,20 @@ std::uint64_t fnv1a(std::uint64_t hash, double value) {
 }
 
 bool finite(Vec2 p) { return std::isfinite(p.x_m) && std::isfinite(p.y_m); }
+
+// Bullet's dynamic AABB tree widens each leaf by a margin and moves a leaf only when its hull's box
+// leaves it. Its default (0.05 m, for rigid bodies at 60 Hz) is less than a ship's 0.1-0.5 m a step,
+// so every hull was taken out of the tree and put back every step: most of a step at 20,000 ships.
+// At 10 m a leaf moves once in 20 or more steps; pairs whose leaves overlap (hulls within about
+// 20 m) go to the narrow phase, which alone says whether they touch (detect_collisions() keeps no
+// contact from an earlier step), so the events do not depend on the margin. It is a global of
+// Bullet's (gDbvtMargin), hence set once per process.
+constexpr double kBroadphaseMargin_m = 10.0;
+
+void widen_broadphase_leaves() {
+    static std::once_flag once;
+    std::call_once(once, [] { gDbvtMargin = kBroadphaseMargin_m; });
+}
 
 }  // namespace
 
@@ -79,7 +94,8 @@ struct World::Impl {
     // so the per-pair check is a distance and, only near a naval vessel, a short scan.
     std::vector<std::vector<std::size_t>> in_restricted, in_wake;
     std::vector<std::pair<std::int64_t, std::size_t>> navy_cells;  // check_rules(): (cell, naval vessel), sorted
-    std::vector<std::pair<std::size_t, std::size_t>> zone_pairs;   // check_rules(): (naval vessel, civilian)
+    std::unordered_map<std::int64_t, std::pair<std::size_t, std::size_t>> navy_cell_ranges;  // cell -> its navy_cells
+    std::vector<std::pair<std::size_t, std::size_t>> zone_pairs;  // check_rules(): (naval vessel, civilian)
     std::set<std::pair<std::uint32_t, std::uint32_t>> colliding;
 
     // Bullet collision world.
@@ -114,6 +130,7 @@ struct World::Impl {
         }
         in_restricted.resize(states.size());
         in_wake.resize(states.size());
+        widen_broadphase_leaves();
         build_collision_world();
     }
 
@@ -264,6 +281,11 @@ struct World::Impl {
 
     void detect_collisions() {
         for (std::size_t i = 0; i < hulls.size(); ++i) place_hull(*hulls[i], states[i]);
+        // Only this step's contacts: a manifold keeps its points while the pair stays in the
+        // broadphase, and a point left from an earlier step can still read as touching after the
+        // hulls have parted (with the wide leaves below, for many steps).
+        for (int m = 0; m < dispatcher.getNumManifolds(); ++m)
+            dispatcher.getManifoldByIndexInternal(m)->clearManifold();
         collision_world.performDiscreteCollisionDetection();
         std::set<std::pair<std::uint32_t, std::uint32_t>> now_colliding;
         const int manifolds = dispatcher.getNumManifolds();
@@ -309,32 +331,41 @@ struct World::Impl {
     }
 
     /// Zone entries and exits for every naval vessel × civilian pair that is near (within the outer
-    /// range on both axes) or was inside a zone: naval vessels found through a grid of cells as large
-    /// as the outer range (at 10,000 ships the pair loop was most of a step), the pairs then taken
-    /// in the order of the full loop (naval vessel, then civilian), so the events come in the same order.
+    /// range on both axes) or was inside a zone: naval vessels found through a grid of cells twice
+    /// the outer range (at 10,000 ships the pair loop was most of a step), so the square within the
+    /// outer range of a civilian covers at most 2 × 2 cells, each looked up in a hash of the occupied
+    /// cells; the pairs are then taken in the order of the full loop (naval vessel, then civilian),
+    /// so the events come in the same order.
     void check_rules() {
         const Rules& r = scenario.rules;
         const double outer_m = std::max(r.restricted_range_m, r.wake_range_m);
         if (navy.empty() || civilian.empty()) return;
-        const double cell_m = outer_m > 0.0 ? outer_m : 1.0;
+        const double cell_m = outer_m > 0.0 ? 2.0 * outer_m : 1.0;
         const auto cell_of = [cell_m](double v) { return static_cast<std::int64_t>(std::floor(v / cell_m)); };
         const auto key = [](std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xFFFFFFFF); };
         navy_cells.clear();
         for (const std::size_t n : navy)
             navy_cells.emplace_back(key(cell_of(states[n].position.x_m), cell_of(states[n].position.y_m)), n);
         std::sort(navy_cells.begin(), navy_cells.end());
+        navy_cell_ranges.clear();
+        for (std::size_t b = 0, e = 0; b < navy_cells.size(); b = e) {
+            for (e = b + 1; e < navy_cells.size() && navy_cells[e].first == navy_cells[b].first;) ++e;
+            navy_cell_ranges.emplace(navy_cells[b].first, std::pair{b, e});
+        }
         zone_pairs.clear();
         for (const std::size_t o : civilian) {
             const Vec2 p = states[o].position;
-            const std::int64_t cx = cell_of(p.x_m), cy = cell_of(p.y_m);
-            for (std::int64_t dx = -1; dx <= 1; ++dx) {
-                for (std::int64_t dy = -1; dy <= 1; ++dy) {
-                    const std::int64_t k = key(cx + dx, cy + dy);
-                    auto it = std::lower_bound(navy_cells.begin(), navy_cells.end(), std::pair{k, std::size_t{0}});
-                    for (; it != navy_cells.end() && it->first == k; ++it) {
-                        const Vec2 d_vec = p - states[it->second].position;
+            const std::int64_t x0 = cell_of(p.x_m - outer_m), x1 = cell_of(p.x_m + outer_m);
+            const std::int64_t y0 = cell_of(p.y_m - outer_m), y1 = cell_of(p.y_m + outer_m);
+            for (std::int64_t cx = x0; cx <= x1; ++cx) {
+                for (std::int64_t cy = y0; cy <= y1; ++cy) {
+                    const auto cell = navy_cell_ranges.find(key(cx, cy));
+                    if (cell == navy_cell_ranges.end()) continue;
+                    for (std::size_t k = cell->second.first; k < cell->second.second; ++k) {
+                        const std::size_t n = navy_cells[k].second;
+                        const Vec2 d_vec = p - states[n].position;
                         if (std::abs(d_vec.x_m) <= outer_m && std::abs(d_vec.y_m) <= outer_m)
-                            zone_pairs.emplace_back(it->second, o);
+                            zone_pairs.emplace_back(n, o);
                     }
                 }
             }
