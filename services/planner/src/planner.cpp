@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -90,10 +91,32 @@ struct Planner::Impl {
         std::vector<std::string> plan_names;  // per node, for detect nodes
         std::optional<std::size_t> threat_node;
     };
+    /// The ships that fed one node within the member memory: each ship's latest time, and the same
+    /// pairs ordered by time, so those that have lapsed are taken off the front (a scan of every
+    /// ship every frame was a fifth of a step at 20,000 ships).
+    struct Evidence {
+        std::map<std::uint32_t, double> last;                // ship → the last time it fed the node
+        std::set<std::pair<double, std::uint32_t>> by_time;  // (that time, ship)
+
+        void fed(std::uint32_t ship, double t) {
+            const auto [it, fresh] = last.try_emplace(ship, t);
+            if (!fresh) {
+                by_time.erase({it->second, ship});
+                it->second = t;
+            }
+            by_time.emplace(t, ship);
+        }
+        void forget_before(double t, double memory_s) {
+            while (!by_time.empty() && t - by_time.begin()->first > memory_s) {
+                last.erase(by_time.begin()->second);
+                by_time.erase(by_time.begin());
+            }
+        }
+    };
     struct Instance {
         const Template* tmpl;
         ActivationNetwork network;
-        std::vector<std::map<std::uint32_t, double>> evidence;  // per node: ship → last time it fed it
+        std::vector<Evidence> evidence;  // per node
         std::vector<std::uint8_t> detected;
         explicit Instance(const Template& t)
             : tmpl(&t), network(*t.spec), evidence(t.spec->nodes.size()), detected(t.spec->nodes.size(), 0) {}
@@ -218,6 +241,7 @@ struct Planner::Impl {
         // of ships: each vessel's networks read only their own).
         const auto about = [](const Abnormal& a, const Abnormal& b) { return a.target < b.target; };
         std::stable_sort(abnormal.begin(), abnormal.end(), about);
+        std::size_t node_count = 0;  // out.nodes written so far
         for (auto& [vessel, list] : instances) {
             Recognized key;
             key.target = vessel;
@@ -234,13 +258,16 @@ struct Planner::Impl {
                 inst.network.step(inputs);
                 for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
                     if (inputs[n] > 0.0) {
-                        for (const std::uint32_t a : actors[n]) inst.evidence[n][a] = f.sim_time_s;
+                        for (const std::uint32_t a : actors[n]) inst.evidence[n].fed(a, f.sim_time_s);
                     }
-                    for (auto it = inst.evidence[n].begin(); it != inst.evidence[n].end();) {
-                        it = f.sim_time_s - it->second > options.member_memory_s ? inst.evidence[n].erase(it)
-                                                                                 : std::next(it);
-                    }
-                    out.nodes.push_back({t.node_names[n], vessel, inst.network.activation(n)});
+                    inst.evidence[n].forget_before(f.sim_time_s, options.member_memory_s);
+                    // In place: the same nodes in the same order every frame, so the names' storage
+                    // is the last frame's (a copy of each name was most of the allocations of a step).
+                    if (node_count == out.nodes.size()) out.nodes.emplace_back();
+                    NodeLevel& level = out.nodes[node_count++];
+                    level.node = t.node_names[n];
+                    level.target = vessel;
+                    level.activation = inst.network.activation(n);
                 }
                 if (t.threat_node) out.threats.push_back({vessel, inst.network.activation(*t.threat_node)});
                 for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
@@ -250,7 +277,7 @@ struct Planner::Impl {
                     if (!now && !was) continue;  // the members are wanted only for a detection or its end
                     std::set<std::uint32_t> members;
                     for (const std::size_t o : t.ancestors[n]) {
-                        for (const auto& [ship, when] : inst.evidence[o]) members.insert(ship);
+                        for (const auto& [ship, when] : inst.evidence[o].last) members.insert(ship);
                     }
                     std::vector<std::uint32_t> m(members.begin(), members.end());
                     if (now) out.plans.push_back({t.plan_names[n], vessel, m, inst.network.activation(n)});
@@ -263,6 +290,7 @@ struct Planner::Impl {
                 }
             }
         }
+        out.nodes.resize(node_count);
     }
 };
 
@@ -312,7 +340,10 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
         if (streaks.empty() || streaks.back().first != key) streaks.emplace_back(key, r.held_steps);
     }
     d.streaks = std::move(streaks);
-    d.out = PlannerOutput{};
+    // The last frame's output, emptied (out.nodes is rewritten in place by step_instances).
+    d.out.plans.clear();
+    d.out.threats.clear();
+    d.out.alerts.clear();
     d.out.frame = f.frame;
     d.out.sim_time_s = f.sim_time_s;
     d.update_hiding(f);
