@@ -5,6 +5,7 @@
 # recognizer shards on the GPU, no visibility service); with EVERY=N,M,… the same at each size with
 # recognition on every frame (bench pipeline --every-frame: recognition throughput). Expects the binaries and their shared libraries in .devbin/
 # (made on the build machine: `kernels/device_run.sh --pack`), writes logs and results to $OUT.
+# With AB_PIPELINE=DIR as well, the EVERY sizes run with .devbin's services and .devbin/DIR's in turn.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == "--pack" ]]; then
@@ -95,7 +96,22 @@ if [[ -n "${PIPELINE:-}" ]]; then
         report_memory "pipeline_$shards"
     done
 fi
-if [[ -n "${EVERY:-}" ]]; then
+if [[ -n "${EVERY:-}" && -n "${AB_PIPELINE:-}" ]]; then
+    # AB_PIPELINE=DIR: the services of .devbin against those of .devbin/DIR (a variant build: its own
+    # navint, navint-simulator, navint-recognizer and navint-planner), one shard, AB_ROUNDS (2) rounds.
+    for round in $(seq "${AB_ROUNDS:-2}"); do
+        for agents in ${EVERY//,/ }; do
+            for build in . "$AB_PIPELINE"; do
+                name=$([[ "$build" == . ]] && echo head || echo "$build")
+                echo "== A/B round $round: $name, bench pipeline --every-frame, ${agents} ships, one shard, no visibility"
+                timeout 150 ".devbin/$build/navint" bench pipeline --agents "$agents" --duration "${EVERY_SECS:-15}" \
+                    --backend cuda --no-visibility --every-frame --json 2>"$OUT/ab_every_${agents}_${name}_$round.err" |
+                    tee -a "$OUT/ab_every_$name.jsonl"
+                echo "exit $?"
+            done
+        done
+    done
+elif [[ -n "${EVERY:-}" ]]; then
     for agents in ${EVERY//,/ }; do
         for shards in 1 2; do
             echo "== bench pipeline --every-frame: ${agents} ships, cuda, ${shards} shard(s) on the one GPU, no visibility"

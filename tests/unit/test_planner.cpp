@@ -127,6 +127,28 @@ TEST_F(PlannerTest, ThreeInterceptsMakeABlockadeWithItsMembersAndOneAlertEachWay
     EXPECT_TRUE(planner_.latest().plans.empty());
 }
 
+TEST_F(PlannerTest, AShipStaysAPlanMemberForTheMemberMemoryAfterItsLastEvidence) {
+    // Ships 10-12 hold the blockade throughout; ship 13 intercepts with them for the first two
+    // frames only (2 s apart). It stays a member while its last evidence is at most 60 s old
+    // (PlannerOptions::member_memory_s), and no longer after; ship 12 feeds again only now and then.
+    std::vector<std::vector<std::uint32_t>> members;  // per frame, while detected
+    for (int k = 1; k <= 40; ++k) {
+        const bool twelve = k % 10 == 1;
+        std::vector<Recognized> r = intercepts({10, 11});
+        if (twelve) r.push_back({12, 1, Intention::intercept});
+        if (k <= 2) r.push_back({13, 1, Intention::intercept});
+        // Ship 12's gaps leave two intercepts: the blockade's node holds by its decay meanwhile.
+        if (!twelve) r.push_back({9, 1, Intention::intercept});
+        const auto& out = planner_.step(frame(std::move(r)));
+        const PlanDetection* p = plan(out, "blockade");
+        members.push_back(p != nullptr ? p->members : std::vector<std::uint32_t>{});
+    }
+    // Frame k is at 2k s; ship 13's last evidence at frame 2 (4 s): a member up to 64 s (frame 32).
+    EXPECT_EQ(members[31], (std::vector<std::uint32_t>{9, 10, 11, 12, 13}));
+    EXPECT_EQ(members[32], (std::vector<std::uint32_t>{9, 10, 11, 12}));
+    EXPECT_EQ(members[39], (std::vector<std::uint32_t>{9, 10, 11, 12}));
+}
+
 TEST_F(PlannerTest, TwoInterceptsAreNoBlockade) {
     for (int k = 0; k < 30; ++k) EXPECT_TRUE(planner_.step(frame(intercepts({10, 11}))).plans.empty());
 }
