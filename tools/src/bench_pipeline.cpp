@@ -417,6 +417,13 @@ int run_bench_pipeline(const PipelineCli& c) {
     if (!c.visibility || c.every_frame) {
         for (const auto& [shard, n] : arrivals.recognizer_dropped) dropped = std::max(dropped, n);
     }
+    // Which frames the monitor heard no intentions for from every shard (with recognition on every
+    // frame): the skipped ones among them, and those before the recognizers' first step or whose
+    // sample the monitor missed; the first few, to tell start-up from load.
+    std::vector<std::uint64_t> unanswered_first;
+    for (std::uint64_t f = 1; c.every_frame && f <= arrivals.last_state_frame && unanswered_first.size() < 10; ++f) {
+        if (!arrivals.low.count(f)) unanswered_first.push_back(f);
+    }
     // The wall time the states took to arrive (a simulator slower than real time takes longer than
     // --duration): rates are per second of it.
     double wall_s = c.duration_s;
@@ -443,6 +450,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         {"frames", arrivals.last_state_frame},
         {"dropped_frames", dropped},
         {"dropped_frame_numbers", dropped_first},
+        {"frames_without_intentions", c.every_frame ? nlohmann::json(unanswered_first) : nlohmann::json(nullptr)},
         {"states_unheard_by_monitor", unheard},
         {"recognition_steps", arrivals.low.size()},
         {"recognition_steps_per_s", round3(static_cast<double>(arrivals.low.size()) / wall_s)},
