@@ -164,6 +164,23 @@ std::optional<std::string> logged_device(const std::string& log) {
     return std::nullopt;
 }
 
+/// The planner's time per processed frame in its inputs, step and publishing (ms), from the line
+/// navint-planner logs when it stops.
+std::optional<nlohmann::json> logged_planner_phases(const std::string& log) {
+    std::ifstream in(log);
+    const std::string marker = "per frame processed: inputs ";
+    for (std::string line; std::getline(in, line);) {
+        const auto at = line.find(marker);
+        if (at == std::string::npos) continue;
+        double inputs = 0.0, step = 0.0, publish = 0.0;
+        if (std::sscanf(line.c_str() + at + marker.size(), "%lf ms, step %lf ms, publish %lf ms", &inputs, &step,
+                        &publish) != 3)
+            return std::nullopt;
+        return nlohmann::json{{"inputs_ms", inputs}, {"step_ms", step}, {"publish_ms", publish}};
+    }
+    return std::nullopt;
+}
+
 /// A child process; SIGINT and a wait when it goes out of scope.
 class Child {
 public:
@@ -396,6 +413,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         const std::optional<std::string> d = logged_device(log);
         recognizer_devices.push_back(d ? nlohmann::json(*d) : nlohmann::json(nullptr));
     }
+    const std::optional<nlohmann::json> planner_phases = logged_planner_phases(logs + "planner.log");
     if (visibility) visibility->stop();
     if (discovery) discovery->stop();
 
@@ -473,6 +491,8 @@ int run_bench_pipeline(const PipelineCli& c) {
           {"state_to_intent_high", stage(e2e_ms)}}},
         {"backend", c.backend},
         {"recognizer_peak_rss_mb", recognizer_rss},
+        // The planner's own account of a processed frame (its log at exit): inputs, step, publishing.
+        {"planner_ms_per_frame", planner_phases ? *planner_phases : nlohmann::json(nullptr)},
         {"recognizer_devices", recognizer_devices},
         {"gpus", c.gpus},
         {"threads_per_service", c.threads},

@@ -50,6 +50,11 @@ int main(int argc, char** argv) {
             "{} bad views, {} alerts",
             s.intent_samples, s.frames_processed, s.frames_incomplete, s.frames_dropped, s.bad_samples, s.bad_views,
             s.alerts);
+        if (s.frames_processed > 0) {
+            const double per_frame_ms = 1000.0 / static_cast<double>(s.frames_processed);
+            spdlog::info("navint-planner: per frame processed: inputs {:.3f} ms, step {:.3f} ms, publish {:.3f} ms",
+                         s.inputs_s * per_frame_ms, s.step_s * per_frame_ms, s.publish_s * per_frame_ms);
+        }
         return 0;
     });
 }

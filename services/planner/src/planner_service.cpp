@@ -7,8 +7,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -81,8 +83,39 @@ struct PlannerService::Impl {
         return std::binary_search(known.begin(), known.end(), id);
     }
     msg::HighLevelIntents out;
-    msg::Alert alert_msg;
     std::uint64_t alert_sequence = 0;
+
+    // The alerts go out from a thread of their own, in order: a frame at thousands of ships can
+    // raise hundreds (groups forming and breaking), each a reliable sample of its own (~30 µs to
+    // write), and the next frame need not wait for them. In lock-step they go out before the frame
+    // is acknowledged, so that they belong to the frame they were raised in.
+    std::mutex alert_mutex;
+    std::condition_variable alert_wake;
+    std::deque<msg::Alert> alert_queue;
+    std::size_t alerts_in_flight = 0;  // taken off the queue, not yet written
+    bool alert_stopping = false;
+    std::thread alert_thread;
+
+    void write_alerts() {
+        std::unique_lock lock(alert_mutex);
+        while (true) {
+            alert_wake.wait(lock, [this] { return alert_stopping || !alert_queue.empty(); });
+            if (alert_queue.empty()) return;  // stopping, everything written
+            std::deque<msg::Alert> batch;
+            batch.swap(alert_queue);
+            alerts_in_flight = batch.size();
+            lock.unlock();
+            for (const msg::Alert& a : batch) alert_writer.write(a);
+            lock.lock();
+            alerts_in_flight = 0;
+            alert_wake.notify_all();
+        }
+    }
+    /// Until every alert handed over has been written.
+    void wait_for_alerts() {
+        std::unique_lock lock(alert_mutex);
+        alert_wake.wait(lock, [this] { return alert_queue.empty() && alerts_in_flight == 0; });
+    }
 
     Impl(dds::Participant& p, NetworkSet n, PlannerOptions o)
         : participant(p),
@@ -202,6 +235,7 @@ struct PlannerService::Impl {
                 }
                 agents.swap(new_agents);
             }
+            const auto taking = std::chrono::steady_clock::now();
             take_newest(g.frame);
             {
                 // After the state of the frame: the simulator writes a frame's alerts before its state.
@@ -228,10 +262,18 @@ struct PlannerService::Impl {
                     frame.recognized.push_back({p.actor(), p.target(), *intention});
                 }
             }
+            const auto stepping = std::chrono::steady_clock::now();
             const PlannerOutput& result = planner.step(frame);
+            const auto publishing = std::chrono::steady_clock::now();
             publish(result);
+            if (state && state->lockstep()) wait_for_alerts();
+            const auto done = std::chrono::steady_clock::now();
             if (state && state->lockstep()) acker.done(g.frame);
             std::lock_guard lock(mutex);
+            const auto seconds = [](auto from, auto to) { return std::chrono::duration<double>(to - from).count(); };
+            stats.inputs_s += seconds(taking, stepping);
+            stats.step_s += seconds(stepping, publishing);
+            stats.publish_s += seconds(publishing, done);
             ++stats.frames_processed;
             ++stats.publications;
             stats.unknown_ships += unknown;
@@ -276,21 +318,26 @@ struct PlannerService::Impl {
             out.threats()[i].level(static_cast<float>(r.threats[i].level));
         }
         high_writer.write(out);
+        if (r.alerts.empty()) return;
+        std::deque<msg::Alert> alerts;
         for (const PlannerAlert& a : r.alerts) {
-            alert_msg.sequence_number(++alert_sequence);
-            alert_msg.frame(r.frame);
-            alert_msg.sim_time_s(r.sim_time_s);
-            alert_msg.kind(alert_kind(a.kind));
-            alert_msg.active(a.active);
-            alert_msg.subject(a.subject);
-            alert_msg.other(a.other);
-            alert_msg.members(a.members);
-            alert_msg.distance_m(0.0);
-            alert_msg.speed_mps(0.0);
-            alert_msg.text(a.text);
-            alert_writer.write(alert_msg);
+            msg::Alert& m = alerts.emplace_back();
+            m.sequence_number(++alert_sequence);
+            m.frame(r.frame);
+            m.sim_time_s(r.sim_time_s);
+            m.kind(alert_kind(a.kind));
+            m.active(a.active);
+            m.subject(a.subject);
+            m.other(a.other);
+            m.members(a.members);
+            m.distance_m(0.0);
+            m.speed_mps(0.0);
+            m.text(a.text);
             spdlog::debug("planner alert: {}", a.text);
         }
+        std::lock_guard lock(alert_mutex);
+        for (msg::Alert& a : alerts) alert_queue.push_back(std::move(a));
+        alert_wake.notify_all();
     }
 };
 
@@ -307,6 +354,11 @@ void PlannerService::start() {
         d.stopping = false;
     }
     d.acker.announce();
+    {
+        std::lock_guard lock(d.alert_mutex);
+        d.alert_stopping = false;
+    }
+    d.alert_thread = std::thread([&d] { d.write_alerts(); });
     d.worker = std::thread([&d] { d.run(); });
     d.agents_reader.emplace(d.participant.reader(dds::topics::world_agents, [&d](const msg::AgentInfoList& a) {
         std::lock_guard lock(d.mutex);
@@ -332,6 +384,12 @@ void PlannerService::stop() {
     }
     d.wake.notify_all();
     if (d.worker.joinable()) d.worker.join();
+    {
+        std::lock_guard lock(d.alert_mutex);  // then the alerts it raised, all written
+        d.alert_stopping = true;
+    }
+    d.alert_wake.notify_all();
+    if (d.alert_thread.joinable()) d.alert_thread.join();
     d.intents_reader.reset();
     d.alerts_reader.reset();
     d.views_reader.reset();

@@ -31,6 +31,12 @@ struct PlannerStats {
     std::uint64_t unknown_ships = 0;         // pairs naming ships not in the agent list (ignored)
     std::uint64_t publications = 0;
     std::uint64_t alerts = 0;
+    // Where a processed frame's time goes, summed over the frames processed (seconds): its inputs
+    // (the newest state and views taken, the poses and the intentions made into a PlannerFrame), the
+    // planner's step, and publishing navint/intent/high and the alerts.
+    double inputs_s = 0.0;
+    double step_s = 0.0;
+    double publish_s = 0.0;
 };
 
 class PlannerService {
