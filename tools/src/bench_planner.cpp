@@ -1,7 +1,8 @@
 // `navint bench planner`: milliseconds per step of the plan recognizer (planner.hpp, no DDS) on the
 // generated worlds of `navint bench sim` (one ship in ten a naval vessel, each with an instance of
 // every shipped network), fed `--pairs` low-level intentions a step, drawn at random toward the
-// naval vessels (actors any ship, the five intentions alike), the ships moving on one frame a step;
+// naval vessels (actors any ship, the five intentions alike; with `--any-target`, toward any ship),
+// the ships moving on one frame a step;
 // with `--views`, each vessel's local view as well (visibility.hpp, not timed), so hiding is judged.
 
 #include "commands.hpp"
@@ -34,6 +35,7 @@ struct BenchPlannerOptions {
     double seconds = 2.0;
     std::uint64_t seed = 1;
     bool views = false;
+    bool any_target = false;
     bool json = false;
 };
 
@@ -70,7 +72,8 @@ int run_bench_planner(const BenchPlannerOptions& o) {
             }
             f.recognized.reserve(o.pairs);
             for (std::size_t k = 0; k < o.pairs; ++k) {
-                const std::uint32_t target = vessels[pick(vessels.size())];
+                const std::uint32_t target =
+                    o.any_target ? s.agents[pick(s.agents.size())].id : vessels[pick(vessels.size())];
                 std::uint32_t actor = s.agents[pick(s.agents.size())].id;
                 if (actor == target) actor = s.agents[(pick(s.agents.size()) + 1) % s.agents.size()].id;
                 f.recognized.push_back({actor, target, kIntentions[pick(kIntentions.size())]});
@@ -93,9 +96,13 @@ int run_bench_planner(const BenchPlannerOptions& o) {
         std::sort(times.begin(), times.end());
         const double median = times[times.size() / 2];
         if (o.json) {
-            const nlohmann::json row = {{"agents", agents},      {"vessels", vessels.size()},
-                                        {"pairs", o.pairs},      {"ms_per_step", std::round(median * 1000.0) / 1000.0},
-                                        {"steps", times.size()}, {"views", o.views}};
+            const nlohmann::json row = {{"agents", agents},
+                                        {"vessels", vessels.size()},
+                                        {"pairs", o.pairs},
+                                        {"targets", o.any_target ? "any ship" : "naval vessels"},
+                                        {"ms_per_step", std::round(median * 1000.0) / 1000.0},
+                                        {"steps", times.size()},
+                                        {"views", o.views}};
             std::printf("%s\n", row.dump().c_str());
         } else {
             std::printf("%8zu %8zu %8zu %10.3f %10s\n", agents, vessels.size(), o.pairs, median,
@@ -121,6 +128,9 @@ void add_bench_planner_command(CLI::App& bench) {
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "seed of the generated worlds and intentions")->capture_default_str();
     cmd->add_flag("--views", o->views, "give the planner each vessel's view too (hiding judged; views not timed)");
+    cmd->add_flag("--any-target", o->any_target,
+                  "draw each intention's target from every ship, as a recognizer's pairs are (groups of followers "
+                  "form among all ships), not only the naval vessels");
     cmd->add_flag("--json", o->json, "one JSON object per line");
     cmd->callback(
         [o] { command_result() = app::guarded_main("navint bench planner", [&] { return run_bench_planner(*o); }); });

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <unordered_map>
 
 namespace navint::planner {
 
@@ -37,10 +38,10 @@ public:
     }
     /// The sets of two or more, each sorted, ordered by first member.
     std::vector<std::vector<std::uint32_t>> sets() {
-        std::map<std::size_t, std::vector<std::uint32_t>> by_root;
+        std::vector<std::vector<std::uint32_t>> by_root(parent_.size());
         for (std::size_t i = 0; i < parent_.size(); ++i) by_root[find(i)].push_back(ids_[i]);
         std::vector<std::vector<std::uint32_t>> out;
-        for (auto& [root, members] : by_root) {
+        for (auto& members : by_root) {
             if (members.size() < 2) continue;
             std::sort(members.begin(), members.end());
             out.push_back(std::move(members));
@@ -50,14 +51,15 @@ public:
     }
 
 private:
-    std::map<std::uint32_t, std::size_t> index_;
+    std::unordered_map<std::uint32_t, std::size_t> index_;
     std::vector<std::size_t> parent_, size_;
     std::vector<std::uint32_t> ids_;
 };
 
-/// Each ship's group (index into groups), for the ships in one.
-std::map<std::uint32_t, std::size_t> membership(const std::vector<std::vector<std::uint32_t>>& groups) {
-    std::map<std::uint32_t, std::size_t> out;
+/// Each ship's group (index into groups), for the ships in one (looked up, never walked).
+using Membership = std::unordered_map<std::uint32_t, std::size_t>;
+Membership membership(const std::vector<std::vector<std::uint32_t>>& groups) {
+    Membership out;
     for (std::size_t g = 0; g < groups.size(); ++g) {
         for (std::uint32_t s : groups[g]) out[s] = g;
     }
@@ -73,7 +75,7 @@ bool within(const std::vector<std::uint32_t>& group, const std::vector<std::uint
 /// (each other group tested once: a group of thousands would otherwise be tested per member).
 std::vector<std::uint32_t> changed(const std::vector<std::uint32_t>& group,
                                    const std::vector<std::vector<std::uint32_t>>& other_groups,
-                                   const std::map<std::uint32_t, std::size_t>& other_of) {
+                                   const Membership& other_of) {
     std::vector<std::uint32_t> out;
     std::map<std::size_t, bool> holds;  // other group → whether it holds all of `group`
     for (std::uint32_t s : group) {

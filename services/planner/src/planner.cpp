@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
-#include <sstream>
 #include <unordered_map>
 
 namespace navint::planner {
@@ -73,11 +72,16 @@ std::string plan_name(const NetworkSpec& spec, const NodeSpec& node) {
 
 /// The ids for an alert's text, the first `shown` of them and how many more: a group of thousands
 /// (at 10,000 ships) would make every alert sample as long; the alert's member list keeps them all.
+/// (Appended, not streamed: a frame at thousands of ships raises hundreds of alerts, and a string
+/// stream's set-up was a third of writing their texts.)
 std::string join(const std::vector<std::uint32_t>& ids, std::size_t shown = 12) {
-    std::ostringstream s;
-    for (std::size_t i = 0; i < ids.size() && i < shown; ++i) s << (i ? ", " : "") << ids[i];
-    if (ids.size() > shown) s << " and " << ids.size() - shown << " more";
-    return s.str();
+    std::string s;
+    for (std::size_t i = 0; i < ids.size() && i < shown; ++i) {
+        if (i > 0) s += ", ";
+        s += std::to_string(ids[i]);
+    }
+    if (ids.size() > shown) s += " and " + std::to_string(ids.size() - shown) + " more";
+    return s;
 }
 
 }  // namespace
@@ -125,7 +129,8 @@ struct Planner::Impl {
     std::map<std::uint32_t, std::string> names;
     std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
     HidingTracker hiding;
-    std::set<std::uint32_t> vessels;   // the keys of instances (set_agents)
+    std::set<std::uint32_t> vessels;         // the keys of instances (set_agents)
+    std::vector<std::uint32_t> vessel_list;  // the same, sorted (a lookup per recognized pair)
     bool groups_are_evidence = false;  // some network reads group_formed or group_broken (the shipped ones do not)
     // Frames in a row recognized, per (actor, target, intention), sorted by that key: a sorted
     // vector, not a map (hundreds of thousands of pairs a frame at thousands of ships).
@@ -230,7 +235,7 @@ struct Planner::Impl {
         // The intentions toward naval vessels, by vessel: each vessel's evidence is one run of them.
         std::vector<Recognized> toward_vessels;
         for (const Recognized& r : recognized) {
-            if (instances.count(r.target)) toward_vessels.push_back(r);
+            if (std::binary_search(vessel_list.begin(), vessel_list.end(), r.target)) toward_vessels.push_back(r);
         }
         const auto by_target = [](const Recognized& a, const Recognized& b) { return a.target < b.target; };
         std::stable_sort(toward_vessels.begin(), toward_vessels.end(), by_target);
@@ -309,6 +314,7 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
     for (auto it = d.instances.begin(); it != d.instances.end();) {
         it = vessels.count(it->first) ? std::next(it) : d.instances.erase(it);
     }
+    d.vessel_list.assign(vessels.begin(), vessels.end());
     for (const std::uint32_t v : vessels) {
         if (d.instances.count(v)) continue;
         auto& list = d.instances[v];
