@@ -93,6 +93,7 @@ struct PlannerService::Impl {
     std::condition_variable alert_wake;
     std::deque<msg::Alert> alert_queue;
     std::size_t alerts_in_flight = 0;  // taken off the queue, not yet written
+    static constexpr std::size_t kMaxQueuedAlerts = 20000;
     bool alert_stopping = false;
     std::thread alert_thread;
 
@@ -335,7 +336,10 @@ struct PlannerService::Impl {
             m.text(a.text);
             spdlog::debug("planner alert: {}", a.text);
         }
-        std::lock_guard lock(alert_mutex);
+        // A burst waits in the queue; a flood that outruns the writer holds the planner back instead
+        // of growing the queue without end.
+        std::unique_lock lock(alert_mutex);
+        alert_wake.wait(lock, [this] { return alert_queue.size() < kMaxQueuedAlerts; });
         for (msg::Alert& a : alerts) alert_queue.push_back(std::move(a));
         alert_wake.notify_all();
     }
