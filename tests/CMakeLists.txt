@@ -31,8 +31,11 @@ add_test(NAME cli.bench_visibility_frames COMMAND ${_expect} 0 "\"agents\":20,\"
 add_test(NAME cli.bench_visibility_frames_and_seconds COMMAND ${_expect} 2 "--seconds excludes --frames"
          -- $<TARGET_FILE:navint> bench visibility --frames 7 --seconds 1)
 add_test(NAME cli.bench_planner_small COMMAND ${_expect} 0
-         "\"agents\":100,\"ms_per_step\":[0-9.]+,\"pairs\":200,\"steps\":[0-9]+,\"vessels\":10,\"views\":true"
+         "\"agents\":100,\"ms_per_step\":[0-9.]+,\"pairs\":200,\"steps\":[0-9]+,\"targets\":\"naval vessels\",\"vessels\":10,\"views\":true"
          -- $<TARGET_FILE:navint> bench planner --agents 100 --pairs 200 --seconds 0.05 --views --json)
+add_test(NAME cli.bench_planner_any_target COMMAND ${_expect} 0
+         "\"agents\":100,\"ms_per_step\":[0-9.]+,\"pairs\":200,\"steps\":[0-9]+,\"targets\":\"any ship\",\"vessels\":10"
+         -- $<TARGET_FILE:navint> bench planner --agents 100 --pairs 200 --seconds 0.05 --any-target --json)
 add_test(NAME cli.bench_planner_bad_seconds COMMAND ${_expect} 2 "--seconds"
          -- $<TARGET_FILE:navint> bench planner --seconds 0)
 foreach(_bench sim recognize visibility planner pipeline)
