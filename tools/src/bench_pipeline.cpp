@@ -149,36 +149,32 @@ struct Arrivals {
     std::uint64_t last_state_frame = 0;
 };
 
+/// What follows `marker` on the first line of `log` that holds it.
+std::optional<std::string> logged_after(const std::string& log, const std::string& marker) {
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);) {
+        const auto at = line.find(marker);
+        if (at != std::string::npos) return line.substr(at + marker.size());
+    }
+    return std::nullopt;
+}
+
 /// The CUDA device a recognizer's log says it runs on ("... cuda backend on NVIDIA H100 80GB HBM3,
 /// PCI 0000:1b:00.0, 79.2 GiB, symbol period ..."); nullopt for another backend or no such line.
 std::optional<std::string> logged_device(const std::string& log) {
-    std::ifstream in(log);
-    const std::string marker = " backend on ";
-    for (std::string line; std::getline(in, line);) {
-        const auto at = line.find(marker);
-        if (at == std::string::npos) continue;
-        const auto from = at + marker.size();
-        const auto end = line.find(", symbol period", from);
-        return line.substr(from, end == std::string::npos ? std::string::npos : end - from);
-    }
-    return std::nullopt;
+    const std::optional<std::string> rest = logged_after(log, " backend on ");
+    if (!rest) return std::nullopt;
+    return rest->substr(0, rest->find(", symbol period"));
 }
 
 /// The planner's time per processed frame in its inputs, step and publishing (ms), from the line
 /// navint-planner logs when it stops.
 std::optional<nlohmann::json> logged_planner_phases(const std::string& log) {
-    std::ifstream in(log);
-    const std::string marker = "per frame processed: inputs ";
-    for (std::string line; std::getline(in, line);) {
-        const auto at = line.find(marker);
-        if (at == std::string::npos) continue;
-        double inputs = 0.0, step = 0.0, publish = 0.0;
-        if (std::sscanf(line.c_str() + at + marker.size(), "%lf ms, step %lf ms, publish %lf ms", &inputs, &step,
-                        &publish) != 3)
-            return std::nullopt;
-        return nlohmann::json{{"inputs_ms", inputs}, {"step_ms", step}, {"publish_ms", publish}};
-    }
-    return std::nullopt;
+    const std::optional<std::string> rest = logged_after(log, "per frame processed: inputs ");
+    double inputs = 0.0, step = 0.0, publish = 0.0;
+    if (!rest || std::sscanf(rest->c_str(), "%lf ms, step %lf ms, publish %lf ms", &inputs, &step, &publish) != 3)
+        return std::nullopt;
+    return nlohmann::json{{"inputs_ms", inputs}, {"step_ms", step}, {"publish_ms", publish}};
 }
 
 /// A child process; SIGINT and a wait when it goes out of scope.

@@ -267,9 +267,10 @@ struct PlannerService::Impl {
             const PlannerOutput& result = planner.step(frame);
             const auto publishing = std::chrono::steady_clock::now();
             publish(result);
-            if (state && state->lockstep()) wait_for_alerts();
+            const bool lockstep = state && state->lockstep();
+            if (lockstep) wait_for_alerts();
             const auto done = std::chrono::steady_clock::now();
-            if (state && state->lockstep()) acker.done(g.frame);
+            if (lockstep) acker.done(g.frame);
             std::lock_guard lock(mutex);
             const auto seconds = [](auto from, auto to) { return std::chrono::duration<double>(to - from).count(); };
             stats.inputs_s += seconds(taking, stepping);
