@@ -3,6 +3,7 @@ add_library(navint_common STATIC
   src/app.cpp
   src/error.cpp
   src/geometry.cpp
+  src/helper_pool.cpp
   src/intention.cpp
   src/json_reader.cpp
   src/logging.cpp
@@ -12,7 +13,7 @@ add_library(navint_common STATIC
   src/ais.cpp)
 add_library(navint::common ALIAS navint_common)
 target_include_directories(navint_common PUBLIC include)
-target_link_libraries(navint_common PUBLIC nlohmann_json::nlohmann_json spdlog::spdlog)
+target_link_libraries(navint_common PUBLIC nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
 navint_strict(navint_common)
 
 # navint::dds: the DDS layer (participant, QoS profiles, typed writers/readers, checking helper).

@@ -6,6 +6,7 @@
 # recognition on every frame (bench pipeline --every-frame: recognition throughput). Expects the binaries and their shared libraries in .devbin/
 # (made on the build machine: `kernels/device_run.sh --pack`), writes logs and results to $OUT.
 # With AB_PIPELINE=DIR as well, the EVERY sizes run with .devbin's services and .devbin/DIR's in turn.
+# PIPE_THREADS=N: bench pipeline's --threads (the planner's networks on N threads; default 1).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == "--pack" ]]; then
@@ -105,7 +106,8 @@ if [[ -n "${EVERY:-}" && -n "${AB_PIPELINE:-}" ]]; then
                 name=$([[ "$build" == . ]] && echo head || echo "$build")
                 echo "== A/B round $round: $name, bench pipeline --every-frame, ${agents} ships, one shard, no visibility"
                 timeout 150 ".devbin/$build/navint" bench pipeline --agents "$agents" --duration "${EVERY_SECS:-15}" \
-                    --backend cuda --no-visibility --every-frame --json 2>"$OUT/ab_every_${agents}_${name}_$round.err" |
+                    --backend cuda --no-visibility --every-frame --threads "${PIPE_THREADS:-1}" --json \
+                    2>"$OUT/ab_every_${agents}_${name}_$round.err" |
                     tee -a "$OUT/ab_every_$name.jsonl"
                 echo "exit $?"
             done
@@ -117,7 +119,8 @@ elif [[ -n "${EVERY:-}" ]]; then
             echo "== bench pipeline --every-frame: ${agents} ships, cuda, ${shards} shard(s) on the one GPU, no visibility"
             watch_memory "every_${agents}_$shards" & watcher=$!
             timeout 150 .devbin/navint bench pipeline --agents "$agents" --duration "${EVERY_SECS:-15}" --backend cuda \
-                --no-visibility --every-frame --shards "$shards" --json 2>"$OUT/every_${agents}_$shards.err" |
+                --no-visibility --every-frame --shards "$shards" --threads "${PIPE_THREADS:-1}" --json \
+                2>"$OUT/every_${agents}_$shards.err" |
                 tee "$OUT/every_${agents}_$shards.json"
             echo "exit $?"
             report_memory "every_${agents}_$shards"

@@ -18,7 +18,8 @@ add_executable(navint_unit_tests
   test_run_report.cpp
   test_shards.cpp
   test_ais.cpp
-  test_app.cpp)
+  test_app.cpp
+  test_helper_pool.cpp)
 target_link_libraries(navint_unit_tests PRIVATE navint::planner_engine navint::visibility_engine navint::kernels navint::controller navint::common navint::sim_engine navint::dds navint_tools GTest::gtest_main)
 target_compile_definitions(navint_unit_tests PRIVATE
   NAVINT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

@@ -312,3 +312,73 @@ TEST(PlannerGroups, AGroupIsEvidenceForTheVesselsWithinTheRadiusOfAMemberOnly) {
     EXPECT_DOUBLE_EQ(level[3], 0.0) << "5.1 km from the nearest member";
     EXPECT_DOUBLE_EQ(level[4], 0.0);
 }
+
+TEST(PlannerThreads, ManyVesselsGiveTheSameOutputOnOneThreadAndOnFour) {
+    // 80 naval vessels (over kParallelVessels) and 320 boats; each frame the boats intercept,
+    // approach from astern and follow one another in a pattern that shifts every few frames, so
+    // plans are detected and lost, groups form and break, and members come and go.
+    constexpr std::uint32_t kVessels = 80, kBoats = 320;
+    static_assert(kVessels >= kParallelVessels);
+    std::vector<AgentSpec> agents;
+    for (std::uint32_t v = 1; v <= kVessels; ++v) agents.push_back(test_ship(v, AgentClass::navy));
+    for (std::uint32_t b = 0; b < kBoats; ++b) agents.push_back(test_ship(1000 + b, AgentClass::small_boat));
+    const NetworkSet networks = load_networks(kNetworks);
+    PlannerOptions one, four;
+    one.threads = 1;
+    four.threads = 4;
+    Planner serial(networks, one), parallel(networks, four);
+    EXPECT_EQ(serial.threads(), 1);
+    EXPECT_EQ(parallel.threads(), 4);
+    serial.set_agents(agents);
+    parallel.set_agents(agents);
+    std::size_t plans = 0, plan_alerts = 0, group_alerts = 0;
+    for (std::uint64_t k = 1; k <= 90; ++k) {
+        PlannerFrame f;
+        f.frame = k;
+        f.sim_time_s = 2.0 * static_cast<double>(k);
+        for (std::uint32_t v = 1; v <= kVessels; ++v) f.poses[v] = {{10000.0 * v, 0.0}, 0.0};
+        const std::uint64_t phase = k / 7;
+        for (std::uint32_t b = 0; b < kBoats; ++b) {
+            const std::uint32_t vessel = 1 + (b + static_cast<std::uint32_t>(phase)) % kVessels;
+            const bool astern = b % 4 == 3;
+            f.poses[1000 + b] = {{10000.0 * vessel + b % 7, astern ? -1500.0 : 1500.0}, 0.0};
+            if ((b + phase) % 5 != 0) {
+                f.recognized.push_back({1000 + b, vessel, astern ? Intention::approach : Intention::intercept});
+            }
+            if ((b + k) % 3 == 0) f.recognized.push_back({1000 + b, 1000 + (b + 1) % kBoats, Intention::follow});
+        }
+        const PlannerOutput& a = serial.step(f);
+        const PlannerOutput& b = parallel.step(f);
+        ASSERT_EQ(a.nodes.size(), b.nodes.size());
+        for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+            ASSERT_EQ(a.nodes[i].node, b.nodes[i].node) << "frame " << k << ", node level " << i;
+            ASSERT_EQ(a.nodes[i].target, b.nodes[i].target);
+            ASSERT_EQ(a.nodes[i].activation, b.nodes[i].activation);
+        }
+        ASSERT_EQ(a.threats.size(), b.threats.size());
+        for (std::size_t i = 0; i < a.threats.size(); ++i) {
+            ASSERT_EQ(a.threats[i].vessel, b.threats[i].vessel);
+            ASSERT_EQ(a.threats[i].level, b.threats[i].level);
+        }
+        ASSERT_EQ(a.plans.size(), b.plans.size()) << "frame " << k;
+        for (std::size_t i = 0; i < a.plans.size(); ++i) {
+            ASSERT_EQ(a.plans[i].plan, b.plans[i].plan);
+            ASSERT_EQ(a.plans[i].target, b.plans[i].target);
+            ASSERT_EQ(a.plans[i].members, b.plans[i].members);
+            ASSERT_EQ(a.plans[i].activation, b.plans[i].activation);
+        }
+        ASSERT_EQ(a.alerts.size(), b.alerts.size()) << "frame " << k;
+        for (std::size_t i = 0; i < a.alerts.size(); ++i) {
+            ASSERT_EQ(a.alerts[i].text, b.alerts[i].text) << "frame " << k << ", alert " << i;
+            ASSERT_EQ(a.alerts[i].members, b.alerts[i].members);
+            ASSERT_EQ(a.alerts[i].active, b.alerts[i].active);
+            plan_alerts += a.alerts[i].kind == PlannerAlert::Kind::plan_detected ? 1 : 0;
+            group_alerts += a.alerts[i].kind == PlannerAlert::Kind::group_formed ? 1 : 0;
+        }
+        plans += a.plans.size();
+    }
+    // The comparison saw every kind of output.
+    EXPECT_GT(plans, 0U);
+    EXPECT_GT(plan_alerts, kVessels) << "plans were not detected and lost at many vessels";
+    EXPECT_GT(group_alerts, 0U);
+}

@@ -54,7 +54,7 @@ struct PipelineCli {
     std::uint64_t seed = 1;
     bool json = false;
     std::string backend = "cpu";
-    unsigned threads = 1;        // per service: the visibility's and the cpu recognizer's
+    unsigned threads = 1;        // per service: the visibility's, the cpu recognizer's, the planner's networks
     std::filesystem::path logs;  // keep the services' logs here (empty: a temporary folder, removed)
     bool netns = false;          // each service in its own network namespace
     unsigned shards = 1;         // recognizer processes, each the actors of id ≡ k mod shards
@@ -174,7 +174,18 @@ std::optional<nlohmann::json> logged_planner_phases(const std::string& log) {
     double inputs = 0.0, step = 0.0, publish = 0.0;
     if (!rest || std::sscanf(rest->c_str(), "%lf ms, step %lf ms, publish %lf ms", &inputs, &step, &publish) != 3)
         return std::nullopt;
-    return nlohmann::json{{"inputs_ms", inputs}, {"step_ms", step}, {"publish_ms", publish}};
+    nlohmann::json phases{{"inputs_ms", inputs}, {"step_ms", step}, {"publish_ms", publish}};
+    // The step by part, where the planner logs it.
+    const std::optional<std::string> parts = logged_after(log, "the step per frame: intentions ");
+    double intentions = 0.0, hiding = 0.0, groups = 0.0, networks = 0.0;
+    int threads = 0;
+    if (parts && std::sscanf(parts->c_str(), "%lf ms, hiding %lf ms, groups %lf ms, networks %lf ms on %d threads",
+                             &intentions, &hiding, &groups, &networks, &threads) == 5) {
+        phases["step_parts_ms"] = {
+            {"intentions", intentions}, {"hiding", hiding}, {"groups", groups}, {"networks", networks}};
+        phases["networks_threads"] = threads;
+    }
+    return phases;
 }
 
 /// A child process; SIGINT and a wait when it goes out of scope.
@@ -369,7 +380,7 @@ int run_bench_pipeline(const PipelineCli& c) {
         recognizers.push_back(std::make_unique<Child>(bin / "navint-recognizer", args, log, prefix));
         recognizer_logs.push_back(log);
     }
-    Child planner(bin / "navint-planner", {}, logs + "planner.log", on("plan"));
+    Child planner(bin / "navint-planner", {"--threads", threads}, logs + "planner.log", on("plan"));
     // Waits for the services and this monitor before its first frame: as many readers as there are
     // processes (the monitor in the simulator's place).
     Child simulator(bin / "navint-simulator",
@@ -553,7 +564,8 @@ void add_bench_pipeline_command(CLI::App& bench) {
         ->check(CLI::IsMember({"cpu", "serial", "cuda", "auto"}))
         ->capture_default_str();
     cmd->add_option("--threads", c->threads,
-                    "threads of the visibility service and of the cpu recognizer each (0: one per core; the "
+                    "threads of the visibility service, of the cpu recognizer and of the planner's networks each "
+                    "(0: one per core, the planner's at most 8; the "
                     "services share this host's cores, and a service whose threads wait for a busy core is slower "
                     "than one on a thread of its own)")
         ->capture_default_str();

@@ -36,17 +36,22 @@ struct BenchPlannerOptions {
     std::uint64_t seed = 1;
     bool views = false;
     bool any_target = false;
+    int threads = 0;
     bool json = false;
 };
 
 int run_bench_planner(const BenchPlannerOptions& o) {
     logging::setup("warn");
     const planner::NetworkSet networks = planner::load_networks(scenarios_dir() / "networks");
-    if (!o.json) std::printf("%8s %8s %8s %10s %10s\n", "agents", "vessels", "pairs", "ms/step", "views");
+    if (!o.json)
+        std::printf("%8s %8s %8s %10s %10s %8s   %s\n", "agents", "vessels", "pairs", "ms/step", "views", "threads",
+                    "mean ms: intentions, hiding, groups, networks");
     for (const std::size_t agents : o.agents) {
         const Scenario s = make_benchmark_scenario(agents, o.seed, 0);
         sim::Runner runner(s);
-        planner::Planner planner(networks);
+        planner::PlannerOptions options;
+        options.threads = o.threads;
+        planner::Planner planner(networks, options);
         planner.set_agents(s.agents);
         const std::vector<std::uint32_t> vessels = planner.vessels();
         if (vessels.empty()) throw navint::Error(std::to_string(agents) + " ships hold no naval vessel");
@@ -88,13 +93,18 @@ int run_bench_planner(const BenchPlannerOptions& o) {
         };
         for (int i = 0; i < 3; ++i) step();  // warm-up: streaks, evidence, the networks' first activation
         std::vector<double> times;
+        planner::PlannerStepTimes parts;  // summed over the measured steps
         double total = 0.0;
         while (times.size() < 5 || total < 1000.0 * o.seconds) {
             times.push_back(step());
+            parts += planner.last_step_times();
             total += times.back();
         }
         std::sort(times.begin(), times.end());
         const double median = times[times.size() / 2];
+        const auto mean_ms = [&times](double sum_s) {
+            return std::round(sum_s * 1e6 / static_cast<double>(times.size())) / 1000.0;
+        };
         if (o.json) {
             const nlohmann::json row = {{"agents", agents},
                                         {"vessels", vessels.size()},
@@ -102,11 +112,18 @@ int run_bench_planner(const BenchPlannerOptions& o) {
                                         {"targets", o.any_target ? "any ship" : "naval vessels"},
                                         {"ms_per_step", std::round(median * 1000.0) / 1000.0},
                                         {"steps", times.size()},
+                                        {"networks_threads", parts.networks_threads},
+                                        {"mean_ms",
+                                         {{"intentions", mean_ms(parts.intentions_s)},
+                                          {"hiding", mean_ms(parts.hiding_s)},
+                                          {"groups", mean_ms(parts.groups_s)},
+                                          {"networks", mean_ms(parts.networks_s)}}},
                                         {"views", o.views}};
             std::printf("%s\n", row.dump().c_str());
         } else {
-            std::printf("%8zu %8zu %8zu %10.3f %10s\n", agents, vessels.size(), o.pairs, median,
-                        o.views ? "yes" : "no");
+            std::printf("%8zu %8zu %8zu %10.3f %10s %8d   %.3f, %.3f, %.3f, %.3f\n", agents, vessels.size(), o.pairs,
+                        median, o.views ? "yes" : "no", parts.networks_threads, mean_ms(parts.intentions_s),
+                        mean_ms(parts.hiding_s), mean_ms(parts.groups_s), mean_ms(parts.networks_s));
         }
         std::fflush(stdout);
     }
@@ -127,6 +144,11 @@ void add_bench_planner_command(CLI::App& bench) {
         ->check(navint::cli::positive)
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "seed of the generated worlds and intentions")->capture_default_str();
+    cmd->add_option("--threads", o->threads,
+                    "threads stepping the vessels' networks where there are " +
+                        std::to_string(planner::kParallelVessels) + " vessels or more (0: one per core, at most 8)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     cmd->add_flag("--views", o->views, "give the planner each vessel's view too (hiding judged; views not timed)");
     cmd->add_flag("--any-target", o->any_target,
                   "draw each intention's target from every ship, as a recognizer's pairs are (groups of followers "

@@ -1,7 +1,7 @@
 #include "navint/planner/evidence.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <set>
 
 namespace navint::planner {
 
@@ -32,25 +32,27 @@ std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target,
             if (a == poses.end() || target_pose == poses.end()) return false;
             return aspect_of(target_pose->second, a->second) == input->aspect;
         };
-        std::set<std::uint32_t> actors;
+        std::vector<std::uint32_t> actors;  // sorted and made distinct below
         if (low_level) {
             const bool still = target_pose != poses.end() && target_pose->second.speed_mps < kLyingStillMps;
             for (const Recognized& r : recognized) {
                 const Intention seen = still && r.intention == Intention::intercept ? Intention::approach : r.intention;
                 if (r.target == target && seen == *intention && r.actor != target && r.held_steps >= input->min_steps &&
                     from_where_asked(r.actor)) {
-                    actors.insert(r.actor);
+                    actors.push_back(r.actor);
                 }
             }
         } else {
             for (const Abnormal& a : abnormal) {
                 if (a.target == target && a.kind == input->evidence && from_where_asked(a.actor))
-                    actors.insert(a.actor);
+                    actors.push_back(a.actor);
             }
         }
+        std::sort(actors.begin(), actors.end());
+        actors.erase(std::unique(actors.begin(), actors.end()), actors.end());
         const auto count = static_cast<int>(actors.size());
         if (count >= input->min_actors) out[n] = input->per_actor ? input->gain * count : input->gain;
-        if (actors_out != nullptr) (*actors_out)[n].assign(actors.begin(), actors.end());
+        if (actors_out != nullptr) (*actors_out)[n] = std::move(actors);
     }
     return out;
 }

@@ -24,6 +24,12 @@ int main(int argc, char** argv) {
                    "metres: group events count as evidence for naval vessels this close to a member")
         ->check(navint::cli::positive)
         ->capture_default_str();
+    cli.add_option("--threads", options.threads,
+                   "threads stepping the naval vessels' networks where there are " +
+                       std::to_string(navint::planner::kParallelVessels) +
+                       " vessels or more (0: one per core, at most 8)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     navint::cli::add_service_options(cli, profiles, log_level);
     NAVINT_PARSE(cli, argc, argv);
 
@@ -54,6 +60,12 @@ int main(int argc, char** argv) {
             const double per_frame_ms = 1000.0 / static_cast<double>(s.frames_processed);
             spdlog::info("navint-planner: per frame processed: inputs {:.3f} ms, step {:.3f} ms, publish {:.3f} ms",
                          s.inputs_s * per_frame_ms, s.step_s * per_frame_ms, s.publish_s * per_frame_ms);
+            const auto& p = s.step_parts;
+            spdlog::info(
+                "navint-planner: the step per frame: intentions {:.3f} ms, hiding {:.3f} ms, groups {:.3f} ms, "
+                "networks {:.3f} ms on {} threads",
+                p.intentions_s * per_frame_ms, p.hiding_s * per_frame_ms, p.groups_s * per_frame_ms,
+                p.networks_s * per_frame_ms, p.networks_threads);
         }
         return 0;
     });

@@ -3,13 +3,17 @@
 #include "point_grid.hpp"
 
 #include "navint/common/error.hpp"
+#include "navint/common/helper_pool.hpp"
 #include "navint/common/json_reader.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <iterator>
 #include <set>
+#include <thread>
 #include <unordered_map>
 
 namespace navint::planner {
@@ -155,6 +159,12 @@ struct Planner::Impl {
         };
         for (const NetworkSpec& spec : networks.plans) add(spec, false);
         if (networks.threat) add(*networks.threat, true);
+        for (const Template& t : templates) {
+            nodes_per_vessel += t.spec->nodes.size();
+            if (t.threat_node) ++threats_per_vessel;
+        }
+        const auto cores = static_cast<int>(std::thread::hardware_concurrency());
+        threads = options.threads > 0 ? options.threads : std::clamp(cores, 1, 8);
     }
 
     std::string name(std::uint32_t id) const {
@@ -229,9 +239,75 @@ struct Planner::Impl {
         }
     }
 
+    /// One vessel's share of a step: its plans and alerts (concatenated in vessel order after the
+    /// step, so that the output is the same at any thread count) and its scratch.
+    struct VesselWork {
+        std::uint32_t vessel = 0;
+        std::vector<Instance>* instances = nullptr;
+        std::vector<PlanDetection> plans;
+        std::vector<PlannerAlert> alerts;
+        std::vector<std::vector<std::uint32_t>> actors;  // per node: the ships that showed its evidence
+    };
+    std::vector<VesselWork> work;  // per vessel, in vessel order (set_agents)
+    std::size_t nodes_per_vessel = 0;
+    std::size_t threats_per_vessel = 0;
+    int threads = 1;
+    std::optional<HelperPool> pool;  // threads - 1 helpers, from the first step with many vessels
+    PlannerStepTimes times;
+
+    /// One vessel's instances: their evidence and activation, node levels and threat written in its
+    /// own places of out.nodes and out.threats, its plans and alerts into w.
+    void step_vessel(VesselWork& w, std::size_t index, const PlannerFrame& f, std::span<const Recognized> theirs,
+                     std::span<const Abnormal> their_abnormal) {
+        std::size_t node = index * nodes_per_vessel;
+        std::size_t threat = index * threats_per_vessel;
+        for (Instance& inst : *w.instances) {
+            const Template& t = *inst.tmpl;
+            const NetworkSpec& spec = *t.spec;
+            const auto inputs = origin_inputs(spec, w.vessel, theirs, their_abnormal, f.poses, &w.actors);
+            inst.network.step(inputs);
+            for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
+                if (inputs[n] > 0.0) {
+                    for (const std::uint32_t a : w.actors[n]) inst.evidence[n].fed(a, f.sim_time_s);
+                }
+                inst.evidence[n].forget_before(f.sim_time_s, options.member_memory_s);
+                // In place: the same nodes in the same order every frame, so the names' storage is
+                // the last frame's (a copy of each name was most of the allocations of a step).
+                NodeLevel& level = out.nodes[node++];
+                level.node = t.node_names[n];
+                level.target = w.vessel;
+                level.activation = inst.network.activation(n);
+            }
+            if (t.threat_node) out.threats[threat++] = {w.vessel, inst.network.activation(*t.threat_node)};
+            for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
+                if (!spec.nodes[n].detect_threshold) continue;
+                const bool now = inst.network.detected(n);
+                const bool was = inst.detected[n] != 0;
+                if (!now && !was) continue;  // the members are wanted only for a detection or its end
+                // The ships of its origin nodes' evidence (each list sorted by ship), merged.
+                std::vector<std::uint32_t> m;
+                for (const std::size_t o : t.ancestors[n]) {
+                    for (const auto& [ship, when] : inst.evidence[o].last) m.push_back(ship);
+                }
+                if (t.ancestors[n].size() > 1) {
+                    std::sort(m.begin(), m.end());
+                    m.erase(std::unique(m.begin(), m.end()), m.end());
+                }
+                if (now) w.plans.push_back({t.plan_names[n], w.vessel, m, inst.network.activation(n)});
+                if (now != was) {
+                    std::string text = t.plan_names[n] + (now ? " against " : " no longer against ") + name(w.vessel) +
+                                       (m.empty() ? std::string() : " by " + join(m));
+                    const std::uint32_t first = m.empty() ? 0 : m.front();
+                    w.alerts.push_back(
+                        {PlannerAlert::Kind::plan_detected, now, first, w.vessel, std::move(m), std::move(text)});
+                    inst.detected[n] = now ? 1 : 0;
+                }
+            }
+        }
+    }
+
     void step_instances(const PlannerFrame& f, std::span<const Recognized> recognized,
                         std::vector<Abnormal>& abnormal) {
-        std::vector<std::vector<std::uint32_t>> actors;
         // The intentions toward naval vessels, by vessel: each vessel's evidence is one run of them.
         std::vector<Recognized> toward_vessels;
         for (const Recognized& r : recognized) {
@@ -243,56 +319,33 @@ struct Planner::Impl {
         // of ships: each vessel's networks read only their own).
         const auto about = [](const Abnormal& a, const Abnormal& b) { return a.target < b.target; };
         std::stable_sort(abnormal.begin(), abnormal.end(), about);
-        std::size_t node_count = 0;  // out.nodes written so far
-        for (auto& [vessel, list] : instances) {
+        out.nodes.resize(work.size() * nodes_per_vessel);
+        out.threats.resize(work.size() * threats_per_vessel);
+        const auto step_one = [&](std::size_t i) {
+            VesselWork& w = work[i];
+            w.plans.clear();
+            w.alerts.clear();
             Recognized key;
-            key.target = vessel;
+            key.target = w.vessel;
             const auto toward = std::equal_range(toward_vessels.begin(), toward_vessels.end(), key, by_target);
-            const std::span<const Recognized> theirs(toward.first, toward.second);
             Abnormal akey;
-            akey.target = vessel;
+            akey.target = w.vessel;
             const auto concern = std::equal_range(abnormal.begin(), abnormal.end(), akey, about);
-            const std::span<const Abnormal> their_abnormal(concern.first, concern.second);
-            for (Instance& inst : list) {
-                const Template& t = *inst.tmpl;
-                const NetworkSpec& spec = *t.spec;
-                const auto inputs = origin_inputs(spec, vessel, theirs, their_abnormal, f.poses, &actors);
-                inst.network.step(inputs);
-                for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
-                    if (inputs[n] > 0.0) {
-                        for (const std::uint32_t a : actors[n]) inst.evidence[n].fed(a, f.sim_time_s);
-                    }
-                    inst.evidence[n].forget_before(f.sim_time_s, options.member_memory_s);
-                    // In place: the same nodes in the same order every frame, so the names' storage
-                    // is the last frame's (a copy of each name was most of the allocations of a step).
-                    if (node_count == out.nodes.size()) out.nodes.emplace_back();
-                    NodeLevel& level = out.nodes[node_count++];
-                    level.node = t.node_names[n];
-                    level.target = vessel;
-                    level.activation = inst.network.activation(n);
-                }
-                if (t.threat_node) out.threats.push_back({vessel, inst.network.activation(*t.threat_node)});
-                for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
-                    if (!spec.nodes[n].detect_threshold) continue;
-                    const bool now = inst.network.detected(n);
-                    const bool was = inst.detected[n] != 0;
-                    if (!now && !was) continue;  // the members are wanted only for a detection or its end
-                    std::set<std::uint32_t> members;
-                    for (const std::size_t o : t.ancestors[n]) {
-                        for (const auto& [ship, when] : inst.evidence[o].last) members.insert(ship);
-                    }
-                    std::vector<std::uint32_t> m(members.begin(), members.end());
-                    if (now) out.plans.push_back({t.plan_names[n], vessel, m, inst.network.activation(n)});
-                    if (now != was) {
-                        alert(PlannerAlert::Kind::plan_detected, now, m.empty() ? 0 : m.front(), vessel, m,
-                              t.plan_names[n] + (now ? " against " : " no longer against ") + name(vessel) +
-                                  (m.empty() ? std::string() : " by " + join(m)));
-                        inst.detected[n] = now ? 1 : 0;
-                    }
-                }
-            }
+            step_vessel(w, i, f, {toward.first, toward.second}, {concern.first, concern.second});
+        };
+        times.networks_threads = threads > 1 && work.size() >= kParallelVessels ? threads : 1;
+        if (times.networks_threads > 1) {
+            if (!pool) pool.emplace(static_cast<std::size_t>(threads - 1));
+            // Each vessel's instances, evidence and output places are its own; names, poses and the
+            // frame's intentions are only read.
+            pool->run(work.size(), 16, step_one);
+        } else {
+            for (std::size_t i = 0; i < work.size(); ++i) step_one(i);
         }
-        out.nodes.resize(node_count);
+        for (VesselWork& w : work) {
+            std::move(w.plans.begin(), w.plans.end(), std::back_inserter(out.plans));
+            std::move(w.alerts.begin(), w.alerts.end(), std::back_inserter(out.alerts));
+        }
     }
 };
 
@@ -321,6 +374,8 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
         list.reserve(d.templates.size());
         for (const auto& t : d.templates) list.emplace_back(t);
     }
+    d.work.clear();
+    for (auto& [vessel, list] : d.instances) d.work.push_back({vessel, &list, {}, {}, {}});
 }
 
 const PlannerOutput& Planner::step(const PlannerFrame& f) {
@@ -328,6 +383,11 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
     // How long each intention has held (the frame's own held_steps are ignored: the planner counts).
     // In key order (a recognizer publishes its pairs actor-major, so one shard's already are): the
     // streaks are found by walking this and the last frame's sorted list side by side.
+    using Clock = std::chrono::steady_clock;
+    const auto seconds = [](Clock::time_point a, Clock::time_point b) {
+        return std::chrono::duration<double>(b - a).count();
+    };
+    const auto started = Clock::now();
     std::vector<Recognized> recognized = f.recognized;
     const auto key_of = [](const Recognized& r) { return std::tuple(r.actor, r.target, r.intention); };
     const auto by_key = [&key_of](const Recognized& a, const Recognized& b) { return key_of(a) < key_of(b); };
@@ -343,13 +403,15 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
         if (streaks.empty() || streaks.back().first != key) streaks.emplace_back(key, r.held_steps);
     }
     d.streaks = std::move(streaks);
-    // The last frame's output, emptied (out.nodes is rewritten in place by step_instances).
+    // The last frame's output, emptied (out.nodes and out.threats are rewritten in place by
+    // step_instances).
     d.out.plans.clear();
-    d.out.threats.clear();
     d.out.alerts.clear();
     d.out.frame = f.frame;
     d.out.sim_time_s = f.sim_time_s;
+    const auto counted = Clock::now();
     d.update_hiding(f);
+    const auto hidden = Clock::now();
     std::vector<Abnormal> abnormal;
     d.update_groups(f, recognized, abnormal);
     for (const auto& [vessel, ship] : d.hiding.hiding()) abnormal.push_back({"hiding", ship, vessel});
@@ -359,7 +421,12 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
         const auto kind = std::find(kinds.begin(), kinds.end(), v.kind);
         if (kind != kinds.end()) abnormal.push_back({*kind, v.subject, v.vessel});
     }
+    const auto grouped = Clock::now();
     d.step_instances(f, recognized, abnormal);
+    d.times.intentions_s = seconds(started, counted);
+    d.times.hiding_s = seconds(counted, hidden);
+    d.times.groups_s = seconds(hidden, grouped);
+    d.times.networks_s = seconds(grouped, Clock::now());
     return d.out;
 }
 
@@ -372,5 +439,9 @@ std::vector<std::uint32_t> Planner::vessels() const {
 }
 
 const PlannerOutput& Planner::latest() const { return impl_->out; }
+
+const PlannerStepTimes& Planner::last_step_times() const { return impl_->times; }
+
+int Planner::threads() const { return impl_->threads; }
 
 }  // namespace navint::planner

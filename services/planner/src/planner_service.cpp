@@ -275,6 +275,7 @@ struct PlannerService::Impl {
             const auto seconds = [](auto from, auto to) { return std::chrono::duration<double>(to - from).count(); };
             stats.inputs_s += seconds(taking, stepping);
             stats.step_s += seconds(stepping, publishing);
+            stats.step_parts += planner.last_step_times();
             stats.publish_s += seconds(publishing, done);
             ++stats.frames_processed;
             ++stats.publications;

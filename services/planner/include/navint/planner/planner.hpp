@@ -20,6 +20,8 @@
 #include "navint/planner/groups.hpp"
 #include "navint/planner/hiding.hpp"
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -86,6 +88,29 @@ struct PlannerOutput {
 struct PlannerOptions {
     double group_radius_m = 5000.0;  // group events count as evidence for vessels this close to a member
     double member_memory_s = 60.0;   // a ship stays a plan member this long after its last evidence
+    /// Threads stepping the vessels' network instances (0: one per core, at most 8), where there are
+    /// kParallelVessels naval vessels or more; the output is the same, in the same order, at any count.
+    int threads = 0;
+};
+
+/// From this many naval vessels on, their network instances are stepped on several threads.
+inline constexpr std::size_t kParallelVessels = 64;
+
+/// Where a step's time went, in seconds.
+struct PlannerStepTimes {
+    double intentions_s = 0.0;  // the frame's intentions in key order and their streaks counted
+    double hiding_s = 0.0;      // the hiding tracker
+    double groups_s = 0.0;      // the follow groups, their alerts, the abnormal behaviours gathered
+    double networks_s = 0.0;    // every vessel's network instances: evidence, activation, plans, alerts
+    int networks_threads = 1;   // the threads those ran on (summed: the most)
+    PlannerStepTimes& operator+=(const PlannerStepTimes& o) {
+        intentions_s += o.intentions_s;
+        hiding_s += o.hiding_s;
+        groups_s += o.groups_s;
+        networks_s += o.networks_s;
+        networks_threads = std::max(networks_threads, o.networks_threads);
+        return *this;
+    }
 };
 
 /// The plan networks (any file with nodes) and the threat network (a file with "hostile") in a
@@ -114,6 +139,11 @@ public:
     /// The naval vessels with network instances, sorted.
     std::vector<std::uint32_t> vessels() const;
     const PlannerOutput& latest() const;
+    /// Where the latest step's time went.
+    const PlannerStepTimes& last_step_times() const;
+    /// The threads the networks are stepped on where there are kParallelVessels vessels or more
+    /// (PlannerOptions::threads, or the cores' count up to 8).
+    int threads() const;
 
 private:
     struct Impl;

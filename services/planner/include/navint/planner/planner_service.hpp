@@ -37,6 +37,7 @@ struct PlannerStats {
     double inputs_s = 0.0;
     double step_s = 0.0;
     double publish_s = 0.0;
+    PlannerStepTimes step_parts;  // the step's time by part, summed likewise
 };
 
 class PlannerService {
