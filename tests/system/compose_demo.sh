@@ -63,7 +63,12 @@ spy() {
   spy_once "$@" && return 0
   [ "$secured" = 1 ] || return 1
   echo "compose_demo.sh: the secured sniffer found nothing ($(tail -n 1 "$out/spy.log")); a second one" >&9
-  spy_once "$@"
+  spy_once "$@" && return 0
+  # For whoever reads the failure: which participants a third sniffer meets (authenticated ones
+  # only, with security on) and their endpoints.
+  echo "compose_demo.sh: the participants a third secured sniffer meets:" >&9
+  NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout 60 navint spy participants --discovery 10 >&9 2>&9
+  return 1
 }
 spy_failed() { fail "$1 ($(tail -n 3 "$out/spy.log" | tr '\n' ' '))"; }
 # demo FILE WHAT: brings the demo of deploy/FILE up, checks it, takes it down.

@@ -124,16 +124,17 @@ __global__ void __launch_bounds__(kBlock) count_kernel(const std::uint32_t* __re
 /// A pair's result as the card holds it: the model in the low 16 bits (kNoModel where none), the
 /// confidence quantized as a step hands it out (quantize_confidence) in the high 16. Four bytes a
 /// pair written every step instead of a PairIntent's sixteen (PERF.md, 2026-12-23, fourth session).
-constexpr std::uint32_t kNoModel = 0xFFFFU;
+constexpr std::uint32_t kModelBits = 0xFFFFU;   // where the model is
+constexpr std::uint32_t kNoModel = kModelBits;  // the model field's value when there is none
 NAVINT_HD std::uint32_t pack_result(int model, float confidence) {
     return model < 0
                ? kNoModel
                : static_cast<std::uint32_t>(model) | static_cast<std::uint32_t>(quantize_confidence(confidence)) << 16U;
 }
-NAVINT_HD bool has_model(std::uint32_t result) { return (result & 0xFFFFU) != kNoModel; }
+NAVINT_HD bool has_model(std::uint32_t result) { return (result & kModelBits) != kNoModel; }
 /// What a step hands out for global pair `pair` from its held result (one with a model).
 NAVINT_HD RecognizedPair unpack_result(std::uint32_t pair, std::uint32_t result) {
-    return {pair, static_cast<std::uint16_t>(result & 0xFFFFU), static_cast<std::uint16_t>(result >> 16U)};
+    return {pair, static_cast<std::uint16_t>(result & kModelBits), static_cast<std::uint16_t>(result >> 16U)};
 }
 
 /// Of a pair's `words` words of state (cuda_tile_words; see the layout): the count is the last,
