@@ -6,7 +6,8 @@
 # recognition on every frame (bench pipeline --every-frame: recognition throughput). Expects the binaries and their shared libraries in .devbin/
 # (made on the build machine: `kernels/device_run.sh --pack`), writes logs and results to $OUT.
 # With AB_PIPELINE=DIR as well, the EVERY sizes run with .devbin's services and .devbin/DIR's in turn.
-# PIPE_THREADS=N: bench pipeline's --threads (the planner's networks on N threads; default 1).
+# PIPE_THREADS=N: bench pipeline's --threads (the planner's networks on N threads; default 1); with
+# AB_PIPELINE a list (1,8): .devbin's services once at each.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == "--pack" ]]; then
@@ -100,13 +101,17 @@ fi
 if [[ -n "${EVERY:-}" && -n "${AB_PIPELINE:-}" ]]; then
     # AB_PIPELINE=DIR: the services of .devbin against those of .devbin/DIR (a variant build: its own
     # navint, navint-simulator, navint-recognizer and navint-planner), one shard, AB_ROUNDS (2) rounds.
+    # .devbin's run once per count in PIPE_THREADS (a list: 1,8), the variant's without --threads
+    # (a build from before it may not have the option).
     for round in $(seq "${AB_ROUNDS:-2}"); do
         for agents in ${EVERY//,/ }; do
-            for build in . "$AB_PIPELINE"; do
-                name=$([[ "$build" == . ]] && echo head || echo "$build")
+            for run in $(p=${PIPE_THREADS:-1}; printf "head:%s " ${p//,/ }) "$AB_PIPELINE:"; do
+                build=${run%%:*} threads=${run#*:}
+                name=$build extra=()
+                if [[ "$build" == head ]]; then build=. name=head_t$threads extra=(--threads "$threads"); fi
                 echo "== A/B round $round: $name, bench pipeline --every-frame, ${agents} ships, one shard, no visibility"
                 timeout 150 ".devbin/$build/navint" bench pipeline --agents "$agents" --duration "${EVERY_SECS:-15}" \
-                    --backend cuda --no-visibility --every-frame --threads "${PIPE_THREADS:-1}" --json \
+                    --backend cuda --no-visibility --every-frame "${extra[@]}" --json \
                     2>"$OUT/ab_every_${agents}_${name}_$round.err" |
                     tee -a "$OUT/ab_every_$name.jsonl"
                 echo "exit $?"

@@ -50,3 +50,25 @@ TEST(Groups, TwoGroupsMergeAndChainsAreOneGroup) {
     EXPECT_EQ(e[0].members, (Ids{1, 2, 3, 4}));
     EXPECT_EQ(e[0].ships, (Ids{3, 4})) << "the smaller old group joined the larger (ties: the first)";
 }
+
+TEST(Groups, AGroupSplitsInTwoWhileOneHalfIsJoined) {
+    GroupTracker t;
+    t.update(Follows{{2, 1}, {3, 2}, {4, 3}});
+    ASSERT_EQ(t.groups(), (std::vector<Ids>{{1, 2, 3, 4}}));
+    // 3 stops following 2 and 5 starts following 1: {1, 2, 5} and {3, 4}.
+    const auto e = t.update(Follows{{2, 1}, {4, 3}, {5, 1}});
+    ASSERT_EQ(e.size(), 2U);
+    EXPECT_EQ(e[0].kind, GroupEvent::Kind::broken);
+    EXPECT_EQ(e[0].members, (Ids{1, 2, 3, 4}));
+    EXPECT_EQ(e[0].ships, (Ids{3, 4})) << "of two halves as large, the one with the first ship stayed";
+    EXPECT_EQ(e[1].kind, GroupEvent::Kind::formed);
+    EXPECT_EQ(e[1].members, (Ids{1, 2, 5}));
+    EXPECT_EQ(e[1].ships, (Ids{5}));
+    // {3, 4} was together before, inside the old group: no event of its own.
+    EXPECT_EQ(t.groups(), (std::vector<Ids>{{1, 2, 5}, {3, 4}}));
+    // Two ships that were in no group meet: both joined.
+    const auto met = t.update(Follows{{2, 1}, {4, 3}, {5, 1}, {7, 6}});
+    ASSERT_EQ(met.size(), 1U);
+    EXPECT_EQ(met[0].members, (Ids{6, 7}));
+    EXPECT_EQ(met[0].ships, (Ids{6, 7}));
+}

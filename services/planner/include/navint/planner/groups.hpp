@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -28,6 +29,7 @@ public:
 
 private:
     std::vector<std::vector<std::uint32_t>> groups_;
+    std::unordered_map<std::uint32_t, std::size_t> groups_of_;  // each grouped ship's index in groups_
 };
 
 }  // namespace navint::planner
