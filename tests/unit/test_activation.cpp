@@ -157,7 +157,7 @@ TEST(Activation, NonFiniteWeightIsRefusedWithItsLine) {
 TEST(Evidence, BlockadeNeedsThreeDistinctInterceptorsOfTheSameVessel) {
     const NetworkSpec spec = load_network(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks" / "blockade.json");
     const std::size_t intercepts = *spec.node("intercepts");
-    std::map<std::uint32_t, Pose> poses;
+    Poses poses;
     std::vector<Recognized> r{{10, 1, Intention::intercept},
                               {11, 1, Intention::intercept},
                               {12, 2, Intention::intercept},   // another vessel
@@ -172,10 +172,10 @@ TEST(Evidence, AspectAndPerActorInputs) {
     const auto dir = std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks";
     const NetworkSpec hammer = load_network(dir / "hammer_and_anvil.json");
     const std::size_t astern = *hammer.node("approach_astern");
-    std::map<std::uint32_t, Pose> poses{{1, {{0, 0}, 0.0}},          // the vessel, heading north
-                                        {20, {{0, -2000}, 0.0}},     // astern of it
-                                        {21, {{0, 2000}, 3.14159}},  // ahead of it
-                                        {22, {{2000, 0}, 0.0}}};     // abeam
+    Poses poses{{1, {{0, 0}, 0.0}},          // the vessel, heading north
+                {20, {{0, -2000}, 0.0}},     // astern of it
+                {21, {{0, 2000}, 3.14159}},  // ahead of it
+                {22, {{2000, 0}, 0.0}}};     // abeam
     EXPECT_EQ(aspect_of(poses[1], poses[20]), Aspect::astern);
     EXPECT_EQ(aspect_of(poses[1], poses[21]), Aspect::ahead);
     EXPECT_EQ(aspect_of(poses[1], poses[22]), Aspect::abeam);

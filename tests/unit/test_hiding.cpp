@@ -29,15 +29,15 @@ struct Scene {
             test_ship(1, AgentClass::navy, 140, 23), test_ship(3, AgentClass::merchant, 300, 50),
             test_ship(4, AgentClass::small_boat, 10, 1.7), test_ship(5, AgentClass::tanker, 240, 40)});
     }
-    std::map<std::uint32_t, Pose> poses(double t, double boat_heading = kEast) const {
-        std::map<std::uint32_t, Pose> p;
+    Poses poses(double t, double boat_heading = kEast) const {
+        Poses p;
         p[1] = {{0.0, 0.0}, 0.0, 0.0};
         p[3] = {{-1000.0 + 7.0 * t, 3000.0}, kEast, 7.0};
         const double boat_x = boat_heading == kEast ? -1400.0 + 11.0 * t : -1400.0 - 11.0 * t;
         p[4] = {{boat_x, 3200.0}, boat_heading, 11.0};
         return p;
     }
-    std::vector<HidingEvent> step(double t, const std::map<std::uint32_t, Pose>& p, VesselView view) {
+    std::vector<HidingEvent> step(double t, const Poses& p, VesselView view) {
         view.observer = 1;
         return tracker.update(t, p, std::vector<VesselView>{view}, {1});
     }

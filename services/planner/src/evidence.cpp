@@ -16,7 +16,7 @@ Aspect aspect_of(const Pose& target, const Pose& actor) {
 }
 
 std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target, std::span<const Recognized> recognized,
-                                  std::span<const Abnormal> abnormal, const std::map<std::uint32_t, Pose>& poses,
+                                  std::span<const Abnormal> abnormal, const Poses& poses,
                                   std::vector<std::vector<std::uint32_t>>* actors_out) {
     std::vector<double> out(spec.nodes.size(), 0.0);
     if (actors_out != nullptr) actors_out->assign(spec.nodes.size(), {});

@@ -76,8 +76,7 @@ bool HidingTracker::heading_into_cover(const Pose& vessel, std::uint32_t vessel_
                       mover(cover_id, cover, spec(cover_id)));
 }
 
-std::vector<HidingEvent> HidingTracker::update(double t, const std::map<std::uint32_t, Pose>& poses,
-                                               std::span<const VesselView> views,
+std::vector<HidingEvent> HidingTracker::update(double t, const Poses& poses, std::span<const VesselView> views,
                                                const std::set<std::uint32_t>& vessels) {
     std::vector<HidingEvent> events;
     std::unordered_map<std::uint32_t, Mover> movers;  // the ships some vessel sees, made once a frame

@@ -182,8 +182,9 @@ struct PlannerService::Impl {
                                   [this](const msg::Views& v) { return views_filter.accept(v); });
     }
 
-    static std::map<std::uint32_t, Pose> poses_of(const msg::WorldState& s) {
-        std::map<std::uint32_t, Pose> out;
+    static Poses poses_of(const msg::WorldState& s) {
+        Poses out;
+        out.reserve(s.agents().size());
         for (const auto& a : s.agents()) out[a.id()] = {{a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()};
         return out;
     }

@@ -9,10 +9,10 @@
 #include "navint/planner/activation.hpp"
 
 #include <cstdint>
-#include <map>
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace navint::planner {
@@ -38,6 +38,8 @@ struct Pose {
     double heading_rad = 0.0;
     double speed_mps = 1.0;  // unknown: taken as under way
 };
+/// Every ship's pose by id (looked up, never walked: a frame builds one of tens of thousands).
+using Poses = std::unordered_map<std::uint32_t, Pose>;
 
 /// Below this speed a vessel is lying still (moored, anchored, hove to): a ship heading for it
 /// approaches it, it cannot be intercepted — one intercepts something that moves. An intercept
@@ -51,7 +53,7 @@ Aspect aspect_of(const Pose& target, const Pose& actor);
 /// Ships without a pose count for Aspect::any only. `actors`, when given, receives per node the ships
 /// that showed its evidence (sorted; also where fewer than min_actors did).
 std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target, std::span<const Recognized> recognized,
-                                  std::span<const Abnormal> abnormal, const std::map<std::uint32_t, Pose>& poses,
+                                  std::span<const Abnormal> abnormal, const Poses& poses,
                                   std::vector<std::vector<std::uint32_t>>* actors = nullptr);
 
 }  // namespace navint::planner

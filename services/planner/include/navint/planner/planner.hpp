@@ -42,7 +42,7 @@ struct LawViolation {
 struct PlannerFrame {
     std::uint64_t frame = 0;
     double sim_time_s = 0.0;
-    std::map<std::uint32_t, Pose> poses;           // every ship in the world this frame
+    Poses poses;                                   // every ship in the world this frame
     std::vector<Recognized> recognized;            // low-level intentions of this recognition step, all shards
     std::optional<std::vector<VesselView>> views;  // nullopt: no visibility service (no hiding evidence)
     std::vector<LawViolation> violations;          // in force this frame
