@@ -107,6 +107,20 @@ TEST_F(PlannerTest, OnlyNavalVesselsGetNetworkInstances) {
     for (const auto& n : out.nodes) EXPECT_EQ(n.target, 1U);
 }
 
+TEST_F(PlannerTest, NodeLevelsNameTheVesselsOfTheLatestAgents) {
+    const std::vector<NodeLevel> first = planner_.step(frame()).nodes;
+    // As many vessels, another one: the levels keep their places and take the new vessel's name.
+    std::vector<AgentSpec> agents{test_ship(1, AgentClass::small_boat), test_ship(2, AgentClass::navy)};
+    planner_.set_agents(agents);
+    const auto& out = planner_.step(frame());
+    ASSERT_EQ(out.nodes.size(), first.size());
+    for (std::size_t i = 0; i < out.nodes.size(); ++i) {
+        EXPECT_EQ(out.nodes[i].target, 2U);
+        EXPECT_EQ(out.nodes[i].node, first[i].node);
+    }
+    EXPECT_EQ(out.threats.at(0).vessel, 2U);
+}
+
 TEST_F(PlannerTest, ThreeInterceptsMakeABlockadeWithItsMembersAndOneAlertEachWay) {
     std::size_t detected_at = 0, started = 0, ended = 0;
     for (int k = 0; k < 10; ++k) {

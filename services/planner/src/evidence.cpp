@@ -19,10 +19,13 @@ std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target,
                                   std::span<const Abnormal> abnormal, const Poses& poses,
                                   std::vector<std::vector<std::uint32_t>>* actors_out) {
     std::vector<double> out(spec.nodes.size(), 0.0);
-    if (actors_out != nullptr) actors_out->assign(spec.nodes.size(), {});
+    if (actors_out != nullptr) actors_out->resize(spec.nodes.size());  // each list emptied below, its storage kept
+    std::vector<std::uint32_t> own;
     const auto target_pose = poses.find(target);
     for (std::size_t n = 0; n < spec.nodes.size(); ++n) {
         const auto& input = spec.nodes[n].input;
+        std::vector<std::uint32_t>& actors = actors_out != nullptr ? (*actors_out)[n] : own;  // sorted, distinct below
+        actors.clear();
         if (!input) continue;
         const auto intention = intention_from_string(input->evidence);
         const bool low_level = intention && is_low_level(*intention);
@@ -32,7 +35,6 @@ std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target,
             if (a == poses.end() || target_pose == poses.end()) return false;
             return aspect_of(target_pose->second, a->second) == input->aspect;
         };
-        std::vector<std::uint32_t> actors;  // sorted and made distinct below
         if (low_level) {
             const bool still = target_pose != poses.end() && target_pose->second.speed_mps < kLyingStillMps;
             for (const Recognized& r : recognized) {
@@ -52,7 +54,6 @@ std::vector<double> origin_inputs(const NetworkSpec& spec, std::uint32_t target,
         actors.erase(std::unique(actors.begin(), actors.end()), actors.end());
         const auto count = static_cast<int>(actors.size());
         if (count >= input->min_actors) out[n] = input->per_actor ? input->gain * count : input->gain;
-        if (actors_out != nullptr) (*actors_out)[n] = std::move(actors);
     }
     return out;
 }

@@ -103,7 +103,8 @@ struct Planner::Impl {
     /// by ship: a flat list, as every frame reads all of it to let the lapsed go (a map's walk was a
     /// fifth of a step at 20,000 ships).
     struct Evidence {
-        std::vector<std::pair<std::uint32_t, double>> last;
+        std::vector<std::pair<std::uint32_t, double>> last;  // (ship, when last seen), sorted by ship
+        double oldest = 0.0;  // no entry is older (a bound: an entry fed again may be newer now)
 
         void fed(std::uint32_t ship, double t) {
             const auto it = std::lower_bound(last.begin(), last.end(), ship,
@@ -111,11 +112,17 @@ struct Planner::Impl {
             if (it != last.end() && it->first == ship) {
                 it->second = t;
             } else {
+                if (last.empty()) oldest = t;
                 last.insert(it, {ship, t});
             }
         }
+        /// Drops the ships last seen more than memory_s before t (the list is walked only when its
+        /// oldest entry may be one).
         void forget_before(double t, double memory_s) {
+            if (last.empty() || t - oldest <= memory_s) return;
             std::erase_if(last, [&](const auto& e) { return t - e.second > memory_s; });
+            oldest = t;
+            for (const auto& e : last) oldest = std::min(oldest, e.second);
         }
     };
     struct Instance {
@@ -251,6 +258,7 @@ struct Planner::Impl {
     std::vector<VesselWork> work;  // per vessel, in vessel order (set_agents)
     std::size_t nodes_per_vessel = 0;
     std::size_t threats_per_vessel = 0;
+    bool nodes_named = false;  // out.nodes' names and targets are those of this layout (set_agents)
     int threads = 1;
     std::optional<HelperPool> pool;  // threads - 1 helpers, from the first step with many vessels
     PlannerStepTimes times;
@@ -271,11 +279,13 @@ struct Planner::Impl {
                     for (const std::uint32_t a : w.actors[n]) inst.evidence[n].fed(a, f.sim_time_s);
                 }
                 inst.evidence[n].forget_before(f.sim_time_s, options.member_memory_s);
-                // In place: the same nodes in the same order every frame, so the names' storage is
-                // the last frame's (a copy of each name was most of the allocations of a step).
+                // In place: the same nodes in the same order every frame, named once per layout
+                // (a copy of each name was most of the allocations of a step).
                 NodeLevel& level = out.nodes[node++];
-                level.node = t.node_names[n];
-                level.target = w.vessel;
+                if (!nodes_named) {
+                    level.node = t.node_names[n];
+                    level.target = w.vessel;
+                }
                 level.activation = inst.network.activation(n);
             }
             if (t.threat_node) out.threats[threat++] = {w.vessel, inst.network.activation(*t.threat_node)};
@@ -286,6 +296,9 @@ struct Planner::Impl {
                 if (!now && !was) continue;  // the members are wanted only for a detection or its end
                 // The ships of its origin nodes' evidence (each list sorted by ship), merged.
                 std::vector<std::uint32_t> m;
+                std::size_t members = 0;
+                for (const std::size_t o : t.ancestors[n]) members += inst.evidence[o].last.size();
+                m.reserve(members);
                 for (const std::size_t o : t.ancestors[n]) {
                     for (const auto& [ship, when] : inst.evidence[o].last) m.push_back(ship);
                 }
@@ -319,6 +332,7 @@ struct Planner::Impl {
         // of ships: each vessel's networks read only their own).
         const auto about = [](const Abnormal& a, const Abnormal& b) { return a.target < b.target; };
         std::stable_sort(abnormal.begin(), abnormal.end(), about);
+        if (out.nodes.size() != work.size() * nodes_per_vessel) nodes_named = false;
         out.nodes.resize(work.size() * nodes_per_vessel);
         out.threats.resize(work.size() * threats_per_vessel);
         const auto step_one = [&](std::size_t i) {
@@ -342,6 +356,7 @@ struct Planner::Impl {
         } else {
             for (std::size_t i = 0; i < work.size(); ++i) step_one(i);
         }
+        nodes_named = true;
         for (VesselWork& w : work) {
             std::move(w.plans.begin(), w.plans.end(), std::back_inserter(out.plans));
             std::move(w.alerts.begin(), w.alerts.end(), std::back_inserter(out.alerts));
@@ -376,6 +391,7 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
     }
     d.work.clear();
     for (auto& [vessel, list] : d.instances) d.work.push_back({vessel, &list, {}, {}, {}});
+    d.nodes_named = false;
 }
 
 const PlannerOutput& Planner::step(const PlannerFrame& f) {
