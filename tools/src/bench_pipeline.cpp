@@ -184,6 +184,7 @@ std::optional<nlohmann::json> logged_planner_phases(const std::string& log) {
         phases["step_parts_ms"] = {
             {"intentions", intentions}, {"hiding", hiding}, {"groups", groups}, {"networks", networks}};
         phases["networks_threads"] = threads;
+        phases["groups_beside_networks"] = parts->find("(the groups beside the networks") != std::string::npos;
     }
     return phases;
 }

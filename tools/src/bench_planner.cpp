@@ -113,6 +113,7 @@ int run_bench_planner(const BenchPlannerOptions& o) {
                                         {"ms_per_step", std::round(median * 1000.0) / 1000.0},
                                         {"steps", times.size()},
                                         {"networks_threads", parts.networks_threads},
+                                        {"groups_beside_networks", parts.groups_beside_networks},
                                         {"mean_ms",
                                          {{"intentions", mean_ms(parts.intentions_s)},
                                           {"hiding", mean_ms(parts.hiding_s)},
@@ -121,9 +122,10 @@ int run_bench_planner(const BenchPlannerOptions& o) {
                                         {"views", o.views}};
             std::printf("%s\n", row.dump().c_str());
         } else {
-            std::printf("%8zu %8zu %8zu %10.3f %10s %8d   %.3f, %.3f, %.3f, %.3f\n", agents, vessels.size(), o.pairs,
+            std::printf("%8zu %8zu %8zu %10.3f %10s %8d   %.3f, %.3f, %.3f, %.3f%s\n", agents, vessels.size(), o.pairs,
                         median, o.views ? "yes" : "no", parts.networks_threads, mean_ms(parts.intentions_s),
-                        mean_ms(parts.hiding_s), mean_ms(parts.groups_s), mean_ms(parts.networks_s));
+                        mean_ms(parts.hiding_s), mean_ms(parts.groups_s), mean_ms(parts.networks_s),
+                        parts.groups_beside_networks ? " (the groups beside the networks, within their time)" : "");
         }
         std::fflush(stdout);
     }

@@ -63,9 +63,10 @@ int main(int argc, char** argv) {
             const auto& p = s.step_parts;
             spdlog::info(
                 "navint-planner: the step per frame: intentions {:.3f} ms, hiding {:.3f} ms, groups {:.3f} ms, "
-                "networks {:.3f} ms on {} threads",
+                "networks {:.3f} ms on {} threads{}",
                 p.intentions_s * per_frame_ms, p.hiding_s * per_frame_ms, p.groups_s * per_frame_ms,
-                p.networks_s * per_frame_ms, p.networks_threads);
+                p.networks_s * per_frame_ms, p.networks_threads,
+                p.groups_beside_networks ? " (the groups beside the networks, within their time)" : "");
         }
         return 0;
     });

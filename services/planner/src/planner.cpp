@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <set>
 #include <thread>
@@ -206,7 +207,10 @@ struct Planner::Impl {
         }
     }
 
-    void update_groups(const PlannerFrame& f, std::span<const Recognized> recognized, std::vector<Abnormal>& abnormal) {
+    /// The follow groups' events: their alerts appended to `alerts`, and, where a network reads them,
+    /// their abnormal behaviours to `abnormal` (untouched otherwise).
+    void update_groups(const PlannerFrame& f, std::span<const Recognized> recognized, std::vector<Abnormal>& abnormal,
+                       std::vector<PlannerAlert>& alerts) {
         std::vector<std::pair<std::uint32_t, std::uint32_t>> follows;
         for (const Recognized& r : recognized) {
             if (r.intention == Intention::follow) follows.emplace_back(r.actor, r.target);
@@ -225,10 +229,10 @@ struct Planner::Impl {
         std::vector<std::uint8_t> near(vessel_ids.size(), 0);
         for (const GroupEvent& e : events) {
             const bool formed = e.kind == GroupEvent::Kind::formed;
-            alert(formed ? PlannerAlert::Kind::group_formed : PlannerAlert::Kind::group_broken, formed,
-                  e.ships.empty() ? 0 : e.ships.front(), 0, e.members,
-                  (formed ? "group formed: " : "group broke up: ") + join(e.members) +
-                      (formed ? " (joined: " : " (left: ") + join(e.ships) + ")");
+            alerts.push_back({formed ? PlannerAlert::Kind::group_formed : PlannerAlert::Kind::group_broken, formed,
+                              e.ships.empty() ? 0 : e.ships.front(), 0, e.members,
+                              (formed ? "group formed: " : "group broke up: ") + join(e.members) +
+                                  (formed ? " (joined: " : " (left: ") + join(e.ships) + ")"});
             if (!groups_are_evidence) continue;
             // The vessels near a member: those in the cells around each member's, within the radius.
             std::fill(near.begin(), near.end(), 0);
@@ -319,8 +323,13 @@ struct Planner::Impl {
         }
     }
 
-    void step_instances(const PlannerFrame& f, std::span<const Recognized> recognized,
-                        std::vector<Abnormal>& abnormal) {
+    /// Whether this step's networks run on several threads.
+    bool parallel() const { return threads > 1 && work.size() >= kParallelVessels; }
+
+    /// Every vessel's instances; with `beside`, that too, as the first item of the threads' list
+    /// (the caller takes it first: it runs beside the vessels that helpers take).
+    void step_instances(const PlannerFrame& f, std::span<const Recognized> recognized, std::vector<Abnormal>& abnormal,
+                        const std::function<void()>& beside = {}) {
         // The intentions toward naval vessels, by vessel: each vessel's evidence is one run of them.
         std::vector<Recognized> toward_vessels;
         for (const Recognized& r : recognized) {
@@ -347,13 +356,21 @@ struct Planner::Impl {
             const auto concern = std::equal_range(abnormal.begin(), abnormal.end(), akey, about);
             step_vessel(w, i, f, {toward.first, toward.second}, {concern.first, concern.second});
         };
-        times.networks_threads = threads > 1 && work.size() >= kParallelVessels ? threads : 1;
+        times.networks_threads = parallel() ? threads : 1;
         if (times.networks_threads > 1) {
             if (!pool) pool.emplace(static_cast<std::size_t>(threads - 1));
             // Each vessel's instances, evidence and output places are its own; names, poses and the
             // frame's intentions are only read.
-            pool->run(work.size(), 16, step_one);
+            const std::size_t first = beside ? 1 : 0;
+            pool->run(first + work.size(), 16, [&](std::size_t i) {
+                if (i < first) {
+                    beside();
+                } else {
+                    step_one(i - first);
+                }
+            });
         } else {
+            if (beside) beside();
             for (std::size_t i = 0; i < work.size(); ++i) step_one(i);
         }
         nodes_named = true;
@@ -427,9 +444,16 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
     d.out.sim_time_s = f.sim_time_s;
     const auto counted = Clock::now();
     d.update_hiding(f);
+    const std::size_t hiding_alerts = d.out.alerts.size();
     const auto hidden = Clock::now();
     std::vector<Abnormal> abnormal;
-    d.update_groups(f, recognized, abnormal);
+    // Where no network reads the groups (the shipped ones do not) and the networks run on several
+    // threads, the groups are found beside them: their alerts kept apart and put in their place,
+    // after the hiding alerts and before the vessels', once both are done.
+    const bool groups_beside = !d.groups_are_evidence && d.parallel();
+    std::vector<PlannerAlert> group_alerts;
+    double groups_s = 0.0;
+    if (!groups_beside) d.update_groups(f, recognized, abnormal, d.out.alerts);
     for (const auto& [vessel, ship] : d.hiding.hiding()) abnormal.push_back({"hiding", ship, vessel});
     for (const LawViolation& v : f.violations) {
         // The kind as the list of abnormal behaviours spells it (static): networks read no other.
@@ -437,12 +461,26 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
         const auto kind = std::find(kinds.begin(), kinds.end(), v.kind);
         if (kind != kinds.end()) abnormal.push_back({*kind, v.subject, v.vessel});
     }
-    const auto grouped = Clock::now();
-    d.step_instances(f, recognized, abnormal);
+    const auto gathered = Clock::now();
+    if (groups_beside) {
+        std::vector<Abnormal> unread;  // no network reads group events
+        d.step_instances(f, recognized, abnormal, [&] {
+            const auto from = Clock::now();
+            d.update_groups(f, recognized, unread, group_alerts);
+            groups_s = seconds(from, Clock::now());
+        });
+        // The vessels' alerts were appended after the hiding alerts: the groups' go between.
+        d.out.alerts.insert(d.out.alerts.begin() + static_cast<std::ptrdiff_t>(hiding_alerts),
+                            std::make_move_iterator(group_alerts.begin()), std::make_move_iterator(group_alerts.end()));
+    } else {
+        d.step_instances(f, recognized, abnormal);
+    }
+    const auto stepped = Clock::now();
     d.times.intentions_s = seconds(started, counted);
     d.times.hiding_s = seconds(counted, hidden);
-    d.times.groups_s = seconds(hidden, grouped);
-    d.times.networks_s = seconds(grouped, Clock::now());
+    d.times.groups_s = groups_beside ? groups_s : seconds(hidden, gathered);
+    d.times.networks_s = seconds(gathered, stepped);  // with the groups beside them, theirs included
+    d.times.groups_beside_networks = groups_beside;
     return d.out;
 }
 

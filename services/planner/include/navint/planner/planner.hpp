@@ -103,12 +103,16 @@ struct PlannerStepTimes {
     double groups_s = 0.0;      // the follow groups, their alerts, the abnormal behaviours gathered
     double networks_s = 0.0;    // every vessel's network instances: evidence, activation, plans, alerts
     int networks_threads = 1;   // the threads those ran on (summed: the most)
+    /// The groups were found beside the networks, on one of their threads (no network reads them and
+    /// the networks ran on several): networks_s is the time of both, groups_s the groups' own.
+    bool groups_beside_networks = false;  // (summed: whether any step's were)
     PlannerStepTimes& operator+=(const PlannerStepTimes& o) {
         intentions_s += o.intentions_s;
         hiding_s += o.hiding_s;
         groups_s += o.groups_s;
         networks_s += o.networks_s;
         networks_threads = std::max(networks_threads, o.networks_threads);
+        groups_beside_networks = groups_beside_networks || o.groups_beside_networks;
         return *this;
     }
 };
