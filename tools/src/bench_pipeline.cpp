@@ -16,6 +16,7 @@
 #include "navint/common/model.hpp"
 #include "navint/common/scenario.hpp"
 #include "navint/dds/participant.hpp"
+#include "navint/planner/planner.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -184,7 +185,8 @@ std::optional<nlohmann::json> logged_planner_phases(const std::string& log) {
         phases["step_parts_ms"] = {
             {"intentions", intentions}, {"hiding", hiding}, {"groups", groups}, {"networks", networks}};
         phases["networks_threads"] = threads;
-        phases["groups_beside_networks"] = parts->find("(the groups beside the networks") != std::string::npos;
+        phases["groups_beside_networks"] =
+            parts->find(planner::PlannerStepTimes::kGroupsBesideNote) != std::string::npos;
     }
     return phases;
 }

@@ -125,7 +125,7 @@ int run_bench_planner(const BenchPlannerOptions& o) {
             std::printf("%8zu %8zu %8zu %10.3f %10s %8d   %.3f, %.3f, %.3f, %.3f%s\n", agents, vessels.size(), o.pairs,
                         median, o.views ? "yes" : "no", parts.networks_threads, mean_ms(parts.intentions_s),
                         mean_ms(parts.hiding_s), mean_ms(parts.groups_s), mean_ms(parts.networks_s),
-                        parts.groups_beside_networks ? " (the groups beside the networks, within their time)" : "");
+                        parts.groups_beside_networks ? planner::PlannerStepTimes::kGroupsBesideNote.data() : "");
         }
         std::fflush(stdout);
     }

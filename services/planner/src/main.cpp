@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
                 "networks {:.3f} ms on {} threads{}",
                 p.intentions_s * per_frame_ms, p.hiding_s * per_frame_ms, p.groups_s * per_frame_ms,
                 p.networks_s * per_frame_ms, p.networks_threads,
-                p.groups_beside_networks ? " (the groups beside the networks, within their time)" : "");
+                p.groups_beside_networks ? navint::planner::PlannerStepTimes::kGroupsBesideNote : "");
         }
         return 0;
     });

@@ -448,12 +448,18 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
     const auto hidden = Clock::now();
     std::vector<Abnormal> abnormal;
     // Where no network reads the groups (the shipped ones do not) and the networks run on several
-    // threads, the groups are found beside them: their alerts kept apart and put in their place,
-    // after the hiding alerts and before the vessels', once both are done.
+    // threads, the groups are found beside them; else before them, their events gathered with the
+    // other abnormal behaviours. Their alerts go after the hiding alerts, before the vessels'.
     const bool groups_beside = !d.groups_are_evidence && d.parallel();
+    std::vector<Abnormal> unread;  // beside the networks: no network reads group events
     std::vector<PlannerAlert> group_alerts;
     double groups_s = 0.0;
-    if (!groups_beside) d.update_groups(f, recognized, abnormal, d.out.alerts);
+    const auto find_groups = [&] {
+        const auto from = Clock::now();
+        d.update_groups(f, recognized, groups_beside ? unread : abnormal, group_alerts);
+        groups_s = seconds(from, Clock::now());
+    };
+    if (!groups_beside) find_groups();
     for (const auto& [vessel, ship] : d.hiding.hiding()) abnormal.push_back({"hiding", ship, vessel});
     for (const LawViolation& v : f.violations) {
         // The kind as the list of abnormal behaviours spells it (static): networks read no other.
@@ -462,19 +468,9 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
         if (kind != kinds.end()) abnormal.push_back({*kind, v.subject, v.vessel});
     }
     const auto gathered = Clock::now();
-    if (groups_beside) {
-        std::vector<Abnormal> unread;  // no network reads group events
-        d.step_instances(f, recognized, abnormal, [&] {
-            const auto from = Clock::now();
-            d.update_groups(f, recognized, unread, group_alerts);
-            groups_s = seconds(from, Clock::now());
-        });
-        // The vessels' alerts were appended after the hiding alerts: the groups' go between.
-        d.out.alerts.insert(d.out.alerts.begin() + static_cast<std::ptrdiff_t>(hiding_alerts),
-                            std::make_move_iterator(group_alerts.begin()), std::make_move_iterator(group_alerts.end()));
-    } else {
-        d.step_instances(f, recognized, abnormal);
-    }
+    d.step_instances(f, recognized, abnormal, groups_beside ? std::function<void()>(find_groups) : nullptr);
+    d.out.alerts.insert(d.out.alerts.begin() + static_cast<std::ptrdiff_t>(hiding_alerts),
+                        std::make_move_iterator(group_alerts.begin()), std::make_move_iterator(group_alerts.end()));
     const auto stepped = Clock::now();
     d.times.intentions_s = seconds(started, counted);
     d.times.hiding_s = seconds(counted, hidden);

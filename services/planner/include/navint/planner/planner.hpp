@@ -29,6 +29,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace navint::planner {
@@ -106,6 +107,9 @@ struct PlannerStepTimes {
     /// The groups were found beside the networks, on one of their threads (no network reads them and
     /// the networks ran on several): networks_s is the time of both, groups_s the groups' own.
     bool groups_beside_networks = false;  // (summed: whether any step's were)
+    /// What a report of these times adds when the groups were beside the networks (the planner's exit
+    /// log ends its line with it, and bench pipeline looks for it there).
+    static constexpr std::string_view kGroupsBesideNote = " (the groups beside the networks, within their time)";
     PlannerStepTimes& operator+=(const PlannerStepTimes& o) {
         intentions_s += o.intentions_s;
         hiding_s += o.hiding_s;
