@@ -55,7 +55,8 @@ run() {
 normalize() {
   "$bin/navint" mcap cat "$out/$1.mcap" > "$out/$1.jsonl" || fail "$1: mcap cat failed"
   python3 - "$out/$1.jsonl" > "$out/$1.steps" <<'PY'
-import json, sys
+import json, struct, sys
+f32 = lambda x: struct.unpack("f", struct.pack("f", x))[0]  # a threat level is a float on the wire
 low, high = {}, {}
 for line in open(sys.argv[1]):
     m = json.loads(line)
@@ -69,23 +70,28 @@ for frame in sorted(low):
     h = high.get(frame, {"plans": [], "threats": []})
     print(json.dumps({"frame": frame, "sim_time_s": low[frame]["sim_time_s"], "pairs": sorted(low[frame]["pairs"]),
                       "plans": sorted([p["plan"], p["target"], sorted(p["members"])] for p in h["plans"]),
-                      "threats": [[t["vessel"], round(t["level"], 3)] for t in h["threats"]]}))
+                      "threats": [[t["vessel"], f32(t["level"])] for t in h["threats"]]}))
 PY
 }
 
+# eval prints a threat level as the double the planner computed; the wire carries it as a float, so
+# it is compared as the float it becomes (rounding both to 3 places differs where the float rounds up
+# across a place: 90.63049705 is 90.6305008 as a float).
 python3 - "$out/eval.jsonl" > "$out/eval.steps" <<'PY'
-import json, sys
+import json, struct, sys
+f32 = lambda x: struct.unpack("f", struct.pack("f", x))[0]
 for line in open(sys.argv[1]):
     s = json.loads(line)
     print(json.dumps({"frame": s["frame"], "sim_time_s": s["sim_time_s"],
                       "pairs": sorted([p["actor"], p["target"], p["intention"]] for p in s["pairs"]),
                       "plans": sorted([p["plan"], p["target"], sorted(p["members"])] for p in s["plans"]),
-                      "threats": [[t["vessel"], round(t["level"], 3)] for t in s["threats"]]}))
+                      "threats": [[t["vessel"], f32(t["level"])] for t in s["threats"]]}))
 PY
 
-# Reports the first difference of two normalized files; fails if they differ.
+# Prints the first difference of two normalized files and returns non-zero if they differ (run in
+# $(...), so the caller fails: a fail inside would end only the subshell).
 same() {
-  python3 - "$out/$1.steps" "$out/$2.steps" <<'PY' || fail "$1 and $2 differ"
+  python3 - "$out/$1.steps" "$out/$2.steps" <<'PY'
 import json, sys
 a = [json.loads(l) for l in open(sys.argv[1])]
 b = [json.loads(l) for l in open(sys.argv[2])]
@@ -107,12 +113,14 @@ PY
 
 run one 1
 normalize one
-say "one recognizer against in-process: $(same one eval)"
+verdict=$(same one eval) || fail "one recognizer and in-process differ: $verdict"
+say "one recognizer against in-process: $verdict"
 grep -q "lockstep released 0 frames" "$out/one.simulator.log" || fail "one: the barrier was released by a timeout"
 
 run two 2
 normalize two
-say "two shards against in-process: $(same two eval)"
+verdict=$(same two eval) || fail "two shards and in-process differ: $verdict"
+say "two shards against in-process: $verdict"
 grep -q "lockstep released 0 frames" "$out/two.simulator.log" || fail "two: the barrier was released by a timeout"
 
 # A service that dies releases the barrier after the timeout, with a warning; the run goes on.
