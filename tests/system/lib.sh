@@ -15,7 +15,13 @@ stop_everything() {
 }
 trap stop_everything EXIT
 say() { echo "$test_name: +$((SECONDS - start)) s: $*"; }
-fail() { echo "$test_name: +$((SECONDS - start)) s: FAIL: $*" >&2; tail -n 15 "$out"/*.log >&2; exit 1; }
+# The reason is printed before the logs' tails and again after them, where a log cut to its ends shows it.
+fail() {
+  echo "$test_name: +$((SECONDS - start)) s: FAIL: $*" >&2
+  tail -n 15 "$out"/*.log >&2
+  echo "$test_name: FAIL (the logs' tails above): $*" >&2
+  exit 1
+}
 
 # Fails unless every alert the simulator and the planner wrote (their closing counts) is in
 # $out/alerts.mcap, a recorder's; sets alerts_written.

@@ -138,8 +138,18 @@ grep -qE "('[a-z]+', )*'recognizer'(, '[a-z]+')* did not finish it within 1.0 s;
   || fail "no warning of the barrier's release after the recognizer died"
 say "  $(grep -m1 -oE "lockstep: frame [0-9]+: ('[a-z]+', )*'recognizer'(, '[a-z]+')* did not finish it within 1.0 s" "$out/killed.simulator.log") (warned)"
 wait "$sim_pid" || fail "killed: the simulator failed"
+# The recognizer is left out after its first release: one warning names it. Another service may be
+# late past the 1 s once on a loaded machine (a writer to the dead process's shared-memory port can
+# stall until Fast DDS finds the port dead): such a release is warned too, so every release is a
+# warning and only one names the recognizer.
 released=$(grep -oE 'lockstep released [0-9]+ frames' "$out/killed.simulator.log" | grep -oE '[0-9]+')
-[ "${released:-0}" -eq 1 ] || fail "killed: $released releases (expected 1: the recognizer is left out after the first)"
-say "  the run went on to its end: $(grep -oE '[0-9]+ frames, [0-9.]+ s simulated' "$out/killed.simulator.log"), one release"
+warnings=$(grep -c "did not finish it within" "$out/killed.simulator.log")
+naming_it=$(grep "did not finish it within" "$out/killed.simulator.log" | grep -c "'recognizer'")
+[ "$naming_it" -eq 1 ] || fail "killed: $naming_it warnings name the recognizer (expected 1: it is left out after the first)"
+[ "${released:-0}" -eq "$warnings" ] || fail "killed: $released releases but $warnings warnings (every release is warned)"
+others=""
+[ "$released" -gt 1 ] && others=" (and $((released - 1)) of another late service: $(grep "did not finish it within" \
+  "$out/killed.simulator.log" | grep -v "'recognizer'" | grep -oE "frame [0-9]+: '[a-z]+'" | paste -sd ' '))"
+say "  the run went on to its end: $(grep -oE '[0-9]+ frames, [0-9.]+ s simulated' "$out/killed.simulator.log"), one release of the recognizer$others"
 kill -INT "$recorder_pid"
 echo "$test_name: PASS"
