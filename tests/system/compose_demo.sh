@@ -68,6 +68,15 @@ spy() {
   # only, with security on) and their endpoints.
   echo "compose_demo.sh: the participants a third secured sniffer meets:" >&9
   NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout 60 navint spy participants --discovery 10 >&9 2>&9
+  # Which of the intentions flow to this sniffer (the recognizer's to the planner, the planner's out),
+  # then what the recognizer and planner say they received and sent: SIGINT makes each print its counts.
+  echo "compose_demo.sh: samples per second a fourth secured sniffer gets:" >&9
+  NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout 90 navint spy hz navint/intent/low navint/intent/high \
+    --discovery 10 --timeout 30 --window 10 >&9 2>&9
+  NAVINT_VIEW_PORT=$port "${compose[@]}" kill -s INT recognizer planner > /dev/null 2>&1
+  sleep 3
+  echo "compose_demo.sh: the recognizer's and the planner's logs, stopped with SIGINT:" >&9
+  NAVINT_VIEW_PORT=$port "${compose[@]}" logs --no-color --tail 40 recognizer planner >&9 2>&9
   return 1
 }
 spy_failed() { fail "$1 ($(tail -n 3 "$out/spy.log" | tr '\n' ' '))"; }

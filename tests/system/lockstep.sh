@@ -139,9 +139,9 @@ grep -qE "('[a-z]+', )*'recognizer'(, '[a-z]+')* did not finish it within 1.0 s;
 say "  $(grep -m1 -oE "lockstep: frame [0-9]+: ('[a-z]+', )*'recognizer'(, '[a-z]+')* did not finish it within 1.0 s" "$out/killed.simulator.log") (warned)"
 wait "$sim_pid" || fail "killed: the simulator failed"
 # The recognizer is left out after its first release: one warning names it. Another service may be
-# late past the 1 s once on a loaded machine (a writer to the dead process's shared-memory port can
-# stall until Fast DDS finds the port dead): such a release is warned too, so every release is a
-# warning and only one names the recognizer.
+# late past the 1 s once on a loaded machine (or, not established, while Fast DDS's shared-memory
+# transport has yet to find the dead process's port dead): such a release is warned too, so every
+# release is a warning and only one names the recognizer.
 released=$(grep -oE 'lockstep released [0-9]+ frames' "$out/killed.simulator.log" | grep -oE '[0-9]+')
 warnings=$(grep -c "did not finish it within" "$out/killed.simulator.log")
 naming_it=$(grep "did not finish it within" "$out/killed.simulator.log" | grep -c "'recognizer'")
