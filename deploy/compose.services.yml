@@ -11,6 +11,11 @@ x-navint: &navint
   environment:
     NAVINT_LOG_LEVEL: info
   init: true
+  # Every navint participant writes a 16 MB shared-memory segment into /dev/shm, and one keeps a
+  # departed peer's segment of its container mapped until it sees the peer gone: docker's 64 MB held
+  # the viewer and two sniffers run one after the other in its container, not a third (which then
+  # went without shared memory; before navint checked, it died of SIGBUS).
+  shm_size: "256m"
 
 services:
   simulator:

@@ -205,6 +205,17 @@ TEST(ParticipantIds, APortAProcessDiedMakingIsToldFromAWholeOrACorruptOne) {
     fs::remove_all(dir);
 }
 
+TEST(ParticipantIds, SharedMemoryIsUsedOnlyWhereItsSegmentAndPortsFit) {
+    const std::uint64_t needed = dds::detail::shared_memory_bytes_needed();
+    EXPECT_GT(needed, std::uint64_t{16} << 20U) << "the 16 MB segment and two ports' files";
+    EXPECT_TRUE(dds::detail::shared_memory_fits(needed));
+    EXPECT_TRUE(dds::detail::shared_memory_fits(std::uint64_t{64} << 20U));
+    EXPECT_FALSE(dds::detail::shared_memory_fits(needed - 1));
+    EXPECT_FALSE(dds::detail::shared_memory_fits(std::uint64_t{16} << 20U))
+        << "the segment alone leaves no room for ports";
+    EXPECT_FALSE(dds::detail::shared_memory_fits(0));
+}
+
 TEST(ParticipantIds, PortsAProcessDiedMakingAreRemovedAndTheirIdServesANewParticipant) {
     if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
     const int domain = test::private_domain();

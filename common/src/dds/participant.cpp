@@ -13,6 +13,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <array>
@@ -52,6 +53,8 @@ namespace {
 // Where boost::interprocess's shm_open puts Fast DDS's shared memory on Linux, and its names.
 constexpr std::string_view kShmDir = "/dev/shm";
 constexpr std::string_view kPortPrefix = "/dev/shm/fastrtps_port";
+constexpr std::uint32_t kSharedMemorySegmentBytes = 16U << 20U;  // a participant's data segment
+constexpr std::uint64_t kSharedMemoryPortBytes = 64U << 10U;     // a port's file (52 kB in 2.9.1)
 
 std::mutex claimed_ids_mutex;
 std::set<std::int32_t> claimed_ids;  // this process's participants' ids, from ParticipantIdClaim
@@ -188,6 +191,10 @@ std::size_t remove_half_made_shared_memory_ports(std::uint32_t first_port, std::
     }
     return removed;
 }
+
+std::uint64_t shared_memory_bytes_needed() { return kSharedMemorySegmentBytes + 2 * kSharedMemoryPortBytes; }
+
+bool shared_memory_fits(std::uint64_t free_bytes) { return free_bytes >= shared_memory_bytes_needed(); }
 
 std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than) {
     std::size_t removed = 0;
@@ -397,15 +404,31 @@ void apply(const EndpointTweaks& tweaks, Qos& qos) {
 /// do not fit are lost and repaired by the reliability protocol, a heartbeat round later.
 std::shared_ptr<eprosima::fastdds::rtps::SharedMemTransportDescriptor> shared_memory() {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(16U << 20U);
+    shm->segment_size(detail::kSharedMemorySegmentBytes);
     return shm;
+}
+
+/// Whether this participant may use shared memory: where /dev/shm has no room for its segment it
+/// talks over UDP alone, with a warning, instead of dying of SIGBUS inside Fast DDS. A /dev/shm that
+/// cannot be asked about (statvfs fails) is left to Fast DDS, as before this check.
+bool shared_memory_has_room(const std::string& participant) {
+    struct statvfs fs {};
+    if (::statvfs(std::string(detail::kShmDir).c_str(), &fs) != 0) return true;
+    const std::uint64_t free_bytes = static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize;
+    if (detail::shared_memory_fits(free_bytes)) return true;
+    spdlog::warn(
+        "DDS: {}: {} has {:.1f} MB free, less than the {:.1f} MB of shared memory a participant makes; this one "
+        "talks over UDP only (in a container, give it a larger /dev/shm: docker's --shm-size, compose's shm_size)",
+        participant, detail::kShmDir, static_cast<double>(free_bytes) / 1048576.0,
+        static_cast<double>(detail::shared_memory_bytes_needed()) / 1048576.0);
+    return false;
 }
 
 void restrict_to_loopback(fdds::DomainParticipantQos& qos, int domain_id) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
     qos.transport().user_transports.push_back(udp);
-    qos.transport().user_transports.push_back(shared_memory());
+    if (shared_memory_has_room(qos.name().to_string())) qos.transport().user_transports.push_back(shared_memory());
     qos.transport().use_builtin_transports = false;
     // Unicast discovery on loopback: the well-known metatraffic ports (RTPS 9.6.1.1) of every
     // participant id of the domain, as Fast DDS computes them for a port-less initial peer. Every id,
@@ -522,7 +545,7 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
         // Fast DDS's builtin transports (UDPv4 and shared memory), with a larger shared memory segment.
         qos.transport().user_transports.push_back(
             std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-        qos.transport().user_transports.push_back(shared_memory());
+        if (shared_memory_has_room(options.name)) qos.transport().user_transports.push_back(shared_memory());
         qos.transport().use_builtin_transports = false;
     }
     if (const auto faults = options.faults ? options.faults : faults_from_env()) {

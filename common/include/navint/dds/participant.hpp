@@ -98,6 +98,16 @@ std::size_t remove_dead_shared_memory_segments(std::chrono::seconds older_than =
 /// to finish, for ever.
 bool shared_memory_port_half_made(const std::filesystem::path& file);
 
+/// The bytes a participant's shared-memory transport needs in /dev/shm: Fast DDS writes the whole
+/// of its data segment (16 MB here) as it makes it, and its two unicast ports' files besides.
+std::uint64_t shared_memory_bytes_needed();
+
+/// Whether a participant's shared memory fits in `free_bytes` of /dev/shm (above). Where it does not,
+/// Fast DDS's writing of the segment runs the tmpfs out and the kernel kills the process with SIGBUS:
+/// docker gives a container 64 MB, and a participant keeps a departed peer's segment of the same
+/// container mapped (its memory held) until it sees the peer gone.
+bool shared_memory_fits(std::uint64_t free_bytes);
+
 /// Removes the half-made port files (above) of ports in [first_port, end_port) that no live process
 /// holds open or mapped (a maker at work holds its file from shm_open on), so Fast DDS makes them
 /// anew. ParticipantIdClaim runs it over the domain's ports before every participant. Returns how
