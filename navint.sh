@@ -120,7 +120,7 @@ finish_soak() {
 
 run_tests() {
   local dir=$1
-  say "running tests in $dir"
+  say "running tests in $dir ($(nproc) cores; /dev/shm $(df -h /dev/shm 2>/dev/null | awk 'NR == 2 {print $2 ", " $4 " free"}'): each DDS participant maps 16 MB there)"
   ctest --test-dir "$dir" --output-on-failure --parallel "$(nproc)" --timeout 300 -LE soak
 }
 
