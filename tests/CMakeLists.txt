@@ -148,7 +148,7 @@ add_test(NAME cli.bad_faults COMMAND ${_expect} 2 "NAVINT_FAULTS='loss=200': 'lo
          -- env NAVINT_FAULTS=loss=200 $<TARGET_FILE:navint-visibility>)
 add_test(NAME cli.spy_bad_filter COMMAND ${_expect} 2 "--filter 'kind~x': expected PATH OP VALUE"
          -- $<TARGET_FILE:navint> spy echo navint/alerts --filter kind~x)
-add_test(NAME cli.spy_no_writer COMMAND ${_expect} 2 "no writer of nobody/here on domain 194 within 2 s"
+add_test(NAME cli.spy_no_writer COMMAND ${_expect} 2 "no writer of nobody/here on domain 194 within 2 s .it met "
          -- env NAVINT_DOMAIN=194 $<TARGET_FILE:navint> spy echo nobody/here --timeout 2)
 add_test(NAME cli.planner_help COMMAND ${_expect} 0 "plans, abnormal behaviours and threat levels"
          -- $<TARGET_FILE:navint-planner> --help)

@@ -176,6 +176,20 @@ std::map<std::string, std::unique_ptr<Meter>> meter_topics(dds::Spy& spy, const 
     return meters;
 }
 
+/// "no writer of TOPIC on domain D", with whom the spy did meet: a participant missing from the list
+/// (a secured one it has not authenticated with) is told from one that has no such writer.
+std::string no_writer(const dds::Spy& spy, const std::string& topic, const std::string& within = "") {
+    std::string met;
+    std::size_t count = 0;
+    for (const auto& p : spy.participants()) {
+        met += (count++ == 0 ? "" : ", ") + (p.name.empty() ? p.guid_prefix : p.name);
+    }
+    return "no writer of " + topic + " on domain " + std::to_string(spy.domain_id()) + within +
+           (count == 0 ? std::string(" (it met no participant)")
+                       : " (it met " + std::to_string(count) + (count == 1 ? " participant: " : " participants: ") +
+                             met + ")");
+}
+
 int run_participants(const SpyCli& c) {
     auto spy = make_spy(c);
     sleep_for(c.discovery_s);
@@ -271,8 +285,7 @@ int run_rates(const SpyCli& c, bool bandwidth) {
     auto spy = make_spy(c);
     discover(*spy, c.topics, c.discovery_s, c.timeout_s);
     const auto meters = meter_topics(*spy, c.topics, c.window_s);
-    if (meters.empty())
-        throw ConfigError("no writer of " + c.topics.front() + " on domain " + std::to_string(spy->domain_id()));
+    if (meters.empty()) throw ConfigError(no_writer(*spy, c.topics.front()));
     for (const auto& [topic, meter] : meters) {
         const Rates r = rates(*meter, c.window_s);
         if (c.json_out) {
@@ -348,8 +361,8 @@ int run_echo(const SpyCli& c) {
             if (c.once && !subscribed.empty() && done.size() == subscribed.size() && elapsed > c.discovery_s) break;
         }
         if (subscribed.empty() && elapsed > c.timeout_s) {
-            throw ConfigError("no writer of " + c.topics.front() + " on domain " + std::to_string(spy->domain_id()) +
-                              " within " + std::to_string(static_cast<int>(c.timeout_s)) + " s");
+            throw ConfigError(
+                no_writer(*spy, c.topics.front(), " within " + std::to_string(static_cast<int>(c.timeout_s)) + " s"));
         }
         if (c.window_s > 0 && !c.once && c.count == 0 && elapsed > c.window_s) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
