@@ -176,13 +176,20 @@ std::map<std::string, std::unique_ptr<Meter>> meter_topics(dds::Spy& spy, const 
     return meters;
 }
 
-/// "no writer of TOPIC on domain D", with whom the spy did meet: a participant missing from the list
-/// (a secured one it has not authenticated with) is told from one that has no such writer.
+/// "no writer of TOPIC on domain D", with whom the spy did meet and how many of their endpoints it
+/// learnt: a participant missing from the list (a secured one it has not authenticated with), one
+/// whose endpoints never came (secured: authenticated, its endpoint discovery stalled) and one that
+/// has no such writer are told apart.
 std::string no_writer(const dds::Spy& spy, const std::string& topic, const std::string& within = "") {
     std::string met;
     std::size_t count = 0;
+    const auto endpoints = spy.endpoints();
     for (const auto& p : spy.participants()) {
-        met += (count++ == 0 ? "" : ", ") + (p.name.empty() ? p.guid_prefix : p.name);
+        const auto own = std::count_if(endpoints.begin(), endpoints.end(), [&](const dds::DiscoveredEndpoint& e) {
+            return e.participant == p.guid_prefix;
+        });
+        met += (count++ == 0 ? "" : ", ") + (p.name.empty() ? p.guid_prefix : p.name) + " (" + std::to_string(own) +
+               (own == 1 ? " endpoint)" : " endpoints)");
     }
     return "no writer of " + topic + " on domain " + std::to_string(spy.domain_id()) + within +
            (count == 0 ? std::string(" (it met no participant)")
