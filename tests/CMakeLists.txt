@@ -68,6 +68,11 @@ add_test(NAME cli.run_harbour_fast COMMAND ${_expect} 0 "9000 frames, 300.0 s si
 set_tests_properties(cli.run_harbour_fast PROPERTIES TIMEOUT 120 LABELS system)
 
 # Each service as its own process, over DDS only.
+# A planner given intentions but never the ships' list warns and counts the frames it skips
+# (tests/system/planner_without_ships.sh: navint run's intentions recorded, replayed on domain 177).
+add_test(NAME system.planner_without_ships COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/planner_without_ships.sh
+                                                   ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/scenarios/harbour.json 176)
+set_tests_properties(system.planner_without_ships PROPERTIES TIMEOUT 180 LABELS system)
 # A participant with no room in /dev/shm for its shared memory talks over UDP, warned, instead of
 # dying of SIGBUS (tests/system/small_shm.sh: a mount namespace with a 20 MB /dev/shm; root only).
 add_test(NAME system.small_shm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/small_shm.sh ${CMAKE_BINARY_DIR}/bin

@@ -232,7 +232,14 @@ struct PlannerService::Impl {
                 wake.wait_for(lock, dds::lockstep_input_wait, [this] { return stopping || have_agents; });
                 if (stopping) return;
                 if (!have_agents) {
-                    ++stats.frames_before_agents;
+                    // Said at the 1st, 2nd, 4th, … such frame: intentions flowing without the ships'
+                    // list (a TRANSIENT_LOCAL sample that never arrived) is a planner that says nothing.
+                    const auto waited = ++stats.frames_before_agents;
+                    if ((waited & (waited - 1)) == 0)
+                        spdlog::warn(
+                            "planner: recognition frame {} skipped: the ships' list ({}, the simulator's) has not "
+                            "arrived ({} frames skipped so far)",
+                            g.frame, dds::topics::world_agents.name, waited);
                     continue;
                 }
                 agents.swap(new_agents);
