@@ -52,11 +52,11 @@ echo "compose_demo.sh: building the image (the sources, compiled inside; minutes
 NAVINT_VIEW_PORT=$port "${compose[@]}" build > "$out/build.log" 2>&1 || { tail -n 30 "$out/build.log" >&2; fail "docker-compose build failed"; }
 # The sniffer inside the viewer's container; `spy_wait` seconds for discovery and a sample (a secured
 # sniffer first authenticates with every participant).
-# Secured, a second sniffer is tried when the first finds nothing: in two clean-clone runs of six
-# the second sniffer found no planner writer (within 30 s, then 90 s) while the first had met the
-# recognizer. The cause is not established; the likeliest is a DDS-Security handshake between the
-# new participant and one service that stalls (2.9.1 has no settings for the handshake's resends;
-# they came in Fast DDS 2.14). A new participant starts its handshakes anew.
+# Secured, a second sniffer is tried when the first finds nothing: now and then (5 sniffers of some
+# 180, 2026-12-24) a secured sniffer authenticated with all six participants never learns one's
+# writer, and a new participant finds it at once. When both fail, the diagnostics below say more: in
+# the one such run of 90 the planner had never got the ships' list (navint/world/agents) and
+# published nothing. The cause inside Fast DDS 2.9.1 is not established (deploy/README.md).
 exec 9>&2  # the test's own stderr, for notes from inside redirected calls
 spy_once() { NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout $((spy_wait + 30)) navint spy "$@" --timeout "$spy_wait"; }
 spy() {
