@@ -238,7 +238,7 @@ struct PlannerService::Impl {
                     if ((waited & (waited - 1)) == 0)
                         spdlog::warn(
                             "planner: recognition frame {} skipped: the ships' list ({}, the simulator's) has not "
-                            "arrived ({} frames skipped so far)",
+                            "arrived ({} skipped so far)",
                             g.frame, dds::topics::world_agents.name, waited);
                     continue;
                 }
