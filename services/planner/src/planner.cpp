@@ -207,9 +207,9 @@ struct Planner::Impl {
         }
     }
 
-    /// The follow groups' events: their alerts appended to `alerts`, and, where a network reads them,
-    /// their abnormal behaviours to `abnormal` (untouched otherwise).
-    void update_groups(const PlannerFrame& f, std::span<const Recognized> recognized, std::vector<Abnormal>& abnormal,
+    /// The follow groups' events: their alerts appended to `alerts`, and their abnormal behaviours to
+    /// `abnormal`, which is null where no network reads them.
+    void update_groups(const PlannerFrame& f, std::span<const Recognized> recognized, std::vector<Abnormal>* abnormal,
                        std::vector<PlannerAlert>& alerts) {
         std::vector<std::pair<std::uint32_t, std::uint32_t>> follows;
         for (const Recognized& r : recognized) {
@@ -220,7 +220,7 @@ struct Planner::Impl {
         // As evidence only where a network reads it (the shipped ones do not: alerts only).
         PointGrid vessel_grid(options.group_radius_m);  // the vessels where they are
         std::vector<std::uint32_t> vessel_ids;
-        for (auto it = instances.begin(); groups_are_evidence && it != instances.end(); ++it) {
+        for (auto it = instances.begin(); abnormal && it != instances.end(); ++it) {
             const auto vp = f.poses.find(it->first);
             if (vp == f.poses.end()) continue;
             vessel_grid.add(vp->second.position);
@@ -233,7 +233,7 @@ struct Planner::Impl {
                               e.ships.empty() ? 0 : e.ships.front(), 0, e.members,
                               (formed ? "group formed: " : "group broke up: ") + join(e.members) +
                                   (formed ? " (joined: " : " (left: ") + join(e.ships) + ")"});
-            if (!groups_are_evidence) continue;
+            if (!abnormal) continue;
             // The vessels near a member: those in the cells around each member's, within the radius.
             std::fill(near.begin(), near.end(), 0);
             for (const std::uint32_t m : e.members) {
@@ -244,7 +244,7 @@ struct Planner::Impl {
                 if (!near[k]) continue;
                 const std::uint32_t vessel = vessel_ids[k];
                 for (const std::uint32_t ship : e.ships) {
-                    abnormal.push_back({formed ? "group_formed" : "group_broken", ship, vessel});
+                    abnormal->push_back({formed ? "group_formed" : "group_broken", ship, vessel});
                 }
             }
         }
@@ -451,12 +451,11 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
     // threads, the groups are found beside them; else before them, their events gathered with the
     // other abnormal behaviours. Their alerts go after the hiding alerts, before the vessels'.
     const bool groups_beside = !d.groups_are_evidence && d.parallel();
-    std::vector<Abnormal> unread;  // beside the networks: no network reads group events
     std::vector<PlannerAlert> group_alerts;
     double groups_s = 0.0;
     const auto find_groups = [&] {
         const auto from = Clock::now();
-        d.update_groups(f, recognized, groups_beside ? unread : abnormal, group_alerts);
+        d.update_groups(f, recognized, d.groups_are_evidence ? &abnormal : nullptr, group_alerts);
         groups_s = seconds(from, Clock::now());
     };
     if (!groups_beside) find_groups();
