@@ -25,7 +25,7 @@ NAVINT_DOMAIN=$other timeout 60 "$bin/navint" replay "$out/low.mcap" --rate 10 -
   > "$out/replay.log" 2>&1 || fail "navint replay failed"
 sleep 1
 kill -INT "$planner"; wait "$planner"
-grep -qE "planner: recognition frame [0-9]+ skipped: the ships' list \(navint/world/agents, the simulator's\) has not arrived \(1 skipped so far\)" \
+grep -qE "planner: recognition frame [0-9]+ skipped: the ships' list \(navint/world/agents, the simulator's\) has not arrived \(1 skipped so far; its reader has 0 writers matched, the state's 0\)" \
   "$out/planner.log" || fail "the planner did not warn that it skipped frames without the ships' list"
 skipped=$(grep -oE "[0-9]+ before the ships' list" "$out/planner.log" | grep -oE '^[0-9]+')
 [ "${skipped:-0}" -ge 1 ] || fail "the planner's closing line counts no frame before the ships' list"

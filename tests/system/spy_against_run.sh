@@ -47,6 +47,15 @@ step "echo one field"
 timeout 30 "$bin/navint" spy echo navint/world/agents --once --field agents.0.class > "$out/field.log" 2>&1 || fail "echo --field failed or took 30 s"
 grep -q '"navy"' "$out/field.log" || fail "--field agents.0.class: $(cat "$out/field.log")"
 
+step "a spy that meets participants but no writer of its topic starts over as a new participant"
+timeout 30 "$bin/navint" spy echo nobody/here --timeout 7 --renew 2 > "$out/renew.log" 2>&1
+rc=$?
+[ $rc -eq 2 ] || fail "spy echo of a topic nobody writes: exit $rc, not 2"
+grep -q "navint spy: no writer of nobody/here in 2 s though it met [0-9]* participants*: starting over as a new participant" \
+  "$out/renew.log" || fail "the spy did not say that it started over"
+grep -qE "no writer of nobody/here on domain $domain within 7 s, having started over [1-3] times? \(it met [0-9]+ participants?: " \
+  "$out/renew.log" || fail "the spy's last word does not count its new starts: $(tail -n 1 "$out/renew.log")"
+
 step "stopping navint run"
 kill -INT "$run"
 for _ in $(seq 1 100); do kill -0 "$run" 2>/dev/null || break; sleep 0.2; done

@@ -24,6 +24,8 @@
 #include <set>
 #include <thread>
 
+#include <spdlog/spdlog.h>
+
 namespace navint::tools {
 
 namespace {
@@ -42,11 +44,46 @@ struct SpyCli {
     std::string filter;
     std::string field;
     double timeout_s = 10.0;
+    double renew_s = 30.0;
 };
 
 std::unique_ptr<dds::Spy> make_spy(const SpyCli& c) {
     return std::make_unique<dds::Spy>(participant_options(c.connection, "navint-spy"));
 }
+
+/// The spy's participant, started over when it has met participants but found no writer of what it
+/// looks for in `renew_s`: Fast DDS 2.9.1 with DDS-Security now and then never tells a participant
+/// the endpoints of one it has authenticated with, and a new participant learns them at once
+/// (deploy/README.md, "Known, secured"). Nothing is subscribed while it looks, so nothing is lost.
+class SpySession {
+public:
+    explicit SpySession(const SpyCli& c) : c_(c), spy_(make_spy(c)), since_(Clock::now()) {}
+    dds::Spy& operator*() const { return *spy_; }
+    dds::Spy* operator->() const { return spy_.get(); }
+    int renewals() const { return renewals_; }
+
+    /// Called while no writer of `wanted` has been found; true when the spy started over.
+    bool renew_if_stalled(const std::string& wanted) {
+        if (c_.renew_s <= 0 || Clock::now() - since_ < std::chrono::duration<double>(c_.renew_s)) return false;
+        since_ = Clock::now();
+        const std::size_t met = spy_->participants().size();
+        if (met == 0) return false;  // nobody there: a new participant would find no more
+        spdlog::warn(
+            "navint spy: no writer of {} in {:g} s though it met {} participant{}: starting over as a new "
+            "participant",
+            wanted, c_.renew_s, met, met == 1 ? "" : "s");
+        spy_.reset();
+        spy_ = make_spy(c_);
+        ++renewals_;
+        return true;
+    }
+
+private:
+    const SpyCli& c_;
+    std::unique_ptr<dds::Spy> spy_;
+    Clock::time_point since_;
+    int renewals_ = 0;
+};
 
 void sleep_for(double seconds) {
     const auto until = Clock::now() + std::chrono::duration<double>(seconds);
@@ -139,18 +176,21 @@ json endpoint_json(const dds::DiscoveredEndpoint& e, const std::map<std::string,
 
 /// Listens to discovery for `discovery_s`, and on (up to `timeout_s`) until every pattern names a
 /// topic with a writer: discovery takes longer on a loaded machine.
-void discover(const dds::Spy& spy, const std::vector<std::string>& patterns, double discovery_s, double timeout_s) {
+/// With none found, the spy starts over every `renew_s` (SpySession).
+void discover(SpySession& spy, const std::vector<std::string>& patterns, double discovery_s, double timeout_s) {
     sleep_for(discovery_s);
     const auto until = Clock::now() + std::chrono::duration<double>(std::max(0.0, timeout_s - discovery_s));
-    auto all_found = [&] {
-        const auto topics = summarize(spy.endpoints());
-        return std::all_of(patterns.begin(), patterns.end(), [&](const std::string& p) {
-            return std::any_of(topics.begin(), topics.end(),
-                               [&](const auto& t) { return !t.second.writers.empty() && topic_matches(p, t.first); });
-        });
+    auto found = [&](const std::map<std::string, TopicSummary>& topics, const std::string& p) {
+        return std::any_of(topics.begin(), topics.end(),
+                           [&](const auto& t) { return !t.second.writers.empty() && topic_matches(p, t.first); });
     };
-    while (!all_found() && Clock::now() < until && !app::shutdown_requested())
+    while (Clock::now() < until && !app::shutdown_requested()) {
+        const auto topics = summarize(spy->endpoints());
+        const auto found_here = [&](const std::string& p) { return found(topics, p); };
+        if (std::all_of(patterns.begin(), patterns.end(), found_here)) return;
+        if (std::none_of(patterns.begin(), patterns.end(), found_here)) spy.renew_if_stalled(patterns.front());
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
 }
 
 /// Waits for discovery, then meters the chosen topics (all with writers when `patterns` is empty).
@@ -180,18 +220,21 @@ std::map<std::string, std::unique_ptr<Meter>> meter_topics(dds::Spy& spy, const 
 /// learnt: a participant missing from the list (a secured one it has not authenticated with), one
 /// whose endpoints never came (secured: authenticated, its endpoint discovery stalled) and one that
 /// has no such writer are told apart.
-std::string no_writer(const dds::Spy& spy, const std::string& topic, const std::string& within = "") {
+std::string no_writer(const SpySession& spy, const std::string& topic, const std::string& within = "") {
     std::string met;
     std::size_t count = 0;
-    const auto endpoints = spy.endpoints();
-    for (const auto& p : spy.participants()) {
+    const auto endpoints = spy->endpoints();
+    for (const auto& p : spy->participants()) {
         const auto own = std::count_if(endpoints.begin(), endpoints.end(), [&](const dds::DiscoveredEndpoint& e) {
             return e.participant == p.guid_prefix;
         });
         met += (count++ == 0 ? "" : ", ") + (p.name.empty() ? p.guid_prefix : p.name) + " (" + std::to_string(own) +
                (own == 1 ? " endpoint)" : " endpoints)");
     }
-    return "no writer of " + topic + " on domain " + std::to_string(spy.domain_id()) + within +
+    const std::string renewed = spy.renewals() == 0 ? ""
+                                                    : ", having started over " + std::to_string(spy.renewals()) +
+                                                          (spy.renewals() == 1 ? " time" : " times");
+    return "no writer of " + topic + " on domain " + std::to_string(spy->domain_id()) + within + renewed +
            (count == 0 ? std::string(" (it met no participant)")
                        : " (it met " + std::to_string(count) + (count == 1 ? " participant: " : " participants: ") +
                              met + ")");
@@ -223,8 +266,8 @@ int run_participants(const SpyCli& c) {
 }
 
 int run_topics(const SpyCli& c, bool one_topic) {
-    auto spy = make_spy(c);
-    discover(*spy, c.topics, c.discovery_s, c.timeout_s);
+    SpySession spy(c);
+    discover(spy, c.topics, c.discovery_s, c.timeout_s);
     const auto meters = meter_topics(*spy, c.topics, c.window_s);
     const auto endpoints = spy->endpoints();
     const auto names = participant_names(*spy);
@@ -289,10 +332,10 @@ int run_topics(const SpyCli& c, bool one_topic) {
 }
 
 int run_rates(const SpyCli& c, bool bandwidth) {
-    auto spy = make_spy(c);
-    discover(*spy, c.topics, c.discovery_s, c.timeout_s);
+    SpySession spy(c);
+    discover(spy, c.topics, c.discovery_s, c.timeout_s);
     const auto meters = meter_topics(*spy, c.topics, c.window_s);
-    if (meters.empty()) throw ConfigError(no_writer(*spy, c.topics.front()));
+    if (meters.empty()) throw ConfigError(no_writer(spy, c.topics.front()));
     for (const auto& [topic, meter] : meters) {
         const Rates r = rates(*meter, c.window_s);
         if (c.json_out) {
@@ -324,7 +367,7 @@ int run_rates(const SpyCli& c, bool bandwidth) {
 int run_echo(const SpyCli& c) {
     const SpyFilter filter = SpyFilter::parse(c.filter);
     const SpyPath field = SpyPath::parse(c.field);
-    auto spy = make_spy(c);
+    SpySession spy(c);
     // Subscribe to every matching topic as its writers appear, until the timeout finds none.
     std::mutex out_mutex;
     std::atomic<std::uint64_t> printed{0};
@@ -367,9 +410,10 @@ int run_echo(const SpyCli& c) {
             if (c.count > 0 && printed >= c.count) break;
             if (c.once && !subscribed.empty() && done.size() == subscribed.size() && elapsed > c.discovery_s) break;
         }
+        if (subscribed.empty()) spy.renew_if_stalled(c.topics.front());
         if (subscribed.empty() && elapsed > c.timeout_s) {
             throw ConfigError(
-                no_writer(*spy, c.topics.front(), " within " + std::to_string(static_cast<int>(c.timeout_s)) + " s"));
+                no_writer(spy, c.topics.front(), " within " + std::to_string(static_cast<int>(c.timeout_s)) + " s"));
         }
         if (c.window_s > 0 && !c.once && c.count == 0 && elapsed > c.window_s) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -384,6 +428,15 @@ void connection_options(CLI::App* cmd, SpyCli& c) {
         ->capture_default_str();
     cmd->add_flag("--json", c.json_out, "JSON lines");
     cmd->add_option("--timeout", c.timeout_s, "seconds to wait for the topics asked for to appear")
+        ->capture_default_str();
+}
+
+/// Where the spy waits for writers of the topics asked for.
+void renew_option(CLI::App* cmd, SpyCli& c) {
+    cmd->add_option("--renew", c.renew_s,
+                    "seconds with participants met but no writer of the topics asked for, after which the spy starts "
+                    "over as a new participant (0: never)")
+        ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
 }
 
@@ -411,6 +464,7 @@ void add_spy_commands(CLI::App& app) {
     auto* topics =
         spy->add_subcommand("topics", "every topic: type, writers and readers, measured rate and size, QoS mismatches");
     connection_options(topics, *t);
+    renew_option(topics, *t);
     topics->add_option("--window", t->window_s, "seconds to measure rates")->capture_default_str();
     topics->add_option("patterns", t->topics, "topic names or wildcards (default: all)");
     topics->callback(guard("navint spy topics", [t] { return run_topics(*t, false); }));
@@ -418,6 +472,7 @@ void add_spy_commands(CLI::App& app) {
     auto i = std::make_shared<SpyCli>();
     auto* info = spy->add_subcommand("info", "one topic: its type, every writer and reader with its QoS, mismatches");
     connection_options(info, *i);
+    renew_option(info, *i);
     info->add_option("--window", i->window_s, "seconds to measure the rate")->capture_default_str();
     info->add_option("topic", i->topics, "topic name")->required()->expected(1);
     info->callback(guard("navint spy info", [i] { return run_topics(*i, true); }));
@@ -426,6 +481,7 @@ void add_spy_commands(CLI::App& app) {
     e->window_s = 0.0;
     auto* echo = spy->add_subcommand("echo", "print a topic's samples (navint's types as JSON) until Ctrl-C");
     connection_options(echo, *e);
+    renew_option(echo, *e);
     echo->add_option("topics", e->topics, "topic names or wildcards, e.g. 'navint/intent/*'")->required();
     echo->add_flag("--once", e->once, "one sample of each matching topic, then exit");
     echo->add_option("--count", e->count, "exit after this many samples");
@@ -440,6 +496,7 @@ void add_spy_commands(CLI::App& app) {
     h->window_s = 5.0;
     auto* hz = spy->add_subcommand("hz", "samples per second of topics over a window");
     connection_options(hz, *h);
+    renew_option(hz, *h);
     hz->add_option("topics", h->topics, "topic names or wildcards")->required();
     hz->add_option("--window", h->window_s, "seconds to measure")->check(navint::cli::positive)->capture_default_str();
     hz->callback(guard("navint spy hz", [h] { return run_rates(*h, false); }));
@@ -448,6 +505,7 @@ void add_spy_commands(CLI::App& app) {
     b->window_s = 5.0;
     auto* bw = spy->add_subcommand("bw", "bytes per second of topics over a window");
     connection_options(bw, *b);
+    renew_option(bw, *b);
     bw->add_option("topics", b->topics, "topic names or wildcards")->required();
     bw->add_option("--window", b->window_s, "seconds to measure")->check(navint::cli::positive)->capture_default_str();
     bw->callback(guard("navint spy bw", [b] { return run_rates(*b, true); }));

@@ -222,6 +222,7 @@ struct PlannerService::Impl {
             Gathering g;
             PlannerFrame frame;
             std::optional<msg::AgentInfoList> agents;
+            std::uint64_t skipped = 0;  // frames skipped so far without the ships' list, this one among them
             {
                 std::unique_lock lock(mutex);
                 wake.wait(lock, [this] { return stopping || ready.has_value(); });
@@ -232,17 +233,24 @@ struct PlannerService::Impl {
                 wake.wait_for(lock, dds::lockstep_input_wait, [this] { return stopping || have_agents; });
                 if (stopping) return;
                 if (!have_agents) {
-                    // Said at the 1st, 2nd, 4th, … such frame: intentions flowing without the ships'
-                    // list (a TRANSIENT_LOCAL sample that never arrived) is a planner that says nothing.
-                    const auto waited = ++stats.frames_before_agents;
-                    if ((waited & (waited - 1)) == 0)
-                        spdlog::warn(
-                            "planner: recognition frame {} skipped: the ships' list ({}, the simulator's) has not "
-                            "arrived ({} skipped so far)",
-                            g.frame, dds::topics::world_agents.name, waited);
-                    continue;
+                    skipped = ++stats.frames_before_agents;
+                } else {
+                    agents.swap(new_agents);
                 }
-                agents.swap(new_agents);
+            }
+            if (skipped > 0) {
+                // Said at the 1st, 2nd, 4th, … such frame: intentions flowing without the ships' list
+                // (a TRANSIENT_LOCAL sample that never arrived) is a planner that says nothing. Out of
+                // the lock: a reader's status is read under Fast DDS's lock, which its callbacks hold.
+                if ((skipped & (skipped - 1)) == 0) {
+                    const std::size_t writers = agents_reader->matched();
+                    spdlog::warn(
+                        "planner: recognition frame {} skipped: the ships' list ({}, the simulator's) has not arrived "
+                        "({} skipped so far; its reader has {} writer{} matched, the state's {})",
+                        g.frame, dds::topics::world_agents.name, skipped, writers, writers == 1 ? "" : "s",
+                        state_reader->matched());
+                }
+                continue;
             }
             const auto taking = std::chrono::steady_clock::now();
             take_newest(g.frame);
@@ -372,8 +380,7 @@ void PlannerService::start() {
         std::lock_guard lock(d.alert_mutex);
         d.alert_stopping = false;
     }
-    d.alert_thread = std::thread([&d] { d.write_alerts(); });
-    d.worker = std::thread([&d] { d.run(); });
+    // The readers the worker takes from before the worker, the intentions that wake it last.
     d.agents_reader.emplace(d.participant.reader(dds::topics::world_agents, [&d](const msg::AgentInfoList& a) {
         std::lock_guard lock(d.mutex);
         d.new_agents = a;
@@ -383,6 +390,8 @@ void PlannerService::start() {
     d.state_reader.emplace(d.participant.reader(dds::topics::world_state));
     d.views_reader.emplace(d.participant.reader(dds::topics::visibility_views));
     d.alerts_reader.emplace(d.participant.reader(dds::topics::alerts, [&d](const msg::Alert& a) { d.on_alert(a); }));
+    d.alert_thread = std::thread([&d] { d.write_alerts(); });
+    d.worker = std::thread([&d] { d.run(); });
     d.intents_reader.emplace(
         d.participant.reader(dds::topics::intent_low, [&d](msg::LowLevelIntents& s) { d.on_intents(s); }));
     spdlog::info("planner: {} plan networks{}", d.planner.networks().plans.size(),
