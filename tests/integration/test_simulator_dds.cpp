@@ -505,6 +505,48 @@ TEST_F(SimulatorDds, VisibilityServicePublishesTheViewsComputedInProcess) {
 // shards of each frame, and the blockade scenario's three intercepting boats — recognized by
 // different shards — make a blockade of NV Endeavour, with them as members, announced on
 // navint/alerts; nonsense intent samples are dropped and counted.
+// A reader that missed the TRANSIENT_LOCAL history (eProsima/Fast-DDS#3822: now and then a late
+// joiner does) gets the map and the ships' list again while the simulator steps, the same each time.
+TEST_F(SimulatorDds, MapAndAgentInfoAreWrittenAgainWhileStepping) {
+    dds::Participant sim_participant(participant_options("simulator"));
+    dds::Participant watcher(participant_options("watcher"));
+    std::mutex mutex;
+    std::vector<msg::AgentInfoList> lists;
+    std::size_t maps = 0;
+    dds::EndpointTweaks deep;
+    deep.depth = 50;
+    auto agents_reader = watcher.reader(
+        dds::topics::world_agents,
+        [&](const msg::AgentInfoList& a) {
+            std::lock_guard lock(mutex);
+            lists.push_back(a);
+        },
+        deep);
+    auto map_reader = watcher.reader(
+        dds::topics::world_map,
+        [&](const msg::WorldMap&) {
+            std::lock_guard lock(mutex);
+            ++maps;
+        },
+        deep);
+    sim::SimulatorOptions o;
+    o.mode = sim::PacingMode::realtime;
+    o.time_scale = 10.0;
+    o.max_frames = 600;  // 2 s of wall clock at 30 Hz
+    o.republish_world_s = 0.25;
+    o.wait_for_state_readers = 0;
+    sim::SimulatorService simulator(sim_participant, harbour(), o);
+    simulator.start();
+    ASSERT_TRUE(eventually([&] { return simulator.finished(); }));
+    EXPECT_GE(simulator.stats().world_republished, 4U);
+    ASSERT_TRUE(eventually([&] {
+        std::lock_guard lock(mutex);
+        return lists.size() >= 5 && maps >= 5;
+    })) << "the map and the ships' list were not written again";
+    std::lock_guard lock(mutex);
+    for (const auto& l : lists) EXPECT_EQ(l, lists.front());
+}
+
 TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     const Scenario s = load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "blockade.json");
     const ModelSet models = load_model_set(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json");
@@ -567,6 +609,7 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     o.time_scale = 50.0;
     o.max_frames = static_cast<std::uint64_t>(420.0 * s.physics_hz);  // past the blockade's start (~302 s)
     o.wait_for_state_readers = 5;                                     // controller, visibility, 2 shards, planner
+    o.republish_world_s = 0.5;  // copies of the map and the ships' list, ignored: the blockade is still seen
     sim::SimulatorService simulator(sim_participant, s, o);
     ASSERT_TRUE(controller.wait_for_simulator(20s));
     ASSERT_TRUE(high.wait_for_matched(1, 20s));
@@ -617,6 +660,8 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     EXPECT_GT(stats.frames_processed, 150U);
     EXPECT_LT(stats.frames_incomplete * 10, stats.frames_processed) << "the shards of a frame rarely came together";
     EXPECT_EQ(stats.frames_before_agents, 0U);
+    EXPECT_GT(stats.agent_lists_repeated, 0U) << "the ships' list written again was not recognized as a copy";
+    EXPECT_GT(sight.stats().world_repeated, 0U) << "the map and ships' list written again were not seen as copies";
 }
 
 // navint spy's machinery against a running system: it lists the simulator's topics with their type

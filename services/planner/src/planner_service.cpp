@@ -65,6 +65,7 @@ struct PlannerService::Impl {
     PlannerStats stats;
     // Latest inputs, from Fast DDS's threads.
     std::optional<msg::AgentInfoList> new_agents;
+    msg::AgentInfoList agents_received;  // the last list received (a copy equal to it is ignored)
     bool have_agents = false;
 
     std::map<std::tuple<int, std::uint32_t, std::uint32_t>, LawViolation> violations;
@@ -383,6 +384,11 @@ void PlannerService::start() {
     // The readers the worker takes from before the worker, the intentions that wake it last.
     d.agents_reader.emplace(d.participant.reader(dds::topics::world_agents, [&d](const msg::AgentInfoList& a) {
         std::lock_guard lock(d.mutex);
+        if (d.have_agents && a == d.agents_received) {  // the simulator's copy for late readers
+            ++d.stats.agent_lists_repeated;
+            return;
+        }
+        d.agents_received = a;
         d.new_agents = a;
         d.have_agents = true;
         d.wake.notify_all();

@@ -59,6 +59,12 @@ int main(int argc, char** argv) {
         "--wait-for-readers", wait_for_readers,
         "before the first step, wait (up to 60 s) for this many world-state readers (recognizers, viewers...)");
     cli.add_option("--save", save_path, "when stopping, save the world as a scenario file here");
+    double republish_world_s = navint::sim::SimulatorOptions{}.republish_world_s;
+    cli.add_option("--republish-world", republish_world_s,
+                   "write the map and the ships' list again every this many wall-clock seconds, for a reader that "
+                   "missed them (0: at the start only)")
+        ->check(navint::cli::non_negative)
+        ->capture_default_str();
     navint::cli::add_service_options(cli, profiles, log_level);
     NAVINT_PARSE(cli, argc, argv);
 
@@ -83,6 +89,7 @@ int main(int argc, char** argv) {
         options.match_timeout_s = 60.0;
         options.lockstep_services = lockstep_services;
         options.lockstep_timeout_s = lockstep_timeout_s;
+        options.republish_world_s = republish_world_s;
 
         navint::dds::ParticipantOptions participant_options;
         participant_options.name = "navint-simulator";

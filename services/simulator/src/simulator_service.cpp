@@ -144,6 +144,8 @@ struct SimulatorService::Impl {
     SimulatorOptions options;
     dds::Writer<msg::WorldMap> map_writer;
     dds::Writer<msg::AgentInfoList> agents_writer;
+    msg::WorldMap map_sample;  // as written at the start, written again (republish_world_s)
+    msg::AgentInfoList agents_sample;
     dds::Writer<msg::WorldState> state_writer;
     dds::Writer<msg::Alert> alert_writer;
     std::optional<dds::Reader<msg::Command>> command_reader;
@@ -392,6 +394,10 @@ struct SimulatorService::Impl {
         const auto step = std::chrono::duration_cast<clock::duration>(
             std::chrono::duration<double>(world.time_step_s() / options.time_scale));
         auto next = clock::now();
+        const auto republish_every = std::chrono::duration_cast<clock::duration>(
+            std::chrono::duration<double>(std::max(0.0, options.republish_world_s)));
+        auto republish_at = clock::now() + republish_every;
+        std::uint64_t republished = 0;
         std::uint64_t alerts = 0;
         std::uint64_t late = 0;
         while (!stop_requested.load(std::memory_order_relaxed)) {
@@ -420,13 +426,21 @@ struct SimulatorService::Impl {
             // The frame's alerts before its state: a service that handles the state has them.
             publish_events();
             publish_state();
+            if (options.republish_world_s > 0.0 && clock::now() >= republish_at) {
+                map_writer.write(map_sample);
+                agents_writer.write(agents_sample);
+                republish_at = clock::now() + republish_every;
+                ++republished;
+            }
             alerts += world.events().size();
             std::lock_guard lock(stats_mutex);
             stats.frames = frame();
             stats.sim_time_s = sim_time_s();
             stats.alerts = alerts;
             stats.late_frames = late;
-            stats.failed_writes = state_writer.failed_writes() + alert_writer.failed_writes();
+            stats.world_republished = republished;
+            stats.failed_writes = state_writer.failed_writes() + alert_writer.failed_writes() +
+                                  map_writer.failed_writes() + agents_writer.failed_writes();
             if (barrier) stats.lockstep_releases = barrier->releases();
         }
         std::lock_guard lock(stats_mutex);
@@ -446,8 +460,10 @@ SimulatorService::~SimulatorService() {
 void SimulatorService::start() {
     if (impl_->started) return;
     impl_->started = true;
-    impl_->map_writer.write(make_map(impl_->world.scenario()));
-    impl_->agents_writer.write(make_agents(impl_->world.scenario(), impl_->agents()));
+    impl_->map_sample = make_map(impl_->world.scenario());
+    impl_->agents_sample = make_agents(impl_->world.scenario(), impl_->agents());
+    impl_->map_writer.write(impl_->map_sample);
+    impl_->agents_writer.write(impl_->agents_sample);
     spdlog::info("simulator: '{}' with {} agents, {} land masses, {:.0f} Hz, {} mode", impl_->world.scenario().name,
                  impl_->agents().size(), impl_->world.scenario().land.size(), 1.0 / impl_->world.time_step_s(),
                  to_string(impl_->options.mode));

@@ -26,6 +26,7 @@ struct PlannerStats {
     std::uint64_t frames_incomplete = 0;     // processed without every shard (a newer frame came first)
     std::uint64_t frames_dropped = 0;        // never processed: a newer complete frame replaced them
     std::uint64_t frames_before_agents = 0;  // arrived before the agent list (skipped)
+    std::uint64_t agent_lists_repeated = 0;  // copies of the agent list in use (the simulator's), ignored
     std::uint64_t bad_samples = 0;           // dropped: non-finite, shard out of range, out of order
     std::uint64_t bad_views = 0;             // views dropped: non-finite, or older than the newest taken
     std::uint64_t unknown_ships = 0;         // pairs naming ships not in the agent list (ignored)

@@ -40,6 +40,11 @@ struct SimulatorOptions {
     // themselves; a service that has not finished a frame `lockstep_timeout_s` after it is left out.
     std::size_t lockstep_services = 0;
     double lockstep_timeout_s = 2.0;
+    // The map and the ships' list (TRANSIENT_LOCAL) are written again every this many wall-clock
+    // seconds while stepping (0: at the start only): Fast DDS 2.9 now and then does not deliver a
+    // writer's history to a reader that joins later (eProsima/Fast-DDS#3822). Readers that have
+    // them ignore a copy equal to what they have.
+    double republish_world_s = 5.0;
 };
 
 struct SimulatorStats {
@@ -52,6 +57,7 @@ struct SimulatorStats {
     std::uint64_t late_frames = 0;      // realtime frames that started behind schedule
     std::uint64_t failed_writes = 0;
     std::uint64_t lockstep_releases = 0;  // lock-step frames stepped without a service that had not finished
+    std::uint64_t world_republished = 0;  // times the map and ships' list were written again
     bool finished = false;                // reached its duration or frame limit
 };
 

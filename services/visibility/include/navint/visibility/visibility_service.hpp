@@ -21,6 +21,7 @@ struct VisibilityStats {
     std::uint64_t frames_processed = 0;
     std::uint64_t frames_dropped = 0;       // skipped to a newer one, or lost
     std::uint64_t frames_before_world = 0;  // arrived before the map and agent list
+    std::uint64_t world_repeated = 0;       // copies of the map or agent list in use (the simulator's), ignored
     std::uint64_t bad_samples = 0;          // non-finite poses, frames going backwards
     std::uint64_t frames_failed = 0;        // processing threw (logged); the service went on
     std::uint64_t publications = 0;
