@@ -56,11 +56,10 @@ NAVINT_VIEW_PORT=$port "${compose[@]}" build > "$out/build.log" 2>&1 || { tail -
 # 180, 2026-12-24) a secured sniffer authenticated with all six participants never learns one's
 # writer, and a new participant finds it at once. `navint spy` now starts over as a new participant
 # itself after 30 s of that (--renew; in 60 secured runs 5 sniffers of 120 did, and found the writer
-# 31-33 s in),
-# so the second sniffer is a last resort. When both fail, the diagnostics below say more: in the one
-# such run of 90 the planner had never got the ships' list (navint/world/agents, now written again
-# every 5 s) and published nothing. The cause inside Fast DDS 2.9.1 is not established
-# (deploy/README.md).
+# 31-33 s in), so the second sniffer is a last resort. When both fail, the diagnostics below say
+# more: in the one such run of 90 the planner had never got the ships' list (navint/world/agents,
+# now written again every 5 s) and published nothing. The cause inside Fast DDS 2.9.1 is not
+# established (deploy/README.md).
 exec 9>&2  # the test's own stderr, for notes from inside redirected calls
 spy_once() { NAVINT_VIEW_PORT=$port "${compose[@]}" exec -T viewer timeout $((spy_wait + 30)) navint spy "$@" --timeout "$spy_wait"; }
 spy() {
