@@ -53,9 +53,9 @@ int main(int argc, char** argv) {
         const auto s = service.stats();
         spdlog::info(
             "navint-planner: {} intent samples, {} frames processed ({} incomplete, {} dropped, {} before the "
-            "ships' list), {} bad, {} bad views, {} alerts",
+            "ships' list), {} bad, {} bad views, {} alerts, {} copies of the ships' list ignored",
             s.intent_samples, s.frames_processed, s.frames_incomplete, s.frames_dropped, s.frames_before_agents,
-            s.bad_samples, s.bad_views, s.alerts);
+            s.bad_samples, s.bad_views, s.alerts, s.agent_lists_repeated);
         if (s.frames_processed > 0) {
             const double per_frame_ms = 1000.0 / static_cast<double>(s.frames_processed);
             spdlog::info("navint-planner: per frame processed: inputs {:.3f} ms, step {:.3f} ms, publish {:.3f} ms",

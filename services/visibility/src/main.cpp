@@ -33,9 +33,10 @@ int main(int argc, char** argv) {
         service.stop();
         const auto s = service.stats();
         spdlog::info(
-            "navint-visibility: {} frames received, {} processed, {} dropped, {} before the map, {} bad, {} failed",
+            "navint-visibility: {} frames received, {} processed, {} dropped, {} before the map, {} bad, {} failed, "
+            "{} copies of the map or ships' list ignored",
             s.frames_received, s.frames_processed, s.frames_dropped, s.frames_before_world, s.bad_samples,
-            s.frames_failed);
+            s.frames_failed, s.world_repeated);
         return 0;
     });
 }
