@@ -500,11 +500,6 @@ TEST_F(SimulatorDds, VisibilityServicePublishesTheViewsComputedInProcess) {
     EXPECT_EQ(service.stats().bad_samples, 0U);
 }
 
-// The planner over a private DDS domain, fed by the whole pipeline (simulator, controller,
-// visibility, and the recognizer as two shards, each its own participant): the planner merges the
-// shards of each frame, and the blockade scenario's three intercepting boats — recognized by
-// different shards — make a blockade of NV Endeavour, with them as members, announced on
-// navint/alerts; nonsense intent samples are dropped and counted.
 // A reader that missed the TRANSIENT_LOCAL history (eProsima/Fast-DDS#3822: now and then a late
 // joiner does) gets the map and the ships' list again while the simulator steps, the same each time.
 TEST_F(SimulatorDds, MapAndAgentInfoAreWrittenAgainWhileStepping) {
@@ -547,6 +542,11 @@ TEST_F(SimulatorDds, MapAndAgentInfoAreWrittenAgainWhileStepping) {
     for (const auto& l : lists) EXPECT_EQ(l, lists.front());
 }
 
+// The planner over a private DDS domain, fed by the whole pipeline (simulator, controller,
+// visibility, and the recognizer as two shards, each its own participant): the planner merges the
+// shards of each frame, and the blockade scenario's three intercepting boats — recognized by
+// different shards — make a blockade of NV Endeavour, with them as members, announced on
+// navint/alerts; nonsense intent samples are dropped and counted.
 TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     const Scenario s = load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "blockade.json");
     const ModelSet models = load_model_set(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json");
