@@ -33,7 +33,12 @@ run() {
     grep -q "recording navint/intent/low" "$out/$name.record.log" && grep -q "recording navint/intent/high" "$out/$name.record.log" && break
     sleep 0.1
   done
-  grep -q "recording navint/intent/high" "$out/$name.record.log" || fail "$name: the recorder did not see the intent writers in 30 s"
+  if ! grep -q "recording navint/intent/high" "$out/$name.record.log"; then
+    # Seen once in a clean-clone run (2026-12-24): who is on the domain, as a new participant sees it.
+    timeout 30 "$bin/navint" spy participants --discovery 3 > "$out/$name.participants.log" 2>&1
+    timeout 30 "$bin/navint" spy topics 'navint/intent/*' --discovery 3 --window 1 > "$out/$name.topics.log" 2>&1
+    fail "$name: the recorder did not see the intent writers in 30 s (a new participant sees: $(tr '\n' ' ' < "$out/$name.participants.log" | cut -c1-600) / $(tr '\n' ' ' < "$out/$name.topics.log" | cut -c1-400))"
+  fi
   local began=$SECONDS
   timeout 600 "$bin/navint-simulator" "$scenario" --mode lockstep --lockstep-services $((3 + shards)) \
     --wait-for-controller "$@" > "$out/$name.simulator.log" 2>&1 &
