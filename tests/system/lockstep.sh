@@ -136,7 +136,9 @@ alive() { kill -0 "$1" 2>/dev/null; }
 alive "$sim_pid" || fail "killed: the run ended before the recognizer was killed"
 kill -9 "${service_pids[2]}"  # the recognizer
 say "killed the recognizer during a lock-step run"
-for _ in $(seq 1 100); do grep -q "did not finish it within" "$out/killed.simulator.log" && break; sleep 0.1; done
+# Until a warning names the recognizer: another service may be warned first (seen in a clean-clone
+# run: the visibility service late by 1 s on the frame of the kill, the recognizer's warning after).
+for _ in $(seq 1 100); do grep "did not finish it within" "$out/killed.simulator.log" | grep -q "'recognizer'" && break; sleep 0.1; done
 # The warning names every service late on that frame: on a loaded machine another may be late too.
 grep -qE "('[a-z]+', )*'recognizer'(, '[a-z]+')* did not finish it within 1.0 s; stepping on without (it|them)" \
   "$out/killed.simulator.log" \
