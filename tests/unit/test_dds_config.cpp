@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <limits>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -210,4 +211,23 @@ TEST(FrameWorker, AFrameThatThrowsIsCountedAndTheNextIsProcessed) {
     worker.stop();
     EXPECT_EQ(processed, (std::vector<std::uint64_t>{1, 3}));
     EXPECT_EQ(worker.counts().failed, 1U);
+}
+
+TEST(UnlessRepeated, PassesASampleOnlyWhenItDiffersFromTheLastPassed) {
+    std::vector<std::uint64_t> passed;
+    int repeats = 0;
+    auto callback = navint::dds::unless_repeated<navint::msg::WorldState>(
+        [&](navint::msg::WorldState& s) { passed.push_back(std::exchange(s, {}).frame()); }, [&] { ++repeats; });
+    auto sample = [](std::uint64_t frame) {
+        navint::msg::WorldState s;
+        s.frame(frame);
+        return s;
+    };
+    for (const std::uint64_t f : {1, 1, 1, 2, 1, 1}) {
+        auto s = sample(f);
+        callback(s);
+    }
+    // The first always; a copy of the last passed is not, even when on_new moved from the sample.
+    EXPECT_EQ(passed, (std::vector<std::uint64_t>{1, 2, 1}));
+    EXPECT_EQ(repeats, 3);
 }

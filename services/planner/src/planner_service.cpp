@@ -65,7 +65,6 @@ struct PlannerService::Impl {
     PlannerStats stats;
     // Latest inputs, from Fast DDS's threads.
     std::optional<msg::AgentInfoList> new_agents;
-    msg::AgentInfoList agents_received;  // the last list received (a copy equal to it is ignored)
     bool have_agents = false;
 
     std::map<std::tuple<int, std::uint32_t, std::uint32_t>, LawViolation> violations;
@@ -382,17 +381,18 @@ void PlannerService::start() {
         d.alert_stopping = false;
     }
     // The readers the worker takes from before the worker, the intentions that wake it last.
-    d.agents_reader.emplace(d.participant.reader(dds::topics::world_agents, [&d](const msg::AgentInfoList& a) {
-        std::lock_guard lock(d.mutex);
-        if (d.have_agents && a == d.agents_received) {  // the simulator's copy for late readers
-            ++d.stats.agent_lists_repeated;
-            return;
-        }
-        d.agents_received = a;
-        d.new_agents = a;
-        d.have_agents = true;
-        d.wake.notify_all();
-    }));
+    d.agents_reader.emplace(
+        d.participant.reader(dds::topics::world_agents, dds::unless_repeated<msg::AgentInfoList>(
+                                                            [&d](msg::AgentInfoList& a) {
+                                                                std::lock_guard lock(d.mutex);
+                                                                d.new_agents = std::move(a);
+                                                                d.have_agents = true;
+                                                                d.wake.notify_all();
+                                                            },
+                                                            [&d] {  // the simulator's copy for late readers
+                                                                std::lock_guard lock(d.mutex);
+                                                                ++d.stats.agent_lists_repeated;
+                                                            })));
     d.state_reader.emplace(d.participant.reader(dds::topics::world_state));
     d.views_reader.emplace(d.participant.reader(dds::topics::visibility_views));
     d.alerts_reader.emplace(d.participant.reader(dds::topics::alerts, [&d](const msg::Alert& a) { d.on_alert(a); }));

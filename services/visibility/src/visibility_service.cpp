@@ -43,10 +43,6 @@ struct VisibilityService::Impl {
     std::condition_variable world_arrived;
     std::optional<msg::WorldMap> map;              // latest, not yet applied
     std::optional<msg::AgentInfoList> agent_list;  // latest, not yet applied
-    // The last ones received: a copy equal to one (the simulator writes them again for late readers)
-    // is ignored, the engine and its tracks kept.
-    msg::WorldMap map_received;
-    msg::AgentInfoList agents_received;
     bool have_map = false, have_agents = false;
     VisibilityStats stats;  // the service's own counts (the frame counts are the worker's)
 
@@ -136,29 +132,30 @@ VisibilityService::~VisibilityService() { stop(); }
 void VisibilityService::start() {
     if (impl_->state_reader) return;
     impl_->frames.start();
-    impl_->map_reader.emplace(impl_->participant.reader(dds::topics::world_map, [this](const msg::WorldMap& m) {
+    // The simulator writes both again for late readers: a copy of what arrived is counted, not taken,
+    // so the engine and its tracks are kept.
+    const auto repeated = [this] {
         std::lock_guard lock(impl_->mutex);
-        if (impl_->have_map && m == impl_->map_received) {
-            ++impl_->stats.world_repeated;
-            return;
-        }
-        impl_->map_received = m;
-        impl_->map = m;
-        impl_->have_map = true;
-        impl_->world_arrived.notify_all();
-    }));
+        ++impl_->stats.world_repeated;
+    };
+    impl_->map_reader.emplace(
+        impl_->participant.reader(dds::topics::world_map, dds::unless_repeated<msg::WorldMap>(
+                                                              [this](msg::WorldMap& m) {
+                                                                  std::lock_guard lock(impl_->mutex);
+                                                                  impl_->map = std::move(m);
+                                                                  impl_->have_map = true;
+                                                                  impl_->world_arrived.notify_all();
+                                                              },
+                                                              repeated)));
     impl_->agents_reader.emplace(
-        impl_->participant.reader(dds::topics::world_agents, [this](const msg::AgentInfoList& a) {
-            std::lock_guard lock(impl_->mutex);
-            if (impl_->have_agents && a == impl_->agents_received) {
-                ++impl_->stats.world_repeated;
-                return;
-            }
-            impl_->agents_received = a;
-            impl_->agent_list = a;
-            impl_->have_agents = true;
-            impl_->world_arrived.notify_all();
-        }));
+        impl_->participant.reader(dds::topics::world_agents, dds::unless_repeated<msg::AgentInfoList>(
+                                                                 [this](msg::AgentInfoList& a) {
+                                                                     std::lock_guard lock(impl_->mutex);
+                                                                     impl_->agent_list = std::move(a);
+                                                                     impl_->have_agents = true;
+                                                                     impl_->world_arrived.notify_all();
+                                                                 },
+                                                                 repeated)));
     impl_->state_reader.emplace(impl_->participant.reader(
         dds::topics::world_state, [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
     impl_->acker.announce();

@@ -353,6 +353,24 @@ private:
     std::unique_ptr<detail::ReaderWatch> listener_;
 };
 
+/// A reader callback for a topic whose writer writes the same sample again (the simulator's map and
+/// ships' list, for a late reader that missed the TRANSIENT_LOCAL history: eProsima/Fast-DDS#3822):
+/// passes a sample to `on_new` only when it differs from the last one passed (the first always),
+/// and calls `on_repeat` for a copy equal to it. The last sample is kept in the callback itself: a
+/// reader's callbacks run one after another. `on_new` may move from the sample.
+template <class Sample, class OnNew, class OnRepeat>
+typename Reader<Sample>::Callback unless_repeated(OnNew on_new, OnRepeat on_repeat) {
+    return [last = std::optional<Sample>{}, on_new = std::move(on_new),
+            on_repeat = std::move(on_repeat)](Sample& sample) mutable {
+        if (last && *last == sample) {
+            on_repeat();
+            return;
+        }
+        last = sample;
+        on_new(sample);
+    };
+}
+
 namespace detail {
 template <class Sample>
 class CallbackListener : public ReaderWatch {
