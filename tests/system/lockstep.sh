@@ -20,7 +20,9 @@ say "  $(wc -l < "$out/eval.jsonl") recognition steps"
 run() {
   local name=$1 shards=$2; shift 2
   local pids=() k
-  "$bin/navint" record -o "$out/$name.mcap" navint/intent/low navint/intent/high > "$out/$name.record.log" 2>&1 &
+  # --renew 10: a recorder that has met the services but found no intent writer in 10 s starts over
+  # as a new participant (once in a clean-clone run it saw none in 30 s: "recording 0 topics").
+  "$bin/navint" record -o "$out/$name.mcap" --renew 10 navint/intent/low navint/intent/high > "$out/$name.record.log" 2>&1 &
   local recorder=$!
   "$bin/navint-controller" "$scenario" > "$out/$name.controller.log" 2>&1 & pids+=($!)
   "$bin/navint-visibility" > "$out/$name.visibility.log" 2>&1 & pids+=($!)
@@ -37,7 +39,7 @@ run() {
     # Seen once in a clean-clone run (2026-12-24): who is on the domain, as a new participant sees it.
     timeout 30 "$bin/navint" spy participants --discovery 3 > "$out/$name.participants.log" 2>&1
     timeout 30 "$bin/navint" spy topics 'navint/intent/*' --discovery 3 --window 1 > "$out/$name.topics.log" 2>&1
-    fail "$name: the recorder did not see the intent writers in 30 s (a new participant sees: $(tr '\n' ' ' < "$out/$name.participants.log" | cut -c1-600) / $(tr '\n' ' ' < "$out/$name.topics.log" | cut -c1-400))"
+    fail "$name: the recorder did not see the intent writers in 30 s, having started over $(grep -c 'starting over' "$out/$name.record.log") time(s) (a new participant sees: $(tr '\n' ' ' < "$out/$name.participants.log" | cut -c1-600) / $(tr '\n' ' ' < "$out/$name.topics.log" | cut -c1-400))"
   fi
   local began=$SECONDS
   timeout 600 "$bin/navint-simulator" "$scenario" --mode lockstep --lockstep-services $((3 + shards)) \

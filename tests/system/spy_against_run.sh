@@ -56,6 +56,14 @@ grep -q "navint spy: no writer of nobody/here in 2 s though it met [0-9]* partic
 grep -qE "no writer of nobody/here on domain $domain within 7 s, having started over [1-3] times? \(it met [0-9]+ participants?: " \
   "$out/renew.log" || fail "the spy's last word does not count its new starts: $(tail -n 1 "$out/renew.log")"
 
+step "a recorder that meets participants but no writer of its topics starts over as a new participant"
+timeout 30 "$bin/navint" record -o "$out/nobody.mcap" nobody/here --duration 5 --renew 2 > "$out/record_renew.log" 2>&1 ||
+  fail "navint record of a topic nobody writes: exit $? ($(tail -n 2 "$out/record_renew.log"))"
+grep -q "navint record: no writer of nobody/here in 2 s though it met [0-9]* participants*: starting over as a new participant" \
+  "$out/record_renew.log" || fail "the recorder did not say that it started over: $(tail -n 3 "$out/record_renew.log")"
+grep -q "wrote $out/nobody.mcap: 0 messages on 0 topics" "$out/record_renew.log" ||
+  fail "the recorder's last word: $(tail -n 1 "$out/record_renew.log")"
+
 step "stopping navint run"
 kill -INT "$run"
 for _ in $(seq 1 100); do kill -0 "$run" 2>/dev/null || break; sleep 0.2; done

@@ -5,10 +5,12 @@
 #include "navint/dds/qos.hpp"
 
 #include <fnmatch.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <utility>
 
 namespace navint::tools {
 
@@ -23,6 +25,35 @@ void add_connection_options(CLI::App* cmd, ConnectionCli& c) {
                     "DDS-Security on, with the files deploy/security/make_certs.sh made here (role 'viewer'; "
                     "default: $NAVINT_SECURITY_DIR, else off)")
         ->check(CLI::ExistingDirectory);
+}
+
+RenewingSpy::RenewingSpy(dds::ParticipantOptions options, double renew_s, std::string tool)
+    : options_(std::move(options)),
+      renew_s_(renew_s),
+      tool_(std::move(tool)),
+      spy_(std::make_unique<dds::Spy>(options_)),
+      since_(std::chrono::steady_clock::now()) {}
+
+bool RenewingSpy::renew_if_stalled(const std::string& wanted) {
+    const auto now = std::chrono::steady_clock::now();
+    if (renew_s_ <= 0 || now - since_ < std::chrono::duration<double>(renew_s_)) return false;
+    since_ = now;
+    const std::size_t met = spy_->participants().size();
+    if (met == 0) return false;  // nobody there: a new participant would find no more
+    spdlog::warn("{}: no writer of {} in {:g} s though it met {} participant{}: starting over as a new participant",
+                 tool_, wanted, renew_s_, met, met == 1 ? "" : "s");
+    spy_.reset();
+    spy_ = std::make_unique<dds::Spy>(options_);
+    ++renewals_;
+    return true;
+}
+
+void add_renew_option(CLI::App* cmd, double& renew_s, const std::string& what) {
+    cmd->add_option("--renew", renew_s,
+                    "seconds with participants met but no writer of " + what +
+                        ", after which it starts over as a new participant (0: never)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
 }
 
 dds::ParticipantOptions participant_options(const ConnectionCli& c, const std::string& name) {

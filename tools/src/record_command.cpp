@@ -39,12 +39,14 @@ struct RecordCli {
     std::string out = "navint.mcap";
     std::vector<std::string> topics{"navint/*"};
     std::optional<double> duration_s;
+    double renew_s = 30.0;
 };
 
 int run_record(const RecordCli& c) {
     logging::setup("warn");
     app::install_signal_handlers();
-    dds::Spy spy(participant_options(c.connection, "navint-record"));
+    // Started over while it has subscribed to nothing and found no writer (RenewingSpy).
+    RenewingSpy spy(participant_options(c.connection, "navint-record"), c.renew_s, "navint record");
     mcap::Writer writer(c.out);
     std::mutex mutex;
     std::map<std::string, std::uint64_t> counts;
@@ -55,7 +57,7 @@ int run_record(const RecordCli& c) {
     const auto started = Clock::now();
     app::StatusLine status(stderr, std::chrono::seconds(1));
     while (!app::shutdown_requested()) {
-        for (const auto& e : spy.endpoints()) {
+        for (const auto& e : spy->endpoints()) {
             if (!e.writer || subscribed.count(e.topic) || !matches_any(c.topics, e.topic)) continue;
             std::uint16_t schema_id = 0;
             {
@@ -78,20 +80,22 @@ int run_record(const RecordCli& c) {
                 channel = writer.add_channel(schema_id, e.topic, "cdr", metadata);
             }
             const std::string topic = e.topic;
-            spy.subscribe(topic, [&, channel, topic](std::span<const std::uint8_t> cdr, const dds::Spy::SampleMeta& m) {
-                std::lock_guard lock(mutex);
-                if (closed) return;  // samples still arriving while the spy shuts down
-                try {
-                    writer.write(channel, now_ns(), m.source_time_ns, cdr);
-                    ++counts[topic];
-                } catch (const std::exception& error) {
-                    failure = error.what();  // reported on the main thread; never thrown on Fast DDS's
-                    closed = true;
-                }
-            });
+            spy->subscribe(topic,
+                           [&, channel, topic](std::span<const std::uint8_t> cdr, const dds::Spy::SampleMeta& m) {
+                               std::lock_guard lock(mutex);
+                               if (closed) return;  // samples still arriving while the spy shuts down
+                               try {
+                                   writer.write(channel, now_ns(), m.source_time_ns, cdr);
+                                   ++counts[topic];
+                               } catch (const std::exception& error) {
+                                   failure = error.what();  // reported on the main thread; never thrown on Fast DDS's
+                                   closed = true;
+                               }
+                           });
             subscribed.insert(topic);
             status.print_above("recording " + topic + " (" + e.type + ")");
         }
+        if (subscribed.empty()) spy.renew_if_stalled(c.topics.front());
         const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
         if (c.duration_s && elapsed >= *c.duration_s) break;
         {
@@ -234,6 +238,7 @@ void add_record_commands(CLI::App& app) {
     record->add_option("-o,--out", r->out, "MCAP file to write")->capture_default_str();
     record->add_option("topics", r->topics, "topic names or wildcards (default: navint/*)");
     record->add_option("--duration", r->duration_s, "seconds to record")->check(navint::cli::positive);
+    add_renew_option(record, r->renew_s, "the topics asked for while it records none");
     record->callback([r] { command_result() = app::guarded_main("navint record", [&] { return run_record(*r); }); });
 
     auto p = std::make_shared<ReplayCli>();

@@ -51,39 +51,11 @@ std::unique_ptr<dds::Spy> make_spy(const SpyCli& c) {
     return std::make_unique<dds::Spy>(participant_options(c.connection, "navint-spy"));
 }
 
-/// The spy's participant, started over when it has met participants but found no writer of what it
-/// looks for in `renew_s`: Fast DDS 2.9.1 with DDS-Security now and then never tells a participant
-/// the endpoints of one it has authenticated with, and a new participant learns them at once
-/// (deploy/README.md, "Known, secured"). Nothing is subscribed while it looks, so nothing is lost.
-class SpySession {
-public:
-    explicit SpySession(const SpyCli& c) : c_(c), spy_(make_spy(c)), since_(Clock::now()) {}
-    dds::Spy& operator*() const { return *spy_; }
-    dds::Spy* operator->() const { return spy_.get(); }
-    int renewals() const { return renewals_; }
-
-    /// Called while no writer of `wanted` has been found; true when the spy started over.
-    bool renew_if_stalled(const std::string& wanted) {
-        if (c_.renew_s <= 0 || Clock::now() - since_ < std::chrono::duration<double>(c_.renew_s)) return false;
-        since_ = Clock::now();
-        const std::size_t met = spy_->participants().size();
-        if (met == 0) return false;  // nobody there: a new participant would find no more
-        spdlog::warn(
-            "navint spy: no writer of {} in {:g} s though it met {} participant{}: starting over as a new "
-            "participant",
-            wanted, c_.renew_s, met, met == 1 ? "" : "s");
-        spy_.reset();
-        spy_ = make_spy(c_);
-        ++renewals_;
-        return true;
-    }
-
-private:
-    const SpyCli& c_;
-    std::unique_ptr<dds::Spy> spy_;
-    Clock::time_point since_;
-    int renewals_ = 0;
-};
+/// The spy's participant, started over when it finds no writer (RenewingSpy): nothing is subscribed
+/// while it looks.
+RenewingSpy spy_session(const SpyCli& c) {
+    return RenewingSpy(participant_options(c.connection, "navint-spy"), c.renew_s, "navint spy");
+}
 
 void sleep_for(double seconds) {
     const auto until = Clock::now() + std::chrono::duration<double>(seconds);
@@ -176,8 +148,8 @@ json endpoint_json(const dds::DiscoveredEndpoint& e, const std::map<std::string,
 
 /// Listens to discovery for `discovery_s`, and on (up to `timeout_s`) until every pattern names a
 /// topic with a writer: discovery takes longer on a loaded machine.
-/// With none found, the spy starts over every `renew_s` (SpySession).
-void discover(SpySession& spy, const std::vector<std::string>& patterns, double discovery_s, double timeout_s) {
+/// With none found, the spy starts over every `renew_s` (RenewingSpy).
+void discover(RenewingSpy& spy, const std::vector<std::string>& patterns, double discovery_s, double timeout_s) {
     sleep_for(discovery_s);
     const auto until = Clock::now() + std::chrono::duration<double>(std::max(0.0, timeout_s - discovery_s));
     auto found = [&](const std::map<std::string, TopicSummary>& topics, const std::string& p) {
@@ -220,7 +192,7 @@ std::map<std::string, std::unique_ptr<Meter>> meter_topics(dds::Spy& spy, const 
 /// learnt: a participant missing from the list (a secured one it has not authenticated with), one
 /// whose endpoints never came (secured: authenticated, its endpoint discovery stalled) and one that
 /// has no such writer are told apart.
-std::string no_writer(const SpySession& spy, const std::string& topic, const std::string& within = "") {
+std::string no_writer(const RenewingSpy& spy, const std::string& topic, const std::string& within = "") {
     std::string met;
     std::size_t count = 0;
     const auto endpoints = spy->endpoints();
@@ -266,7 +238,7 @@ int run_participants(const SpyCli& c) {
 }
 
 int run_topics(const SpyCli& c, bool one_topic) {
-    SpySession spy(c);
+    RenewingSpy spy = spy_session(c);
     discover(spy, c.topics, c.discovery_s, c.timeout_s);
     const auto meters = meter_topics(*spy, c.topics, c.window_s);
     const auto endpoints = spy->endpoints();
@@ -332,7 +304,7 @@ int run_topics(const SpyCli& c, bool one_topic) {
 }
 
 int run_rates(const SpyCli& c, bool bandwidth) {
-    SpySession spy(c);
+    RenewingSpy spy = spy_session(c);
     discover(spy, c.topics, c.discovery_s, c.timeout_s);
     const auto meters = meter_topics(*spy, c.topics, c.window_s);
     if (meters.empty()) throw ConfigError(no_writer(spy, c.topics.front()));
@@ -367,7 +339,7 @@ int run_rates(const SpyCli& c, bool bandwidth) {
 int run_echo(const SpyCli& c) {
     const SpyFilter filter = SpyFilter::parse(c.filter);
     const SpyPath field = SpyPath::parse(c.field);
-    SpySession spy(c);
+    RenewingSpy spy = spy_session(c);
     // Subscribe to every matching topic as its writers appear, until the timeout finds none.
     std::mutex out_mutex;
     std::atomic<std::uint64_t> printed{0};
@@ -432,13 +404,7 @@ void connection_options(CLI::App* cmd, SpyCli& c) {
 }
 
 /// Where the spy waits for writers of the topics asked for.
-void renew_option(CLI::App* cmd, SpyCli& c) {
-    cmd->add_option("--renew", c.renew_s,
-                    "seconds with participants met but no writer of the topics asked for, after which the spy starts "
-                    "over as a new participant (0: never)")
-        ->check(CLI::NonNegativeNumber)
-        ->capture_default_str();
-}
+void renew_option(CLI::App* cmd, SpyCli& c) { add_renew_option(cmd, c.renew_s, "the topics asked for"); }
 
 }  // namespace
 
