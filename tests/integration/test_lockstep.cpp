@@ -12,6 +12,7 @@
 #include <chrono>
 #include <future>
 #include <string>
+#include <thread>
 
 using namespace std::chrono_literals;
 
@@ -145,6 +146,31 @@ TEST(Lockstep, AServiceRestartedDuringTheRunTakesPartFromTheFirstFrameItFinishes
         barrier.wait(1);
         EXPECT_EQ(barrier.releases(), 0U);
     }
+}
+
+TEST(Lockstep, AnAnnouncementIsWrittenAgainUntilTheFirstFrameAndChangesNothing) {
+    dds::Participant sim(test::participant_options("simulator"));
+    dds::Participant services(test::participant_options("services"));
+    dds::FrameBarrier barrier(sim, barrier_options(1, 10.0), [](const std::string&, std::uint64_t) { return true; });
+    dds::FrameAcker a(services, "a", false, 50ms);
+    a.announce();
+    ASSERT_TRUE(barrier.wait_for_services());
+    ASSERT_TRUE(test::eventually([&] { return a.announcements() >= 3; })) << "the announcement is written again";
+    // Frame 0 waits for 'a', announced before it, however often its announcement comes again.
+    std::atomic<bool> finished{false};
+    auto waiting = std::async(std::launch::async, [&] { barrier.wait(0); });
+    EXPECT_EQ(waiting.wait_for(500ms), std::future_status::timeout)
+        << "frame 0 did not wait for 'a': an announcement written again took it out of frame 0";
+    finished = true;
+    a.done(0);
+    ASSERT_EQ(waiting.wait_for(5s), std::future_status::ready);
+    EXPECT_TRUE(finished.load());
+    EXPECT_EQ(barrier.releases(), 0U);
+    // Once it has finished a frame, the announcement is not written again.
+    const std::uint64_t written = a.announcements();
+    std::this_thread::sleep_for(300ms);
+    EXPECT_EQ(a.announcements(), written);
+    ASSERT_TRUE(heard(barrier, "a", 0));
 }
 
 }  // namespace

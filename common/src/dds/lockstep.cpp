@@ -6,8 +6,9 @@
 
 namespace navint::dds {
 
-FrameAcker::FrameAcker(Participant& participant, std::string service, bool follows_intents)
-    : writer_(participant.writer(topics::lockstep_acks)) {
+FrameAcker::FrameAcker(Participant& participant, std::string service, bool follows_intents,
+                       std::chrono::milliseconds reannounce_every)
+    : writer_(participant.writer(topics::lockstep_acks)), reannounce_every_(reannounce_every) {
     ack_.service(std::move(service));
     ack_.frame(-1);
     ack_.intents_frame(-1);
@@ -15,13 +16,46 @@ FrameAcker::FrameAcker(Participant& participant, std::string service, bool follo
     ack_.commands(0);
 }
 
-void FrameAcker::announce() { writer_.write(ack_); }
+FrameAcker::~FrameAcker() {
+    {
+        std::lock_guard lock(mutex_);
+        stopping_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+}
+
+void FrameAcker::announce() {
+    std::lock_guard lock(mutex_);
+    writer_.write(ack_);
+    ++announcements_;
+    announcing_ = true;
+    if (!thread_.joinable() && reannounce_every_.count() > 0) thread_ = std::thread([this] { reannounce(); });
+}
+
+void FrameAcker::reannounce() {
+    std::unique_lock lock(mutex_);
+    while (!stopping_) {
+        wake_.wait_for(lock, reannounce_every_, [this] { return stopping_; });
+        if (stopping_) return;
+        if (!announcing_) continue;
+        writer_.write(ack_);
+        ++announcements_;
+    }
+}
 
 void FrameAcker::done(std::uint64_t frame, std::optional<std::uint64_t> intents_frame, std::uint64_t commands) {
+    std::lock_guard lock(mutex_);
+    announcing_ = false;
     ack_.frame(static_cast<std::int64_t>(frame));
     if (intents_frame) ack_.intents_frame(static_cast<std::int64_t>(*intents_frame));
     ack_.commands(commands);
     writer_.write(ack_);
+}
+
+std::uint64_t FrameAcker::announcements() const {
+    std::lock_guard lock(mutex_);
+    return announcements_;
 }
 
 FrameBarrier::FrameBarrier(Participant& participant, BarrierOptions options, CommandsArrived commands_arrived)
@@ -34,6 +68,9 @@ void FrameBarrier::on_ack(const msg::FrameAck& ack) {
         std::lock_guard lock(mutex_);
         auto [it, fresh] = members_.try_emplace(ack.service());
         Member& m = it->second;
+        // The same announcement again (written again for a late simulator): nothing changes, so a
+        // service still on its way to frame 0 is waited for, and one left out stays out.
+        if (!fresh && ack.frame() < 0 && m.ack.frame() < 0) return;
         if (fresh) {
             spdlog::info("lockstep: '{}' takes part{}", ack.service(),
                          started_ ? " (joined during the run: from the first frame it finishes)" : "");

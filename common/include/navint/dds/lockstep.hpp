@@ -27,6 +27,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace navint::dds {
@@ -52,10 +53,20 @@ void take_newest_of_frame(Reader<Sample>& reader, std::optional<Sample>& latest,
     }
 }
 
+/// How often a service writes its announcement again until it finishes its first lock-step frame.
+inline constexpr std::chrono::milliseconds lockstep_reannounce_every{5000};
+
 /// A service's side.
 class FrameAcker {
 public:
-    FrameAcker(Participant& participant, std::string service, bool follows_intents = false);
+    /// `reannounce_every`: the announcement is written again this often until the first done(), for
+    /// a simulator that started later and missed the TRANSIENT_LOCAL history (Fast DDS 2.9 now and
+    /// then does not deliver it to a late joiner: eProsima/Fast-DDS#3822, as with the world's map).
+    FrameAcker(Participant& participant, std::string service, bool follows_intents = false,
+               std::chrono::milliseconds reannounce_every = lockstep_reannounce_every);
+    FrameAcker(const FrameAcker&) = delete;
+    FrameAcker& operator=(const FrameAcker&) = delete;
+    ~FrameAcker();
 
     /// Announces the service (frame -1); call when it starts.
     void announce();
@@ -63,10 +74,21 @@ public:
     /// a recognizer's newest intentions; `commands`: a controller's last command.
     void done(std::uint64_t frame, std::optional<std::uint64_t> intents_frame = std::nullopt,
               std::uint64_t commands = 0);
+    /// Announcements written, the first and those written again.
+    std::uint64_t announcements() const;
 
 private:
+    void reannounce();
+
     Writer<msg::FrameAck> writer_;
+    std::chrono::milliseconds reannounce_every_;
+    mutable std::mutex mutex_;  // writes of ack_ one at a time: no announcement after a frame's ack
+    std::condition_variable wake_;
     msg::FrameAck ack_;
+    bool announcing_ = false;  // announced, no frame finished since
+    bool stopping_ = false;
+    std::uint64_t announcements_ = 0;
+    std::thread thread_;  // started by the first announce()
 };
 
 struct BarrierOptions {
