@@ -158,6 +158,12 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
             if (agents == 130) cuda->set_chunk_pairs(0);
             cpu->resize(agents);
             cuda->resize(agents);
+            if (agents % 2 == 1) {  // at odd sizes the state allocated ahead of the first step (prepare)
+                const std::size_t before = cuda->device_bytes();
+                cpu->prepare();
+                cuda->prepare();
+                EXPECT_GT(cuda->device_bytes(), before) << "agents " << agents << ": prepare allocated nothing";
+            }
             RandomFleet fleet(agents, 3000.0, seed);
             std::vector<std::uint8_t> mask(cpu->pairs());
             std::size_t recognized = 0;

@@ -110,6 +110,8 @@ double physical_memory_bytes() {
 struct Measurement {
     double ms_per_frame = 0.0;  // median
     int warm_steps = 0;         // symbol steps before timing (a window fills after W)
+    double prepare_ms = 0.0;    // RecognitionCore::prepare: the pairs' state allocated for the layout
+    double first_step_ms = 0.0;
     int frames = 0;
     double recognized = 0.0;                      // mean pairs with an intention per frame
     std::vector<std::size_t> recognized_by_step;  // the first kCountedSteps steps, warm-up included
@@ -148,6 +150,9 @@ Measurement measure(kernels::RecognitionCore& core, const std::vector<std::vecto
                     double seconds, int warm_steps, std::size_t counted_steps) {
     core.resize(frames.front().size());
     Measurement m;
+    const auto prepared = std::chrono::steady_clock::now();
+    core.prepare();
+    m.prepare_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - prepared).count();
     using clock = std::chrono::steady_clock;
     int k = 0;
     auto one = [&] {
@@ -164,7 +169,9 @@ Measurement measure(kernels::RecognitionCore& core, const std::vector<std::vecto
     // W forward steps only once it holds W symbols), within a budget of 20 × --seconds.
     double warm_ms = 0.0;
     while (m.warm_steps < std::max(3, warm_steps) && warm_ms < 20000.0 * seconds) {
-        warm_ms += one().first;
+        const double ms = one().first;
+        if (m.warm_steps == 0) m.first_step_ms = ms;
+        warm_ms += ms;
         ++m.warm_steps;
     }
     std::vector<double> times;
@@ -301,6 +308,8 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             row["recognized"] = std::round(r.recognized);
             row["frames"] = r.frames;
             row["warm_steps"] = r.warm_steps;
+            row["prepare_ms"] = round_to(r.prepare_ms, 3);
+            row["first_step_ms"] = round_to(r.first_step_ms, 3);
             if (!o.fleets.empty()) row["recognized_by_step"] = r.recognized_by_step;
             if (*kind == kernels::CoreKind::cpu) row["threads"] = kernels::cpu_threads();
             std::string note;

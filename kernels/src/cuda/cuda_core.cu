@@ -517,6 +517,9 @@ public:
         release();  // allocated at the first step, for the rows held then (set_actors may shrink them)
     }
     std::size_t agents() const override { return agents_; }
+    void prepare() override {
+        if (!allocated_) relayout(rows_);
+    }
     void set_actors(std::span<const std::uint8_t> actors) override {
         if (!actors.empty() && actors.size() != agents_)
             throw std::invalid_argument("recognition core: the actor flags do not match the layout");

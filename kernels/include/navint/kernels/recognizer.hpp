@@ -109,6 +109,11 @@ public:
     /// pairs have a history already): given before the first step, a shard of k of N actors holds
     /// k·(N−1) pairs. The other rows have no symbol, count or result.
     virtual void set_actors(std::span<const std::uint8_t> actors) = 0;
+    /// Allocates the state of the layout's pairs (after resize() and set_actors()) now, which the
+    /// first step() does otherwise: on the card a layout of tens of GB takes longer than a frame
+    /// (FrameRecognizer::prepare, from the ships' list before the first state). Nothing where the
+    /// state is held already, or where a core allocates nothing ahead (serial).
+    virtual void prepare() {}
     /// Every pair's result after the latest step (model -1 where none), in pair order. The CUDA
     /// implementation copies it from the device (for inspection, not for every frame) and holds a
     /// result as a step hands it out: the confidence to 1/65535, the log-likelihood per symbol not
