@@ -41,14 +41,6 @@ bool FrameRecognizer::rebuild(std::span<const AgentSample> agents) {
     return true;
 }
 
-void FrameRecognizer::prepare(std::span<const std::uint32_t> ids) {
-    if (!ids_.empty() || next_symbol_s_) return;
-    std::vector<AgentSample> agents(ids.size());
-    for (std::size_t i = 0; i < ids.size(); ++i) agents[i].id = ids[i];
-    rebuild(agents);
-    core_->prepare();
-}
-
 void FrameRecognizer::apply_shard() {
     if (shard_count_ == 1) {
         core_->set_actors({});

@@ -429,33 +429,6 @@ TEST_F(SimulatorDds, RecognizerServiceRecognizesAnApproach) {
     EXPECT_EQ(stats.publications, stats.symbol_steps);
 }
 
-TEST_F(SimulatorDds, RecognizerServiceSetsUpThePairsFromTheShipsListBeforeTheFirstFrame) {
-    const ModelSet models = load_model_set(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "default.json");
-    dds::Participant world(participant_options("world"));
-    dds::Participant recognizer_participant(participant_options("recognizer"));
-    auto agents = world.writer(dds::topics::world_agents);
-    recognizer::RecognizerOptions ro;
-    ro.backend = "cpu";
-    recognizer::RecognizerService recognizer(recognizer_participant, models, ro);
-    recognizer.start();
-    ASSERT_TRUE(agents.wait_for_matched(1, 20s));
-    msg::AgentInfoList list;
-    for (std::uint32_t id : {3U, 1U, 7U}) {
-        msg::AgentInfo a;
-        a.id(id);
-        list.agents().push_back(a);
-    }
-    agents.write(list);
-    ASSERT_TRUE(eventually([&] { return recognizer.stats().prepared_ships == 3; }))
-        << "the pairs of the list's 3 ships were not set up before a frame came";
-    // Only the first list, before any frame: a later one is the first frame's to lay out.
-    list.agents().pop_back();
-    agents.write(list);
-    std::this_thread::sleep_for(300ms);
-    EXPECT_EQ(recognizer.stats().prepared_ships, 3U);
-    EXPECT_EQ(recognizer.stats().frames_processed, 0U);
-}
-
 TEST_F(SimulatorDds, VisibilityServicePublishesTheViewsComputedInProcess) {
     const Scenario scenario = load_scenario(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "hide.json");
     dds::Participant participant(participant_options("visibility test"));

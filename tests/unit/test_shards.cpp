@@ -1,7 +1,6 @@
 // Sharded recognition (`navint-recognizer --shard K/N`): N recognizers that each take the actors
 // whose id is K mod N together recognize exactly what one recognizer does, pair for pair; and the
-// pairs in view given as a list (as the service has them) recognize what the same filter does; a
-// recognizer prepared from the ships' list before its first frame recognizes what it would have.
+// pairs in view given as a list (as the service has them) recognize what the same filter does.
 
 #include "navint/kernels/frame_recognizer.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
@@ -43,13 +42,6 @@ TEST(Shards, TogetherRecognizeExactlyWhatOneRecognizerDoes) {
         shards.back()->set_shard(k, kShards);
     }
     kernels::FrameRecognizer listed(models, kernels::CoreKind::cpu);
-    // Shard 1 again, laid out and allocated from the ships' list before its first frame (as the
-    // service does): the same recognitions.
-    kernels::FrameRecognizer prepared(models, kernels::CoreKind::cpu);
-    prepared.set_shard(1, kShards);
-    std::vector<std::uint32_t> ids;
-    for (const auto& a : scenario.agents) ids.push_back(a.id);
-    prepared.prepare(ids);
     sim::Runner runner(scenario);
     std::vector<kernels::AgentSample> agents;
     // A pair filter as the service uses with local views: only even targets "see" their actors.
@@ -82,9 +74,7 @@ TEST(Shards, TogetherRecognizeExactlyWhatOneRecognizerDoes) {
                 merged.push_back(r);
             }
         }
-        ASSERT_EQ(prepared.observe(t, agents, filter), stepped);
         if (!stepped) continue;
-        ASSERT_EQ(keys(prepared.recognitions()), keys(shards[1]->recognitions())) << "at t=" << t;
         ++steps;
         recognized += static_cast<int>(whole.recognitions().size());
         ASSERT_EQ(keys(merged), keys(whole.recognitions())) << "at t=" << t;

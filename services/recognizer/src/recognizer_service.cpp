@@ -10,7 +10,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <unordered_map>
@@ -52,8 +51,6 @@ struct RecognizerService::Impl {
     std::optional<std::uint64_t> published_frame;  // worker-only: the frame of the newest intentions
     std::optional<dds::Reader<msg::WorldState>> reader;
     std::optional<dds::Reader<msg::Views>> views_reader;
-    std::optional<dds::Reader<msg::AgentInfoList>> agents_reader;
-    std::mutex recognizer_mutex;  // the worker's, and the ships' list callback's before the first frame
     dds::ViewsFilter views_filter{"recognizer"};
     dds::FrameWorker frames{"recognizer", [this](const msg::WorldState& f) {
                                 process(f);
@@ -64,8 +61,7 @@ struct RecognizerService::Impl {
     // Worker-only: who sees whom in the latest views ((actor, target): the target sees the actor) and when.
     std::vector<std::pair<std::uint32_t, std::uint32_t>> in_view;
     std::optional<double> views_time_s;
-    RecognizerStats stats;      // the service's own counts (the frame counts are the worker's)
-    bool prepare_done = false;  // under mutex: the ships' list was taken (prepare)
+    RecognizerStats stats;  // the service's own counts (the frame counts are the worker's)
     std::vector<kernels::AgentSample> agents;
     msg::LowLevelIntents out;
     std::vector<kernels::Recognition> all;  // every pair, when pairs with no intention are published too
@@ -82,34 +78,7 @@ struct RecognizerService::Impl {
         recognizer.set_shard(options.shard_index, options.shard_count);
     }
 
-    /// The first ships' list, before the first frame: the pairs' state laid out and allocated now
-    /// (tens of GB on the card at 16,000 ships, longer than a frame) instead of at the first step.
-    void prepare(const msg::AgentInfoList& list) {
-        std::lock_guard recognizing(recognizer_mutex);
-        {
-            std::lock_guard lock(mutex);
-            if (prepare_done || stats.frames_processed > 0) return;
-            prepare_done = true;
-        }
-        std::vector<std::uint32_t> ids;
-        ids.reserve(list.agents().size());
-        for (const auto& a : list.agents()) ids.push_back(a.id());
-        const auto began = std::chrono::steady_clock::now();
-        try {
-            recognizer.prepare(ids);
-        } catch (const std::exception& e) {  // the first frame tries again, and says why
-            spdlog::warn("recognizer: setting up the pairs of {} ships before the first frame failed: {}", ids.size(),
-                         e.what());
-            return;
-        }
-        spdlog::info("recognizer: the pairs of {} ships set up before the first frame in {:.0f} ms", ids.size(),
-                     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count());
-        std::lock_guard lock(mutex);
-        stats.prepared_ships = ids.size();
-    }
-
     void process(const msg::WorldState& frame) {
-        std::lock_guard recognizing(recognizer_mutex);
         agents.resize(frame.agents().size());
         for (std::size_t i = 0; i < agents.size(); ++i) {
             const auto& a = frame.agents()[i];
@@ -184,8 +153,6 @@ void RecognizerService::start() {
     impl_->acker.announce();
     impl_->frames.start();
     impl_->views_reader.emplace(impl_->participant.reader(dds::topics::visibility_views));
-    impl_->agents_reader.emplace(impl_->participant.reader(dds::topics::world_agents,
-                                                           [this](const msg::AgentInfoList& a) { impl_->prepare(a); }));
     impl_->reader.emplace(impl_->participant.reader(dds::topics::world_state,
                                                     [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
     std::string device;  // which card, where several are (bench pipeline --gpus reads it from the log)
@@ -205,7 +172,6 @@ void RecognizerService::stop() {
     impl_->reader.reset();
     impl_->frames.stop();  // before the views reader: the worker takes from it
     impl_->views_reader.reset();
-    impl_->agents_reader.reset();
 }
 
 RecognizerStats RecognizerService::stats() const {

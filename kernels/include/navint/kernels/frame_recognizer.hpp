@@ -45,11 +45,6 @@ public:
     /// the same as a pair_filter accepting exactly them, in time linear in the list.
     bool observe(double sim_time_s, std::span<const AgentSample> agents,
                  std::span<const std::pair<std::uint32_t, std::uint32_t>> observed);
-    /// Lays out these ships and has the core allocate their pairs' state before the first frame (the
-    /// recognizer service calls it with the ships' list), so that the first symbol step does not pay
-    /// for it: tens of GB on the card at 16,000 ships. Nothing once there is a layout; a first frame
-    /// with other ships lays them out anew, as it would have.
-    void prepare(std::span<const std::uint32_t> ids);
     /// Whether a frame at this time makes a symbol step (so the caller can gather what the step's
     /// pair_filter needs only then).
     bool steps_at(double sim_time_s) const;

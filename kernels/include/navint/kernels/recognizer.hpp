@@ -110,9 +110,10 @@ public:
     /// k·(N−1) pairs. The other rows have no symbol, count or result.
     virtual void set_actors(std::span<const std::uint8_t> actors) = 0;
     /// Allocates the state of the layout's pairs (after resize() and set_actors()) now, which the
-    /// first step() does otherwise: on the card a layout of tens of GB takes longer than a frame
-    /// (FrameRecognizer::prepare, from the ships' list before the first state). Nothing where the
-    /// state is held already, or where a core allocates nothing ahead (serial).
+    /// first step() does otherwise; `bench recognize` times the two apart (prepare_ms,
+    /// first_step_ms). Nothing where the state is held already, or where a core allocates nothing
+    /// ahead (serial). On an H200 it took 2-3 ms at 10,000-16,000 ships, so the services leave it
+    /// to the first step (kernels/PERF.md, 2026-12-24).
     virtual void prepare() {}
     /// Every pair's result after the latest step (model -1 where none), in pair order. The CUDA
     /// implementation copies it from the device (for inspection, not for every frame) and holds a

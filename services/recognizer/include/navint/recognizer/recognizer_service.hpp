@@ -41,7 +41,6 @@ struct RecognizerStats {
     std::uint64_t symbol_steps = 0;
     std::uint64_t steps_with_views = 0;  // symbol steps that used navint/visibility/views (local views)
     std::uint64_t publications = 0;
-    std::uint64_t prepared_ships = 0;  // ships laid out from the ships' list before the first frame (0: none)
 };
 
 /// Resolves --backend: "auto" picks CUDA when built and a device answers, else the CPU; "cuda"
