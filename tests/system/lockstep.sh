@@ -58,42 +58,46 @@ run() {
   recorder_pid=$recorder
 }
 
-# The steps a recording holds, normalized like eval's lines (the shards of a frame merged).
-normalize() {
-  "$bin/navint" mcap cat "$out/$1.mcap" > "$out/$1.jsonl" || fail "$1: mcap cat failed"
-  python3 - "$out/$1.jsonl" > "$out/$1.steps" <<'PY'
-import json, struct, sys
-f32 = lambda x: struct.unpack("f", struct.pack("f", x))[0]  # a threat level is a float on the wire
-low, high = {}, {}
-for line in open(sys.argv[1]):
-    m = json.loads(line)
-    s = m["sample"]
-    if m["topic"].endswith("navint/intent/low"):
-        step = low.setdefault(s["frame"], {"sim_time_s": s["sim_time_s"], "pairs": []})
-        step["pairs"] += [[p["actor"], p["target"], p["intention"]] for p in s["pairs"] if p["intention"] != "none"]
-    else:
-        high[s["frame"]] = s
-for frame in sorted(low):
-    h = high.get(frame, {"plans": [], "threats": []})
-    print(json.dumps({"frame": frame, "sim_time_s": low[frame]["sim_time_s"], "pairs": sorted(low[frame]["pairs"]),
-                      "plans": sorted([p["plan"], p["target"], sorted(p["members"])] for p in h["plans"]),
-                      "threats": [[t["vessel"], f32(t["level"])] for t in h["threats"]]}))
-PY
-}
-
-# eval prints a threat level as the double the planner computed; the wire carries it as a float, so
-# it is compared as the float it becomes (rounding both to 3 places differs where the float rounds up
+# One JSON line per recognition step, from a recording's `mcap cat` ("recording": the shards of a
+# frame merged) or from `navint eval intents` ("eval"), so that the two compare line for line. eval
+# prints a threat level as the double the planner computed; the wire carries it as a float, so both
+# are compared as the float it becomes (rounding both to 3 places differs where the float rounds up
 # across a place: 90.63049705 is 90.6305008 as a float).
-python3 - "$out/eval.jsonl" > "$out/eval.steps" <<'PY'
+steps_py=$(cat <<'PY'
 import json, struct, sys
 f32 = lambda x: struct.unpack("f", struct.pack("f", x))[0]
-for line in open(sys.argv[1]):
-    s = json.loads(line)
-    print(json.dumps({"frame": s["frame"], "sim_time_s": s["sim_time_s"],
-                      "pairs": sorted([p["actor"], p["target"], p["intention"]] for p in s["pairs"]),
-                      "plans": sorted([p["plan"], p["target"], sorted(p["members"])] for p in s["plans"]),
-                      "threats": [[t["vessel"], f32(t["level"])] for t in s["threats"]]}))
+def emit(frame, sim_time_s, pairs, plans, threats):
+    print(json.dumps({"frame": frame, "sim_time_s": sim_time_s, "pairs": sorted(pairs),
+                      "plans": sorted([p["plan"], p["target"], sorted(p["members"])] for p in plans),
+                      "threats": [[t["vessel"], f32(t["level"])] for t in threats]}))
+mode, path = sys.argv[1], sys.argv[2]
+if mode == "eval":
+    for line in open(path):
+        s = json.loads(line)
+        emit(s["frame"], s["sim_time_s"], [[p["actor"], p["target"], p["intention"]] for p in s["pairs"]],
+             s["plans"], s["threats"])
+else:
+    low, high = {}, {}
+    for line in open(path):
+        m = json.loads(line)
+        s = m["sample"]
+        if m["topic"].endswith("navint/intent/low"):
+            step = low.setdefault(s["frame"], {"sim_time_s": s["sim_time_s"], "pairs": []})
+            step["pairs"] += [[p["actor"], p["target"], p["intention"]] for p in s["pairs"] if p["intention"] != "none"]
+        else:
+            high[s["frame"]] = s
+    for frame in sorted(low):
+        h = high.get(frame, {"plans": [], "threats": []})
+        emit(frame, low[frame]["sim_time_s"], low[frame]["pairs"], h["plans"], h["threats"])
 PY
+)
+
+# The steps a recording holds, normalized like eval's lines.
+normalize() {
+  "$bin/navint" mcap cat "$out/$1.mcap" > "$out/$1.jsonl" || fail "$1: mcap cat failed"
+  python3 -c "$steps_py" recording "$out/$1.jsonl" > "$out/$1.steps" || fail "$1: normalizing the recording failed"
+}
+python3 -c "$steps_py" eval "$out/eval.jsonl" > "$out/eval.steps" || fail "normalizing eval's steps failed"
 
 # Prints the first difference of two normalized files and returns non-zero if they differ (run in
 # $(...), so the caller fails: a fail inside would end only the subshell).
