@@ -32,15 +32,15 @@ add_test(NAME cli.bench_visibility_frames_and_seconds COMMAND ${_expect} 2 "--se
          -- $<TARGET_FILE:navint> bench visibility --frames 7 --seconds 1)
 set(_planner_parts "\"mean_ms\":\\{\"groups\":[0-9.]+,\"hiding\":[0-9.]+,\"intentions\":[0-9.]+,\"networks\":[0-9.]+\\}")
 add_test(NAME cli.bench_planner_small COMMAND ${_expect} 0
-         "\"agents\":100,\"groups_beside_networks\":false,${_planner_parts},\"ms_per_step\":[0-9.]+,\"networks_threads\":1,\"pairs\":200,\"steps\":[0-9]+,\"targets\":\"naval vessels\",\"vessels\":10,\"views\":true"
+         "\"agents\":100,\"follows_per_step\":[1-9][0-9.]*,\"group_events_per_step\":[0-9.]+,\"groups_beside_networks\":false,${_planner_parts},\"ms_per_step\":[0-9.]+,\"networks_threads\":1,\"pairs\":200,\"steps\":[0-9]+,\"targets\":\"naval vessels\",\"vessels\":10,\"views\":true"
          -- $<TARGET_FILE:navint> bench planner --agents 100 --pairs 200 --seconds 0.05 --views --json)
 add_test(NAME cli.bench_planner_any_target COMMAND ${_expect} 0
-         "\"agents\":100,\"groups_beside_networks\":false,${_planner_parts},\"ms_per_step\":[0-9.]+,\"networks_threads\":1,\"pairs\":200,\"steps\":[0-9]+,\"targets\":\"any ship\",\"vessels\":10"
+         "\"agents\":100,\"follows_per_step\":[1-9][0-9.]*,\"group_events_per_step\":[0-9.]+,\"groups_beside_networks\":false,${_planner_parts},\"ms_per_step\":[0-9.]+,\"networks_threads\":1,\"pairs\":200,\"steps\":[0-9]+,\"targets\":\"any ship\",\"vessels\":10"
          -- $<TARGET_FILE:navint> bench planner --agents 100 --pairs 200 --seconds 0.05 --any-target --json)
 # 100 vessels: over kParallelVessels, so the networks run on the threads asked for, and the groups
 # (no shipped network reads them) beside them.
 add_test(NAME cli.bench_planner_threads COMMAND ${_expect} 0
-         "\"agents\":1000,\"groups_beside_networks\":true,${_planner_parts},\"ms_per_step\":[0-9.]+,\"networks_threads\":3,\"pairs\":500"
+         "\"agents\":1000,\"follows_per_step\":[1-9][0-9.]*,\"group_events_per_step\":[0-9.]+,\"groups_beside_networks\":true,${_planner_parts},\"ms_per_step\":[0-9.]+,\"networks_threads\":3,\"pairs\":500"
          -- $<TARGET_FILE:navint> bench planner --agents 1000 --pairs 500 --seconds 0.05 --threads 3 --json)
 add_test(NAME cli.bench_planner_bad_seconds COMMAND ${_expect} 2 "--seconds"
          -- $<TARGET_FILE:navint> bench planner --seconds 0)
@@ -231,7 +231,7 @@ add_test(NAME cli.recognizer_bad_shard COMMAND ${_expect} 2 "--shard '2/2': expe
 # serving the scene (skipped only where no docker engine can start). Alone: it takes every core.
 add_test(NAME system.compose_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/compose_demo.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.compose_demo PROPERTIES TIMEOUT 2400 LABELS system SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
-add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"dropped_frames\":[0-9]+,.*\"stages\":"
+add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"dropped_frames\":[0-9]+,.*\"groups_per_frame\":\\{\"events\":[0-9.]+,\"follows\":[0-9.]+\\},.*\"stages\":"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 4 --json)
 set_tests_properties(cli.bench_pipeline_small PROPERTIES TIMEOUT 120)
 # Two recognizer shards: every symbol step's intentions counted only once both shards' are in; each

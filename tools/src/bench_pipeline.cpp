@@ -188,6 +188,11 @@ std::optional<nlohmann::json> logged_planner_phases(const std::string& log) {
         phases["groups_beside_networks"] =
             parts->find(planner::PlannerStepTimes::kGroupsBesideNote) != std::string::npos;
     }
+    // How many follows the groups were made of and how many groups formed or broke up, per frame.
+    const std::optional<std::string> counts = logged_after(log, "the follow groups per frame: ");
+    double follows = 0.0, events = 0.0;
+    if (counts && std::sscanf(counts->c_str(), "%lf follows, %lf groups", &follows, &events) == 2)
+        phases["groups_per_frame"] = {{"follows", follows}, {"events", events}};
     return phases;
 }
 

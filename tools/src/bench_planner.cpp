@@ -106,20 +106,25 @@ int run_bench_planner(const BenchPlannerOptions& o) {
             return std::round(sum_s * 1e6 / static_cast<double>(times.size())) / 1000.0;
         };
         if (o.json) {
-            const nlohmann::json row = {{"agents", agents},
-                                        {"vessels", vessels.size()},
-                                        {"pairs", o.pairs},
-                                        {"targets", o.any_target ? "any ship" : "naval vessels"},
-                                        {"ms_per_step", std::round(median * 1000.0) / 1000.0},
-                                        {"steps", times.size()},
-                                        {"networks_threads", parts.networks_threads},
-                                        {"groups_beside_networks", parts.groups_beside_networks},
-                                        {"mean_ms",
-                                         {{"intentions", mean_ms(parts.intentions_s)},
-                                          {"hiding", mean_ms(parts.hiding_s)},
-                                          {"groups", mean_ms(parts.groups_s)},
-                                          {"networks", mean_ms(parts.networks_s)}}},
-                                        {"views", o.views}};
+            const nlohmann::json row = {
+                {"agents", agents},
+                {"vessels", vessels.size()},
+                {"pairs", o.pairs},
+                {"targets", o.any_target ? "any ship" : "naval vessels"},
+                {"ms_per_step", std::round(median * 1000.0) / 1000.0},
+                {"steps", times.size()},
+                {"networks_threads", parts.networks_threads},
+                {"groups_beside_networks", parts.groups_beside_networks},
+                {"follows_per_step",
+                 std::round(static_cast<double>(parts.follows) * 10.0 / static_cast<double>(times.size())) / 10.0},
+                {"group_events_per_step",
+                 std::round(static_cast<double>(parts.group_events) * 10.0 / static_cast<double>(times.size())) / 10.0},
+                {"mean_ms",
+                 {{"intentions", mean_ms(parts.intentions_s)},
+                  {"hiding", mean_ms(parts.hiding_s)},
+                  {"groups", mean_ms(parts.groups_s)},
+                  {"networks", mean_ms(parts.networks_s)}}},
+                {"views", o.views}};
             std::printf("%s\n", row.dump().c_str());
         } else {
             std::printf("%8zu %8zu %8zu %10.3f %10s %8d   %.3f, %.3f, %.3f, %.3f%s\n", agents, vessels.size(), o.pairs,

@@ -67,6 +67,10 @@ int main(int argc, char** argv) {
                 p.intentions_s * per_frame_ms, p.hiding_s * per_frame_ms, p.groups_s * per_frame_ms,
                 p.networks_s * per_frame_ms, p.networks_threads,
                 p.groups_beside_networks ? navint::planner::PlannerStepTimes::kGroupsBesideNote : "");
+            spdlog::info(
+                "navint-planner: the follow groups per frame: {:.1f} follows, {:.1f} groups formed or broken up",
+                static_cast<double>(p.follows) / static_cast<double>(s.frames_processed),
+                static_cast<double>(p.group_events) / static_cast<double>(s.frames_processed));
         }
         return 0;
     });

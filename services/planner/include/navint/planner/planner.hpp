@@ -107,6 +107,8 @@ struct PlannerStepTimes {
     /// The groups were found beside the networks, on one of their threads (no network reads them and
     /// the networks ran on several): networks_s is the time of both, groups_s the groups' own.
     bool groups_beside_networks = false;  // (summed: whether any step's were)
+    std::uint64_t follows = 0;            // the step's "follow" intentions, which the groups are made of (summed)
+    std::uint64_t group_events = 0;       // groups formed and broken up at the step (summed)
     /// What a report of these times adds when the groups were beside the networks (the planner's exit
     /// log ends its line with it, and bench pipeline looks for it there).
     static constexpr std::string_view kGroupsBesideNote = " (the groups beside the networks, within their time)";
@@ -117,6 +119,8 @@ struct PlannerStepTimes {
         networks_s += o.networks_s;
         networks_threads = std::max(networks_threads, o.networks_threads);
         groups_beside_networks = groups_beside_networks || o.groups_beside_networks;
+        follows += o.follows;
+        group_events += o.group_events;
         return *this;
     }
 };
