@@ -3,7 +3,8 @@
 // every shipped network), fed `--pairs` low-level intentions a step, drawn at random toward the
 // naval vessels (actors any ship, the five intentions alike; with `--any-target`, toward any ship),
 // the ships moving on one frame a step;
-// with `--views`, each vessel's local view as well (visibility.hpp, not timed), so hiding is judged.
+// with `--views`, each vessel's local view as well (visibility.hpp, not timed), so hiding is judged;
+// `--follows` and `--kept` draw them as a recognizer's are: mostly follows, mostly held.
 
 #include "commands.hpp"
 #include "highlevel.hpp"
@@ -19,9 +20,11 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace navint::tools {
 
@@ -36,6 +39,8 @@ struct BenchPlannerOptions {
     std::uint64_t seed = 1;
     bool views = false;
     bool any_target = false;
+    std::optional<double> follows;  // the share of the intentions that are follows (else the five alike)
+    double kept = 0.0;              // the share of a step's intentions that the next step keeps
     int threads = 0;
     bool json = false;
 };
@@ -63,7 +68,9 @@ int run_bench_planner(const BenchPlannerOptions& o) {
         };
         constexpr std::array kIntentions{Intention::approach, Intention::pass, Intention::overtake, Intention::follow,
                                          Intention::intercept};
+        constexpr std::array kOthers{Intention::approach, Intention::pass, Intention::overtake, Intention::intercept};
         std::vector<visibility::ShipState> ships;
+        std::vector<planner::Recognized> previous;  // the step before's intentions (--kept)
         auto step = [&] {
             runner.step();
             const auto states = runner.world().states();
@@ -77,12 +84,23 @@ int run_bench_planner(const BenchPlannerOptions& o) {
             }
             f.recognized.reserve(o.pairs);
             for (std::size_t k = 0; k < o.pairs; ++k) {
+                if (o.kept > 0.0 && k < previous.size() && rng.uniform() < o.kept) {
+                    f.recognized.push_back(previous[k]);  // a recognizer's pairs mostly hold from step to step
+                    continue;
+                }
                 const std::uint32_t target =
                     o.any_target ? s.agents[pick(s.agents.size())].id : vessels[pick(vessels.size())];
                 std::uint32_t actor = s.agents[pick(s.agents.size())].id;
                 if (actor == target) actor = s.agents[(pick(s.agents.size()) + 1) % s.agents.size()].id;
-                f.recognized.push_back({actor, target, kIntentions[pick(kIntentions.size())]});
+                Intention intention = Intention::follow;
+                if (!o.follows) {
+                    intention = kIntentions[pick(kIntentions.size())];
+                } else if (rng.uniform() >= *o.follows) {
+                    intention = kOthers[pick(kOthers.size())];
+                }
+                f.recognized.push_back({actor, target, intention});
             }
+            previous = f.recognized;
             if (sight) {
                 sight->update(f.sim_time_s, ships);
                 f.views = vessel_views(*sight, vessels);
@@ -106,7 +124,7 @@ int run_bench_planner(const BenchPlannerOptions& o) {
             return std::round(sum_s * 1e6 / static_cast<double>(times.size())) / 1000.0;
         };
         if (o.json) {
-            const nlohmann::json row = {
+            nlohmann::json row = {
                 {"agents", agents},
                 {"vessels", vessels.size()},
                 {"pairs", o.pairs},
@@ -125,6 +143,8 @@ int run_bench_planner(const BenchPlannerOptions& o) {
                   {"groups", mean_ms(parts.groups_s)},
                   {"networks", mean_ms(parts.networks_s)}}},
                 {"views", o.views}};
+            if (o.follows) row["follows"] = *o.follows;
+            if (o.kept > 0.0) row["kept"] = o.kept;
             std::printf("%s\n", row.dump().c_str());
         } else {
             std::printf("%8zu %8zu %8zu %10.3f %10s %8d   %.3f, %.3f, %.3f, %.3f%s\n", agents, vessels.size(), o.pairs,
@@ -160,6 +180,15 @@ void add_bench_planner_command(CLI::App& bench) {
     cmd->add_flag("--any-target", o->any_target,
                   "draw each intention's target from every ship, as a recognizer's pairs are (groups of followers "
                   "form among all ships), not only the naval vessels");
+    cmd->add_option("--follows", o->follows,
+                    "the share of the intentions that are follows, the rest the other four alike (default: the five "
+                    "alike); a recognizer's pairs in bench pipeline's fleets are 97% follows")
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--kept", o->kept,
+                    "the share of a step's intentions the next step keeps, the rest drawn anew (0: all anew; a "
+                    "recognizer's pairs mostly hold, and its groups change by a few percent a step)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line");
     cmd->callback(
         [o] { command_result() = app::guarded_main("navint bench planner", [&] { return run_bench_planner(*o); }); });
