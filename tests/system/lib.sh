@@ -28,7 +28,7 @@ fail() {
 check_alerts_recorded() {
   local sim plan recorded
   sim=$(grep -oE '[0-9]+ alerts, [0-9]+ commands applied' "$out/simulator.log" | grep -oE '^[0-9]+')
-  plan=$(grep -oE '[0-9]+ bad views, [0-9]+ alerts' "$out/planner.log" | grep -oE '[0-9]+ alerts' | grep -oE '^[0-9]+')
+  plan=$(sed -nE 's/.* bad views, ([0-9]+) alerts.*/\1/p' "$out/planner.log" | tail -n 1)
   recorded=$("$bin/navint" mcap cat "$out/alerts.mcap" --topics navint/alerts | wc -l)
   say "alerts: simulator ${sim:-?} + planner ${plan:-?} written, $recorded recorded"
   [ -n "$sim" ] && [ -n "$plan" ] && [ "$recorded" -eq $((sim + plan)) ] \

@@ -100,7 +100,7 @@ int run_bench_planner(const BenchPlannerOptions& o) {
                 }
                 f.recognized.push_back({actor, target, intention});
             }
-            previous = f.recognized;
+            if (o.kept > 0.0) previous = f.recognized;
             if (sight) {
                 sight->update(f.sim_time_s, ships);
                 f.views = vessel_views(*sight, vessels);

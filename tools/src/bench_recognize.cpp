@@ -150,10 +150,10 @@ Measurement measure(kernels::RecognitionCore& core, const std::vector<std::vecto
                     double seconds, int warm_steps, std::size_t counted_steps) {
     core.resize(frames.front().size());
     Measurement m;
-    const auto prepared = std::chrono::steady_clock::now();
-    core.prepare();
-    m.prepare_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - prepared).count();
     using clock = std::chrono::steady_clock;
+    const auto prepared = clock::now();
+    core.prepare();
+    m.prepare_ms = std::chrono::duration<double, std::milli>(clock::now() - prepared).count();
     int k = 0;
     auto one = [&] {
         const auto& before = frames[static_cast<std::size_t>(k % kFrames)];

@@ -47,15 +47,13 @@ struct SpyCli {
     double renew_s = 30.0;
 };
 
-std::unique_ptr<dds::Spy> make_spy(const SpyCli& c) {
-    return std::make_unique<dds::Spy>(participant_options(c.connection, "navint-spy"));
-}
+dds::ParticipantOptions spy_options(const SpyCli& c) { return participant_options(c.connection, "navint-spy"); }
+
+std::unique_ptr<dds::Spy> make_spy(const SpyCli& c) { return std::make_unique<dds::Spy>(spy_options(c)); }
 
 /// The spy's participant, started over when it finds no writer (RenewingSpy): nothing is subscribed
 /// while it looks.
-RenewingSpy spy_session(const SpyCli& c) {
-    return RenewingSpy(participant_options(c.connection, "navint-spy"), c.renew_s, "navint spy");
-}
+RenewingSpy spy_session(const SpyCli& c) { return RenewingSpy(spy_options(c), c.renew_s, "navint spy"); }
 
 void sleep_for(double seconds) {
     const auto until = Clock::now() + std::chrono::duration<double>(seconds);

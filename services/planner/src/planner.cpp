@@ -209,16 +209,16 @@ struct Planner::Impl {
 
     /// The follow groups' events: their alerts appended to `alerts`, and their abnormal behaviours to
     /// `abnormal`, which is null where no network reads them. Counts the follows and the events in
-    /// `counts`.
+    /// `times` (step() writes its other fields only after the groups are done).
     void update_groups(const PlannerFrame& f, std::span<const Recognized> recognized, std::vector<Abnormal>* abnormal,
-                       std::vector<PlannerAlert>& alerts, PlannerStepTimes& counts) {
+                       std::vector<PlannerAlert>& alerts) {
         std::vector<std::pair<std::uint32_t, std::uint32_t>> follows;
         for (const Recognized& r : recognized) {
             if (r.intention == Intention::follow) follows.emplace_back(r.actor, r.target);
         }
         const std::vector<GroupEvent> events = groups.update(follows);
-        counts.follows = follows.size();
-        counts.group_events = events.size();
+        times.follows = follows.size();
+        times.group_events = events.size();
         if (events.empty()) return;
         // As evidence only where a network reads it (the shipped ones do not: alerts only).
         PointGrid vessel_grid(options.group_radius_m);  // the vessels where they are
@@ -456,10 +456,9 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
     const bool groups_beside = !d.groups_are_evidence && d.parallel();
     std::vector<PlannerAlert> group_alerts;
     double groups_s = 0.0;
-    PlannerStepTimes group_counts;  // written by find_groups, which may run on a helper thread
     const auto find_groups = [&] {
         const auto from = Clock::now();
-        d.update_groups(f, recognized, d.groups_are_evidence ? &abnormal : nullptr, group_alerts, group_counts);
+        d.update_groups(f, recognized, d.groups_are_evidence ? &abnormal : nullptr, group_alerts);
         groups_s = seconds(from, Clock::now());
     };
     if (!groups_beside) find_groups();
@@ -480,8 +479,6 @@ const PlannerOutput& Planner::step(const PlannerFrame& f) {
     d.times.groups_s = groups_beside ? groups_s : seconds(hidden, gathered);
     d.times.networks_s = seconds(gathered, stepped);  // with the groups beside them, theirs included
     d.times.groups_beside_networks = groups_beside;
-    d.times.follows = group_counts.follows;
-    d.times.group_events = group_counts.group_events;
     return d.out;
 }
 

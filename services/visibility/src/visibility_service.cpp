@@ -138,24 +138,20 @@ void VisibilityService::start() {
         std::lock_guard lock(impl_->mutex);
         ++impl_->stats.world_repeated;
     };
-    impl_->map_reader.emplace(
-        impl_->participant.reader(dds::topics::world_map, dds::unless_repeated<msg::WorldMap>(
-                                                              [this](msg::WorldMap& m) {
-                                                                  std::lock_guard lock(impl_->mutex);
-                                                                  impl_->map = std::move(m);
-                                                                  impl_->have_map = true;
-                                                                  impl_->world_arrived.notify_all();
-                                                              },
-                                                              repeated)));
-    impl_->agents_reader.emplace(
-        impl_->participant.reader(dds::topics::world_agents, dds::unless_repeated<msg::AgentInfoList>(
-                                                                 [this](msg::AgentInfoList& a) {
-                                                                     std::lock_guard lock(impl_->mutex);
-                                                                     impl_->agent_list = std::move(a);
-                                                                     impl_->have_agents = true;
-                                                                     impl_->world_arrived.notify_all();
-                                                                 },
-                                                                 repeated)));
+    // A new one is taken into `latest` (applied by the worker at its next frame).
+    const auto take_into = [this](auto& latest, bool& have) {
+        return [this, &latest, &have](auto& sample) {
+            std::lock_guard lock(impl_->mutex);
+            latest = std::move(sample);
+            have = true;
+            impl_->world_arrived.notify_all();
+        };
+    };
+    impl_->map_reader.emplace(impl_->participant.reader(
+        dds::topics::world_map, dds::unless_repeated<msg::WorldMap>(take_into(impl_->map, impl_->have_map), repeated)));
+    impl_->agents_reader.emplace(impl_->participant.reader(
+        dds::topics::world_agents,
+        dds::unless_repeated<msg::AgentInfoList>(take_into(impl_->agent_list, impl_->have_agents), repeated)));
     impl_->state_reader.emplace(impl_->participant.reader(
         dds::topics::world_state, [this](const msg::WorldState& s) { impl_->frames.offer(s); }));
     impl_->acker.announce();
