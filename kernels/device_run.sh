@@ -102,12 +102,13 @@ if [[ -n "${EVERY:-}" && -n "${AB_PIPELINE:-}" ]]; then
     # AB_PIPELINE=DIR: the services of .devbin against those of .devbin/DIR (a variant build: its own
     # navint, navint-simulator, navint-recognizer and navint-planner), one shard, AB_ROUNDS (2) rounds.
     # .devbin's run once per count in PIPE_THREADS (a list: 1,8), the variant's without --threads
-    # (a build from before it may not have the option).
+    # (a build from before it may not have the option) unless VARIANT_THREADS=N gives it.
     for round in $(seq "${AB_ROUNDS:-2}"); do
         for agents in ${EVERY//,/ }; do
             for run in $(p=${PIPE_THREADS:-1}; printf "head:%s " ${p//,/ }) "$AB_PIPELINE:"; do
                 build=${run%%:*} threads=${run#*:}
                 name=$build extra=()
+                if [[ -n "${VARIANT_THREADS:-}" ]]; then name=${build}_t$VARIANT_THREADS extra=(--threads "$VARIANT_THREADS"); fi
                 if [[ "$build" == head ]]; then build=. name=head_t$threads extra=(--threads "$threads"); fi
                 echo "== A/B round $round: $name, bench pipeline --every-frame, ${agents} ships, one shard, no visibility"
                 timeout 150 ".devbin/$build/navint" bench pipeline --agents "$agents" --duration "${EVERY_SECS:-15}" \
