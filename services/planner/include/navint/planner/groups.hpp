@@ -6,9 +6,10 @@
 // leaves one (some member's set of companions lost someone).
 //
 // Incremental: a frame's follows are compared with the frame before's, and only the groups that a
-// follow begun or ended touches are found again (a walk over the follows from their members); every
-// other group is the same set as before, so it is no event. A recognizer's follows mostly hold from
-// frame to frame, so a frame costs about its sorted follows plus the groups that changed.
+// follow begun or ended touches are found again (a walk over the follows from the ships at either
+// end of those); every other group is the same set as before, so it is no event. A recognizer's
+// follows mostly hold from frame to frame, so a frame costs about its sorted follows plus the
+// groups that changed.
 
 #include <cstdint>
 #include <span>
