@@ -16,6 +16,7 @@
 #include <set>
 #include <thread>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace navint::planner {
 
@@ -141,8 +142,10 @@ struct Planner::Impl {
     std::map<std::uint32_t, std::string> names;
     std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
     HidingTracker hiding;
-    std::set<std::uint32_t> vessels;         // the keys of instances (set_agents)
-    std::vector<std::uint32_t> vessel_list;  // the same, sorted (a lookup per recognized pair)
+    std::set<std::uint32_t> vessels;  // the keys of instances (set_agents)
+    // The same, hashed: a lookup per recognized pair, before the networks' threads start (a binary
+    // search over the sorted vessels was 0.3 ms of a step at 16,000 ships, 7,560 pairs).
+    std::unordered_set<std::uint32_t> vessel_set;
     bool groups_are_evidence = false;  // some network reads group_formed or group_broken (the shipped ones do not)
     // Frames in a row recognized, per (actor, target, intention), sorted by that key: a sorted
     // vector, not a map (hundreds of thousands of pairs a frame at thousands of ships).
@@ -336,7 +339,7 @@ struct Planner::Impl {
         // The intentions toward naval vessels, by vessel: each vessel's evidence is one run of them.
         std::vector<Recognized> toward_vessels;
         for (const Recognized& r : recognized) {
-            if (std::binary_search(vessel_list.begin(), vessel_list.end(), r.target)) toward_vessels.push_back(r);
+            if (vessel_set.count(r.target)) toward_vessels.push_back(r);
         }
         const auto by_target = [](const Recognized& a, const Recognized& b) { return a.target < b.target; };
         std::stable_sort(toward_vessels.begin(), toward_vessels.end(), by_target);
@@ -402,7 +405,9 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
     for (auto it = d.instances.begin(); it != d.instances.end();) {
         it = vessels.count(it->first) ? std::next(it) : d.instances.erase(it);
     }
-    d.vessel_list.assign(vessels.begin(), vessels.end());
+    d.vessel_set.clear();
+    d.vessel_set.max_load_factor(0.5F);
+    d.vessel_set.insert(vessels.begin(), vessels.end());
     for (const std::uint32_t v : vessels) {
         if (d.instances.count(v)) continue;
         auto& list = d.instances[v];
