@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <tuple>
 
 namespace navint::tools {
 
@@ -100,6 +101,10 @@ int run_bench_planner(const BenchPlannerOptions& o) {
                 }
                 f.recognized.push_back({actor, target, intention});
             }
+            // In the order a recognizer publishes them (actor-major), which the planner need not sort.
+            std::sort(f.recognized.begin(), f.recognized.end(), [](const auto& a, const auto& b) {
+                return std::tie(a.actor, a.target, a.intention) < std::tie(b.actor, b.target, b.intention);
+            });
             if (o.kept > 0.0) previous = f.recognized;
             if (sight) {
                 sight->update(f.sim_time_s, ships);
