@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 
 #include <unistd.h>
 
@@ -395,4 +396,45 @@ TEST(PlannerThreads, ManyVesselsGiveTheSameOutputOnOneThreadAndOnFour) {
     EXPECT_GT(plans, 0U);
     EXPECT_GT(plan_alerts, kVessels) << "plans were not detected and lost at many vessels";
     EXPECT_GT(group_alerts, 0U);
+}
+
+TEST(PoseBook, AFramesPosesAreItsShipsAtTheirLastEntryWhateverTheFrameBefore) {
+    struct Ship {
+        std::uint32_t id;
+        double x;
+    };
+    const auto id = [](const Ship& s) { return s.id; };
+    const auto pose = [](const Ship& s) { return Pose{{s.x, 0.0}, 0.0, 1.0}; };
+    const auto xs = [](const Poses& p) {
+        std::map<std::uint32_t, double> out;
+        for (const auto& [ship, at] : p) out[ship] = at.position.x_m;
+        return out;
+    };
+    using Xs = std::map<std::uint32_t, double>;
+    PoseBook book;
+    Poses p = book.write(std::vector<Ship>{{1, 10}, {2, 20}, {3, 30}}, id, pose);
+    EXPECT_EQ(xs(p), (Xs{{1, 10}, {2, 20}, {3, 30}}));
+    const Pose* first = &p.at(1);
+    book.keep(std::move(p));
+    p = book.write(std::vector<Ship>{{1, 11}, {2, 21}, {3, 31}}, id, pose);
+    EXPECT_EQ(xs(p), (Xs{{1, 11}, {2, 21}, {3, 31}}));
+    EXPECT_EQ(&p.at(1), first) << "the same ships in the same order: written over in place";
+    book.keep(std::move(p));
+    p = book.write(std::vector<Ship>{{1, 12}, {3, 32}}, id, pose);
+    EXPECT_EQ(xs(p), (Xs{{1, 12}, {3, 32}})) << "a ship gone is gone";
+    book.keep(std::move(p));
+    p = book.write(std::vector<Ship>{{3, 33}, {4, 43}}, id, pose);
+    EXPECT_EQ(xs(p), (Xs{{3, 33}, {4, 43}})) << "as many ships, one of them new";
+    book.keep(std::move(p));
+    p = book.write(std::vector<Ship>{{4, 44}, {4, 45}}, id, pose);
+    EXPECT_EQ(xs(p), (Xs{{4, 45}})) << "a ship twice: its last entry";
+    book.keep(std::move(p));
+    p = book.write(std::vector<Ship>{{4, 46}, {4, 47}}, id, pose);
+    EXPECT_EQ(xs(p), (Xs{{4, 47}}));
+    // Not given back (a frame that threw, say): the next write builds them anew.
+    p = book.write(std::vector<Ship>{{4, 48}, {4, 49}}, id, pose);
+    EXPECT_EQ(xs(p), (Xs{{4, 49}}));
+    book.keep(Poses{});
+    p = book.write(std::vector<Ship>{{4, 50}, {4, 51}}, id, pose);
+    EXPECT_EQ(xs(p), (Xs{{4, 51}})) << "given back empty (a frame without a state)";
 }

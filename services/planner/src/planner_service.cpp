@@ -182,24 +182,7 @@ struct PlannerService::Impl {
                                   [this](const msg::Views& v) { return views_filter.accept(v); });
     }
 
-    /// A frame's poses written over the last frame's (`poses`, kept between frames) where its ships
-    /// are the last frame's, in the same order (`ids`), as a simulator's are: no map built and freed
-    /// again each frame (at 16,000 ships 0.35 ms against 0.03 in place on the development machine;
-    /// on an H200's host the planner's inputs went from 3.6 to 1.6 ms a frame with it). Else built
-    /// anew; the poses are the same either way (a ship's last entry in the state).
-    static void poses_of(const msg::WorldState& s, Poses& poses, std::vector<std::uint32_t>& ids) {
-        const auto& agents = s.agents();
-        bool same = ids.size() == agents.size();
-        for (std::size_t i = 0; same && i < agents.size(); ++i) same = ids[i] == agents[i].id();
-        if (!same) {
-            poses.clear();
-            ids.clear();
-            for (const auto& a : agents) ids.push_back(a.id());
-        }
-        for (const auto& a : agents) poses[a.id()] = {{a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()};
-    }
-    Poses poses_kept;                     // worker-only: the last frame's poses, written over by the next
-    std::vector<std::uint32_t> pose_ids;  // worker-only: the ships of the last state, in its order
+    PoseBook poses;  // worker-only: the last frame's poses, written over by the next
 
     /// The views of the naval vessels (the planner reads no other observer's).
     std::vector<VesselView> vessel_views_of(const msg::Views& v) const {
@@ -273,8 +256,11 @@ struct PlannerService::Impl {
             }
             if (agents) apply_agents(*agents);  // first: the views kept are those of its vessels
             if (state) {
-                poses_of(*state, poses_kept, pose_ids);
-                frame.poses = std::move(poses_kept);
+                frame.poses = poses.write(
+                    state->agents(), [](const msg::AgentState& a) { return a.id(); },
+                    [](const msg::AgentState& a) {
+                        return Pose{{a.x_m(), a.y_m()}, a.heading_rad(), a.speed_mps()};
+                    });
             }
             if (views) frame.views = vessel_views_of(*views);
             frame.frame = g.frame;
@@ -296,7 +282,7 @@ struct PlannerService::Impl {
             }
             const auto stepping = std::chrono::steady_clock::now();
             const PlannerOutput& result = planner.step(frame);
-            poses_kept = std::move(frame.poses);
+            poses.keep(std::move(frame.poses));
             const auto publishing = std::chrono::steady_clock::now();
             publish(result);
             const bool lockstep = state && state->lockstep();
