@@ -128,26 +128,26 @@ int run_bench_planner(const BenchPlannerOptions& o) {
         const auto mean_ms = [&times](double sum_s) {
             return std::round(sum_s * 1e6 / static_cast<double>(times.size())) / 1000.0;
         };
+        const auto per_step = [&times](std::uint64_t count) {  // to a tenth
+            return std::round(static_cast<double>(count) * 10.0 / static_cast<double>(times.size())) / 10.0;
+        };
         if (o.json) {
-            nlohmann::json row = {
-                {"agents", agents},
-                {"vessels", vessels.size()},
-                {"pairs", o.pairs},
-                {"targets", o.any_target ? "any ship" : "naval vessels"},
-                {"ms_per_step", std::round(median * 1000.0) / 1000.0},
-                {"steps", times.size()},
-                {"networks_threads", parts.networks_threads},
-                {"groups_beside_networks", parts.groups_beside_networks},
-                {"follows_per_step",
-                 std::round(static_cast<double>(parts.follows) * 10.0 / static_cast<double>(times.size())) / 10.0},
-                {"group_events_per_step",
-                 std::round(static_cast<double>(parts.group_events) * 10.0 / static_cast<double>(times.size())) / 10.0},
-                {"mean_ms",
-                 {{"intentions", mean_ms(parts.intentions_s)},
-                  {"hiding", mean_ms(parts.hiding_s)},
-                  {"groups", mean_ms(parts.groups_s)},
-                  {"networks", mean_ms(parts.networks_s)}}},
-                {"views", o.views}};
+            nlohmann::json row = {{"agents", agents},
+                                  {"vessels", vessels.size()},
+                                  {"pairs", o.pairs},
+                                  {"targets", o.any_target ? "any ship" : "naval vessels"},
+                                  {"ms_per_step", std::round(median * 1000.0) / 1000.0},
+                                  {"steps", times.size()},
+                                  {"networks_threads", parts.networks_threads},
+                                  {"groups_beside_networks", parts.groups_beside_networks},
+                                  {"follows_per_step", per_step(parts.follows)},
+                                  {"group_events_per_step", per_step(parts.group_events)},
+                                  {"mean_ms",
+                                   {{"intentions", mean_ms(parts.intentions_s)},
+                                    {"hiding", mean_ms(parts.hiding_s)},
+                                    {"groups", mean_ms(parts.groups_s)},
+                                    {"networks", mean_ms(parts.networks_s)}}},
+                                  {"views", o.views}};
             if (o.follows) row["follows"] = *o.follows;
             if (o.kept > 0.0) row["kept"] = o.kept;
             std::printf("%s\n", row.dump().c_str());
