@@ -102,7 +102,10 @@ if [[ -n "${EVERY:-}" && -n "${AB_PIPELINE:-}" ]]; then
     # AB_PIPELINE=DIR: the services of .devbin against those of .devbin/DIR (a variant build: its own
     # navint, navint-simulator, navint-recognizer and navint-planner), one shard, AB_ROUNDS (2) rounds.
     # .devbin's run once per count in PIPE_THREADS (a list: 1,8), the variant's without --threads
-    # (a build from before it may not have the option) unless VARIANT_THREADS=N gives it.
+    # (a build from before it may not have the option) unless VARIANT_THREADS=N gives it. VIEWS=1:
+    # with the visibility service (local views: the recognizer's steps over the pairs in view).
+    vis=(--no-visibility) vis_name="no visibility"
+    if [[ "${VIEWS:-0}" != 0 ]]; then vis=() vis_name="local views"; fi
     for round in $(seq "${AB_ROUNDS:-2}"); do
         for agents in ${EVERY//,/ }; do
             for run in $(p=${PIPE_THREADS:-1}; printf "head:%s " ${p//,/ }) "$AB_PIPELINE:"; do
@@ -110,9 +113,9 @@ if [[ -n "${EVERY:-}" && -n "${AB_PIPELINE:-}" ]]; then
                 name=$build extra=()
                 if [[ -n "${VARIANT_THREADS:-}" ]]; then name=${build}_t$VARIANT_THREADS extra=(--threads "$VARIANT_THREADS"); fi
                 if [[ "$build" == head ]]; then build=. name=head_t$threads extra=(--threads "$threads"); fi
-                echo "== A/B round $round: $name, bench pipeline --every-frame, ${agents} ships, one shard, no visibility"
+                echo "== A/B round $round: $name, bench pipeline --every-frame, ${agents} ships, one shard, $vis_name"
                 timeout 150 ".devbin/$build/navint" bench pipeline --agents "$agents" --duration "${EVERY_SECS:-15}" \
-                    --backend cuda --no-visibility --every-frame "${extra[@]}" --json \
+                    --backend cuda "${vis[@]}" --every-frame "${extra[@]}" --json \
                     2>"$OUT/ab_every_${agents}_${name}_$round.err" |
                     tee -a "$OUT/ab_every_$name.jsonl"
                 echo "exit $?"

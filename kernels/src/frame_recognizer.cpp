@@ -15,30 +15,61 @@ FrameRecognizer::FrameRecognizer(ModelSet models, CoreKind core) : FrameRecogniz
 FrameRecognizer::FrameRecognizer(ModelSet models, std::unique_ptr<RecognitionCore> core)
     : models_(std::move(models)), core_(std::move(core)) {}
 
+void IdIndex::assign(std::span<const std::uint32_t> ids) {
+    clear();
+    if (ids.empty()) return;
+    const std::uint32_t largest = *std::max_element(ids.begin(), ids.end());
+    // A table while it is at most a few times the ships (a few bytes of table per ship), else a hash.
+    if (largest < 8 * ids.size() + 1024) {
+        table_.assign(static_cast<std::size_t>(largest) + 1, -1);
+        for (std::size_t i = 0; i < ids.size(); ++i) table_[ids[i]] = static_cast<std::int32_t>(i);
+    } else {
+        hash_.reserve(ids.size());
+        for (std::size_t i = 0; i < ids.size(); ++i) hash_.emplace(ids[i], i);
+    }
+}
+
+void IdIndex::clear() {
+    table_.clear();
+    hash_.clear();
+}
+
 bool FrameRecognizer::rebuild(std::span<const AgentSample> agents) {
+    const bool same_order =
+        agents.size() == order_.size() && std::equal(agents.begin(), agents.end(), order_.begin(),
+                                                     [](const AgentSample& a, std::uint32_t id) { return a.id == id; });
+    if (same_order) return false;
     bool same = agents.size() == ids_.size();
-    for (std::size_t i = 0; same && i < agents.size(); ++i) {
-        same = std::binary_search(ids_.begin(), ids_.end(), agents[i].id);
+    for (std::size_t i = 0; same && i < agents.size(); ++i) same = index_.find(agents[i].id).has_value();
+    if (!same) {
+        // A ship appeared or vanished: a new layout, all histories reset (the simplest correct
+        // choice; it costs every pair its history).
+        ids_.clear();
+        for (const auto& a : agents) ids_.push_back(a.id);
+        std::sort(ids_.begin(), ids_.end());
+        ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
+        index_.assign(ids_);
+        previous_.assign(ids_.size(), {});
+        now_.assign(ids_.size(), {});
+        have_previous_ = false;
+        order_.clear();
+        try {
+            core_->resize(ids_.size());
+        } catch (...) {
+            ids_.clear();  // no layout: the next frame tries again
+            index_.clear();
+            throw;
+        }
+        apply_shard();
+        recognitions_.clear();
     }
-    if (same) return false;
-    // A ship appeared or vanished: a new layout, all histories reset (the simplest correct choice;
-    // it costs every pair its history).
-    ids_.clear();
-    for (const auto& a : agents) ids_.push_back(a.id);
-    std::sort(ids_.begin(), ids_.end());
-    ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
-    previous_.assign(ids_.size(), {});
-    now_.assign(ids_.size(), {});
-    have_previous_ = false;
-    try {
-        core_->resize(ids_.size());
-    } catch (...) {
-        ids_.clear();  // no layout: the next frame tries again
-        throw;
+    order_.resize(agents.size());
+    place_.resize(agents.size());
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+        order_[i] = agents[i].id;
+        place_[i] = static_cast<std::uint32_t>(*index_.find(agents[i].id));
     }
-    apply_shard();
-    recognitions_.clear();
-    return true;
+    return !same;
 }
 
 void FrameRecognizer::apply_shard() {
@@ -52,10 +83,7 @@ void FrameRecognizer::apply_shard() {
 }
 
 void FrameRecognizer::gather(std::span<const AgentSample> agents) {
-    for (const auto& a : agents) {
-        const auto it = std::lower_bound(ids_.begin(), ids_.end(), a.id);
-        now_[static_cast<std::size_t>(it - ids_.begin())] = to_ship(a.kinematics);
-    }
+    for (std::size_t i = 0; i < agents.size(); ++i) now_[place_[i]] = to_ship(agents[i].kinematics);
 }
 
 void FrameRecognizer::set_symbol_phase(double phase_s) {
@@ -130,6 +158,7 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
     if (masked && n > 1) {
         // Actor-major: row ai is the N−1 pairs of actor ai.
         mask_.resize(core_->pairs());
+        marks_only_ = false;
         for (std::size_t ai = 0; ai < n; ++ai) {
             std::uint8_t* row = mask_.data() + ai * (n - 1);
             if (ids_[ai] % shard_count_ != shard_index_) continue;
@@ -145,12 +174,22 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
                               std::span<const std::pair<std::uint32_t, std::uint32_t>> observed) {
     if (const Due due = begin_step(sim_time_s, agents); due != Due::recognize) return due == Due::new_layout;
     const std::size_t n = ids_.size();
-    mask_.assign(core_->pairs(), 0);
+    // The last step's marks undone where they are all the mask holds (time linear in the lists, not
+    // in the N(N−1) pairs), else the mask cleared.
+    if (marks_only_ && mask_.size() == core_->pairs()) {
+        for (const std::size_t p : marked_) mask_[p] = 0;
+    } else {
+        mask_.assign(core_->pairs(), 0);
+    }
+    marked_.clear();
+    marks_only_ = true;
     for (const auto& [actor, target] : observed) {
         if (actor % shard_count_ != shard_index_) continue;
         const auto ai = index_of(actor), ti = index_of(target);
         if (!ai || !ti || *ai == *ti) continue;
-        mask_[*ai * (n - 1) + (*ti > *ai ? *ti - 1 : *ti)] = 1;
+        const std::size_t p = *ai * (n - 1) + (*ti > *ai ? *ti - 1 : *ti);
+        if (mask_[p] == 0) marked_.push_back(p);
+        mask_[p] = 1;
     }
     return recognize(true);
 }
@@ -179,11 +218,7 @@ void FrameRecognizer::set_shard(std::uint32_t index, std::uint32_t count) {
     if (!ids_.empty()) apply_shard();
 }
 
-std::optional<std::size_t> FrameRecognizer::index_of(std::uint32_t id) const {
-    const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
-    if (it == ids_.end() || *it != id) return std::nullopt;
-    return static_cast<std::size_t>(it - ids_.begin());
-}
+std::optional<std::size_t> FrameRecognizer::index_of(std::uint32_t id) const { return index_.find(id); }
 
 std::optional<std::size_t> FrameRecognizer::pair_of(std::uint32_t actor, std::uint32_t target) const {
     const auto a = index_of(actor), t = index_of(target);

@@ -95,3 +95,60 @@ TEST(Shards, ParseKOverN) {
     kernels::FrameRecognizer r(load_model_set(kScenarios / "models" / "default.json"), kernels::CoreKind::cpu);
     EXPECT_THROW(r.set_shard(2, 2), std::invalid_argument);
 }
+
+// The service's case: the pairs in view change every step, the ships come in any order, one ship
+// leaves and another takes its place (as many ships, a new layout), and ids are small (a simulator's)
+// or large (AIS's MMSIs). A list recognizes what the same pairs as a filter do, step for step.
+TEST(Shards, AListThatChangesEveryStepRecognizesWhatTheSameFilterDoes) {
+    const Scenario scenario = load_scenario(kScenarios / "blockade.json");
+    const ModelSet models = load_model_set(kScenarios / "models" / "default.json");
+    for (const std::uint32_t scale : {1U, 1000003U}) {
+        kernels::FrameRecognizer filtered(models, kernels::CoreKind::cpu);
+        kernels::FrameRecognizer listed(models, kernels::CoreKind::cpu);
+        kernels::FrameRecognizer in_order(models, kernels::CoreKind::cpu);  // the ships always by id
+        sim::Runner runner(scenario);
+        std::vector<kernels::AgentSample> agents, by_id;
+        int steps = 0, recognized = 0, differed = 0;
+        std::vector<Key> previous;
+        for (int f = 0; f < static_cast<int>(400 * scenario.physics_hz); ++f) {
+            runner.step();
+            const auto states = runner.world().states();
+            const double t = runner.world().sim_time_s();
+            agents.clear();
+            for (std::size_t i = 0; i < states.size(); ++i) {
+                std::uint32_t id = scenario.agents[i].id;
+                if (i == 0 && t > 200.0) id = 77;  // from 200 s the first ship is another (as many ships)
+                agents.push_back({id * scale, {states[i].position, states[i].heading_rad, states[i].speed_mps}});
+            }
+            by_id = agents;
+            std::sort(by_id.begin(), by_id.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+            // Every 7th frame the ships in reverse order.
+            if (f % 7 == 3) std::reverse(agents.begin(), agents.end());
+            // Who sees whom changes with every 2 s step: a pair is in view in two steps of three.
+            const auto step_of = static_cast<std::uint32_t>(t / models.symbol_period_s);
+            const auto filter = [step_of](std::uint32_t actor, std::uint32_t target) {
+                return (actor / 7 + 3 * (target / 7) + step_of) % 3 != 0;
+            };
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> in_view;
+            for (const auto& a : agents) {
+                for (const auto& b : agents) {
+                    if (a.id != b.id && filter(a.id, b.id)) in_view.emplace_back(a.id, b.id);
+                }
+            }
+            const bool stepped = filtered.observe(t, agents, filter);
+            ASSERT_EQ(listed.observe(t, agents, in_view), stepped) << "at t=" << t;
+            ASSERT_EQ(in_order.observe(t, by_id, filter), stepped) << "at t=" << t;
+            if (!stepped) continue;
+            ++steps;
+            const std::vector<Key> now = keys(filtered.recognitions());
+            recognized += static_cast<int>(now.size());
+            differed += now != previous ? 1 : 0;
+            previous = now;
+            ASSERT_EQ(keys(listed.recognitions()), now) << "ids ×" << scale << ", at t=" << t;
+            ASSERT_EQ(keys(in_order.recognitions()), now) << "ids ×" << scale << ", at t=" << t;
+        }
+        EXPECT_GT(steps, 150);
+        EXPECT_GT(recognized, 300);  // real intentions compared
+        EXPECT_GT(differed, 20);     // and they changed from step to step
+    }
+}
