@@ -77,7 +77,7 @@ bool HidingTracker::heading_into_cover(const Pose& vessel, std::uint32_t vessel_
 }
 
 std::vector<HidingEvent> HidingTracker::update(double t, const Poses& poses, std::span<const VesselView> views,
-                                               const std::set<std::uint32_t>& vessels) {
+                                               const std::unordered_set<std::uint32_t>& vessels) {
     std::vector<HidingEvent> events;
     std::unordered_map<std::uint32_t, Mover> movers;  // the ships some vessel sees, made once a frame
     const auto mover_of = [&](std::uint32_t id, const Pose& p) -> const Mover& {

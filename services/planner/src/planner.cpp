@@ -13,7 +13,6 @@
 #include <cmath>
 #include <functional>
 #include <iterator>
-#include <set>
 #include <thread>
 #include <unordered_map>
 #include <unordered_set>
@@ -142,10 +141,10 @@ struct Planner::Impl {
     std::map<std::uint32_t, std::string> names;
     std::map<std::uint32_t, std::vector<Instance>> instances;  // per naval vessel
     HidingTracker hiding;
-    std::set<std::uint32_t> vessels;  // the keys of instances (set_agents)
-    // The same, hashed: a lookup per recognized pair, before the networks' threads start (a binary
-    // search over the sorted vessels was 0.3 ms of a step at 16,000 ships, 7,560 pairs).
-    std::unordered_set<std::uint32_t> vessel_set;
+    // The keys of instances (set_agents), hashed: a lookup per recognized pair, before the networks'
+    // threads start (a binary search over the sorted vessels was 0.3 ms of a step at 16,000 ships,
+    // 7,560 pairs).
+    std::unordered_set<std::uint32_t> vessels;
     bool groups_are_evidence = false;  // some network reads group_formed or group_broken (the shipped ones do not)
     // Frames in a row recognized, per (actor, target, intention), sorted by that key: a sorted
     // vector, not a map (hundreds of thousands of pairs a frame at thousands of ships).
@@ -339,7 +338,7 @@ struct Planner::Impl {
         // The intentions toward naval vessels, by vessel: each vessel's evidence is one run of them.
         std::vector<Recognized> toward_vessels;
         for (const Recognized& r : recognized) {
-            if (vessel_set.count(r.target)) toward_vessels.push_back(r);
+            if (vessels.count(r.target)) toward_vessels.push_back(r);
         }
         const auto by_target = [](const Recognized& a, const Recognized& b) { return a.target < b.target; };
         std::stable_sort(toward_vessels.begin(), toward_vessels.end(), by_target);
@@ -396,8 +395,9 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
     auto& d = *impl_;
     d.names.clear();
     d.hiding.set_agents(agents);
-    std::set<std::uint32_t>& vessels = d.vessels;
+    std::unordered_set<std::uint32_t>& vessels = d.vessels;
     vessels.clear();
+    vessels.max_load_factor(0.5F);
     for (const AgentSpec& a : agents) {
         d.names[a.id] = a.name;
         if (a.agent_class == AgentClass::navy) vessels.insert(a.id);
@@ -405,9 +405,6 @@ void Planner::set_agents(std::span<const AgentSpec> agents) {
     for (auto it = d.instances.begin(); it != d.instances.end();) {
         it = vessels.count(it->first) ? std::next(it) : d.instances.erase(it);
     }
-    d.vessel_set.clear();
-    d.vessel_set.max_load_factor(0.5F);
-    d.vessel_set.insert(vessels.begin(), vessels.end());
     for (const std::uint32_t v : vessels) {
         if (d.instances.count(v)) continue;
         auto& list = d.instances[v];

@@ -29,6 +29,7 @@
 #include <map>
 #include <set>
 #include <span>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -78,7 +79,7 @@ public:
     /// One frame: every ship's pose, the views of the naval vessels `vessels` (views of other
     /// observers are ignored); the hidings that started or ended.
     std::vector<HidingEvent> update(double sim_time_s, const Poses& poses, std::span<const VesselView> views,
-                                    const std::set<std::uint32_t>& vessels);
+                                    const std::unordered_set<std::uint32_t>& vessels);
 
     /// (vessel, ship) for every ship hiding from a vessel now.
     const std::set<std::pair<std::uint32_t, std::uint32_t>>& hiding() const { return hiding_; }
