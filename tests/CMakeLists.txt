@@ -235,10 +235,10 @@ add_test(NAME cli.bench_pipeline_small COMMAND ${_expect} 0 "\"agents\":20,.*\"d
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 4 --json)
 set_tests_properties(cli.bench_pipeline_small PROPERTIES TIMEOUT 120)
 # Two recognizer shards: every symbol step's intentions counted only once both shards' are in; each
-# shard's peak resident memory.
+# shard's symbol-step times (from its log) and peak resident memory.
 # --gpus 2 on the cpu backend: each shard's CUDA_VISIBLE_DEVICES set, no device named (cuda: its log's card).
 add_test(NAME cli.bench_pipeline_shards COMMAND ${_expect} 0
-         "\"gpus\":2,.*\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,.*\"recognizer_devices\":\\[null,null\\],\"recognizer_peak_rss_mb\":\\[[0-9.]+,[0-9.]+\\],.*\"shards\":2"
+         "\"gpus\":2,.*\"processes\":5,.*\"recognition_steps\":[1-9][0-9]*,.*\"recognizer_devices\":\\[null,null\\],\"recognizer_ms_per_step\":\\[\\{\"first_ms\":[0-9.]+,\"mean_ms\":[0-9.]+,\"slowest_after_first_ms\":[0-9.]+\\},\\{\"first_ms\":[0-9.]+,[^]]*\\}\\],\"recognizer_peak_rss_mb\":\\[[0-9.]+,[0-9.]+\\],.*\"shards\":2"
          -- $<TARGET_FILE:navint> bench pipeline --agents 20 --duration 6 --shards 2 --gpus 2 --json)
 set_tests_properties(cli.bench_pipeline_shards PROPERTIES TIMEOUT 120)
 add_test(NAME cli.bench_pipeline_more_gpus_than_shards COMMAND ${_expect} 2

@@ -168,6 +168,17 @@ std::optional<std::string> logged_device(const std::string& log) {
     return rest->substr(0, rest->find(", symbol period"));
 }
 
+/// A recognizer's time per symbol step (ms), from the line navint-recognizer logs when it stops:
+/// the first step, the mean, the slowest after the first; nullopt where there is no such line.
+std::optional<nlohmann::json> logged_recognizer_steps(const std::string& log) {
+    const std::optional<std::string> rest = logged_after(log, "per symbol step: first ");
+    double first = 0.0, mean = 0.0, slowest = 0.0;
+    if (!rest ||
+        std::sscanf(rest->c_str(), "%lf ms, mean %lf ms, slowest after it %lf ms", &first, &mean, &slowest) != 3)
+        return std::nullopt;
+    return nlohmann::json{{"first_ms", first}, {"mean_ms", mean}, {"slowest_after_first_ms", slowest}};
+}
+
 /// The planner's time per processed frame in its inputs, step and publishing (ms), from the line
 /// navint-planner logs when it stops.
 std::optional<nlohmann::json> logged_planner_phases(const std::string& log) {
@@ -424,9 +435,12 @@ int run_bench_pipeline(const PipelineCli& c) {
     planner.stop();
     for (auto& r : recognizers) r->stop();
     nlohmann::json recognizer_devices = nlohmann::json::array();  // per shard: the card it took, from its log
+    nlohmann::json recognizer_steps = nlohmann::json::array();    // per shard: its symbol steps' times
     for (const std::string& log : recognizer_logs) {
         const std::optional<std::string> d = logged_device(log);
         recognizer_devices.push_back(d ? nlohmann::json(*d) : nlohmann::json(nullptr));
+        const std::optional<nlohmann::json> steps = logged_recognizer_steps(log);
+        recognizer_steps.push_back(steps ? *steps : nlohmann::json(nullptr));
     }
     const std::optional<nlohmann::json> planner_phases = logged_planner_phases(logs + "planner.log");
     if (visibility) visibility->stop();
@@ -509,6 +523,9 @@ int run_bench_pipeline(const PipelineCli& c) {
         // The planner's own account of a processed frame (its log at exit): inputs, step, publishing.
         {"planner_ms_per_frame", planner_phases ? *planner_phases : nlohmann::json(nullptr)},
         {"recognizer_devices", recognizer_devices},
+        // Each recognizer's own account of its symbol steps (its log at exit): the first, the mean,
+        // the slowest after the first.
+        {"recognizer_ms_per_step", recognizer_steps},
         {"gpus", c.gpus},
         {"threads_per_service", c.threads},
         {"shards", c.shards},

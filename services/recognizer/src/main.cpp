@@ -61,6 +61,11 @@ int main(int argc, char** argv) {
             "({} from local views), {} bad views",
             s.frames_received, s.frames_processed, s.frames_dropped, s.bad_samples, s.frames_failed, s.symbol_steps,
             s.steps_with_views, s.bad_views);
+        if (s.symbol_steps > 0) {
+            spdlog::info(
+                "navint-recognizer: per symbol step: first {:.1f} ms, mean {:.2f} ms, slowest after it {:.1f} ms",
+                s.first_step_ms, s.step_ms_total / static_cast<double>(s.symbol_steps), s.slowest_step_ms);
+        }
         return 0;
     });
 }

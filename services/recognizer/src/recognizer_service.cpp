@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <unordered_map>
@@ -79,6 +80,7 @@ struct RecognizerService::Impl {
     }
 
     void process(const msg::WorldState& frame) {
+        const auto started = std::chrono::steady_clock::now();
         agents.resize(frame.agents().size());
         for (std::size_t i = 0; i < agents.size(); ++i) {
             const auto& a = frame.agents()[i];
@@ -140,6 +142,16 @@ struct RecognizerService::Impl {
         writer.write(out);
         published_frame = frame.frame();
         ++stats.publications;
+        // The step's time, from the frame's arrival at the worker to its intentions written.
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+        stats.step_ms_total += ms;
+        if (stats.symbol_steps == 1) {
+            stats.first_step_ms = ms;
+            spdlog::info("recognizer: the first symbol step ({} ships, frame {}) took {:.1f} ms", agents.size(),
+                         frame.frame(), ms);
+        } else {
+            stats.slowest_step_ms = std::max(stats.slowest_step_ms, ms);
+        }
     }
 };
 

@@ -41,6 +41,11 @@ struct RecognizerStats {
     std::uint64_t symbol_steps = 0;
     std::uint64_t steps_with_views = 0;  // symbol steps that used navint/visibility/views (local views)
     std::uint64_t publications = 0;
+    // Wall time of the symbol steps, each from the frame's arrival at the worker to its intentions
+    // written (views taken, recognition, publishing): the first, their sum, the slowest after it.
+    double first_step_ms = 0.0;
+    double step_ms_total = 0.0;
+    double slowest_step_ms = 0.0;
 };
 
 /// Resolves --backend: "auto" picks CUDA when built and a device answers, else the CPU; "cuda"
