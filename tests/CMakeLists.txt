@@ -19,6 +19,11 @@ add_test(NAME cli.simulator_help COMMAND ${_expect} 0 "--mode" -- $<TARGET_FILE:
 add_test(NAME cli.visibility_help COMMAND ${_expect} 0 "line of sight" -- $<TARGET_FILE:navint-visibility> --help)
 add_test(NAME cli.bench_recognize_small COMMAND ${_expect} 0 "\"backend\":\"cpu\",.*\"pairs\":90"
          -- $<TARGET_FILE:navint> bench recognize --backends cpu --agents 10 --seconds 0.05 --json)
+# Through the frame recognizer with a list of pairs in view, as the service with local views: each
+# of 30 ships seen by 5 others (self-pairs drawn are left out), some pairs recognized.
+add_test(NAME cli.bench_recognize_in_view COMMAND ${_expect} 0
+         "\"agents\":30,.*\"in_view\":5,.*\"pairs_in_view\":1[0-9][0-9],.*\"recognized\":[1-9][0-9.]*,"
+         -- $<TARGET_FILE:navint> bench recognize --backends serial,cpu --agents 30 --in-view 5 --seconds 0.05 --json)
 add_test(NAME cli.bench_recognize_bad_backend COMMAND ${_expect} 2 "--backends: unknown backend 'gpu'"
          -- $<TARGET_FILE:navint> bench recognize --backends gpu --agents 10 --seconds 0.05)
 add_test(NAME cli.torch_peer_agrees COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/torch_peer_agrees.sh

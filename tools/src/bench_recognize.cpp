@@ -7,7 +7,8 @@
 // replayed in a loop, so generating them is not timed. The serial baseline runs the thesis's
 // algorithm: every pair and model one at a time, the forward algorithm over the whole sliding
 // window recomputed each step (window of --serial-window symbols); cpu and cuda run the model
-// file's filter.
+// file's filter. With --in-view K, each step goes through the frame recognizer with the list of
+// pairs in view, as the recognizer service steps with local views (every ship seen by K others).
 
 #include "commands.hpp"
 #include "svg_plot.hpp"
@@ -16,6 +17,7 @@
 #include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
 #include "navint/common/model.hpp"
+#include "navint/kernels/frame_recognizer.hpp"
 #include "navint/kernels/random_fleet.hpp"
 #include "navint/kernels/recognizer.hpp"
 
@@ -30,6 +32,7 @@
 #include <cstring>
 #include <map>
 #include <optional>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -50,6 +53,7 @@ struct BenchRecognizeOptions {
     std::string fleets;                           // write each size's frames here (for tools/torch_peer.py)
     std::optional<std::size_t> cuda_chunk_pairs;  // the CUDA core's default where not given
     bool cpu_baseline = false;                    // the cpu core's baseline x86-64 build
+    std::size_t in_view = 0;                      // > 0: through a FrameRecognizer, each ship seen by this many
 };
 
 constexpr int kFrames = 16;
@@ -116,6 +120,7 @@ struct Measurement {
     double recognized = 0.0;                      // mean pairs with an intention per frame
     std::vector<std::size_t> recognized_by_step;  // the first kCountedSteps steps, warm-up included
     std::size_t device_bytes = 0;
+    std::size_t pairs_in_view = 0;  // measure_in_view: the pairs listed a step (those drawn, self-pairs left out)
 };
 
 /// The frames of a fleet as `measure` replays them.
@@ -146,25 +151,10 @@ void write_fleet(const std::filesystem::path& dir, const std::vector<std::vector
     if (!ok) throw ConfigError(path.string() + ": write failed");
 }
 
-Measurement measure(kernels::RecognitionCore& core, const std::vector<std::vector<kernels::pair_math::Ship>>& frames,
-                    double seconds, int warm_steps, std::size_t counted_steps) {
-    core.resize(frames.front().size());
-    Measurement m;
-    using clock = std::chrono::steady_clock;
-    const auto prepared = clock::now();
-    core.prepare();
-    m.prepare_ms = std::chrono::duration<double, std::milli>(clock::now() - prepared).count();
-    int k = 0;
-    auto one = [&] {
-        const auto& before = frames[static_cast<std::size_t>(k % kFrames)];
-        const auto& now = frames[static_cast<std::size_t>((k + 1) % kFrames)];
-        ++k;
-        const auto t0 = clock::now();
-        const auto intents = core.step(before, now);
-        const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-        if (m.recognized_by_step.size() < kCountedSteps) m.recognized_by_step.push_back(intents.size());
-        return std::pair{ms, intents.size()};
-    };
+/// Times `one()` (a symbol step: its ms and its pairs with an intention) after a warm-up, into m:
+/// the median step, the first step, the steps counted.
+template <class Step>
+void time_steps(Step&& one, double seconds, int warm_steps, std::size_t counted_steps, Measurement& m) {
     // Warm-up: allocations, caches, module load, and the histories filled (a sliding window costs
     // W forward steps only once it holds W symbols), within a budget of 20 × --seconds.
     double warm_ms = 0.0;
@@ -193,7 +183,77 @@ Measurement measure(kernels::RecognitionCore& core, const std::vector<std::vecto
     m.ms_per_frame = n % 2 == 1 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
     m.frames = static_cast<int>(n);
     m.recognized = recognized / static_cast<double>(n);
+}
+
+using Frames = std::vector<std::vector<kernels::pair_math::Ship>>;
+
+Measurement measure(kernels::RecognitionCore& core, const Frames& frames, double seconds, int warm_steps,
+                    std::size_t counted_steps) {
+    core.resize(frames.front().size());
+    Measurement m;
+    using clock = std::chrono::steady_clock;
+    const auto prepared = clock::now();
+    core.prepare();
+    m.prepare_ms = std::chrono::duration<double, std::milli>(clock::now() - prepared).count();
+    int k = 0;
+    auto one = [&] {
+        const auto& before = frames[static_cast<std::size_t>(k % kFrames)];
+        const auto& now = frames[static_cast<std::size_t>((k + 1) % kFrames)];
+        ++k;
+        const auto t0 = clock::now();
+        const auto intents = core.step(before, now);
+        const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+        if (m.recognized_by_step.size() < kCountedSteps) m.recognized_by_step.push_back(intents.size());
+        return std::pair{ms, intents.size()};
+    };
+    time_steps(one, seconds, warm_steps, counted_steps, m);
     m.device_bytes = core.device_bytes();
+    return m;
+}
+
+/// As the recognizer service steps with local views: through a FrameRecognizer, each step given
+/// the list of (actor, target) pairs in view, every ship seen by `in_view` others drawn anew each
+/// step (before the clock starts). A step's time includes making the list into the pairs observed.
+Measurement measure_in_view(std::unique_ptr<kernels::RecognitionCore> core, const ModelSet& models,
+                            const Frames& frames, std::size_t in_view, double seconds, int warm_steps,
+                            std::uint64_t seed) {
+    kernels::RecognitionCore& held = *core;
+    kernels::FrameRecognizer recognizer(models, std::move(core));
+    const std::size_t n = frames.front().size();
+    std::vector<std::vector<kernels::AgentSample>> samples(frames.size());
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const kernels::pair_math::Ship& s = frames[f][i];
+            samples[f].push_back({static_cast<std::uint32_t>(i + 1), {{s.x, s.y}, std::atan2(s.hx, s.hy), s.speed}});
+        }
+    }
+    std::mt19937_64 rng(seed);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> listed;
+    auto draw = [&] {
+        listed.clear();
+        for (std::uint32_t target = 1; target <= n; ++target) {
+            for (std::size_t k = 0; k < in_view; ++k) {
+                const auto actor = static_cast<std::uint32_t>(rng() % n + 1);
+                if (actor != target) listed.emplace_back(actor, target);
+            }
+        }
+    };
+    using clock = std::chrono::steady_clock;
+    const double period = models.symbol_period_s;
+    std::size_t k = 0;
+    recognizer.observe(0.0, samples[0], listed);  // the first frame: the state before the first step
+    Measurement m;
+    auto one = [&] {
+        ++k;
+        draw();
+        const auto t0 = clock::now();
+        recognizer.observe(static_cast<double>(k) * period, samples[k % frames.size()], listed);
+        const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+        return std::pair{ms, recognizer.recognitions().size()};
+    };
+    time_steps(one, seconds, warm_steps, 0, m);
+    m.device_bytes = held.device_bytes();
+    m.pairs_in_view = listed.size();
     return m;
 }
 
@@ -298,7 +358,16 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             const int window = m.filter.mode == FilterConfig::Mode::window ? m.filter.window_symbols : 0;
             const auto frames = fleet_frames(agents, range_m, o.seed);
             if (!o.fleets.empty() && fleets_written.insert(agents).second) write_fleet(o.fleets, frames);
-            const Measurement r = measure(*core, frames, o.seconds, window + 1, o.fleets.empty() ? 0 : kCountedSteps);
+            Measurement r;
+            if (o.in_view > 0) {
+                auto listed_core = kernels::make_core(*kind, m);
+                if (o.cuda_chunk_pairs) listed_core->set_chunk_pairs(*o.cuda_chunk_pairs);
+                r = measure_in_view(std::move(listed_core), m, frames, o.in_view, o.seconds, window + 1, o.seed);
+                row["in_view"] = o.in_view;
+                row["pairs_in_view"] = r.pairs_in_view;
+            } else {
+                r = measure(*core, frames, o.seconds, window + 1, o.fleets.empty() ? 0 : kCountedSteps);
+            }
             last_ms = r.ms_per_frame;
             last_pairs = pairs;
             const double fps = 1000.0 / r.ms_per_frame;
@@ -308,13 +377,16 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             row["recognized"] = std::round(r.recognized);
             row["frames"] = r.frames;
             row["warm_steps"] = r.warm_steps;
-            row["prepare_ms"] = round_to(r.prepare_ms, 3);
+            if (o.in_view == 0) row["prepare_ms"] = round_to(r.prepare_ms, 3);
             row["first_step_ms"] = round_to(r.first_step_ms, 3);
             if (!o.fleets.empty()) row["recognized_by_step"] = r.recognized_by_step;
             if (*kind == kernels::CoreKind::cpu) row["threads"] = kernels::cpu_threads();
             std::string note;
             if (window > 0 && r.warm_steps < window + 1) note = "window not yet full (warm-up budget)";
-            if (*kind == kernels::CoreKind::cuda) {
+            if (o.in_view > 0) {
+                note += (note.empty() ? "" : "; ") + std::to_string(r.pairs_in_view) + " pairs in view, listed";
+                if (*kind == kernels::CoreKind::cuda) row["device_bytes"] = r.device_bytes;
+            } else if (*kind == kernels::CoreKind::cuda) {
                 const double bytes = bytes_per_pair(m) * static_cast<double>(pairs) +
                                      static_cast<double>(sizeof(kernels::RecognizedPair)) * r.recognized;
                 const double floor_ms = bytes / (device->copy_gb_per_s * 1e9) * 1000.0;
@@ -382,6 +454,12 @@ void add_bench_recognize_command(CLI::App& bench) {
     cmd->add_flag("--cpu-baseline", o->cpu_baseline,
                   "cpu: the hot loop's baseline x86-64 build instead of the x86-64-v3 one (AVX2, FMA, F16C) the "
                   "processor has (the same results, bit for bit)");
+    cmd->add_option("--in-view", o->in_view,
+                    "recognize as the recognizer service does with local views: through the frame recognizer, each "
+                    "step given the list of pairs in view, every ship seen by this many others drawn at random each "
+                    "step (the list made into the pairs observed is timed with the step; 0: every pair, straight "
+                    "to the core)")
+        ->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line (the first describes the machine)");
     cmd->add_option("--plot", o->plot, "write frames/s against ships as an SVG plot");
     cmd->add_option("--fleets", o->fleets,
