@@ -320,8 +320,13 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             continue;
         }
         const ModelSet& m = *kind == kernels::CoreKind::serial ? serial_models : models;
-        auto core = kernels::make_core(*kind, m);
-        if (o.cuda_chunk_pairs) core->set_chunk_pairs(*o.cuda_chunk_pairs);
+        auto new_core = [&] {
+            auto c = kernels::make_core(*kind, m);
+            if (o.cuda_chunk_pairs) c->set_chunk_pairs(*o.cuda_chunk_pairs);
+            return c;
+        };
+        // Straight to the core: one for every size. With --in-view each size's frame recognizer owns one.
+        const auto core = o.in_view > 0 ? nullptr : new_core();
         double last_ms = 0.0;
         std::size_t last_pairs = 0;
         series[backend].name = backend;
@@ -360,9 +365,7 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             if (!o.fleets.empty() && fleets_written.insert(agents).second) write_fleet(o.fleets, frames);
             Measurement r;
             if (o.in_view > 0) {
-                auto listed_core = kernels::make_core(*kind, m);
-                if (o.cuda_chunk_pairs) listed_core->set_chunk_pairs(*o.cuda_chunk_pairs);
-                r = measure_in_view(std::move(listed_core), m, frames, o.in_view, o.seconds, window + 1, o.seed);
+                r = measure_in_view(new_core(), m, frames, o.in_view, o.seconds, window + 1, o.seed);
                 row["in_view"] = o.in_view;
                 row["pairs_in_view"] = r.pairs_in_view;
             } else {
