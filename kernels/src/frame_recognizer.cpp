@@ -134,10 +134,8 @@ FrameRecognizer::Due FrameRecognizer::begin_step(double sim_time_s, std::span<co
     return Due::recognize;
 }
 
-bool FrameRecognizer::recognize(bool masked) {
+bool FrameRecognizer::finish(std::span<const RecognizedPair> intents) {
     const std::size_t n = ids_.size();
-    const auto intents = core_->step(
-        previous_, now_, masked && n > 1 ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>());
     recognitions_.clear();
     for (const RecognizedPair& i : intents) {
         const auto [ai, ti] = pair_agents(n, i.pair);
@@ -158,7 +156,6 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
     if (masked && n > 1) {
         // Actor-major: row ai is the N−1 pairs of actor ai.
         mask_.resize(core_->pairs());
-        marks_only_ = false;
         for (std::size_t ai = 0; ai < n; ++ai) {
             std::uint8_t* row = mask_.data() + ai * (n - 1);
             if (ids_[ai] % shard_count_ != shard_index_) continue;
@@ -167,31 +164,24 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
             }
         }
     }
-    return recognize(masked);
+    return finish(core_->step(
+        previous_, now_, masked && n > 1 ? std::span<const std::uint8_t>(mask_) : std::span<const std::uint8_t>()));
 }
 
 bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> agents,
                               std::span<const std::pair<std::uint32_t, std::uint32_t>> observed) {
     if (const Due due = begin_step(sim_time_s, agents); due != Due::recognize) return due == Due::new_layout;
     const std::size_t n = ids_.size();
-    // The last step's marks undone where they are all the mask holds (time linear in the lists, not
-    // in the N(N−1) pairs), else the mask cleared.
-    if (marks_only_ && mask_.size() == core_->pairs()) {
-        for (const std::size_t p : marked_) mask_[p] = 0;
-    } else {
-        mask_.assign(core_->pairs(), 0);
-    }
-    marked_.clear();
-    marks_only_ = true;
+    // The pairs in view as the core's pair indices: no N(N−1) mask here (the core marks its own, on
+    // the card for CUDA), so a step's cost on the host is linear in the list.
+    listed_.clear();
     for (const auto& [actor, target] : observed) {
         if (actor % shard_count_ != shard_index_) continue;
         const auto ai = index_of(actor), ti = index_of(target);
         if (!ai || !ti || *ai == *ti) continue;
-        const std::size_t p = *ai * (n - 1) + (*ti > *ai ? *ti - 1 : *ti);
-        if (mask_[p] == 0) marked_.push_back(p);
-        mask_[p] = 1;
+        listed_.push_back(static_cast<std::uint32_t>(pair_index(n, *ai, *ti)));
     }
-    return recognize(true);
+    return finish(core_->step_listed(previous_, now_, listed_));
 }
 
 std::vector<Recognition> FrameRecognizer::all_pairs() const {

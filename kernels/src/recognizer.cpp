@@ -61,6 +61,29 @@ std::optional<std::string> cuda_device_summary() {
 #endif
 }
 
+std::span<const RecognizedPair> RecognitionCore::step_listed(std::span<const pair_math::Ship> before,
+                                                             std::span<const pair_math::Ship> now,
+                                                             std::span<const std::uint32_t> observed) {
+    const std::size_t n = pairs();
+    for (const std::uint32_t p : observed) {
+        if (p >= n) {
+            throw std::invalid_argument(fmt::format("recognition step: pair {} listed, of {} pairs", p, n));
+        }
+    }
+    if (n == 0) return step(before, now);
+    if (listed_mask_.size() != n) listed_mask_.assign(n, 0);
+    for (const std::uint32_t p : observed) listed_mask_[p] = 1;
+    // Unmarked however the step ends: the mask's cost stays linear in the lists.
+    struct Unmark {
+        std::vector<std::uint8_t>& mask;
+        std::span<const std::uint32_t> listed;
+        ~Unmark() {
+            for (const std::uint32_t p : listed) mask[p] = 0;
+        }
+    } unmark{listed_mask_, observed};
+    return step(before, now, listed_mask_);
+}
+
 std::unique_ptr<RecognitionCore> make_core(CoreKind kind, const ModelSet& models) {
     switch (kind) {
         case CoreKind::serial:

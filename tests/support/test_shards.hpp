@@ -1,6 +1,7 @@
 #pragma once
 // Actor flags for the recognition cores' shard tests: what FrameRecognizer hands a core
-// (RecognitionCore::set_actors) for one shard of several, over a layout of `agents` ships.
+// (RecognitionCore::set_actors) for one shard of several, over a layout of `agents` ships; and a
+// mask's pairs as the list that local views give (RecognitionCore::step_listed).
 
 #include "navint/kernels/recognizer.hpp"
 
@@ -35,6 +36,18 @@ inline std::vector<int> models_of(const std::vector<kernels::PairIntent>& all) {
     out.reserve(all.size());
     for (const kernels::PairIntent& r : all) out.push_back(r.model);
     return out;
+}
+
+/// The pairs a mask observes as a list for RecognitionCore::step_listed: in reverse pair order,
+/// every fourth one twice (a list need be neither sorted nor free of repeats).
+inline std::vector<std::uint32_t> listed_pairs(const std::vector<std::uint8_t>& mask) {
+    std::vector<std::uint32_t> list;
+    for (std::size_t p = mask.size(); p-- > 0;) {
+        if (mask[p] == 0) continue;
+        list.push_back(static_cast<std::uint32_t>(p));
+        if (p % 4 == 0) list.push_back(static_cast<std::uint32_t>(p));
+    }
+    return list;
 }
 
 }  // namespace navint::test_support

@@ -174,7 +174,10 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                 fleet.advance(2.0, 0.3);
                 for (std::size_t p = 0; p < mask.size(); ++p)
                     mask[p] = (p * 7 + static_cast<std::size_t>(step)) % 11 != 0;
+                // Every pair, a mask, or (every fourth step) the mask's pairs listed to the card
+                // (step_listed: in reverse order, some twice) while the cpu core takes the mask.
                 const bool masked = step % 2 == 1;
+                const bool listed = step % 4 == 3;
                 if (step == 8 && agents > 2) {  // a shard's actors from here on: every third one left out
                     std::vector<std::uint8_t> actors(agents);
                     for (std::size_t i = 0; i < agents; ++i) actors[i] = i % 3 != 1;
@@ -183,9 +186,11 @@ TEST(CudaCore, AgreesWithTheCpuCore) {
                 }
                 const auto a = cpu->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
                 const std::vector<RecognizedPair> expected(a.begin(), a.end());
-                const auto b = cuda->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
+                const auto b = listed
+                                   ? cuda->step_listed(before, fleet.ships(), test_support::listed_pairs(mask))
+                                   : cuda->step(before, fleet.ships(), masked ? mask : std::span<const std::uint8_t>());
                 const std::string where = std::to_string(count) + " models, agents " + std::to_string(agents) +
-                                          ", step " + std::to_string(step);
+                                          ", step " + std::to_string(step) + (listed ? " (listed)" : "");
                 ASSERT_NO_FATAL_FAILURE(expect_same_step(*cpu, *cuda, expected, b, models, where, 97, ties));
                 recognized += b.size();
                 unrecognized += cpu->pairs() - b.size();
@@ -236,7 +241,8 @@ TEST(CudaCore, AShardsCoreHoldsOnlyItsRowsAndAgreesWithTheCpuOneAsTheyChange) {
         full->step(before, fleet.ships(), observe);
         const auto a = cpu->step(before, fleet.ships(), observe);
         const std::vector<RecognizedPair> expected(a.begin(), a.end());
-        const auto b = cuda->step(before, fleet.ships(), observe);
+        const auto b = step % 4 == 3 ? cuda->step_listed(before, fleet.ships(), test_support::listed_pairs(mask))
+                                     : cuda->step(before, fleet.ships(), observe);
         if (step == 1) {
             EXPECT_GT(cuda->device_bytes(), 0U);
             EXPECT_LT(cuda->device_bytes() * 3, full->device_bytes())

@@ -531,6 +531,52 @@ TEST(Cores, ActorFlagsAreARowMask) {
     }
 }
 
+// step_listed (the pairs observed as a list of pair indices, as with local views) is step() over
+// the mask of the same pairs: the list in any order and with repeats, an empty list (no pair
+// observed), a list with an index past the pairs refused and the core stepping on as before.
+TEST(Cores, AListOfPairsObservedIsTheStepOverTheirMask) {
+    for (const CoreKind kind : {CoreKind::serial, CoreKind::cpu}) {
+        FilterConfig filter;
+        filter.forgetting = 0.9;
+        const ModelSet set = random_set(0, filter, 95);
+        auto listed = make_core(kind, set);
+        auto masked = make_core(kind, set);
+        constexpr std::size_t kAgents = 23;
+        listed->resize(kAgents);
+        masked->resize(kAgents);
+        RandomFleet fleet(kAgents, 3000.0, 13);
+        std::size_t recognized = 0, unobserved_with_history = 0;
+        for (int t = 0; t < 24; ++t) {
+            const std::vector<pair_math::Ship> before(fleet.ships().begin(), fleet.ships().end());
+            fleet.advance(2.0);
+            std::vector<std::uint8_t> mask(masked->pairs(), 0);
+            for (std::size_t p = 0; p < mask.size(); ++p) {  // every sixth step nothing is observed
+                mask[p] = t % 6 != 5 && (p * 13 + static_cast<std::size_t>(t) * 5) % 7 < 3 ? 1 : 0;
+            }
+            const std::vector<std::uint32_t> list = test_support::listed_pairs(mask);
+            if (t == 7) {
+                std::vector<std::uint32_t> bad = list;
+                bad.push_back(static_cast<std::uint32_t>(listed->pairs()));
+                EXPECT_THROW(listed->step_listed(before, fleet.ships(), bad), std::invalid_argument) << to_string(kind);
+            }
+            const auto a = listed->step_listed(before, fleet.ships(), list);
+            const std::vector<RecognizedPair> a_copy(a.begin(), a.end());
+            const auto b = masked->step(before, fleet.ships(), mask);
+            ASSERT_EQ(a_copy.size(), b.size()) << to_string(kind) << " step " << t;
+            for (std::size_t i = 0; i < b.size(); ++i) {
+                ASSERT_EQ(a_copy[i].pair, b[i].pair) << to_string(kind) << " step " << t;
+                ASSERT_EQ(a_copy[i].model, b[i].model) << to_string(kind) << " step " << t;
+                ASSERT_EQ(a_copy[i].confidence_q, b[i].confidence_q) << to_string(kind) << " step " << t;
+                if (mask[b[i].pair] == 0) ++unobserved_with_history;
+            }
+            ASSERT_EQ(listed->all_symbols(), masked->all_symbols()) << to_string(kind) << " step " << t;
+            recognized += b.size();
+        }
+        EXPECT_GT(recognized, 0U) << to_string(kind);
+        EXPECT_GT(unobserved_with_history, 0U) << to_string(kind) << ": no pair kept a result while not observed";
+    }
+}
+
 // A shard's cpu core holds state for its actors' rows only (given them before its first step), and
 // when the actors change it keeps every row with a history: what it recognizes is, step by step,
 // what the serial core (which holds every pair) recognizes with the same flags.

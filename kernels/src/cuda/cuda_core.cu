@@ -121,6 +121,13 @@ __global__ void __launch_bounds__(kBlock) count_kernel(const std::uint32_t* __re
     if (i == words) counts[i] = 0;
 }
 
+/// mask[listed[i]] = 1 for the `count` pairs a step_listed() lists (the mask cleared before).
+__global__ void __launch_bounds__(kBlock)
+    mark_kernel(std::uint8_t* __restrict__ mask, const std::uint32_t* __restrict__ listed, std::uint32_t count) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < count) mask[listed[i]] = 1;
+}
+
 /// A pair's result as the card holds it: the model in the low 16 bits (kNoModel where none), the
 /// confidence quantized as a step hands it out (quantize_confidence) in the high 16. Four bytes a
 /// pair written every step instead of a PairIntent's sixteen (PERF.md, 2026-12-23, fourth session).
@@ -550,6 +557,59 @@ public:
         if (before.size() != agents_ || now.size() != agents_ || (!observe.empty() && observe.size() != pairs())) {
             throw std::invalid_argument("recognition step: states or mask do not match the layout");
         }
+        return run(before, now, [&]() -> const std::uint8_t* {
+            if (observe.empty()) return nullptr;
+            mask_.resize(pairs());
+            NAVINT_CUDA(cudaMemcpyAsync(mask_.data(), observe.data(), pairs(), cudaMemcpyHostToDevice, stream_));
+            return mask_.data();
+        });
+    }
+
+    /// The list crosses to the card (4 bytes a pair listed, from page-locked memory) and marks a
+    /// mask cleared there: at 10,000 ships seeing 150 each, 6 MB instead of a 100 MB mask from
+    /// pageable memory (kernels/PERF.md, 2026-12-24, seventh session).
+    std::span<const RecognizedPair> step_listed(std::span<const pair_math::Ship> before,
+                                                std::span<const pair_math::Ship> now,
+                                                std::span<const std::uint32_t> observed) override {
+        if (pairs() == 0) return {};
+        if (before.size() != agents_ || now.size() != agents_) {
+            throw std::invalid_argument("recognition step: states do not match the layout");
+        }
+        if (observed.size() > std::numeric_limits<std::uint32_t>::max()) {
+            throw std::invalid_argument("recognition step: more pairs listed than a step takes");
+        }
+        // Checked while copied into page-locked memory (the last step's copies have all finished).
+        listed_staging_.reserve(observed.size());
+        std::uint32_t* staged = listed_staging_.data();
+        const auto total = static_cast<std::uint32_t>(pairs());
+        for (std::size_t i = 0; i < observed.size(); ++i) {
+            if (observed[i] >= total) {
+                throw std::invalid_argument("recognition step: pair " + std::to_string(observed[i]) + " listed, of " +
+                                            std::to_string(total) + " pairs");
+            }
+            staged[i] = observed[i];
+        }
+        return run(before, now, [&]() -> const std::uint8_t* {
+            mask_.resize(pairs());
+            NAVINT_CUDA(cudaMemsetAsync(mask_.data(), 0, pairs(), stream_));
+            if (!observed.empty()) {
+                if (listed_.size() < observed.size()) listed_.resize(std::max(observed.size(), 2 * listed_.size()));
+                NAVINT_CUDA(cudaMemcpyAsync(listed_.data(), staged, observed.size() * sizeof(std::uint32_t),
+                                            cudaMemcpyHostToDevice, stream_));
+                const auto count = static_cast<std::uint32_t>(observed.size());
+                mark_kernel<<<(count + kBlock - 1) / kBlock, kBlock, 0, stream_>>>(mask_.data(), listed_.data(), count);
+                NAVINT_CUDA_LAUNCHED("mark_kernel");
+            }
+            return mask_.data();
+        });
+    }
+
+    /// A step: the ships to the card, then `upload_observed()` (queues what the pairs observed
+    /// need on stream_, returns the device mask or nullptr for every pair), the chunks' kernels and
+    /// their lists back.
+    template <class UploadObserved>
+    std::span<const RecognizedPair> run(std::span<const pair_math::Ship> before, std::span<const pair_math::Ship> now,
+                                        UploadObserved&& upload_observed) {
         if (!allocated_) relayout(rows_);
         const std::size_t n = local_pairs();
         if (n == 0) return {};
@@ -562,10 +622,7 @@ public:
             NAVINT_CUDA(
                 cudaMemcpyAsync(turned_.data(), turned_staging_.data(), agents_, cudaMemcpyHostToDevice, stream_));
         }
-        if (!observe.empty()) {
-            mask_.resize(pairs());
-            NAVINT_CUDA(cudaMemcpyAsync(mask_.data(), observe.data(), pairs(), cudaMemcpyHostToDevice, stream_));
-        }
+        const std::uint8_t* mask = upload_observed();
         prm_.agents = static_cast<std::uint32_t>(agents_);
         prm_.stride = static_cast<std::uint32_t>(plane_stride(n));
         prm_.words = static_cast<std::uint32_t>(words());
@@ -578,7 +635,7 @@ public:
             prm_.first = static_cast<std::uint32_t>(lo);
             prm_.pairs = static_cast<std::uint32_t>(hi);
             const auto blocks = static_cast<unsigned>((hi - lo + kBlock - 1) / kBlock);
-            launch(blocks, observe.empty() ? nullptr : mask_.data());
+            launch(blocks, mask);
             // The chunk's warps' counts, scanned into each warp's place in the list (and the total),
             // then the gather of the pairs their words mark.
             const auto w0 = static_cast<std::uint32_t>(lo / 32);
@@ -671,7 +728,8 @@ public:
     std::size_t device_bytes() const override {
         return bt_.bytes() + weights_.bytes() + state_.bytes() + ring_.bytes() + symbol_.bytes() + results_.bytes() +
                compact_.bytes() + chosen_.bytes() + counts_.bytes() + offsets_.bytes() + ships_.bytes() +
-               mask_.bytes() + actors_.bytes() + turned_.bytes() + rows_device_.bytes() + temp_.bytes();
+               mask_.bytes() + listed_.bytes() + actors_.bytes() + turned_.bytes() + rows_device_.bytes() +
+               temp_.bytes();
     }
 
 private:
@@ -869,8 +927,10 @@ private:
     DeviceArray<int> offsets_;            // their exclusive scan: each word's place in the list, the total
     DeviceArray<pair_math::Ship> ships_;  // before, then now
     DeviceArray<std::uint8_t> mask_;      // global pairs
-    DeviceArray<std::uint8_t> actors_;    // set_actors(), while actors_set_
-    DeviceArray<std::uint8_t> turned_;    // per ship, 1 where it manoeuvred this step (manoeuvre margin only)
+    DeviceArray<std::uint32_t> listed_;   // step_listed(): the pairs listed (grown, not shrunk)
+    PinnedArray<std::uint32_t> listed_staging_;
+    DeviceArray<std::uint8_t> actors_;  // set_actors(), while actors_set_
+    DeviceArray<std::uint8_t> turned_;  // per ship, 1 where it manoeuvred this step (manoeuvre margin only)
     PinnedArray<std::uint8_t> turned_staging_;
     bool actors_set_ = false;
     DeviceArray<std::uint8_t> temp_;  // CUB's scratch (the scan)

@@ -121,8 +121,8 @@ private:
     /// (this frame becomes the previous state), or one that recognizes.
     enum class Due { no, new_layout, recognize };
     Due begin_step(double sim_time_s, std::span<const AgentSample> agents);
-    /// The recognition of a due step, over mask_ when `masked`.
-    bool recognize(bool masked);
+    /// A due step's end: its intentions as recognitions, this step's state kept as the previous.
+    bool finish(std::span<const RecognizedPair> intents);
     /// The shard's actors to the core (none to set while unsharded).
     void apply_shard();
 
@@ -140,10 +140,9 @@ private:
     // swaps them), the state at that step and at the one before it.
     std::vector<pair_math::Ship> previous_;
     std::vector<pair_math::Ship> now_;
-    bool have_previous_ = false;       // previous_ belongs to the current layout
-    std::vector<std::uint8_t> mask_;   // per pair, when a pair filter or a list of pairs is given
-    std::vector<std::size_t> marked_;  // the pairs a list set in mask_
-    bool marks_only_ = false;          // mask_ is 0 but at marked_ (a list made it, not a filter)
+    bool have_previous_ = false;         // previous_ belongs to the current layout
+    std::vector<std::uint8_t> mask_;     // per pair, when a pair filter is given
+    std::vector<std::uint32_t> listed_;  // the pairs a list of pairs in view gives (pair indices)
     std::vector<Recognition> recognitions_;
     std::uint32_t shard_index_ = 0;
     std::uint32_t shard_count_ = 1;

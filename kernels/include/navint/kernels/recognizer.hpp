@@ -101,6 +101,15 @@ public:
     virtual std::span<const RecognizedPair> step(std::span<const pair_math::Ship> before,
                                                  std::span<const pair_math::Ship> now,
                                                  std::span<const std::uint8_t> observe = {}) = 0;
+    /// step() with the pairs observed given as a list of pair indices (pair_index; any order,
+    /// repeats allowed) instead of a mask: a pair not listed is not observed this step. What a
+    /// recognizer with local views has, a few hundred pairs a ship rather than N·(N−1). The CUDA
+    /// implementation sends the list to the card and marks its mask there, instead of an
+    /// N·(N−1)-byte mask across PCIe every step; the default marks a mask of its own (and unmarks
+    /// it after) and calls step(). Throws std::invalid_argument for an index not below pairs().
+    virtual std::span<const RecognizedPair> step_listed(std::span<const pair_math::Ship> before,
+                                                        std::span<const pair_math::Ship> now,
+                                                        std::span<const std::uint32_t> observed);
     /// The actors whose pairs this core observes (a recognizer shard's): one byte per agent, 0 for
     /// an actor whose pairs are never observed, as if masked out at every step. Empty: every actor.
     /// Holds for the following steps, until the next call or resize() (which clears it). A shard
@@ -137,6 +146,9 @@ public:
     virtual std::size_t device_bytes() const { return 0; }
     /// Host memory held for the pairs' state (cpu), bytes.
     virtual std::size_t host_bytes() const { return 0; }
+
+private:
+    std::vector<std::uint8_t> listed_mask_;  // step_listed's default: every byte 0 between calls
 };
 
 enum class CoreKind { serial, cpu, cuda };
