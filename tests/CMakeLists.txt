@@ -20,9 +20,10 @@ add_test(NAME cli.visibility_help COMMAND ${_expect} 0 "line of sight" -- $<TARG
 add_test(NAME cli.bench_recognize_small COMMAND ${_expect} 0 "\"backend\":\"cpu\",.*\"pairs\":90"
          -- $<TARGET_FILE:navint> bench recognize --backends cpu --agents 10 --seconds 0.05 --json)
 # Through the frame recognizer with a list of pairs in view, as the service with local views: each
-# of 30 ships seen by 5 others (self-pairs drawn are left out), some pairs recognized.
+# of 30 ships seen by 5 others (self-pairs drawn are left out), some pairs recognized; and the
+# core's step alone over the same lists timed.
 add_test(NAME cli.bench_recognize_in_view COMMAND ${_expect} 0
-         "\"agents\":30,.*\"in_view\":5,.*\"pairs_in_view\":1[0-9][0-9],.*\"recognized\":[1-9][0-9.]*,"
+         "\"agents\":30,.*\"core_ms_per_frame\":[0-9.]*[1-9][0-9.]*,.*\"in_view\":5,.*\"pairs_in_view\":1[0-9][0-9],.*\"recognized\":[1-9][0-9.]*,"
          -- $<TARGET_FILE:navint> bench recognize --backends serial,cpu --agents 30 --in-view 5 --seconds 0.05 --json)
 add_test(NAME cli.bench_recognize_bad_backend COMMAND ${_expect} 2 "--backends: unknown backend 'gpu'"
          -- $<TARGET_FILE:navint> bench recognize --backends gpu --agents 10 --seconds 0.05)

@@ -2,9 +2,12 @@
 
 #include "packed_models.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -134,13 +137,56 @@ FrameRecognizer::Due FrameRecognizer::begin_step(double sim_time_s, std::span<co
     return Due::recognize;
 }
 
+namespace {
+
+/// Lists this long or longer are made over on cpu_threads() threads (at 10,000 ships seeing 150
+/// each, 1.5 million pairs in view and 3.4 million intentions a step: kernels/PERF.md, 2026-12-24,
+/// seventh session); shorter ones on the caller's.
+constexpr std::size_t kParallelFrom = std::size_t{1} << 16;
+
+/// body(lo, hi) over [0, count) in one piece per thread, or in one piece below kParallelFrom.
+template <class Body>
+void in_pieces(std::size_t count, Body&& body) {
+    const int threads = count < kParallelFrom ? 1 : std::max(1, std::min(cpu_threads(), static_cast<int>(count >> 15)));
+    if (threads == 1) {
+        body(std::size_t{0}, count);
+        return;
+    }
+#pragma omp parallel num_threads(threads)
+    {
+        const auto k = static_cast<std::size_t>(omp_get_thread_num());
+        const auto of = static_cast<std::size_t>(omp_get_num_threads());
+        body(count * k / of, count * (k + 1) / of);
+    }
+}
+
+}  // namespace
+
 bool FrameRecognizer::finish(std::span<const RecognizedPair> intents) {
     const std::size_t n = ids_.size();
-    recognitions_.clear();
-    for (const RecognizedPair& i : intents) {
-        const auto [ai, ti] = pair_agents(n, i.pair);
-        recognitions_.push_back({ids_[ai], ids_[ti], i.result()});
-    }
+    // Resized, not cleared and refilled: a step's list as long as the last one's costs no writes
+    // before its own.
+    recognitions_.resize(intents.size());
+    in_pieces(intents.size(), [&](std::size_t lo, std::size_t hi) {
+        if (lo >= hi) return;
+        // A step's list is in pair order, so its actors only rise: each pair's row found by
+        // stepping from the one before's, not by dividing (two 64-bit divisions a pair).
+        std::size_t actor = pair_agents(n, intents[lo].pair).first;
+        std::size_t row_start = actor * (n - 1);
+        for (std::size_t k = lo; k < hi; ++k) {
+            const RecognizedPair& i = intents[k];
+            if (i.pair < row_start) {  // not in pair order after all: found by division
+                actor = pair_agents(n, i.pair).first;
+                row_start = actor * (n - 1);
+            }
+            while (i.pair - row_start >= n - 1) {
+                ++actor;
+                row_start += n - 1;
+            }
+            const std::size_t t = i.pair - row_start;
+            recognitions_[k] = {ids_[actor], ids_[t >= actor ? t + 1 : t], i.result()};
+        }
+    });
     previous_.swap(now_);
     ++steps_;
     return true;
@@ -174,13 +220,21 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
     const std::size_t n = ids_.size();
     // The pairs in view as the core's pair indices: no N(N−1) mask here (the core marks its own, on
     // the card for CUDA), so a step's cost on the host is linear in the list.
-    listed_.clear();
-    for (const auto& [actor, target] : observed) {
-        if (actor % shard_count_ != shard_index_) continue;
-        const auto ai = index_of(actor), ti = index_of(target);
-        if (!ai || !ti || *ai == *ti) continue;
-        listed_.push_back(static_cast<std::uint32_t>(pair_index(n, *ai, *ti)));
-    }
+    // Each listed pair at its own place (or kNotListed: another shard's actor, a ship not in the
+    // layout, a ship and itself), then those left out taken out.
+    constexpr std::uint32_t kNotListed = std::numeric_limits<std::uint32_t>::max();
+    listed_.resize(observed.size());
+    in_pieces(observed.size(), [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t k = lo; k < hi; ++k) {
+            const auto& [actor, target] = observed[k];
+            listed_[k] = kNotListed;
+            if (shard_count_ > 1 && actor % shard_count_ != shard_index_) continue;
+            const auto ai = index_of(actor), ti = index_of(target);
+            if (!ai || !ti || *ai == *ti) continue;
+            listed_[k] = static_cast<std::uint32_t>(pair_index(n, *ai, *ti));
+        }
+    });
+    std::erase(listed_, kNotListed);
     return finish(core_->step_listed(previous_, now_, listed_));
 }
 

@@ -3,6 +3,7 @@
 // pairs in view given as a list (as the service has them) recognize what the same filter does.
 
 #include "navint/kernels/frame_recognizer.hpp"
+#include "navint/kernels/random_fleet.hpp"
 #include "navint/recognizer/recognizer_service.hpp"
 #include "navint/simulator/runner.hpp"
 
@@ -146,9 +147,61 @@ TEST(Shards, AListThatChangesEveryStepRecognizesWhatTheSameFilterDoes) {
             previous = now;
             ASSERT_EQ(keys(listed.recognitions()), now) << "ids ×" << scale << ", at t=" << t;
             ASSERT_EQ(keys(in_order.recognitions()), now) << "ids ×" << scale << ", at t=" << t;
+            // A step's list made into ship ids is what every pair's result says (each made apart).
+            std::vector<kernels::Recognition> held;
+            for (const kernels::Recognition& r : listed.all_pairs())
+                if (r.result.model >= 0) held.push_back(r);
+            ASSERT_EQ(keys(held), now) << "ids ×" << scale << ", at t=" << t;
         }
         EXPECT_GT(steps, 150);
         EXPECT_GT(recognized, 300);  // real intentions compared
         EXPECT_GT(differed, 20);     // and they changed from step to step
+    }
+}
+
+// Past 65,536 pairs listed and as many intentions, the frame recognizer makes the list into pair
+// indices and the intentions into ship ids on several threads (FrameRecognizer::finish): what it
+// hands out is still what every pair's result says and what the same pairs as a filter give, with
+// a shard's actors and without.
+TEST(Shards, LongListsMadeOverOnSeveralThreadsRecognizeWhatTheFilterDoes) {
+    const ModelSet models = load_model_set(kScenarios / "models" / "default.json");
+    constexpr std::size_t kShips = 1000;  // 999,000 pairs
+    for (const std::uint32_t shards : {1U, 2U}) {
+        kernels::FrameRecognizer filtered(models, kernels::CoreKind::cpu);
+        kernels::FrameRecognizer listed(models, kernels::CoreKind::cpu);
+        filtered.set_shard(shards - 1, shards);
+        listed.set_shard(shards - 1, shards);
+        kernels::RandomFleet fleet(kShips, 1500.0, 21);
+        std::size_t most = 0;
+        for (int step = 0; step < 6; ++step) {
+            std::vector<kernels::AgentSample> agents;
+            for (std::size_t i = 0; i < kShips; ++i) {
+                const kernels::pair_math::Ship& s = fleet.ships()[i];
+                agents.push_back(
+                    {static_cast<std::uint32_t>(3 * i + 5), {{s.x, s.y}, std::atan2(s.hx, s.hy), s.speed}});
+            }
+            fleet.advance(models.symbol_period_s);
+            const auto filter = [step](std::uint32_t actor, std::uint32_t target) {
+                return (actor + 2 * target + static_cast<std::uint32_t>(step)) % 5 != 0;
+            };
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> in_view;
+            for (const auto& a : agents) {
+                for (const auto& b : agents) {
+                    if (filter(a.id, b.id)) in_view.emplace_back(a.id, b.id);  // a ship and itself too
+                }
+            }
+            const double t = step * models.symbol_period_s;
+            const bool stepped = filtered.observe(t, agents, filter);
+            ASSERT_EQ(listed.observe(t, agents, in_view), stepped);
+            if (step == 0) continue;  // the first frame only starts the layout
+            const std::vector<Key> now = keys(filtered.recognitions());
+            ASSERT_EQ(keys(listed.recognitions()), now) << shards << " shard(s), step " << step;
+            std::vector<kernels::Recognition> held;
+            for (const kernels::Recognition& r : listed.all_pairs())
+                if (r.result.model >= 0) held.push_back(r);
+            ASSERT_EQ(keys(held), now) << shards << " shard(s), step " << step;
+            most = std::max(most, now.size());
+        }
+        EXPECT_GT(most, std::size_t{1} << 16) << shards << " shard(s): too few intentions to be made over in pieces";
     }
 }

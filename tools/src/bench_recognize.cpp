@@ -8,7 +8,8 @@
 // algorithm: every pair and model one at a time, the forward algorithm over the whole sliding
 // window recomputed each step (window of --serial-window symbols); cpu and cuda run the model
 // file's filter. With --in-view K, each step goes through the frame recognizer with the list of
-// pairs in view, as the recognizer service steps with local views (every ship seen by K others).
+// pairs in view, as the recognizer service steps with local views (every ship seen by K others),
+// and then the core alone over the same lists (core_ms_per_frame).
 
 #include "commands.hpp"
 #include "svg_plot.hpp"
@@ -30,6 +31,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <optional>
 #include <random>
@@ -120,7 +122,8 @@ struct Measurement {
     double recognized = 0.0;                      // mean pairs with an intention per frame
     std::vector<std::size_t> recognized_by_step;  // the first kCountedSteps steps, warm-up included
     std::size_t device_bytes = 0;
-    std::size_t pairs_in_view = 0;  // measure_in_view: the pairs listed a step (those drawn, self-pairs left out)
+    std::size_t pairs_in_view = 0;   // measure_in_view: the pairs listed a step (those drawn, self-pairs left out)
+    double core_ms_per_frame = 0.0;  // measure_in_view: the core's step_listed alone over the same lists (median)
 };
 
 /// The frames of a fleet as `measure` replays them.
@@ -214,19 +217,14 @@ Measurement measure(kernels::RecognitionCore& core, const Frames& frames, double
 /// As the recognizer service steps with local views: through a FrameRecognizer, each step given
 /// the list of (actor, target) pairs in view, every ship seen by `in_view` others drawn anew each
 /// step (before the clock starts). A step's time includes making the list into the pairs observed.
-Measurement measure_in_view(std::unique_ptr<kernels::RecognitionCore> core, const ModelSet& models,
-                            const Frames& frames, std::size_t in_view, double seconds, int warm_steps,
-                            std::uint64_t seed) {
-    kernels::RecognitionCore& held = *core;
-    kernels::FrameRecognizer recognizer(models, std::move(core));
+/// Then, with a core of its own, the core's step_listed alone over the same lists as pair indices
+/// (core_ms_per_frame): the difference is what the frame recognizer adds on the host.
+Measurement measure_in_view(const std::function<std::unique_ptr<kernels::RecognitionCore>()>& new_core,
+                            const ModelSet& models, const Frames& frames, std::size_t in_view, double seconds,
+                            int warm_steps, std::uint64_t seed) {
     const std::size_t n = frames.front().size();
-    std::vector<std::vector<kernels::AgentSample>> samples(frames.size());
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-        for (std::size_t i = 0; i < n; ++i) {
-            const kernels::pair_math::Ship& s = frames[f][i];
-            samples[f].push_back({static_cast<std::uint32_t>(i + 1), {{s.x, s.y}, std::atan2(s.hx, s.hy), s.speed}});
-        }
-    }
+    // Ship i + 1 of every frame is frames[f][i]: the frame recognizer's layout (ids sorted) is the
+    // frames' order, so pair (actor, target) is pair_index(n, actor − 1, target − 1) in both.
     std::mt19937_64 rng(seed);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> listed;
     auto draw = [&] {
@@ -239,21 +237,56 @@ Measurement measure_in_view(std::unique_ptr<kernels::RecognitionCore> core, cons
         }
     };
     using clock = std::chrono::steady_clock;
-    const double period = models.symbol_period_s;
-    std::size_t k = 0;
-    recognizer.observe(0.0, samples[0], listed);  // the first frame: the state before the first step
     Measurement m;
+    {
+        auto core = new_core();
+        kernels::RecognitionCore& held = *core;
+        kernels::FrameRecognizer recognizer(models, std::move(core));
+        std::vector<std::vector<kernels::AgentSample>> samples(frames.size());
+        for (std::size_t f = 0; f < frames.size(); ++f) {
+            for (std::size_t i = 0; i < n; ++i) {
+                const kernels::pair_math::Ship& s = frames[f][i];
+                samples[f].push_back(
+                    {static_cast<std::uint32_t>(i + 1), {{s.x, s.y}, std::atan2(s.hx, s.hy), s.speed}});
+            }
+        }
+        const double period = models.symbol_period_s;
+        std::size_t k = 0;
+        recognizer.observe(0.0, samples[0], listed);  // the first frame: the state before the first step
+        auto one = [&] {
+            ++k;
+            draw();
+            const auto t0 = clock::now();
+            recognizer.observe(static_cast<double>(k) * period, samples[k % frames.size()], listed);
+            const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+            return std::pair{ms, recognizer.recognitions().size()};
+        };
+        time_steps(one, seconds, warm_steps, 0, m);
+        m.device_bytes = held.device_bytes();
+        m.pairs_in_view = listed.size();
+    }
+    // The core alone (the frame recognizer's freed first: one core's state on the card at a time).
+    auto core = new_core();
+    core->resize(n);
+    rng.seed(seed);
+    std::vector<std::uint32_t> indices;
+    std::size_t k = 0;
     auto one = [&] {
+        const auto& before = frames[k % frames.size()];
+        const auto& now = frames[(k + 1) % frames.size()];
         ++k;
         draw();
+        indices.clear();
+        for (const auto& [actor, target] : listed)
+            indices.push_back(static_cast<std::uint32_t>(kernels::pair_index(n, actor - 1, target - 1)));
         const auto t0 = clock::now();
-        recognizer.observe(static_cast<double>(k) * period, samples[k % frames.size()], listed);
+        const auto intents = core->step_listed(before, now, indices);
         const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-        return std::pair{ms, recognizer.recognitions().size()};
+        return std::pair{ms, intents.size()};
     };
-    time_steps(one, seconds, warm_steps, 0, m);
-    m.device_bytes = held.device_bytes();
-    m.pairs_in_view = listed.size();
+    Measurement alone;
+    time_steps(one, seconds, warm_steps, 0, alone);
+    m.core_ms_per_frame = alone.ms_per_frame;
     return m;
 }
 
@@ -365,9 +398,10 @@ int run_bench_recognize(const BenchRecognizeOptions& o) {
             if (!o.fleets.empty() && fleets_written.insert(agents).second) write_fleet(o.fleets, frames);
             Measurement r;
             if (o.in_view > 0) {
-                r = measure_in_view(new_core(), m, frames, o.in_view, o.seconds, window + 1, o.seed);
+                r = measure_in_view(new_core, m, frames, o.in_view, o.seconds, window + 1, o.seed);
                 row["in_view"] = o.in_view;
                 row["pairs_in_view"] = r.pairs_in_view;
+                row["core_ms_per_frame"] = round_to(r.core_ms_per_frame, 4);
             } else {
                 r = measure(*core, frames, o.seconds, window + 1, o.fleets.empty() ? 0 : kCountedSteps);
             }
@@ -460,8 +494,8 @@ void add_bench_recognize_command(CLI::App& bench) {
     cmd->add_option("--in-view", o->in_view,
                     "recognize as the recognizer service does with local views: through the frame recognizer, each "
                     "step given the list of pairs in view, every ship seen by this many others drawn at random each "
-                    "step (the list made into the pairs observed is timed with the step; 0: every pair, straight "
-                    "to the core)")
+                    "step (the list made into the pairs observed is timed with the step), then the core's step "
+                    "alone over the same lists (core_ms_per_frame; 0: every pair, straight to the core)")
         ->capture_default_str();
     cmd->add_flag("--json", o->json, "one JSON object per line (the first describes the machine)");
     cmd->add_option("--plot", o->plot, "write frames/s against ships as an SVG plot");
