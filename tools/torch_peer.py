@@ -31,7 +31,8 @@ import torch
 OOM = getattr(torch, "OutOfMemoryError", RuntimeError)  # torch < 2.1: a RuntimeError
 FRAMES = 16  # as navint bench recognize: 16 frames replayed in a loop
 RADIX = {"distance_trend": 3, "bearing_trend": 3, "actor_faces_target": 2, "target_faces_actor": 2,
-         "headings_alike": 2, "relative_speed": 3, "target_aspect": 4, "closest_approach": 3}
+         "headings_alike": 2, "relative_speed": 3, "target_aspect": 4, "closest_approach": 3,
+         "actor_speed_trend": 3}
 
 
 def load_models(path, device):
@@ -115,6 +116,8 @@ def symbols(F, a0, t0, a1, t1):
             cx, cy = rx + vx * tcpa, ry + vy * tcpa
             cpa = torch.sqrt(cx * cx + cy * cy)
             v = torch.where(tcpa <= 0.0, 2, torch.where(cpa < f["t"], 0, torch.where(cpa < 10.0 * f["t"], 1, 2)))
+        elif name == "actor_speed_trend":
+            v = trend(asp - a0[:, 4], f["t"])
         else:
             raise SystemExit(f"unknown feature {name}")
         sym = sym * f["radix"] + v

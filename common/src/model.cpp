@@ -19,7 +19,7 @@ struct FeatureInfo {
     double default_threshold;
 };
 
-constexpr std::array<FeatureInfo, 8> kFeatures{{
+constexpr std::array<FeatureInfo, 9> kFeatures{{
     {Feature::distance_trend, "distance_trend", "dist", 3, 5.0},
     {Feature::bearing_trend, "bearing_trend", "bear", 3, 0.5},
     {Feature::actor_faces_target, "actor_faces_target", "afac", 2, 30.0},
@@ -28,6 +28,7 @@ constexpr std::array<FeatureInfo, 8> kFeatures{{
     {Feature::relative_speed, "relative_speed", "rspd", 3, 0.5},
     {Feature::target_aspect, "target_aspect", "aspc", 4, 0.0},
     {Feature::closest_approach, "closest_approach", "cpa", 3, 60.0},
+    {Feature::actor_speed_trend, "actor_speed_trend", "aspd", 3, 0.5},
 }};
 
 const FeatureInfo& info(Feature f) {

@@ -15,6 +15,7 @@ static_assert(pair_math::headings_alike == static_cast<int>(Feature::headings_al
 static_assert(pair_math::relative_speed == static_cast<int>(Feature::relative_speed));
 static_assert(pair_math::target_aspect == static_cast<int>(Feature::target_aspect));
 static_assert(pair_math::closest_approach == static_cast<int>(Feature::closest_approach));
+static_assert(pair_math::actor_speed_trend == static_cast<int>(Feature::actor_speed_trend));
 
 pair_math::Ship to_ship(const Kinematics& k) {
     return {k.position.x_m, k.position.y_m, std::sin(k.heading_rad), std::cos(k.heading_rad), k.speed_mps};

@@ -607,7 +607,7 @@ TEST_F(SimulatorDds, PlannerDetectsTheBlockadeOverDds) {
     sim::SimulatorOptions o;
     o.mode = sim::PacingMode::realtime;
     o.time_scale = 50.0;
-    o.max_frames = static_cast<std::uint64_t>(420.0 * s.physics_hz);  // past the blockade's start (~302 s)
+    o.max_frames = static_cast<std::uint64_t>(420.0 * s.physics_hz);  // past the blockade's detection (~308 s)
     o.wait_for_state_readers = 5;                                     // controller, visibility, 2 shards, planner
     o.republish_world_s = 0.5;  // copies of the map and the ships' list, ignored: the blockade is still seen
     sim::SimulatorService simulator(sim_participant, s, o);

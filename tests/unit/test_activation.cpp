@@ -158,12 +158,15 @@ TEST(Evidence, BlockadeNeedsThreeDistinctInterceptorsOfTheSameVessel) {
     const NetworkSpec spec = load_network(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "networks" / "blockade.json");
     const std::size_t intercepts = *spec.node("intercepts");
     Poses poses;
-    std::vector<Recognized> r{{10, 1, Intention::intercept},
-                              {11, 1, Intention::intercept},
-                              {12, 2, Intention::intercept},   // another vessel
-                              {10, 1, Intention::intercept}};  // the same ship twice
+    // Each held four recognition frames in a row: the shipped network's min_steps.
+    std::vector<Recognized> r{{10, 1, Intention::intercept, 4},
+                              {11, 1, Intention::intercept, 5},
+                              {12, 2, Intention::intercept, 4},   // another vessel
+                              {10, 1, Intention::intercept, 4}};  // the same ship twice
     EXPECT_EQ(origin_inputs(spec, 1, r, {}, poses)[intercepts], 0.0) << "two distinct ships are not a blockade";
-    r.push_back({13, 1, Intention::intercept});
+    r.push_back({13, 1, Intention::intercept, 3});
+    EXPECT_EQ(origin_inputs(spec, 1, r, {}, poses)[intercepts], 0.0) << "an intercept three frames old counted";
+    r.back().held_steps = 4;
     EXPECT_EQ(origin_inputs(spec, 1, r, {}, poses)[intercepts], 1.0);
     EXPECT_EQ(origin_inputs(spec, 2, r, {}, poses)[intercepts], 0.0);
 }

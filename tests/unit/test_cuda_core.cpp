@@ -22,15 +22,15 @@ using namespace navint::kernels;
 namespace {
 
 /// `count` random models (six, as shipped, unless told; the CUDA core has a kernel of its own for
-/// six) over the default evidence variables (2592 symbols), the last the background. A manoeuvre
-/// margin, where given, binds at turns of more than 8° (the fleet turns up to 17°).
+/// six) over the default evidence variables and the actor's speed trend (7776 symbols), the last the
+/// background. A manoeuvre margin, where given, binds at turns of more than 8° (the fleet turns up to 17°).
 ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switch_margin = 0.0,
                        double manoeuvre_margin = 0.0, int count = 6) {
     ModelSet s;
-    s.features = {{Feature::distance_trend, 5.0},     {Feature::bearing_trend, 0.15},
-                  {Feature::actor_faces_target, 1.0}, {Feature::target_faces_actor, 30.0},
-                  {Feature::headings_alike, 30.0},    {Feature::target_aspect, 0.0},
-                  {Feature::closest_approach, 60.0},  {Feature::relative_speed, 2.5}};
+    s.features = {
+        {Feature::distance_trend, 5.0},      {Feature::bearing_trend, 0.15},  {Feature::actor_faces_target, 1.0},
+        {Feature::target_faces_actor, 30.0}, {Feature::headings_alike, 30.0}, {Feature::target_aspect, 0.0},
+        {Feature::closest_approach, 60.0},   {Feature::relative_speed, 2.5},  {Feature::actor_speed_trend, 0.2}};
     s.filter.mode = mode;
     s.filter.window_symbols = 9;
     s.filter.forgetting = 0.95;
@@ -38,7 +38,7 @@ ModelSet random_models(FilterConfig::Mode mode, std::uint64_t seed, double switc
     s.filter.manoeuvre_margin = manoeuvre_margin;
     s.filter.manoeuvre_turn_deg = 8.0;
     s.min_symbols = 2;
-    s.threshold_per_symbol = -7.9;  // between random models' typical scores: both outcomes occur
+    s.threshold_per_symbol = -9.0;  // between random models' typical scores: both outcomes occur
     s.max_range_m = 2500.0;
     s.min_actor_speed_mps = 1.0;
     const int states[] = {6, 5, 6, 3, 6, 4, 2, 5};

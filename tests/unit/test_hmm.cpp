@@ -141,8 +141,16 @@ TEST(Symbolizer, EachEvidenceVariable) {
     EXPECT_EQ(value(Feature::actor_faces_target, a0, a1), 1);
     EXPECT_EQ(value(Feature::target_faces_actor, a0, a1), 0);  // the target heads north, the actor is east
     EXPECT_EQ(value(Feature::headings_alike, a0, a1), 0);
-    EXPECT_EQ(value(Feature::relative_speed, a0, a1), 0);  // faster
-    EXPECT_EQ(value(Feature::target_aspect, a0, a1), 1);   // starboard of the target
+    EXPECT_EQ(value(Feature::relative_speed, a0, a1), 0);     // faster
+    EXPECT_EQ(value(Feature::target_aspect, a0, a1), 1);      // starboard of the target
+    EXPECT_EQ(value(Feature::actor_speed_trend, a0, a1), 2);  // holding 8 m/s
+    const Kinematics faster{{983, 0}, deg_to_rad(270.0), 8.6};
+    const Kinematics slower{{985, 0}, deg_to_rad(270.0), 7.4};
+    EXPECT_EQ(value(Feature::actor_speed_trend, a0, faster), 0);  // speeding up by 0.6 m/s, over the 0.5 default
+    EXPECT_EQ(value(Feature::actor_speed_trend, a0, slower), 1);  // slowing down
+    EXPECT_EQ(feature_value({Feature::actor_speed_trend, 1.0}, a0, t0, faster, t1), 2);  // within a 1 m/s threshold
+    const Kinematics target_faster{{0, 10}, 0.0, 6.0};  // the target's own change is not the actor's
+    EXPECT_EQ(feature_value({Feature::actor_speed_trend, 0.5}, a0, t0, a1, target_faster), 2);
     // Bearing from the actor to the target turns as the target moves north: from 270° toward 270.6°.
     EXPECT_EQ(value(Feature::bearing_trend, a0, a1), 0);
     const auto thesis = thesis_features();

@@ -73,7 +73,7 @@ TEST(Models, TrainingOptionsAreReadBackFromTheRecord) {
     for (const std::string info : {"", "[1, 2]", "not json"}) {
         m.training_info = info;
         o = train_options_of(m);
-        EXPECT_EQ(o.baum_welch.restarts, 3) << info;
+        EXPECT_EQ(o.baum_welch.restarts, kTrainRestarts) << info;
         EXPECT_EQ(o.folds, 4) << info;
         EXPECT_EQ(o.baum_welch.seed, 1U) << info;
         EXPECT_EQ(o.state_candidates, (std::vector<int>{2, 3, 4, 5, 6})) << info;
@@ -106,7 +106,7 @@ TEST(Models, EachFeatureHasItsOwnShortName) {
         EXPECT_LE(a.size(), 4U) << name;
         EXPECT_TRUE(seen.insert(a).second) << name << ": " << a << " is taken";
     }
-    EXPECT_EQ(seen.size(), 8U);  // every feature was read from the list
+    EXPECT_EQ(seen.size(), 9U);  // every feature was read from the list
 }
 
 TEST(Models, RoundTripThroughTheFile) {

@@ -134,7 +134,9 @@ TEST_F(PlannerTest, ThreeInterceptsMakeABlockadeWithItsMembersAndOneAlertEachWay
         }
     }
     ASSERT_GT(detected_at, 0U) << "no blockade after 10 frames of three intercepts";
-    EXPECT_LE(detected_at, 3U) << "the blockade network takes too long";
+    // The shipped network counts an intercept from its fourth frame in a row (min_steps 4).
+    EXPECT_GE(detected_at, 4U) << "the blockade counted intercepts younger than four frames";
+    EXPECT_LE(detected_at, 5U) << "the blockade network takes too long";
     // Two detections: "blockade" and the first step of hammer and anvil; no hammer without the hammer.
     EXPECT_EQ(started, 2U);
     for (int k = 0; k < 120; ++k) ended += alerts(planner_.step(frame()), PlannerAlert::Kind::plan_detected, false);
@@ -143,24 +145,25 @@ TEST_F(PlannerTest, ThreeInterceptsMakeABlockadeWithItsMembersAndOneAlertEachWay
 }
 
 TEST_F(PlannerTest, AShipStaysAPlanMemberForTheMemberMemoryAfterItsLastEvidence) {
-    // Ships 10-12 hold the blockade throughout; ship 13 intercepts with them for the first two
-    // frames only (2 s apart). It stays a member while its last evidence is at most 60 s old
+    // Ships 10-12 hold the blockade throughout; ship 13 intercepts with them for the first four
+    // frames only (2 s apart; the shipped network counts an intercept from its fourth frame in a
+    // row). It stays a member while its last evidence is at most 60 s old
     // (PlannerOptions::member_memory_s), and no longer after; ship 12 feeds again only now and then.
     std::vector<std::vector<std::uint32_t>> members;  // per frame, while detected
     for (int k = 1; k <= 40; ++k) {
-        const bool twelve = k % 10 == 1;
+        const bool twelve = k % 10 >= 1 && k % 10 <= 4;
         std::vector<Recognized> r = intercepts({10, 11});
         if (twelve) r.push_back({12, 1, Intention::intercept});
-        if (k <= 2) r.push_back({13, 1, Intention::intercept});
+        if (k <= 4) r.push_back({13, 1, Intention::intercept});
         // Ship 12's gaps leave two intercepts: the blockade's node holds by its decay meanwhile.
         if (!twelve) r.push_back({9, 1, Intention::intercept});
         const auto& out = planner_.step(frame(std::move(r)));
         const PlanDetection* p = plan(out, "blockade");
         members.push_back(p != nullptr ? p->members : std::vector<std::uint32_t>{});
     }
-    // Frame k is at 2k s; ship 13's last evidence at frame 2 (4 s): a member up to 64 s (frame 32).
-    EXPECT_EQ(members[31], (std::vector<std::uint32_t>{9, 10, 11, 12, 13}));
-    EXPECT_EQ(members[32], (std::vector<std::uint32_t>{9, 10, 11, 12}));
+    // Frame k is at 2k s; ship 13's last evidence at frame 4 (8 s): a member up to 68 s (frame 34).
+    EXPECT_EQ(members[33], (std::vector<std::uint32_t>{9, 10, 11, 12, 13}));
+    EXPECT_EQ(members[34], (std::vector<std::uint32_t>{9, 10, 11, 12}));
     EXPECT_EQ(members[39], (std::vector<std::uint32_t>{9, 10, 11, 12}));
 }
 

@@ -164,7 +164,10 @@ TEST(Shards, AListThatChangesEveryStepRecognizesWhatTheSameFilterDoes) {
 // hands out is still what every pair's result says and what the same pairs as a filter give, with
 // a shard's actors and without.
 TEST(Shards, LongListsMadeOverOnSeveralThreadsRecognizeWhatTheFilterDoes) {
-    const ModelSet models = load_model_set(kScenarios / "models" / "default.json");
+    ModelSet models = load_model_set(kScenarios / "models" / "default.json");
+    // Laxer than the shipped threshold, so that a shard's half of the random fleet has more than
+    // 65,536 pairs with an intention (the shipped models give it about 59,000).
+    models.threshold_per_symbol -= 2.0;
     constexpr std::size_t kShips = 1000;  // 999,000 pairs
     for (const std::uint32_t shards : {1U, 2U}) {
         kernels::FrameRecognizer filtered(models, kernels::CoreKind::cpu);

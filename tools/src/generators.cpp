@@ -138,6 +138,13 @@ Scenario generate_scenario(Intention intention, std::uint64_t seed) {
         default:
             break;
     }
+    if (intention == Intention::intercept && rng.uniform(0.0, 1.0) < 0.5) {
+        // Half the intercepts get under way for it: they start at up to 30% of their speed (boats
+        // lying in wait, loitering) and speed up onto the lead course. Else the only ships in the
+        // training set that change speed early would be the backgrounds', and a boat gathering way
+        // toward its target would not look like an intercept until it was up to speed.
+        speed = round2(speed * rng.uniform(0.0, 0.3));
+    }
     actor.start_position = {round2(at.x_m), round2(at.y_m)};
     actor.start_heading_deg = round2(heading_deg);
     actor.start_speed_mps = std::clamp(speed, 0.0, actor.max_speed_mps);
@@ -215,17 +222,31 @@ Scenario generate_background(std::uint64_t seed) {
         two.start_speed_mps = rng.nice(1.0, 8.0);
     }
     s.agents = {one, two};
-    for (const AgentSpec& a : s.agents) {
-        if (crossing) break;  // straight courses
+    // Half the pairs get under way at the start: each ship from 10-60% of its speed up to it, on its
+    // course (ships leaving an anchorage, a fishing ground, a harbour). Without them the only ships
+    // in the training set that gather way would be the intercepts that do, and every ship getting
+    // under way toward a naval vessel would look like one (Hormuz's trawlers, its speedboats).
+    const bool under_way = rng.uniform(0.0, 1.0) < 0.5;
+    for (AgentSpec& a : s.agents) {
         AgentPlan plan;
         plan.agent = a.id;
-        Order turn;
-        turn.at_s = std::round(rng.uniform(100.0, 400.0));
-        turn.heading_deg = rng.nice(0.0, 360.0);
-        turn.speed_mps =
-            std::round(std::min(a.max_speed_mps, a.start_speed_mps * rng.uniform(0.6, 1.4)) * 100.0) / 100.0;
-        plan.orders.push_back(turn);
-        s.plans.push_back(std::move(plan));
+        const double speed = a.start_speed_mps;
+        if (under_way) {
+            a.start_speed_mps = round2(speed * rng.uniform(0.1, 0.6));
+            Order go;
+            go.at_s = 0.0;
+            go.speed_mps = speed;
+            go.heading_deg = a.start_heading_deg;
+            plan.orders.push_back(go);
+        }
+        if (!crossing) {  // else straight courses
+            Order turn;
+            turn.at_s = std::round(rng.uniform(100.0, 400.0));
+            turn.heading_deg = rng.nice(0.0, 360.0);
+            turn.speed_mps = round2(std::min(a.max_speed_mps, speed * rng.uniform(0.6, 1.4)));
+            plan.orders.push_back(turn);
+        }
+        if (!plan.orders.empty()) s.plans.push_back(std::move(plan));
     }
     TruthLabel truth;
     truth.actor = 2;

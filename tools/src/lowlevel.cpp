@@ -193,7 +193,7 @@ TrainOptions train_options_of(const ModelSet& models) {
     o.filter = models.filter;
     o.threshold_per_symbol = models.threshold_per_symbol;
     o.min_symbols = models.min_symbols;
-    o.baum_welch.restarts = 3;  // navint train's defaults
+    o.baum_welch.restarts = kTrainRestarts;  // navint train's defaults
     o.folds = 4;
     o.background_runs = models.models.empty() || std::any_of(models.models.begin(), models.models.end(),
                                                              [](const HmmModel& h) { return h.background; })

@@ -39,6 +39,10 @@ std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text
 /// Scenarios with exactly one low-level truth label, from a directory (sorted by file name).
 std::vector<Scenario> load_labelled_scenarios(const std::filesystem::path& dir);
 
+/// Random restarts of Baum-Welch that `navint train` makes unless told (the best of ten: at three,
+/// the models' figures owe more to the seed; README, "How much the figures owe to the training seed").
+inline constexpr int kTrainRestarts = 10;
+
 struct TrainOptions {
     std::vector<FeatureSpec> features = thesis_features();
     double symbol_period_s = 2.0;

@@ -29,12 +29,14 @@ struct TrainCli {
     // is what tells a pure-pursuit approach, dead on, from a head-on pass offset by 100 m or more,
     // and a finer bearing trend), plus where the actor is seen from the target (ahead, starboard,
     // astern, port), the predicted closest point of approach (collision, near, clear), which is what
-    // tells an intercept from an overtake, and whether the actor is faster or slower than the target
-    // by 2.5 m/s, which tells an overtake from a follower still settling onto its station:
-    // 3·3·2·2·2·4·3·3 = 2592 symbols.
+    // tells an intercept from an overtake, whether the actor is faster or slower than the target
+    // by 2.5 m/s, which tells an overtake from a follower still settling onto its station, and
+    // whether the actor speeds up, slows down or holds its speed (by 0.2 m/s over a symbol), which
+    // tells a boat gathering way onto a collision course from a ship passing at a steady speed:
+    // 3·3·2·2·2·4·3·3·3 = 7776 symbols.
     std::vector<std::string> features{"distance_trend",     "bearing_trend:0.15", "actor_faces_target:1",
                                       "target_faces_actor", "headings_alike:30",  "target_aspect",
-                                      "closest_approach",   "relative_speed:2.5"};
+                                      "closest_approach",   "relative_speed:2.5", "actor_speed_trend:0.2"};
     double symbol_period_s = 2.0;
     std::string filter = "forgetting";
     int window = 45;
@@ -47,9 +49,11 @@ struct TrainCli {
     int min_symbols = 1;
     std::vector<int> states{2, 3, 4, 5, 6};
     int folds = 4;
-    int restarts = 3;
+    int restarts = kTrainRestarts;
     std::uint64_t seed = 1;
-    double threshold = -6.0;
+    // A model's mean log-likelihood per symbol below which a pair has no intention: with the speed
+    // trend the alphabet is three times the thesis's, every model's likelihood per symbol about ln 3 lower.
+    double threshold = -8.0;
     std::uint64_t background = kBackgroundSeeds.count;
 };
 

@@ -27,6 +27,7 @@ enum class Feature : std::uint8_t {
     target_aspect,       // 4: where the actor is seen from the target: ahead, starboard, astern, port
     closest_approach,    // 3: predicted closest point of approach (CPA) from the relative velocity:
                          //    collision (< threshold_m), near (< 10 × threshold), clear (farther, or opening)
+    actor_speed_trend,   // 3: the actor speeding up, slowing down, holding its speed (threshold in m/s per step)
 };
 
 std::string_view to_string(Feature feature);

@@ -38,6 +38,7 @@ enum Code : int {
     relative_speed = 5,
     target_aspect = 6,
     closest_approach = 7,
+    actor_speed_trend = 8,
 };
 
 /// One feature as the kernels use it: its code, alphabet size, threshold (metres, m/s or degrees as
@@ -139,12 +140,21 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
             if (cpa < 10.0 * f.threshold) return 1;
             return 2;
         }
-        default:
+        default:  // actor_speed_trend: the actor's own, below
             return 0;
     }
 }
 
+/// The one feature of the actor alone, from its speed before and now. Not in PairGeometry: a value
+/// held there across the loop over features costs the CUDA step two registers, and its shipped
+/// kernel, held to 64, spilled 28 bytes instead of 12 (`ptxas -v`, 2026-12-24); read where it is
+/// used, the actor's speed before is one more load.
+NAVINT_HD int actor_speed_trend_value(const FeatureParams& f, const Ship& a0, const Ship& a1) {
+    return trend(a1.speed - a0.speed, f.threshold);
+}
+
 NAVINT_HD int feature_value(const FeatureParams& f, const Ship& a0, const Ship& t0, const Ship& a1, const Ship& t1) {
+    if (f.code == actor_speed_trend) return actor_speed_trend_value(f, a0, a1);
     return feature_value(f, geometry(a0, t0, a1, t1), a1, t1);
 }
 
@@ -153,7 +163,11 @@ NAVINT_HD int symbol(const FeatureParams* features, int count, const Ship& a0, c
                      const Ship& t1) {
     const PairGeometry g = geometry(a0, t0, a1, t1);
     int s = 0;
-    for (int i = 0; i < count; ++i) s = s * features[i].radix + feature_value(features[i], g, a1, t1);
+    for (int i = 0; i < count; ++i) {
+        const FeatureParams& f = features[i];
+        s = s * f.radix +
+            (f.code == actor_speed_trend ? actor_speed_trend_value(f, a0, a1) : feature_value(f, g, a1, t1));
+    }
     return s;
 }
 

@@ -1,11 +1,13 @@
 #pragma once
 // Synthetic traffic for the benchmarks and the parity tests of the recognition cores: ships placed
-// at random in a square, moving on straight lines with small random turns, one call per symbol step.
+// at random in a square, moving on straight lines with small random turns and speed changes, one
+// call per symbol step.
 // Deterministic for a seed (SplitMix64).
 
 #include "navint/common/random.hpp"
 #include "navint/kernels/pair_math.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <span>
@@ -25,10 +27,12 @@ public:
         orient();
     }
     std::span<const pair_math::Ship> ships() const { return ships_; }
-    /// Every ship turns by up to ±`turn_rad` and moves on for `dt_s`.
-    void advance(double dt_s, double turn_rad = 0.2) {
+    /// Every ship turns by up to ±`turn_rad`, changes its speed by up to ±`dv_mps` (within 0–9 m/s)
+    /// and moves on for `dt_s`.
+    void advance(double dt_s, double turn_rad = 0.2, double dv_mps = 0.5) {
         for (std::size_t i = 0; i < ships_.size(); ++i) {
             heading_[i] += rng_.uniform(-turn_rad, turn_rad);
+            ships_[i].speed = std::clamp(ships_[i].speed + rng_.uniform(-dv_mps, dv_mps), 0.0, 9.0);
             ships_[i].x += ships_[i].hx * ships_[i].speed * dt_s;
             ships_[i].y += ships_[i].hy * ships_[i].speed * dt_s;
         }
