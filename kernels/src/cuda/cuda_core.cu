@@ -35,9 +35,9 @@
 // values and 6 scores are all loaded before the first model's arithmetic, which keeps more bytes in
 // flight per SM than a model at a time does at its higher occupancy (9% at 10,000 ships, PERF.md).
 // Model parameters (π, A, features) travel as the kernel's by-value argument (constant bank,
-// broadcast to a warp); the emission table B, 6 × 2592 × 6 floats, is read through the read-only
-// cache. Compiled with --fmad=false so that the float64 pair arithmetic rounds exactly as on the CPU;
-// the HMM arithmetic uses fused multiply-adds explicitly.
+// broadcast to a warp); the emission table B (6 × 7776 × 6 floats with the shipped models, 1.1 MB)
+// is read through the read-only cache. Compiled with --fmad=false so that the float64 pair
+// arithmetic rounds exactly as on the CPU; the HMM arithmetic uses fused multiply-adds explicitly.
 
 #include "cores.hpp"
 #include "packed_models.hpp"
