@@ -125,7 +125,7 @@ add_test(NAME cli.eval_intents COMMAND ${_expect} 0 "frame.:60,.pairs.:..+actor.
 # speeds up at the warship) and says what the mark means.
 add_test(NAME cli.eval_trace_manoeuvre COMMAND ${_expect} 0 "^ +41[0-9][.]0 .*[|] intercept [0-9.]+  [(]manoeuvre margin[)]$"
          "^[(]manoeuvre margin[)]: the actor turned more than 20 deg"
-         "^ +t_s +range_m +cpa_m +dv_mps +dist bear afac tfac head aspc +cpa rspd [|]"
+         "^ +t_s +range_m +cpa_m +dv_mps +dist bear afac tfac head aspc +cpa rspd aspd [|]"
          "^ +41[46][.]0 +48[0-9][0-9] +([0-9]+|-) +2[.][0-9] "
          "^evidence: dist distance_trend, bear bearing_trend, afac actor_faces_target, tfac target_faces_actor,"
          -- $<TARGET_FILE:navint> eval trace ${PROJECT_SOURCE_DIR}/scenarios/san_diego.json)
