@@ -3,13 +3,19 @@
 
 #include "navint/kernels/recognizer.hpp"
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace navint::kernels {
 
 std::unique_ptr<RecognitionCore> make_serial_core(const ModelSet& models);
 std::unique_ptr<RecognitionCore> make_cpu_core(const ModelSet& models);
+
+/// step_listed()'s refusal of a pair index not below the core's pairs (every core's words).
+std::invalid_argument listed_pair_out_of_range(std::uint32_t pair, std::size_t pairs);
 
 #if defined(NAVINT_WITH_CUDA)
 /// Defined in cuda/cuda_core.cu.

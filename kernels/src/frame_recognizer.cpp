@@ -168,23 +168,9 @@ bool FrameRecognizer::finish(std::span<const RecognizedPair> intents) {
     // before its own.
     recognitions_.resize(intents.size());
     in_pieces(intents.size(), [&](std::size_t lo, std::size_t hi) {
-        if (lo >= hi) return;
-        // A step's list is in pair order, so its actors only rise: each pair's row found by
-        // stepping from the one before's, not by dividing (two 64-bit divisions a pair).
-        std::size_t actor = pair_agents(n, intents[lo].pair).first;
-        std::size_t row_start = actor * (n - 1);
         for (std::size_t k = lo; k < hi; ++k) {
-            const RecognizedPair& i = intents[k];
-            if (i.pair < row_start) {  // not in pair order after all: found by division
-                actor = pair_agents(n, i.pair).first;
-                row_start = actor * (n - 1);
-            }
-            while (i.pair - row_start >= n - 1) {
-                ++actor;
-                row_start += n - 1;
-            }
-            const std::size_t t = i.pair - row_start;
-            recognitions_[k] = {ids_[actor], ids_[t >= actor ? t + 1 : t], i.result()};
+            const auto [ai, ti] = pair_agents(n, intents[k].pair);
+            recognitions_[k] = {ids_[ai], ids_[ti], intents[k].result()};
         }
     });
     previous_.swap(now_);

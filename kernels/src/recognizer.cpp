@@ -61,14 +61,16 @@ std::optional<std::string> cuda_device_summary() {
 #endif
 }
 
+std::invalid_argument listed_pair_out_of_range(std::uint32_t pair, std::size_t pairs) {
+    return std::invalid_argument(fmt::format("recognition step: pair {} listed, of {} pairs", pair, pairs));
+}
+
 std::span<const RecognizedPair> RecognitionCore::step_listed(std::span<const pair_math::Ship> before,
                                                              std::span<const pair_math::Ship> now,
                                                              std::span<const std::uint32_t> observed) {
     const std::size_t n = pairs();
     for (const std::uint32_t p : observed) {
-        if (p >= n) {
-            throw std::invalid_argument(fmt::format("recognition step: pair {} listed, of {} pairs", p, n));
-        }
+        if (p >= n) throw listed_pair_out_of_range(p, n);
     }
     if (n == 0) return step(before, now);
     if (listed_mask_.size() != n) listed_mask_.assign(n, 0);

@@ -43,6 +43,20 @@ ModelSet random_set(int symbols_features_dummy, FilterConfig filter, std::uint64
     return s;
 }
 
+/// Two cores of `kind` over the same random models (forgetting 0.9), each laid out for `agents`
+/// ships: one core stepped two ways, compared.
+std::pair<std::unique_ptr<RecognitionCore>, std::unique_ptr<RecognitionCore>> twin_cores(CoreKind kind,
+                                                                                         std::uint64_t seed,
+                                                                                         std::size_t agents) {
+    FilterConfig filter;
+    filter.forgetting = 0.9;
+    const ModelSet set = random_set(0, filter, seed);
+    std::pair cores{make_core(kind, set), make_core(kind, set)};
+    cores.first->resize(agents);
+    cores.second->resize(agents);
+    return cores;
+}
+
 }  // namespace
 
 TEST(Forward, MatchesAHandComputedValue) {
@@ -498,14 +512,8 @@ TEST(Cores, PairIndexingRoundTrips) {
 // clears them.
 TEST(Cores, ActorFlagsAreARowMask) {
     for (const CoreKind kind : {CoreKind::serial, CoreKind::cpu}) {
-        FilterConfig filter;
-        filter.forgetting = 0.9;
-        const ModelSet set = random_set(0, filter, 91);
-        auto flagged = make_core(kind, set);
-        auto masked = make_core(kind, set);
         constexpr std::size_t kAgents = 19;
-        flagged->resize(kAgents);
-        masked->resize(kAgents);
+        auto [flagged, masked] = twin_cores(kind, 91, kAgents);
         const std::vector<std::uint8_t> actors = test_support::shard_actors(kAgents, 2, 4);
         flagged->set_actors(actors);
         EXPECT_THROW(flagged->set_actors(std::vector<std::uint8_t>(kAgents + 1, 1)), std::invalid_argument);
@@ -544,14 +552,8 @@ TEST(Cores, ActorFlagsAreARowMask) {
 // observed), a list with an index past the pairs refused and the core stepping on as before.
 TEST(Cores, AListOfPairsObservedIsTheStepOverTheirMask) {
     for (const CoreKind kind : {CoreKind::serial, CoreKind::cpu}) {
-        FilterConfig filter;
-        filter.forgetting = 0.9;
-        const ModelSet set = random_set(0, filter, 95);
-        auto listed = make_core(kind, set);
-        auto masked = make_core(kind, set);
         constexpr std::size_t kAgents = 23;
-        listed->resize(kAgents);
-        masked->resize(kAgents);
+        auto [listed, masked] = twin_cores(kind, 95, kAgents);
         RandomFleet fleet(kAgents, 3000.0, 13);
         std::size_t recognized = 0, unobserved_with_history = 0;
         for (int t = 0; t < 24; ++t) {

@@ -583,10 +583,7 @@ public:
         std::uint32_t* staged = listed_staging_.data();
         const auto total = static_cast<std::uint32_t>(pairs());
         for (std::size_t i = 0; i < observed.size(); ++i) {
-            if (observed[i] >= total) {
-                throw std::invalid_argument("recognition step: pair " + std::to_string(observed[i]) + " listed, of " +
-                                            std::to_string(total) + " pairs");
-            }
+            if (observed[i] >= total) throw listed_pair_out_of_range(observed[i], total);
             staged[i] = observed[i];
         }
         return run(before, now, [&]() -> const std::uint8_t* {

@@ -147,8 +147,9 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
 
 /// The one feature of the actor alone, from its speed before and now. Not in PairGeometry: a value
 /// held there across the loop over features costs the CUDA step two registers, and its shipped
-/// kernel, held to 64, spilled 28 bytes instead of 12 (`ptxas -v`, 2026-12-24); read where it is
-/// used, the actor's speed before is one more load.
+/// kernel, held to 64, spilled 28 bytes instead of 12 (`ptxas -v`, 2026-12-24); so does a case of
+/// the switch above, which keeps the actor's speed before live across the loop. Read where it is
+/// used, it is one more load.
 NAVINT_HD int actor_speed_trend_value(const FeatureParams& f, const Ship& a0, const Ship& a1) {
     return trend(a1.speed - a0.speed, f.threshold);
 }
