@@ -42,11 +42,13 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # the tracker's fixed-size matrices (perception/)
 
 # ---- parts ---------------------------------------------------------------------------------------
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(kernels)
+add_subdirectory(perception)
 add_subdirectory(services)
 add_subdirectory(tools)
 

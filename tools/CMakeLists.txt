@@ -28,7 +28,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(navint_tools PRIVATE OpenMP::OpenMP_CXX PkgConfig::HTTPLIB)
-target_link_libraries(navint_tools PUBLIC navint::visibility navint::planner navint::kernels navint::recognizer navint::controller navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
+target_link_libraries(navint_tools PUBLIC navint::visibility navint::planner navint::kernels navint::perception navint::recognizer navint::controller navint::simulator navint::sim_engine navint::dds navint::common CLI11::CLI11)
 target_compile_definitions(navint_tools PRIVATE NAVINT_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   NAVINT_SOURCE_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 navint_strict(navint_tools)

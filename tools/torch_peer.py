@@ -32,7 +32,7 @@ OOM = getattr(torch, "OutOfMemoryError", RuntimeError)  # torch < 2.1: a Runtime
 FRAMES = 16  # as navint bench recognize: 16 frames replayed in a loop
 RADIX = {"distance_trend": 3, "bearing_trend": 3, "actor_faces_target": 2, "target_faces_actor": 2,
          "headings_alike": 2, "relative_speed": 3, "target_aspect": 4, "closest_approach": 3,
-         "actor_speed_trend": 3}
+         "actor_speed_trend": 3, "range_rate": 3, "bearing_rate": 3}
 
 
 def load_models(path, device):
@@ -118,6 +118,16 @@ def symbols(F, a0, t0, a1, t1):
             v = torch.where(tcpa <= 0.0, 2, torch.where(cpa < f["t"], 0, torch.where(cpa < 10.0 * f["t"], 1, 2)))
         elif name == "actor_speed_trend":
             v = trend(asp - a0[:, 4], f["t"])
+        elif name in ("range_rate", "bearing_rate"):
+            # From the velocities now; the fleets' tracks are exact, so no uncertainty margin.
+            vx = thx * tsp - ahx * asp
+            vy = thy * tsp - ahy * asp
+            if name == "range_rate":
+                v = trend(torch.where(d1 > 0.0, (r1x * vx + r1y * vy) / d1, 0.0), f["t"])
+            else:
+                d2 = d1 * d1
+                rate = torch.where(d2 > 0.0, (r1y * vx - r1x * vy) / d2, 0.0)
+                v = torch.where(d2 > 0.0, trend(rate, f["t"] * math.pi / 180.0), 2)
         else:
             raise SystemExit(f"unknown feature {name}")
         sym = sym * f["radix"] + v

@@ -19,7 +19,7 @@ struct FeatureInfo {
     double default_threshold;
 };
 
-constexpr std::array<FeatureInfo, 9> kFeatures{{
+constexpr std::array<FeatureInfo, 11> kFeatures{{
     {Feature::distance_trend, "distance_trend", "dist", 3, 5.0},
     {Feature::bearing_trend, "bearing_trend", "bear", 3, 0.5},
     {Feature::actor_faces_target, "actor_faces_target", "afac", 2, 30.0},
@@ -29,6 +29,8 @@ constexpr std::array<FeatureInfo, 9> kFeatures{{
     {Feature::target_aspect, "target_aspect", "aspc", 4, 0.0},
     {Feature::closest_approach, "closest_approach", "cpa", 3, 60.0},
     {Feature::actor_speed_trend, "actor_speed_trend", "aspd", 3, 0.5},
+    {Feature::range_rate, "range_rate", "rrat", 3, 1.0},
+    {Feature::bearing_rate, "bearing_rate", "brat", 3, 0.1},
 }};
 
 const FeatureInfo& info(Feature f) {

@@ -217,6 +217,10 @@ double train_from(HmmModel& m, std::span<const Sequence> sequences, int symbols,
                 m.b[i * k + s] = state_acc[i] > 0.0 ? b_num[i * k + s] / state_acc[i] : 0.0;
         }
         normalise(m.pi.data(), n);
+        if (o.backoff > 0.0) {
+            for (std::size_t i = 0; i < n; ++i) normalise(m.b.data() + i * k, k);
+            back_off_emissions(m.b, static_cast<int>(n), o.radices, o.backoff);
+        }
         apply_floor(m.a, n, n, o.floor);
         apply_floor(m.b, n, k, o.floor);
         if (iteration > 0 && std::abs(total - previous) <= o.tolerance * std::abs(previous)) break;
@@ -226,6 +230,41 @@ double train_from(HmmModel& m, std::span<const Sequence> sequences, int symbols,
 }
 
 }  // namespace
+
+void back_off_emissions(std::vector<double>& b, int states, std::span<const int> radices, double backoff) {
+    if (backoff <= 0.0 || radices.empty()) return;
+    std::size_t k = 1;
+    for (int r : radices) k *= static_cast<std::size_t>(r);
+    const auto n = static_cast<std::size_t>(states);
+    if (b.size() != n * k) throw std::invalid_argument("back-off: the radices do not make the symbol count");
+    const std::size_t f_count = radices.size();
+    std::vector<double> marginal;  // per variable, per value: offsets below
+    std::vector<std::size_t> offset(f_count + 1, 0);
+    for (std::size_t f = 0; f < f_count; ++f) offset[f + 1] = offset[f] + static_cast<std::size_t>(radices[f]);
+    std::vector<int> digits(f_count);
+    for (std::size_t i = 0; i < n; ++i) {
+        double* row = b.data() + i * k;
+        marginal.assign(offset.back(), 0.0);
+        for (std::size_t s = 0; s < k; ++s) {
+            std::size_t rest = s;
+            for (std::size_t f = f_count; f-- > 0;) {
+                const auto r = static_cast<std::size_t>(radices[f]);
+                marginal[offset[f] + rest % r] += row[s];
+                rest /= r;
+            }
+        }
+        for (std::size_t s = 0; s < k; ++s) {
+            std::size_t rest = s;
+            double product = 1.0;
+            for (std::size_t f = f_count; f-- > 0;) {
+                const auto r = static_cast<std::size_t>(radices[f]);
+                product *= marginal[offset[f] + rest % r];
+                rest /= r;
+            }
+            row[s] = (1.0 - backoff) * row[s] + backoff * product;
+        }
+    }
+}
 
 BaumWelchResult baum_welch(std::span<const Sequence> sequences, Intention intention, int states, int symbols,
                            const BaumWelchOptions& options) {

@@ -16,9 +16,12 @@ static_assert(pair_math::relative_speed == static_cast<int>(Feature::relative_sp
 static_assert(pair_math::target_aspect == static_cast<int>(Feature::target_aspect));
 static_assert(pair_math::closest_approach == static_cast<int>(Feature::closest_approach));
 static_assert(pair_math::actor_speed_trend == static_cast<int>(Feature::actor_speed_trend));
+static_assert(pair_math::range_rate == static_cast<int>(Feature::range_rate));
+static_assert(pair_math::bearing_rate == static_cast<int>(Feature::bearing_rate));
 
 pair_math::Ship to_ship(const Kinematics& k) {
-    return {k.position.x_m, k.position.y_m, std::sin(k.heading_rad), std::cos(k.heading_rad), k.speed_mps};
+    return {k.position.x_m,          k.position.y_m, std::sin(k.heading_rad),
+            std::cos(k.heading_rad), k.speed_mps,    k.velocity_sigma_mps};
 }
 
 std::vector<pair_math::FeatureParams> feature_params(std::span<const FeatureSpec> features) {
@@ -34,6 +37,8 @@ std::vector<pair_math::FeatureParams> feature_params(std::span<const FeatureSpec
         p.threshold = f.threshold;
         p.cos_threshold = std::cos(deg_to_rad(f.threshold));
         p.tan_threshold = std::tan(deg_to_rad(std::min(f.threshold, 89.999)));
+        p.sin_threshold = std::sin(deg_to_rad(std::min(f.threshold, 180.0)));
+        p.rad_threshold = deg_to_rad(f.threshold);
         out.push_back(p);
     }
     return out;

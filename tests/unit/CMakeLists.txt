@@ -19,8 +19,9 @@ add_executable(navint_unit_tests
   test_shards.cpp
   test_ais.cpp
   test_app.cpp
-  test_helper_pool.cpp)
-target_link_libraries(navint_unit_tests PRIVATE navint::planner_engine navint::visibility_engine navint::kernels navint::controller navint::common navint::sim_engine navint::dds navint_tools GTest::gtest_main)
+  test_helper_pool.cpp
+  test_perception.cpp)
+target_link_libraries(navint_unit_tests PRIVATE navint::planner_engine navint::visibility_engine navint::kernels navint::perception navint::controller navint::common navint::sim_engine navint::dds navint_tools GTest::gtest_main)
 target_compile_definitions(navint_unit_tests PRIVATE
   NAVINT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   NAVINT_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"

@@ -106,7 +106,7 @@ TEST(Models, EachFeatureHasItsOwnShortName) {
         EXPECT_LE(a.size(), 4U) << name;
         EXPECT_TRUE(seen.insert(a).second) << name << ": " << a << " is taken";
     }
-    EXPECT_EQ(seen.size(), 9U);  // every feature was read from the list
+    EXPECT_EQ(seen.size(), 11U);  // every feature was read from the list
 }
 
 TEST(Models, RoundTripThroughTheFile) {

@@ -142,14 +142,17 @@ std::vector<std::vector<kernels::pair_math::Ship>> fleet_frames(std::size_t agen
 /// Writes the frames as raw little-endian float64, [frame][ship][x, y, hx, hy, speed], to
 /// DIR/fleet_N.f64, so that the PyTorch peer recognizes the very same states.
 void write_fleet(const std::filesystem::path& dir, const std::vector<std::vector<kernels::pair_math::Ship>>& frames) {
-    static_assert(sizeof(kernels::pair_math::Ship) == 5 * sizeof(double));
     std::filesystem::create_directories(dir);
     const auto path = dir / ("fleet_" + std::to_string(frames.front().size()) + ".f64");
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (f == nullptr) throw ConfigError(path.string() + ": cannot write: " + std::strerror(errno));
     bool ok = true;
-    for (const auto& frame : frames)
-        ok = ok && std::fwrite(frame.data(), sizeof(frame[0]), frame.size(), f) == frame.size();
+    std::vector<double> row;
+    for (const auto& frame : frames) {
+        row.clear();
+        for (const auto& s : frame) row.insert(row.end(), {s.x, s.y, s.hx, s.hy, s.speed});  // exact tracks: no σ
+        ok = ok && std::fwrite(row.data(), sizeof(double), row.size(), f) == row.size();
+    }
     ok = std::fclose(f) == 0 && ok;
     if (!ok) throw ConfigError(path.string() + ": write failed");
 }

@@ -9,6 +9,7 @@
 #include "navint/simulator/runner.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -45,13 +46,8 @@ ModelSet sampling_set(const ModelSet& like) {
     return s;
 }
 
-void agent_samples(const sim::World& world, std::vector<kernels::AgentSample>& out) {
-    const auto states = world.states();
-    out.resize(states.size());
-    for (std::size_t i = 0; i < states.size(); ++i) {
-        out[i] = {world.scenario().agents[i].id, {states[i].position, states[i].heading_rad, states[i].speed_mps}};
-    }
-}
+/// A stream per scenario and sensor seed, apart from every other draw of the run.
+std::uint64_t perception_seed(const Scenario& s, std::uint64_t seed) { return seed * 1000003 + s.seed + 0x5e45; }
 
 void record_step(const kernels::FrameRecognizer& recognizer, std::span<const kernels::AgentSample> agents,
                  const TruthLabel& label, double t, std::vector<SymbolStep>& steps) {
@@ -76,30 +72,76 @@ void record_step(const kernels::FrameRecognizer& recognizer, std::span<const ker
 
 }  // namespace
 
-kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, double start_s,
-                               double end_s, const ModelSet& like) {
-    kernels::FrameRecognizer sampler(sampling_set(like), kernels::CoreKind::cpu);
+perception::SensorProfile Noise::profile() const {
+    if (sensor) return *sensor;
+    if (position_m > 0 || heading_deg > 0 || speed_mps > 0)
+        return perception::noise_profile(position_m, heading_deg, speed_mps, 0.0);
+    perception::SensorProfile perfect;
+    perfect.name = "perfect";
+    perfect.source = "built-in";
+    return perfect;
+}
+
+PerceivedShips::PerceivedShips(const Scenario& scenario, const perception::SensorProfile& profile, std::uint64_t seed)
+    : scenario_(scenario),
+      perception_(profile, perception_seed(scenario, seed), 0, perception::station_for(profile, scenario)) {}
+
+void PerceivedShips::frame(const sim::World& world, std::vector<kernels::AgentSample>& out) {
+    const auto states = world.states();
+    truth_.resize(states.size());
+    for (std::size_t i = 0; i < states.size(); ++i) {
+        truth_[i] =
+            perception::true_state(scenario_.agents[i], states[i].position, states[i].heading_rad, states[i].speed_mps);
+    }
+    perception_.observe(world.sim_time_s(), truth_, estimates_);
+    out.resize(estimates_.size());
+    for (std::size_t i = 0; i < estimates_.size(); ++i) {
+        const auto& e = estimates_[i];
+        out[i] = {e.contact, {e.position, e.course_rad, e.speed_mps, e.velocity_sigma_mps()}};
+    }
+}
+
+std::vector<kernels::Sequence> pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target,
+                                            double start_s, double end_s, const ModelSet& like,
+                                            std::span<const Noise> perceived) {
+    // One simulation, seen through every sensor at once: each its own tracks and its own sampler.
+    const ModelSet sampling = sampling_set(like);
+    std::vector<kernels::FrameRecognizer> samplers;
+    std::vector<PerceivedShips> ships;
+    samplers.reserve(perceived.size());
+    ships.reserve(perceived.size());
+    for (const Noise& n : perceived) {
+        samplers.emplace_back(sampling, kernels::CoreKind::serial);
+        ships.emplace_back(scenario, n.profile(), n.seed);
+    }
     sim::Runner runner(scenario);
     std::vector<kernels::AgentSample> agents;
-    kernels::Sequence symbols;
+    std::vector<kernels::Sequence> symbols(perceived.size());
     const auto frames = static_cast<std::uint64_t>(std::llround(scenario.duration_s * scenario.physics_hz));
     for (std::uint64_t f = 0; f <= frames; ++f) {
         if (f > 0) runner.step();
-        agent_samples(runner.world(), agents);
         const double t = runner.world().sim_time_s();
-        if (t < start_s || t > end_s) continue;
-        if (sampler.observe(t, agents)) {
-            const int symbol = sampler.last_symbol(actor, target);
-            if (symbol >= 0) symbols.push_back(symbol);
+        for (std::size_t k = 0; k < perceived.size(); ++k) {
+            ships[k].frame(runner.world(), agents);
+            if (t < start_s || t > end_s) continue;
+            if (samplers[k].observe(t, agents)) {
+                const int symbol = samplers[k].last_symbol(actor, target);
+                if (symbol >= 0) symbols[k].push_back(symbol);
+            }
         }
     }
     return symbols;
 }
 
-kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& like) {
+kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, double start_s,
+                               double end_s, const ModelSet& like, const Noise& perceived) {
+    return pair_symbols(scenario, actor, target, start_s, end_s, like, std::span(&perceived, 1)).front();
+}
+
+kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& like, const Noise& perceived) {
     const TruthLabel& label = low_level_label(scenario);
     return pair_symbols(scenario, label.actor, label.target, label.start_s, label.end_s.value_or(scenario.duration_s),
-                        like);
+                        like, perceived);
 }
 
 std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text, const std::string& option) {
@@ -148,40 +190,76 @@ TrainReport train(const std::vector<Scenario>& scenarios, const TrainOptions& o,
     m.filter = o.filter;
     m.threshold_per_symbol = o.threshold_per_symbol;
     m.min_symbols = o.min_symbols;
+    kernels::BaumWelchOptions baum_welch = o.baum_welch;
+    baum_welch.radices.clear();
+    for (const FeatureSpec& f : m.features) baum_welch.radices.push_back(alphabet_size(f.kind));
+    std::vector<Noise> sensors(std::max<std::size_t>(1, o.sensors.size()));
+    for (std::size_t k = 0; k < o.sensors.size(); ++k) sensors[k].sensor = o.sensors[k];
+    // Each run's symbols under every sensor, the runs on every core (each run its own simulation:
+    // the result is the same at any thread count), then filed in the runs' order.
+    const std::size_t runs = scenarios.size() + o.background_runs;
+    std::vector<std::vector<kernels::Sequence>> symbols(runs);
+    std::size_t done_runs = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(kernels::cpu_threads())
+    for (std::size_t i = 0; i < runs; ++i) {
+        if (i < scenarios.size()) {
+            const TruthLabel& label = low_level_label(scenarios[i]);
+            symbols[i] = pair_symbols(scenarios[i], label.actor, label.target, label.start_s,
+                                      label.end_s.value_or(scenarios[i].duration_s), m, sensors);
+        } else {
+            const Scenario b = generate_background(kBackgroundSeeds.first + (i - scenarios.size()));
+            symbols[i] = pair_symbols(b, 2, 1, 0.0, b.duration_s, m, sensors);
+        }
+#pragma omp critical
+        {
+            ++done_runs;
+            if (progress && omp_get_thread_num() == 0)
+                progress("symbols of " + (i < scenarios.size() ? scenarios[i].name : "background pairs"),
+                         0.3 * static_cast<double>(done_runs) / static_cast<double>(runs));
+        }
+    }
     std::map<Intention, std::vector<kernels::Sequence>> by_intention;
-    for (std::size_t i = 0; i < scenarios.size(); ++i) {
-        by_intention[low_level_label(scenarios[i]).intention].push_back(labelled_symbols(scenarios[i], m));
-        if (progress)
-            progress("symbols of " + scenarios[i].name,
-                     0.3 * static_cast<double>(i + 1) / static_cast<double>(scenarios.size()));
-    }
     std::vector<kernels::Sequence> background;
-    for (std::uint64_t k = 0; k < o.background_runs; ++k) {
-        const Scenario b = generate_background(kBackgroundSeeds.first + k);
-        background.push_back(pair_symbols(b, 2, 1, 0.0, b.duration_s, m));
+    for (std::size_t i = 0; i < runs; ++i) {
+        auto& into = i < scenarios.size() ? by_intention[low_level_label(scenarios[i]).intention] : background;
+        for (auto& seq : symbols[i]) into.push_back(std::move(seq));
     }
+    // One job per model (the background first, then the intentions in order), on every core: each is
+    // its own cross-validation and Baum-Welch, so the models are the same at any thread count.
+    struct Job {
+        std::optional<Intention> intention;  // none: the background
+        const std::vector<kernels::Sequence>* sequences;
+        kernels::CrossValidation cv;
+        HmmModel model;
+    };
+    std::vector<Job> jobs;
+    if (!background.empty()) jobs.push_back({std::nullopt, &background, {}, {}});
+    for (const auto& [intention, sequences] : by_intention) jobs.push_back({intention, &sequences, {}, {}});
     std::size_t done = 0;
-    const std::size_t total = by_intention.size() + (background.empty() ? 0 : 1);
-    if (!background.empty()) {
-        const auto cv = kernels::cross_validate_states(background, Intention::transit, m.symbols(), o.state_candidates,
-                                                       o.folds, o.baum_welch);
-        auto result = kernels::baum_welch(background, Intention::transit, cv.best_states, m.symbols(), o.baum_welch);
-        result.model.background = true;
-        report.background_cross_validation = cv;
-        m.models.push_back(std::move(result.model));
-        ++done;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(kernels::cpu_threads())
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+        Job& job = jobs[j];
+        const Intention as = job.intention.value_or(Intention::transit);
+        job.cv =
+            kernels::cross_validate_states(*job.sequences, as, m.symbols(), o.state_candidates, o.folds, baum_welch);
+        job.model = kernels::baum_welch(*job.sequences, as, job.cv.best_states, m.symbols(), baum_welch).model;
+        job.model.background = !job.intention;
+        if (job.intention) job.model.intention = *job.intention;
+#pragma omp critical
+        {
+            ++done;
+            if (progress && omp_get_thread_num() == 0)
+                progress(job.intention ? "trained " + std::string(to_string(*job.intention)) : "trained the background",
+                         0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(jobs.size()));
+        }
     }
-    for (const auto& [intention, sequences] : by_intention) {
-        const auto cv = kernels::cross_validate_states(sequences, intention, m.symbols(), o.state_candidates, o.folds,
-                                                       o.baum_welch);
-        auto result = kernels::baum_welch(sequences, intention, cv.best_states, m.symbols(), o.baum_welch);
-        result.model.intention = intention;
-        m.models.push_back(std::move(result.model));
-        report.cross_validation.emplace_back(intention, cv);
-        ++done;
-        if (progress)
-            progress("trained " + std::string(to_string(intention)),
-                     0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(total));
+    for (Job& job : jobs) {
+        if (job.intention) {
+            report.cross_validation.emplace_back(*job.intention, job.cv);
+        } else {
+            report.background_cross_validation = job.cv;
+        }
+        m.models.push_back(std::move(job.model));
     }
     return report;
 }
@@ -211,6 +289,19 @@ TrainOptions train_options_of(const ModelSet& models) {
     o.baum_welch.seed = integer("seed", o.baum_welch.seed);
     o.folds = integer("folds", o.folds);
     o.background_runs = integer("background_runs", o.background_runs);
+    const auto real = [&](const char* key, double fallback) {
+        const auto it = info.find(key);
+        return it != info.end() && it->is_number() ? it->get<double>() : fallback;
+    };
+    o.baum_welch.backoff = real("backoff", o.baum_welch.backoff);
+    o.baum_welch.floor = real("floor", o.baum_welch.floor);
+    // The sensors the symbols were drawn under, by the names or files `navint train --sensors` took.
+    if (const auto sensors = info.find("sensors"); sensors != info.end() && sensors->is_array()) {
+        o.sensors.clear();
+        for (const auto& name : *sensors) {
+            if (name.is_string()) o.sensors.push_back(perception::resolve_sensor(name.get<std::string>()));
+        }
+    }
     // The state counts cross-validated: the keys of any intention's curve.
     if (const auto cv = info.find("cross_validation"); cv != info.end() && cv->is_object() && !cv->empty()) {
         std::vector<int> states;
@@ -256,24 +347,17 @@ RunTrace evaluate_scenario(const Scenario& scenario, const ModelSet& models, con
     recognizer.set_symbol_phase(symbol_phase_s);
     sim::Runner runner(scenario);
     Random rng(noise.seed * 1000003 + scenario.seed);
+    PerceivedShips ships(scenario, noise.profile(), noise.seed);
     std::vector<kernels::AgentSample> agents;
     std::optional<Intention> current;
     const auto frames = static_cast<std::uint64_t>(std::llround(scenario.duration_s * scenario.physics_hz));
     for (std::uint64_t f = 0; f <= frames; ++f) {
         if (f > 0) runner.step();
         const double t = runner.world().sim_time_s();
+        // The sensor and tracker see every frame; a dropped frame is one the recognizer never gets.
+        ships.frame(runner.world(), agents);
         const bool dropped = noise.drop_frames > 0.0 && rng.uniform() < noise.drop_frames;
         if (!dropped) {
-            agent_samples(runner.world(), agents);
-            if (noise.any()) {
-                for (auto& a : agents) {
-                    a.kinematics.position.x_m += noise.position_m * rng.normal();
-                    a.kinematics.position.y_m += noise.position_m * rng.normal();
-                    a.kinematics.heading_rad =
-                        wrap_two_pi(a.kinematics.heading_rad + deg_to_rad(noise.heading_deg) * rng.normal());
-                    a.kinematics.speed_mps = std::max(0.0, a.kinematics.speed_mps + noise.speed_mps * rng.normal());
-                }
-            }
             if (recognizer.observe(t, agents)) {
                 const auto r = recognizer.result(label.actor, label.target);
                 current = r && r->model >= 0

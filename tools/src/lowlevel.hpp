@@ -5,8 +5,11 @@
 #include "generators.hpp"
 #include "navint/common/model.hpp"
 #include "navint/common/scenario.hpp"
+#include "navint/kernels/frame_recognizer.hpp"
 #include "navint/kernels/hmm.hpp"
 #include "navint/kernels/recognizer.hpp"
+#include "navint/perception/perception.hpp"
+#include "navint/simulator/world.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -16,22 +19,43 @@
 
 namespace navint::tools {
 
-/// Sensor noise and frame loss applied to what the recognizer sees (evaluation robustness).
+/// What the recognizer perceives of the ships: a sensor profile (a shore station's: one track per
+/// vessel) or the legacy per-frame noise flags (a `periodic` sensor every frame, through the
+/// tracker), and frames lost whole.
 struct Noise {
     double position_m = 0.0;
     double heading_deg = 0.0;
     double speed_mps = 0.0;
     double drop_frames = 0.0;  // fraction of frames the recognizer never sees
     std::uint64_t seed = 1;
-    bool any() const { return position_m > 0 || heading_deg > 0 || speed_mps > 0 || drop_frames > 0; }
+    std::optional<perception::SensorProfile> sensor;  // --sensor; exclusive with the noise flags
+    bool any() const { return position_m > 0 || heading_deg > 0 || speed_mps > 0 || drop_frames > 0 || sensor; }
+    /// The sensor in effect: --sensor's, or the noise flags' periodic one, or perfect.
+    perception::SensorProfile profile() const;
+};
+
+/// A scenario's ships each frame as the recognizer takes them: the truth through a shore station's
+/// sensor and tracker (perfect: the truth itself). Ships without a confirmed track are left out.
+class PerceivedShips {
+public:
+    PerceivedShips(const Scenario& scenario, const perception::SensorProfile& profile, std::uint64_t seed);
+    void frame(const sim::World& world, std::vector<kernels::AgentSample>& out);
+    const perception::Perception& perception() const { return perception_; }
+
+private:
+    const Scenario& scenario_;
+    perception::Perception perception_;
+    std::vector<perception::TrueState> truth_;
+    std::vector<perception::TrackEstimate> estimates_;
 };
 
 /// The symbols of the scenario's labelled pair (its first truth label), sampled exactly as the
 /// recognizer samples them.
-kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& features_and_period);
+kernels::Sequence labelled_symbols(const Scenario& scenario, const ModelSet& features_and_period,
+                                   const Noise& perceived = {});
 /// The symbols of ship 2 toward ship 1 over the whole scenario (background pairs).
 kernels::Sequence pair_symbols(const Scenario& scenario, std::uint32_t actor, std::uint32_t target, double start_s,
-                               double end_s, const ModelSet& features_and_period);
+                               double end_s, const ModelSet& features_and_period, const Noise& perceived = {});
 
 /// A range of seeds given as FIRST:COUNT (`option` names the option in the error).
 std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text, const std::string& option);
@@ -53,6 +77,9 @@ struct TrainOptions {
     double threshold_per_symbol = -6.0;
     int min_symbols = 3;
     std::uint64_t background_runs = kBackgroundSeeds.count;  // pairs for the "none" model (0: no background model)
+    // Every training run's symbols drawn once under each (perfect alone: the simulator's tracks), so
+    // that one model set serves every sensor.
+    std::vector<perception::SensorProfile> sensors;
 };
 
 struct TrainReport {

@@ -55,6 +55,11 @@ struct TrainCli {
     // trend the alphabet is three times the thesis's, every model's likelihood per symbol about ln 3 lower.
     double threshold = -8.0;
     std::uint64_t background = kBackgroundSeeds.count;
+    // Each training run's symbols under each of these sensors (a shore station's), so that one
+    // model set serves every profile.
+    std::vector<std::string> sensors{"perfect"};
+    double backoff = 0.0;
+    double floor = kernels::BaumWelchOptions{}.floor;
 };
 
 struct EvalCli {
@@ -65,8 +70,18 @@ struct EvalCli {
     bool failures = false;
     std::string csv;
     std::string plot;
+    std::string sensor;
     Noise noise;
 };
+
+/// --sensor NAME|FILE into the evaluation's perception (exclusive with the noise flags, which
+/// describe a sensor of their own).
+void apply_sensor(const std::string& sensor, Noise& noise) {
+    if (sensor.empty()) return;
+    if (noise.position_m > 0 || noise.heading_deg > 0 || noise.speed_mps > 0)
+        throw ConfigError("--sensor excludes --position-noise-m, --heading-noise-deg and --speed-noise-mps");
+    noise.sensor = perception::resolve_sensor(sensor);
+}
 
 std::vector<FeatureSpec> parse_features(const std::vector<std::string>& names) {
     std::vector<FeatureSpec> out;
@@ -109,6 +124,9 @@ int run_train(const TrainCli& c) {
     o.threshold_per_symbol = c.threshold;
     o.min_symbols = c.min_symbols;
     o.background_runs = c.background;
+    for (const std::string& name : c.sensors) o.sensors.push_back(perception::resolve_sensor(name));
+    o.baum_welch.backoff = c.backoff;
+    o.baum_welch.floor = c.floor;
     const std::filesystem::path dir =
         c.scenarios.empty() ? scenarios_dir() / "generated" / "training" : std::filesystem::path(c.scenarios);
     const auto scenarios = load_labelled_scenarios(dir);
@@ -122,6 +140,9 @@ int run_train(const TrainCli& c) {
                            {"seed", c.seed},
                            {"restarts", c.restarts},
                            {"folds", c.folds},
+                           {"sensors", c.sensors},
+                           {"backoff", c.backoff},
+                           {"floor", c.floor},
                            {"seconds", std::round(seconds * 10) / 10}};
     nlohmann::json cv = nlohmann::json::object();
     std::printf("%-10s %7s   held-out log-likelihood per symbol by state count\n", "intention", "states");
@@ -196,8 +217,10 @@ int run_eval(const EvalCli& c) {
         scenarios = load_labelled_scenarios(dir);
         source = dir.string();
     }
+    Noise noise = c.noise;
+    apply_sensor(c.sensor, noise);
     app::StatusLine status(stderr, std::chrono::seconds(2));
-    const auto traces = evaluate_scenarios(scenarios, models, c.noise, [&](const Scenario& s, std::size_t done) {
+    const auto traces = evaluate_scenarios(scenarios, models, noise, [&](const Scenario& s, std::size_t done) {
         status.update(s.name, static_cast<double>(done) / static_cast<double>(scenarios.size()));
     });
     status.finish();
@@ -205,7 +228,8 @@ int run_eval(const EvalCli& c) {
     for (const auto& [intention, runs] : traces) scores[intention] = score(runs);
 
     if (c.json) {
-        nlohmann::json out = {{"models", models_path.string()}, {"scenarios", source}};
+        nlohmann::json out = {
+            {"models", models_path.string()}, {"scenarios", source}, {"sensor", noise.profile().name}};
         for (const auto& [intention, sc] : scores) {
             out["intentions"][std::string(to_string(intention))] = {
                 {"accuracy", std::round(sc.accuracy * 100) / 100},
@@ -215,7 +239,8 @@ int run_eval(const EvalCli& c) {
         }
         std::printf("%s\n", out.dump().c_str());
     } else {
-        std::printf("Table 4.1 — low-level recognition on %zu scenarios (%s)\n", scenarios.size(), source.c_str());
+        std::printf("Table 4.1 — low-level recognition on %zu scenarios (%s), sensor %s\n", scenarios.size(),
+                    source.c_str(), noise.profile().name.c_str());
         std::printf("%-10s %5s | %9s %9s | %11s %11s | %11s %11s\n", "intention", "runs", "accuracy", "(thesis)",
                     "early det.", "(thesis)", "correct dur", "(thesis)");
         for (const auto& [intention, sc] : scores) {
@@ -269,6 +294,7 @@ struct TraceCli {
     std::string models;
     std::string pair;  // ACTOR:TARGET, one of the scenario's truth labels
     double symbol_phase_s = 0.0;
+    std::string sensor;
 };
 
 /// One line per symbol step of a scenario's labelled pair: distance, each evidence variable, the
@@ -318,7 +344,9 @@ int run_trace(const TraceCli& c) {
     }
     std::vector<SymbolStep> steps;
     check_symbol_phase(c.symbol_phase_s, models);
-    const RunTrace run = evaluate_scenario(scenario, models, Noise{}, &steps, c.symbol_phase_s);
+    Noise perceived;
+    apply_sensor(c.sensor, perceived);
+    const RunTrace run = evaluate_scenario(scenario, models, perceived, &steps, c.symbol_phase_s);
     std::printf("%s: truth %s over %.0f s; models %s\n", scenario.name.c_str(),
                 unlabelled ? "none (no label for this pair)" : std::string(to_string(run.truth)).c_str(),
                 run.duration_s, models_path.string().c_str());
@@ -436,6 +464,19 @@ void add_recognition_commands(CLI::App& app) {
         ->add_option("--background", t->background,
                      "background pairs (two ships with no intention toward each other) for the 'none' model; 0: none")
         ->capture_default_str();
+    train_cmd
+        ->add_option("--sensors", t->sensors,
+                     "draw each training run's symbols under each of these sensors: NAME (perfect, ais, radar) or FILE")
+        ->delimiter(',')
+        ->capture_default_str();
+    train_cmd
+        ->add_option("--backoff", t->backoff,
+                     "emissions backed off toward the product of their per-variable marginals by this share (0: none)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    train_cmd->add_option("--floor", t->floor, "smallest emission and transition probability")
+        ->check(CLI::Range(0.0, 0.01))
+        ->capture_default_str();
     train_cmd->callback([t] { command_result() = app::guarded_main("navint train", [&] { return run_train(*t); }); });
 
     auto e = std::make_shared<EvalCli>();
@@ -460,6 +501,11 @@ void add_recognition_commands(CLI::App& app) {
     low->add_option("--speed-noise-mps", e->noise.speed_mps, "sensor noise: speed σ")->check(navint::cli::non_negative);
     low->add_option("--drop-frames", e->noise.drop_frames, "fraction of frames never seen")
         ->check(CLI::Range(0.0, 0.99));
+    low->add_option(
+        "--sensor", e->sensor,
+        "what the recognizer perceives: a shore station's sensor and tracker, NAME (perfect, ais, radar) or a "
+        "profile FILE (scenarios/sensors/README.md)");
+    low->add_option("--sensor-seed", e->noise.seed, "seed of the sensor's errors and losses")->capture_default_str();
     auto tr = std::make_shared<TraceCli>();
     auto* trace = eval->add_subcommand(
         "trace",
@@ -475,6 +521,8 @@ void add_recognition_commands(CLI::App& app) {
                      "symbol steps at this many seconds past each multiple of the symbol period (less than it)")
         ->check(navint::cli::non_negative)
         ->capture_default_str();
+    trace->add_option("--sensor", tr->sensor,
+                      "what the recognizer perceives: NAME (perfect, ais, radar) or a profile FILE");
     trace->callback(
         [tr] { command_result() = app::guarded_main("navint eval trace", [&] { return run_trace(*tr); }); });
     low->callback([e] { command_result() = app::guarded_main("navint eval lowlevel", [&] { return run_eval(*e); }); });

@@ -28,6 +28,9 @@ enum class Feature : std::uint8_t {
     closest_approach,    // 3: predicted closest point of approach (CPA) from the relative velocity:
                          //    collision (< threshold_m), near (< 10 × threshold), clear (farther, or opening)
     actor_speed_trend,   // 3: the actor speeding up, slowing down, holding its speed (threshold in m/s per step)
+    range_rate,          // 3: opening, closing, steady (|ṙ| ≤ threshold m/s), from the ships' velocities now
+    bearing_rate,        // 3: bearing actor→target drawing right, left, steady (threshold in degrees/s), from
+                         //    the relative velocity now
 };
 
 std::string_view to_string(Feature feature);

@@ -31,7 +31,17 @@ struct BaumWelchOptions {
     int restarts = 4;         // random initialisations; the best is kept
     double floor = 1e-4;      // smallest emission/transition probability (keeps unseen symbols possible)
     std::uint64_t seed = 1;
+    // Back-off of the joint emissions toward the product of their per-variable marginals: each
+    // M-step's B becomes (1 − backoff)·B + backoff·Π_f P(value of f | state), so a combination of
+    // evidence the training never showed is as likely as its parts are, not the floor. `radices` are
+    // the variables' alphabet sizes, first most significant (their product is the symbol count);
+    // empty or backoff 0: the joint alone.
+    double backoff = 0.0;
+    std::vector<int> radices;
 };
+
+/// One M-step's back-off (BaumWelchOptions::backoff) of a states × symbols emission table in place.
+void back_off_emissions(std::vector<double>& b, int states, std::span<const int> radices, double backoff);
 
 struct BaumWelchResult {
     HmmModel model;

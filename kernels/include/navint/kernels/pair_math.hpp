@@ -26,7 +26,12 @@ struct Ship {
     double hx = 0.0;     // unit heading vector: sin(heading)
     double hy = 1.0;     //                      cos(heading)
     double speed = 0.0;  // m/s
+    double vs = 0.0;     // the velocity's σ per axis, m/s (a track's uncertainty; 0: exact)
 };
+
+/// Margins are this many σ of the ships' velocity uncertainty: an evidence variable calls a trend or
+/// a cone only where the track's error could not have made it.
+inline constexpr double kMarginSigmas = 2.0;
 
 /// Feature codes, in the order of navint::Feature.
 enum Code : int {
@@ -39,6 +44,8 @@ enum Code : int {
     target_aspect = 6,
     closest_approach = 7,
     actor_speed_trend = 8,
+    range_rate = 9,
+    bearing_rate = 10,
 };
 
 /// One feature as the kernels use it: its code, alphabet size, threshold (metres, m/s or degrees as
@@ -49,6 +56,8 @@ struct FeatureParams {
     double threshold = 0.0;
     double cos_threshold = 1.0;  // angle features: cos(threshold)
     double tan_threshold = 0.0;  // bearing trend: tan(threshold), threshold < 90°
+    double sin_threshold = 0.0;  // angle features: sin(threshold)
+    double rad_threshold = 0.0;  // bearing rate: threshold in rad/s
 };
 
 inline constexpr int kMaxFeatures = 12;
@@ -100,6 +109,20 @@ NAVINT_HD double closest_approach_m(double r1x, double r1y, const Ship& a1, cons
     return length(rx + vx * tcpa, ry + vy * tcpa);
 }
 
+/// Whether the line of sight (rx, ry) of length d lies within the cone of half-angle θ (cos_t, sin_t)
+/// around a ship's heading, widened by the ship's course uncertainty: atan(kσ/speed), no trigonometry.
+NAVINT_HD bool within_cone(double hx, double hy, double rx, double ry, double d, double cos_t, double sin_t,
+                           double speed, double vs) {
+    double c = cos_t;
+    if (vs > 0.0) {
+        // cos(θ + δ) with tan δ = kσ/speed: (cos θ − x sin θ) / √(1 + x²); δ = 90° at a standstill.
+        const double x = speed > 1e-9 ? kMarginSigmas * vs / speed : 1e9;
+        c = (cos_t - x * sin_t) / sqrt(1.0 + x * x);
+        if (sin_t < 0.0) c = cos_t;  // (thresholds beyond 180° are not cones)
+    }
+    return hx * rx + hy * ry >= c * d;
+}
+
 NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const Ship& a1, const Ship& t1) {
     switch (f.code) {
         case distance_trend:
@@ -116,9 +139,12 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
             return 2;
         }
         case actor_faces_target:  // the target within the cone around the actor's heading
-            return a1.hx * g.r1x + a1.hy * g.r1y >= f.cos_threshold * g.d1 ? 1 : 0;
+            return within_cone(a1.hx, a1.hy, g.r1x, g.r1y, g.d1, f.cos_threshold, f.sin_threshold, a1.speed, a1.vs) ? 1
+                                                                                                                    : 0;
         case target_faces_actor:  // the actor within the cone around the target's heading
-            return -(t1.hx * g.r1x + t1.hy * g.r1y) >= f.cos_threshold * g.d1 ? 1 : 0;
+            return within_cone(t1.hx, t1.hy, -g.r1x, -g.r1y, g.d1, f.cos_threshold, f.sin_threshold, t1.speed, t1.vs)
+                       ? 1
+                       : 0;
         case headings_alike:
             return a1.hx * t1.hx + a1.hy * t1.hy >= f.cos_threshold ? 1 : 0;
         case relative_speed:
@@ -140,6 +166,23 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
             if (cpa < 10.0 * f.threshold) return 1;
             return 2;
         }
+        case range_rate: {
+            // ṙ = r·(v_t − v_a)/|r|, steady within the threshold plus the relative velocity's error.
+            const double vx = t1.hx * t1.speed - a1.hx * a1.speed, vy = t1.hy * t1.speed - a1.hy * a1.speed;
+            const double margin = f.threshold + kMarginSigmas * sqrt(a1.vs * a1.vs + t1.vs * t1.vs);
+            const double rr = g.d1 > 0.0 ? (g.r1x * vx + g.r1y * vy) / g.d1 : 0.0;
+            return trend(rr, margin);
+        }
+        case bearing_rate: {
+            // dθ/dt = (r_y v_x − r_x v_y)/|r|² (nautical: clockwise, drawing right, positive), steady
+            // within the threshold plus what the relative velocity's error across the line of sight makes.
+            const double vx = t1.hx * t1.speed - a1.hx * a1.speed, vy = t1.hy * t1.speed - a1.hy * a1.speed;
+            const double d2 = g.d1 * g.d1;
+            if (d2 <= 0.0) return 2;
+            const double rate = (g.r1y * vx - g.r1x * vy) / d2;
+            const double margin = f.rad_threshold + kMarginSigmas * sqrt(a1.vs * a1.vs + t1.vs * t1.vs) / g.d1;
+            return trend(rate, margin);
+        }
         default:  // actor_speed_trend: the actor's own, below
             return 0;
     }
@@ -151,7 +194,7 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
 /// the switch above, which keeps the actor's speed before live across the loop. Read where it is
 /// used, it is one more load.
 NAVINT_HD int actor_speed_trend_value(const FeatureParams& f, const Ship& a0, const Ship& a1) {
-    return trend(a1.speed - a0.speed, f.threshold);
+    return trend(a1.speed - a0.speed, f.threshold + a1.vs);
 }
 
 NAVINT_HD int feature_value(const FeatureParams& f, const Ship& a0, const Ship& t0, const Ship& a1, const Ship& t1) {

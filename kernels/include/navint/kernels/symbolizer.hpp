@@ -18,6 +18,7 @@ struct Kinematics {
     Vec2 position;
     double heading_rad = 0.0;
     double speed_mps = 0.0;
+    double velocity_sigma_mps = 0.0;  // a track's velocity error per axis (0: exact, the simulator's)
 };
 
 /// A ship's state as the pair computations read it (its heading vector computed once).
