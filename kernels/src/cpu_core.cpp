@@ -152,6 +152,46 @@ public:
         release();  // allocated at the first step, for the rows held then (set_actors may shrink them)
     }
     std::size_t agents() const override { return agents_; }
+    void remap(std::span<const std::int32_t> from) override {
+        check_remap(from, agents_);
+        if (!allocated_) {
+            resize(from.size());  // no state held yet: nothing to keep
+            return;
+        }
+        const std::size_t old_per = per_row();
+        const std::vector<std::int32_t> old_row_of = row_of_;
+        auto alpha = std::move(alpha_);
+        auto score = std::move(score_);
+        auto count = std::move(count_);
+        auto ring = std::move(ring_);
+        auto symbol = std::move(symbol_);
+        auto results = std::move(results_);
+        resize(from.size());
+        relayout(rows_);  // every row, each pair from none
+        const auto nm = static_cast<std::size_t>(p_.models), sp = static_cast<std::size_t>(p_.states);
+        const std::size_t window = p_.window ? static_cast<std::size_t>(p_.window_symbols) : 0;
+        const std::size_t alpha_per_pair = p_.window ? 0 : nm * sp;
+        const std::size_t per = per_row();
+        for (std::size_t l = 0; l < local_pairs(); ++l) {
+            const std::size_t ai = rows_[l / per], k = l % per, ti = k >= ai ? k + 1 : k;
+            const std::int32_t a = from[ai], t = from[ti];
+            if (a < 0 || t < 0 || old_row_of[static_cast<std::size_t>(a)] < 0) continue;
+            const auto oa = static_cast<std::size_t>(a), ot = static_cast<std::size_t>(t);
+            const std::size_t o = static_cast<std::size_t>(old_row_of[oa]) * old_per + (ot > oa ? ot - 1 : ot);
+            const auto move = [&](const auto& from_array, auto& to_array, std::size_t width) {
+                std::copy_n(from_array.begin() + static_cast<std::ptrdiff_t>(o * width), width,
+                            to_array.begin() + static_cast<std::ptrdiff_t>(l * width));
+            };
+            move(alpha, alpha_, alpha_per_pair);
+            move(score, score_, nm);
+            move(count, count_, 1);
+            move(ring, ring_, window);
+            move(symbol, symbol_, 1);
+            const std::uint32_t pair = results_[l].pair;
+            results_[l] = results[o];
+            results_[l].pair = pair;
+        }
+    }
     void prepare() override {
         if (!allocated_) relayout(rows_);
     }

@@ -45,22 +45,43 @@ bool FrameRecognizer::rebuild(std::span<const AgentSample> agents) {
     bool same = agents.size() == ids_.size();
     for (std::size_t i = 0; same && i < agents.size(); ++i) same = index_.find(agents[i].id).has_value();
     if (!same) {
-        // A ship appeared or vanished: a new layout, all histories reset (the simplest correct
-        // choice; it costs every pair its history).
-        ids_.clear();
-        for (const auto& a : agents) ids_.push_back(a.id);
-        std::sort(ids_.begin(), ids_.end());
-        ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
+        // A ship appeared or vanished: a new layout that keeps every other pair's history (the
+        // core's remap), so a ship coming or going costs only its own pairs. A ship new to it has
+        // no state at the step before: its pairs get no symbol until the next step (fresh_).
+        std::vector<std::uint32_t> ids;
+        ids.reserve(agents.size());
+        for (const auto& a : agents) ids.push_back(a.id);
+        std::sort(ids.begin(), ids.end());
+        ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+        std::vector<std::int32_t> from(ids.size(), -1);
+        bool kept = false;
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+            if (const auto old = index_.find(ids[i]); old && have_previous_) {
+                from[i] = static_cast<std::int32_t>(*old);
+                kept = true;
+            }
+        }
+        std::vector<pair_math::Ship> previous(ids.size());
+        fresh_.assign(ids.size(), 1);
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+            if (from[i] < 0) continue;
+            previous[i] = previous_[static_cast<std::size_t>(from[i])];
+            fresh_[i] = 0;
+        }
+        ids_ = std::move(ids);
         index_.assign(ids_);
-        previous_.assign(ids_.size(), {});
+        previous_ = std::move(previous);
         now_.assign(ids_.size(), {});
-        have_previous_ = false;
+        have_previous_ = kept;
+        if (!kept) fresh_.clear();
         order_.clear();
         try {
-            core_->resize(ids_.size());
+            core_->remap(from);
         } catch (...) {
             ids_.clear();  // no layout: the next frame tries again
             index_.clear();
+            fresh_.clear();
+            have_previous_ = false;
             throw;
         }
         apply_shard();
@@ -87,6 +108,9 @@ void FrameRecognizer::apply_shard() {
 
 void FrameRecognizer::gather(std::span<const AgentSample> agents) {
     for (std::size_t i = 0; i < agents.size(); ++i) now_[place_[i]] = to_ship(agents[i].kinematics);
+    for (std::size_t i = 0; i < fresh_.size(); ++i) {
+        if (fresh_[i] != 0) previous_[i] = now_[i];  // (its pairs are not observed this step)
+    }
 }
 
 void FrameRecognizer::set_symbol_phase(double phase_s) {
@@ -174,6 +198,7 @@ bool FrameRecognizer::finish(std::span<const RecognizedPair> intents) {
         }
     });
     previous_.swap(now_);
+    fresh_.clear();
     ++steps_;
     return true;
 }
@@ -184,15 +209,19 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
     const std::size_t n = ids_.size();
     // The shard's actors are the core's already (apply_shard): a mask only for a pair filter, and
     // only over the shard's rows (the core does not observe the others').
-    const bool masked = static_cast<bool>(pair_filter);
+    // (And for a step after ships arrived: their pairs have no state at the step before.)
+    const bool masked = static_cast<bool>(pair_filter) || !fresh_.empty();
     if (masked && n > 1) {
         // Actor-major: row ai is the N−1 pairs of actor ai.
         mask_.resize(core_->pairs());
         for (std::size_t ai = 0; ai < n; ++ai) {
             std::uint8_t* row = mask_.data() + ai * (n - 1);
             if (ids_[ai] % shard_count_ != shard_index_) continue;
+            const bool actor_fresh = !fresh_.empty() && fresh_[ai] != 0;
             for (std::size_t ti = 0; ti < n; ++ti) {
-                if (ti != ai) row[ti > ai ? ti - 1 : ti] = pair_filter(ids_[ai], ids_[ti]) ? 1 : 0;
+                if (ti == ai) continue;
+                const bool fresh = actor_fresh || (!fresh_.empty() && fresh_[ti] != 0);
+                row[ti > ai ? ti - 1 : ti] = !fresh && (!pair_filter || pair_filter(ids_[ai], ids_[ti])) ? 1 : 0;
             }
         }
     }
@@ -217,6 +246,7 @@ bool FrameRecognizer::observe(double sim_time_s, std::span<const AgentSample> ag
             if (shard_count_ > 1 && actor % shard_count_ != shard_index_) continue;
             const auto ai = index_of(actor), ti = index_of(target);
             if (!ai || !ti || *ai == *ti) continue;
+            if (!fresh_.empty() && (fresh_[*ai] != 0 || fresh_[*ti] != 0)) continue;  // arrived this step
             listed_[k] = static_cast<std::uint32_t>(pair_index(n, *ai, *ti));
         }
     });

@@ -185,4 +185,18 @@ PairIntent select(const ModelSet& models, std::span<const double> ll, int symbol
     return r;
 }
 
+void check_remap(std::span<const std::int32_t> from, std::size_t old_agents) {
+    std::vector<std::uint8_t> seen(old_agents, 0);
+    for (std::size_t i = 0; i < from.size(); ++i) {
+        if (from[i] < 0) continue;
+        const auto a = static_cast<std::size_t>(from[i]);
+        if (a >= old_agents || seen[a] != 0) {
+            throw std::invalid_argument("recognition core: remap gives agent " + std::to_string(i) + " the old index " +
+                                        std::to_string(from[i]) +
+                                        (a >= old_agents ? ", not an agent of the old layout" : ", given twice"));
+        }
+        seen[a] = 1;
+    }
+}
+
 }  // namespace navint::kernels

@@ -38,6 +38,32 @@ public:
         actors_.clear();
         turned_.clear();
     }
+    void remap(std::span<const std::int32_t> from) override {
+        check_remap(from, agents_);
+        const std::size_t old_agents = agents_;
+        auto history = std::move(history_);
+        auto count = std::move(count_);
+        auto symbol = std::move(symbol_);
+        auto ll = std::move(ll_);
+        auto alpha = std::move(alpha_);
+        auto results = std::move(results_);
+        resize(from.size());
+        const std::size_t nm = models_.models.size();
+        for (std::size_t p = 0; p < pairs(); ++p) {
+            const auto [ai, ti] = pair_agents(agents_, p);
+            const std::int64_t q = remapped_pair(from, old_agents, ai, ti);
+            if (q < 0) continue;
+            const auto o = static_cast<std::size_t>(q);
+            history_[p] = std::move(history[o]);
+            count_[p] = count[o];
+            symbol_[p] = symbol[o];
+            std::copy_n(ll.begin() + static_cast<std::ptrdiff_t>(o * nm), nm,
+                        ll_.begin() + static_cast<std::ptrdiff_t>(p * nm));
+            alpha_[p] = std::move(alpha[o]);
+            results_[p] = results[o];
+            results_[p].pair = static_cast<std::uint32_t>(p);
+        }
+    }
     void set_actors(std::span<const std::uint8_t> actors) override {
         if (!actors.empty() && actors.size() != agents_)
             throw std::invalid_argument("recognition core: the actor flags do not match the layout");

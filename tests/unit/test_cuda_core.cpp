@@ -258,6 +258,69 @@ TEST(CudaCore, AShardsCoreHoldsOnlyItsRowsAndAgreesWithTheCpuOneAsTheyChange) {
     EXPECT_THROW(cuda->symbol(cuda->pairs()), std::out_of_range);
 }
 
+// A new layout that keeps the pairs of the ships it keeps (remap: ships leave and arrive) gives on
+// the card what it gives on the cpu core, step by step, a shard's rows included.
+TEST(CudaCore, ARemappedLayoutKeepsWhatTheCpuOneKeeps) {
+    std::string why;
+    if (!cuda_available(&why))
+        GTEST_SKIP() << "no CUDA device here (" << why << "): the parity test runs on a GPU host";
+    for (const auto mode : {FilterConfig::Mode::forgetting, FilterConfig::Mode::window}) {
+        const ModelSet models = random_models(mode, 91, 0.0, mode == FilterConfig::Mode::forgetting ? 2.0 : 0.0);
+        constexpr std::size_t kFleet = 160;
+        RandomFleet fleet(kFleet, 3000.0, 9);
+        // The layout: the fleet's ships whose index passes the step's rule, in fleet order.
+        const auto layout_at = [](int step) {
+            std::vector<std::size_t> in;
+            for (std::size_t i = 0; i < kFleet; ++i) {
+                if (step < 5 ? i % 3 != 2 : step < 10 ? i % 4 != 3 : i % 5 != 1) in.push_back(i);
+            }
+            return in;
+        };
+        auto cpu = make_core(CoreKind::cpu, models);
+        auto cuda = make_core(CoreKind::cuda, models);
+        std::vector<std::size_t> in = layout_at(0);
+        cpu->resize(in.size());
+        cuda->resize(in.size());
+        std::size_t recognized = 0, ties = 0, kept = 0;
+        for (int step = 0; step < 16; ++step) {
+            if (const auto next = layout_at(step); next != in) {
+                std::vector<std::int32_t> from(next.size(), -1);
+                for (std::size_t i = 0; i < next.size(); ++i) {
+                    const auto it = std::find(in.begin(), in.end(), next[i]);
+                    if (it != in.end()) from[i] = static_cast<std::int32_t>(it - in.begin());
+                }
+                cpu->remap(from);
+                cuda->remap(from);
+                in = next;
+                // The kept pairs' counts carried over on both.
+                for (std::size_t p = 0; p < cpu->pairs(); p += 37) {
+                    ASSERT_EQ(cpu->symbol_count(p), cuda->symbol_count(p)) << "pair " << p;
+                    kept += cpu->symbol_count(p) > 0 ? 1 : 0;
+                }
+            }
+            if (step == 12) {
+                std::vector<std::uint8_t> actors(in.size());
+                for (std::size_t i = 0; i < in.size(); ++i) actors[i] = i % 2;
+                cpu->set_actors(actors);
+                cuda->set_actors(actors);
+            }
+            std::vector<pair_math::Ship> before, now;
+            for (const std::size_t i : in) before.push_back(fleet.ships()[i]);
+            fleet.advance(2.0, 0.3);
+            for (const std::size_t i : in) now.push_back(fleet.ships()[i]);
+            const auto a = cpu->step(before, now);
+            const std::vector<RecognizedPair> expected(a.begin(), a.end());
+            const auto b = cuda->step(before, now);
+            ASSERT_NO_FATAL_FAILURE(
+                expect_same_step(*cpu, *cuda, expected, b, models, "step " + std::to_string(step), 97, ties));
+            recognized += b.size();
+        }
+        EXPECT_GT(recognized, 0U);
+        EXPECT_GT(kept, 0U) << "histories carried across the new layouts";
+        EXPECT_LE(ties * 10000, recognized + 10000) << ties << " ties";
+    }
+}
+
 TEST(CudaCore, WithoutADeviceFallsBackToTheCpu) {
     if (cuda_available()) GTEST_SKIP() << "a CUDA device answers here";
     const ModelSet models = random_models(FilterConfig::Mode::forgetting, 3);

@@ -8,6 +8,7 @@
 #include "navint/simulator/runner.hpp"
 
 #include "navint/common/error.hpp"
+#include "navint/common/random.hpp"
 
 #include <gtest/gtest.h>
 
@@ -207,4 +208,74 @@ TEST(Shards, LongListsMadeOverOnSeveralThreadsRecognizeWhatTheFilterDoes) {
         }
         EXPECT_GT(most, std::size_t{1} << 16) << shards << " shard(s): too few intentions to be made over in pieces";
     }
+}
+
+TEST(Layouts, ShipsComingAndGoingCostOnlyTheirOwnPairs) {
+    // Half the blockade's ships are present throughout; each of the others comes and goes (a fifth of
+    // them change at every step). The pairs of the ships present throughout must be recognized
+    // exactly as by a recognizer that never saw the others, by every core and by a shard.
+    const Scenario scenario = load_scenario(kScenarios / "blockade.json");
+    const ModelSet models = load_model_set(kScenarios / "models" / "default.json");
+    struct Twin {
+        std::unique_ptr<kernels::FrameRecognizer> alone, among;
+    };
+    std::vector<Twin> twins;
+    for (const auto kind : {kernels::CoreKind::serial, kernels::CoreKind::cpu}) {
+        twins.push_back({std::make_unique<kernels::FrameRecognizer>(models, kind),
+                         std::make_unique<kernels::FrameRecognizer>(models, kind)});
+    }
+    twins.push_back({std::make_unique<kernels::FrameRecognizer>(models, kernels::CoreKind::cpu),
+                     std::make_unique<kernels::FrameRecognizer>(models, kernels::CoreKind::cpu)});
+    twins.back().alone->set_shard(1, 2);
+    twins.back().among->set_shard(1, 2);
+    const auto steady = [&](std::size_t i) { return i % 2 == 0; };
+    std::vector<std::uint8_t> present(scenario.agents.size(), 1);
+    SplitMix64 rng(7);
+    sim::Runner runner(scenario);
+    std::vector<kernels::AgentSample> all, few;
+    int steps = 0, compared = 0, layouts = 0;
+    for (int f = 0; f < static_cast<int>(400 * scenario.physics_hz); ++f) {
+        runner.step();
+        const double t = runner.world().sim_time_s();
+        const auto states = runner.world().states();
+        const bool step = twins.front().alone->steps_at(t);
+        if (step) {
+            for (std::size_t i = 0; i < present.size(); ++i) {
+                if (!steady(i) && rng.uniform() < 0.2) {
+                    present[i] ^= 1U;
+                    ++layouts;
+                }
+            }
+        }
+        all.clear();
+        few.clear();
+        for (std::size_t i = 0; i < states.size(); ++i) {
+            const kernels::AgentSample s{scenario.agents[i].id,
+                                         {states[i].position, states[i].heading_rad, states[i].speed_mps}};
+            if (steady(i)) few.push_back(s);
+            if (steady(i) || present[i] != 0) all.push_back(s);
+        }
+        for (Twin& twin : twins) {
+            const bool a = twin.alone->observe(t, few);
+            const bool b = twin.among->observe(t, all);
+            ASSERT_EQ(a, b);
+            if (!a) continue;
+            std::vector<kernels::Recognition> kept;
+            for (const auto& r : twin.among->recognitions()) {
+                const auto is_steady = [&](std::uint32_t id) {
+                    for (std::size_t i = 0; i < scenario.agents.size(); ++i) {
+                        if (scenario.agents[i].id == id) return steady(i);
+                    }
+                    return false;
+                };
+                if (is_steady(r.actor) && is_steady(r.target)) kept.push_back(r);
+            }
+            ASSERT_EQ(keys(kept), keys(twin.alone->recognitions())) << twin.among->core_name() << " at t=" << t;
+            compared += static_cast<int>(kept.size());
+        }
+        steps += step ? 1 : 0;
+    }
+    EXPECT_GT(steps, 150);
+    EXPECT_GT(layouts, 100);   // ships came and went at most steps
+    EXPECT_GT(compared, 300);  // and the pairs compared had intentions
 }

@@ -403,6 +403,36 @@ __global__ void __launch_bounds__(kBlock)
     to.results[p] = from.results[q];
 }
 
+/// The new layout's pair p (every row held): the old layout's pair of the same two agents where both
+/// were in it and its actor's row was held, otherwise no history (RecognitionCore::remap).
+__global__ void __launch_bounds__(kBlock)
+    remap_kernel(StateArrays to, StateArrays from, std::uint32_t agents, const std::int32_t* __restrict__ from_agent,
+                 const std::int32_t* __restrict__ old_row_of, std::uint32_t old_per_row, std::uint32_t words,
+                 int window) {
+    const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+    if (p >= to.pairs) return;
+    const std::uint32_t per = agents - 1;
+    const std::uint32_t ai = p / per;
+    const std::uint32_t k = p - ai * per;
+    const std::uint32_t ti = k >= ai ? k + 1 : k;
+    const std::int32_t a = from_agent[ai], t = from_agent[ti];
+    const std::int32_t old_row = a < 0 || t < 0 ? -1 : old_row_of[a];
+    std::uint32_t* const mine = to.state + tile_base(p, words);
+    if (old_row < 0) {
+        mine[count_word(words) * 32] = 0U;
+        to.symbol[p] = -1;
+        to.results[p] = kNoModel;
+        return;
+    }
+    const auto ua = static_cast<std::uint32_t>(a), ut = static_cast<std::uint32_t>(t);
+    const std::size_t q = static_cast<std::size_t>(old_row) * old_per_row + (ut > ua ? ut - 1 : ut);
+    const std::uint32_t* const theirs = from.state + tile_base(q, words);
+    for (std::uint32_t w = 0; w < words; ++w) mine[w * 32] = theirs[w * 32];
+    move_planes(from.ring, from.stride, q, to.ring, to.stride, p, window);
+    to.symbol[p] = from.symbol[q];
+    to.results[p] = from.results[q];
+}
+
 /// A device buffer of T, freed on destruction.
 template <typename T>
 class DeviceArray {
@@ -524,6 +554,52 @@ public:
         release();  // allocated at the first step, for the rows held then (set_actors may shrink them)
     }
     std::size_t agents() const override { return agents_; }
+    void remap(std::span<const std::int32_t> from) override {
+        check_remap(from, agents_);
+        if (!allocated_ || from.size() > 65536) {
+            resize(from.size());  // no state held yet: nothing to keep (or refused, with its reason)
+            return;
+        }
+        // The old layout's arrays kept aside while the new one is made.
+        DeviceArray<std::uint32_t> state;
+        DeviceArray<std::uint16_t> ring;
+        DeviceArray<int> symbol;
+        DeviceArray<std::uint32_t> results;
+        state.swap(state_);
+        ring.swap(ring_);
+        symbol.swap(symbol_);
+        results.swap(results_);
+        const std::size_t old_local = local_pairs(), old_per = per_row();
+        const std::vector<std::int32_t> old_row_of = row_of_;
+        resize(from.size());
+        relayout(rows_);  // every row held, each pair from none
+        const std::size_t n = local_pairs();
+        if (n == 0 || old_local == 0) return;
+        DeviceArray<std::int32_t> from_device, row_of_device;
+        from_device.resize(from.size());
+        row_of_device.resize(old_row_of.size());
+        NAVINT_CUDA(
+            cudaMemcpyAsync(from_device.data(), from.data(), from_device.bytes(), cudaMemcpyHostToDevice, stream_));
+        NAVINT_CUDA(cudaMemcpyAsync(row_of_device.data(), old_row_of.data(), row_of_device.bytes(),
+                                    cudaMemcpyHostToDevice, stream_));
+        const StateArrays to{state_.data(),
+                             ring_.data(),
+                             symbol_.data(),
+                             results_.data(),
+                             static_cast<std::uint32_t>(n),
+                             static_cast<std::uint32_t>(plane_stride(n))};
+        const StateArrays old{state.data(),
+                              ring.data(),
+                              symbol.data(),
+                              results.data(),
+                              static_cast<std::uint32_t>(old_local),
+                              static_cast<std::uint32_t>(plane_stride(old_local))};
+        remap_kernel<<<static_cast<unsigned>((n + kBlock - 1) / kBlock), kBlock, 0, stream_>>>(
+            to, old, static_cast<std::uint32_t>(agents_), from_device.data(), row_of_device.data(),
+            static_cast<std::uint32_t>(old_per), static_cast<std::uint32_t>(words()), static_cast<int>(window()));
+        NAVINT_CUDA_LAUNCHED("remap_kernel");
+        NAVINT_CUDA(cudaStreamSynchronize(stream_));  // before the old arrays and the uploads' sources go
+    }
     void prepare() override {
         if (!allocated_) relayout(rows_);
     }

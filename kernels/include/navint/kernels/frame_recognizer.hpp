@@ -141,6 +141,7 @@ private:
     std::vector<pair_math::Ship> previous_;
     std::vector<pair_math::Ship> now_;
     bool have_previous_ = false;         // previous_ belongs to the current layout
+    std::vector<std::uint8_t> fresh_;    // per ids_ entry, until the next step: new to the layout (empty: none)
     std::vector<std::uint8_t> mask_;     // per pair, when a pair filter is given
     std::vector<std::uint32_t> listed_;  // the pairs a list of pairs in view gives (pair indices)
     std::vector<Recognition> recognitions_;

@@ -85,6 +85,16 @@ constexpr std::pair<std::size_t, std::size_t> pair_agents(std::size_t agents, st
     return {actor, t >= actor ? t + 1 : t};
 }
 
+/// remap()'s argument checked against the old layout's agent count; throws std::invalid_argument.
+void check_remap(std::span<const std::int32_t> from, std::size_t old_agents);
+/// The old layout's pair of the new layout's (actor, target), or -1 where either agent is new.
+inline std::int64_t remapped_pair(std::span<const std::int32_t> from, std::size_t old_agents, std::size_t actor,
+                                  std::size_t target) {
+    const std::int32_t a = from[actor], t = from[target];
+    if (a < 0 || t < 0) return -1;
+    return static_cast<std::int64_t>(pair_index(old_agents, static_cast<std::size_t>(a), static_cast<std::size_t>(t)));
+}
+
 class RecognitionCore {
 public:
     virtual ~RecognitionCore() = default;
@@ -92,6 +102,12 @@ public:
     /// N agents: all N·(N−1) ordered pairs, every history reset.
     virtual void resize(std::size_t agents) = 0;
     virtual std::size_t agents() const = 0;
+    /// A new layout of from.size() agents that keeps what it can: from[i] is agent i's index in the
+    /// old layout, or -1 for an agent new to it. Every pair of two kept agents keeps its history,
+    /// symbol count and result; the pairs of a new agent start from none. A ship arriving or leaving
+    /// costs only its own pairs. Clears set_actors(), as resize() does. Throws std::invalid_argument
+    /// for an index that is not an agent of the old layout, or one given twice.
+    virtual void remap(std::span<const std::int32_t> from) = 0;
     std::size_t pairs() const { return agents() < 2 ? 0 : agents() * (agents() - 1); }
     /// One symbol step. `before` and `now` hold every agent's state at the previous and at this step,
     /// in the same order. `observe`, when not empty, has one byte per pair: 0 means the pair is not
