@@ -13,7 +13,7 @@ cd "$(dirname "$0")"
 PACKAGES=(
   cmake ninja-build g++ pkg-config git clang-format
   libfastrtps-dev libtinyxml2-dev fastddsgen default-jre-headless fastdds-tools
-  libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev libcpp-httplib-dev
+  libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev libcpp-httplib-dev libeigen3-dev
 )
 
 say() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }

@@ -3,6 +3,7 @@
 # evidence is computed from. No DDS, no CUDA.
 add_library(navint_perception STATIC
   src/perception.cpp
+  src/recording.cpp
   src/sensor.cpp
   src/tracker.cpp)
 add_library(navint::perception ALIAS navint_perception)

@@ -458,6 +458,8 @@ Tracks::Tracks(const Recording& recording, const Projection& projection, TrackOp
             p.t = r.time_s;
             p.p = projection.to_local(r.lat_deg, r.lon_deg);
             p.speed_mps = r.sog_kn.value_or(0.0) * kKnot;
+            if (r.sog_kn) p.sog_mps = *r.sog_kn * kKnot;
+            if (r.cog_deg) p.cog_rad = wrap_two_pi(deg_to_rad(*r.cog_deg));
             // Where it goes: the course over ground while under way (what the recognizer's
             // kinematics mean); the true heading at rest or where no course came.
             const bool under_way = r.sog_kn && *r.sog_kn >= 0.5;

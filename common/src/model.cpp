@@ -138,8 +138,10 @@ ModelSet model_set_from_json(const nlohmann::json& document, const std::string& 
         if (!seen.insert(*kind).second) f.fail("name", "feature '" + name + "' appears twice");
         const double threshold = f.number_or("threshold", default_threshold(*kind));
         if (threshold < 0.0) f.fail("threshold", "must be >= 0, got " + num(threshold));
+        const double margin = f.number_or("margin_sigmas", 0.0);
+        if (margin < 0.0 || margin > 10.0) f.fail("margin_sigmas", "must be within 0 to 10, got " + num(margin));
         f.finish();
-        m.features.push_back({*kind, threshold});
+        m.features.push_back({*kind, threshold, margin});
     }
     if (m.symbols() > 65535) root.fail("features", "too many symbols (" + std::to_string(m.symbols()) + " > 65535)");
     m.symbol_period_s = root.number("symbol_period_s");
@@ -229,8 +231,11 @@ nlohmann::json model_set_to_json(const ModelSet& m) {
     using nlohmann::json;
     json doc = {{"navint_models", 1}};
     json features = json::array();
-    for (const auto& f : m.features)
-        features.push_back({{"name", std::string(to_string(f.kind))}, {"threshold", f.threshold}});
+    for (const auto& f : m.features) {
+        nlohmann::json spec{{"name", std::string(to_string(f.kind))}, {"threshold", f.threshold}};
+        if (f.margin_sigmas > 0.0) spec["margin_sigmas"] = f.margin_sigmas;
+        features.push_back(std::move(spec));
+    }
     doc["features"] = features;
     doc["symbol_period_s"] = m.symbol_period_s;
     if (m.filter.mode == FilterConfig::Mode::window) {

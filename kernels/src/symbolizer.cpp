@@ -39,6 +39,7 @@ std::vector<pair_math::FeatureParams> feature_params(std::span<const FeatureSpec
         p.tan_threshold = std::tan(deg_to_rad(std::min(f.threshold, 89.999)));
         p.sin_threshold = std::sin(deg_to_rad(std::min(f.threshold, 180.0)));
         p.rad_threshold = deg_to_rad(f.threshold);
+        p.margin = f.margin_sigmas;
         out.push_back(p);
     }
     return out;

@@ -154,6 +154,14 @@ SensorProfile sensor_profile_from_json(const nlohmann::json& document, const std
     p.scan_period_s = positive(o, "scan_period_s", p.scan_period_s);
     p.max_range_m = non_negative(o, "max_range_m", 0.0);
     if (o.has("station")) p.station = o.point("station");
+    if (o.has("models")) {
+        const std::string m = o.string("models");
+        if (m.empty()) o.fail("models", "must name a model file");
+        const bool path = m.find('/') != std::string::npos || m.ends_with(".json");
+        p.models = path ? std::filesystem::path(source).parent_path() / m
+                        : std::filesystem::path(NAVINT_SOURCE_SCENARIOS_DIR) / "models" / (m + ".json");
+        if (!std::filesystem::is_regular_file(p.models)) o.fail("models", "no model file " + p.models.string());
+    }
     p.loss = non_negative(o, "loss", 0.0);
     if (p.loss >= 1.0) o.fail("loss", "must be below 1 (the fraction of reports lost), got " + std::to_string(p.loss));
     if (o.has("tracker")) {
@@ -170,9 +178,8 @@ SensorProfile sensor_profile_from_json(const nlohmann::json& document, const std
         if (c.confirm_updates < 1) t.fail("confirm_updates", "must be at least 1");
         t.finish();
     } else if (p.kind == K::ais) {
-        // A Class A ship at 10 s, a Class B at 30 s, one report in twenty lost: a track keeps
-        // through two lost Class B reports.
-        p.tracker.drop_after_s = 95.0;
+        // A Class B transponder below 2 kn reports every 3 minutes: its track keeps until the next.
+        p.tracker.drop_after_s = 200.0;
         p.tracker.confirm_updates = 1;  // a report carries SOG and COG: its velocity is known
     } else if (p.kind == K::radar) {
         p.tracker.drop_after_s = 4.0 * p.scan_period_s + 0.5;
@@ -211,6 +218,7 @@ nlohmann::json sensor_profile_to_json(const SensorProfile& p) {
             break;
     }
     j["loss"] = p.loss;
+    if (!p.models.empty()) j["models"] = std::filesystem::absolute(p.models).string();
     const TrackerConfig& c = p.tracker;
     j["tracker"] = {{"cv_accel_mps2", c.cv_accel_mps2},
                     {"ct_accel_mps2", c.ct_accel_mps2},
@@ -236,6 +244,30 @@ SensorProfile noise_profile(double position_m, double heading_deg, double speed_
     p.tracker.drop_after_s = 10.0;
     p.tracker.confirm_updates = 1;
     return p;
+}
+
+double ais_cog_sigma_rad(const SensorProfile& p, double speed_mps) {
+    return std::min(3.0, std::hypot(deg_to_rad(p.cog_sigma_deg), p.sog_sigma_mps / std::max(speed_mps, 0.05)));
+}
+
+Measurement ais_measurement(const SensorProfile& p, std::uint32_t mmsi, double time_s, Vec2 position,
+                            std::optional<double> sog_mps, std::optional<double> cog_rad,
+                            std::optional<double> heading_rad) {
+    Measurement m;
+    m.contact = mmsi;
+    m.time_s = time_s;
+    m.position = position;
+    const double sp2 = std::max(p.position_sigma_m * p.position_sigma_m, 1.0);
+    set_cov(m.position_cov, sp2, 0.0, sp2);
+    if (sog_mps && cog_rad) {
+        const double speed = std::max(*sog_mps, 0.0);
+        const double sog_sigma = std::max(p.sog_sigma_mps, 0.5 * p.sog_resolution_kn * kKnot);
+        m.has_velocity = true;
+        m.velocity = heading_vector(*cog_rad) * speed;
+        polar_cov(m.velocity_cov, std::max(speed, 0.05), *cog_rad, sog_sigma, ais_cog_sigma_rad(p, speed));
+    }
+    m.heading_rad = heading_rad;
+    return m;
 }
 
 double ais_report_interval_s(bool class_b, double speed_mps, bool changing_course) {
@@ -301,7 +333,8 @@ void Sensor::measure_ais(const TrueState& s, Contact& c, double t, std::vector<M
     c.last_time_s = t;
     const bool turning = !class_b && std::abs(c.turn_rate_deg_s) > 5.0 / 30.0;
     const double interval = ais_report_interval_s(class_b, s.speed_mps, turning);
-    if (c.next_report_s < 0.0) {
+    if (!c.scheduled) {
+        c.scheduled = true;
         // The first report at a random point of the first interval: transponders are not in phase.
         c.next_report_s = t + r.uniform() * std::min(interval, 10.0);
         c.stream = r.next();
@@ -312,31 +345,22 @@ void Sensor::measure_ais(const TrueState& s, Contact& c, double t, std::vector<M
     if (t + 1e-9 < c.next_report_s) return;
     c.next_report_s = t + interval;
     const bool lost = r.uniform() < profile_.loss;
-    Measurement m;
-    m.contact = s.id;
-    m.time_s = t;
     const double sp = profile_.position_sigma_m;
-    m.position = {s.position.x_m + sp * r.normal(), s.position.y_m + sp * r.normal()};
-    set_cov(m.position_cov, sp * sp, 0.0, sp * sp);
-    // SOG: the GNSS speed with its error, to the report's 0.1 kn. COG: the GNSS course, whose error
-    // grows as the speed falls (the same velocity error, seen from a shorter vector).
-    const double sog_sigma = std::max(profile_.sog_sigma_mps, 0.5 * profile_.sog_resolution_kn * kKnot);
+    const Vec2 position{s.position.x_m + sp * r.normal(), s.position.y_m + sp * r.normal()};
+    // SOG: the GNSS speed with its error, to the report's 0.1 kn. COG: the GNSS course, its error
+    // growing as the speed falls.
     const double sog =
         std::max(0.0, quantize(s.speed_mps + profile_.sog_sigma_mps * r.normal(), profile_.sog_resolution_kn * kKnot));
-    const double cog_sigma_rad =
-        std::hypot(deg_to_rad(profile_.cog_sigma_deg), profile_.sog_sigma_mps / std::max(s.speed_mps, 0.05));
     const double cog =
-        wrap_two_pi(quantize(s.heading_rad + std::min(cog_sigma_rad, 3.0) * r.normal(), deg_to_rad(0.1)));
-    m.has_velocity = true;
-    m.velocity = heading_vector(cog) * sog;
-    polar_cov(m.velocity_cov, std::max(sog, 0.05), cog, sog_sigma, std::min(cog_sigma_rad, 3.0));
-    if (!class_b && profile_.heading_sigma_deg >= 0.0) {
-        m.heading_rad =
+        wrap_two_pi(quantize(s.heading_rad + ais_cog_sigma_rad(profile_, s.speed_mps) * r.normal(), deg_to_rad(0.1)));
+    std::optional<double> heading;
+    if (!class_b) {
+        heading =
             wrap_two_pi(std::round(rad_to_deg(s.heading_rad + deg_to_rad(profile_.heading_sigma_deg) * r.normal())) *
                         deg_to_rad(1.0));
     }
     c.stream = r.next();
-    if (!lost) out.push_back(m);
+    if (!lost) out.push_back(ais_measurement(profile_, s.id, t, position, sog, cog, heading));
 }
 
 void Sensor::measure_radar(const TrueState& s, Contact& c, double t, Vec2 observer, std::vector<Measurement>& out) {
@@ -350,8 +374,9 @@ void Sensor::measure_radar(const TrueState& s, Contact& c, double t, Vec2 observ
     const double sweep = (bearing / kTwoPi + antenna_phase_) * period;  // the beam's time on it, mod period
     const double k = std::floor((t - sweep) / period);                  // the latest crossing: sweep + k·period
     const double crossing = sweep + k * period;
-    if (c.next_report_s >= 0.0 && crossing <= c.next_report_s + 1e-9) return;  // this crossing done already
-    const bool first = c.next_report_s < 0.0;
+    if (c.scheduled && crossing <= c.next_report_s + 1e-9) return;  // this crossing done already
+    const bool first = !c.scheduled;
+    c.scheduled = true;
     c.next_report_s = crossing;
     if (first && t - crossing > 1e-9) return;  // came into sight after the beam had passed
     SplitMix64 g(c.stream);
@@ -374,7 +399,8 @@ void Sensor::measure_radar(const TrueState& s, Contact& c, double t, Vec2 observ
 }
 
 void Sensor::measure_periodic(const TrueState& s, Contact& c, double t, std::vector<Measurement>& out) {
-    if (c.next_report_s >= 0.0 && t + 1e-9 < c.next_report_s) return;
+    if (c.scheduled && t + 1e-9 < c.next_report_s) return;
+    c.scheduled = true;
     c.next_report_s = t + profile_.interval_s;
     SplitMix64 r(c.stream);
     const bool lost = r.uniform() < profile_.loss;

@@ -13,10 +13,11 @@ namespace {
 
 constexpr int kCv = 0;
 constexpr int kCt = 1;
-// Reports farther from the prediction than this (squared Mahalanobis distance; for 2 degrees of
-// freedom, a chance of 1 in 10¹¹ for a report the track explains) are set aside; after
-// kRestartAfter in a row the track starts again from the latest (a vessel whose reports jumped).
-constexpr double kGate = 50.0;
+// Reports whose position is farther from the prediction than this (squared Mahalanobis distance,
+// 10σ: no report of the tracked vessel short of a wrong position, yet within reach of a vessel that
+// sped up between two Class B reports half a minute apart) are set aside; after kRestartAfter in a
+// row the track starts again from the latest (a vessel whose reports jumped).
+constexpr double kGate = 100.0;
 constexpr int kRestartAfter = 3;
 // ω's spread in each model: the turn model's initial, and the near-zero one of the straight model.
 const double kTurnSigma0 = 2.0 * std::numbers::pi / 180.0;
@@ -57,7 +58,7 @@ double gaussian_likelihood(double d2, double det, int dims) {
 
 template <int M>
 double kalman_update(State& x, Covariance& p, const Eigen::Matrix<double, M, 1>& z,
-                     const Eigen::Matrix<double, M, M>& r, double* mahalanobis2 = nullptr) {
+                     const Eigen::Matrix<double, M, M>& r, double* position_mahalanobis2 = nullptr) {
     // H selects the first two (position) or four (position, velocity) states.
     const Eigen::Matrix<double, M, 1> innovation = z - x.template head<M>();
     const Eigen::Matrix<double, M, M> s = p.template topLeftCorner<M, M>() + r;
@@ -65,7 +66,12 @@ double kalman_update(State& x, Covariance& p, const Eigen::Matrix<double, M, 1>&
     const Eigen::Matrix<double, 5, M> ph = p.template leftCols<M>();
     const Eigen::Matrix<double, 5, M> k = llt.solve(ph.transpose()).transpose();
     const double d2 = innovation.dot(llt.solve(innovation));
-    if (mahalanobis2 != nullptr) *mahalanobis2 = d2;
+    if (position_mahalanobis2 != nullptr) {
+        // The gate reads the position alone: a reported velocity far from the prediction is a
+        // vessel that changed speed or course between reports, which the track must follow.
+        const Eigen::Vector2d dp = innovation.template head<2>();
+        *position_mahalanobis2 = dp.dot(s.template topLeftCorner<2, 2>().llt().solve(dp));
+    }
     x += k * innovation;
     // Joseph form: (I − KH) P (I − KH)ᵀ + K R Kᵀ stays symmetric and positive.
     Covariance ikh = Covariance::Identity();
@@ -211,8 +217,7 @@ bool ImmTrack::update(const Measurement& m) {
             likelihood[j] = kalman_update<2>(pred[j].x, pred[j].p, z, rp, &d2[j]);
         }
     }
-    const double gate = m.has_velocity ? 2.0 * kGate : kGate;
-    if (std::min(d2[0], d2[1]) > gate) {
+    if (std::min(d2[0], d2[1]) > kGate) {
         if (++rejected_ < kRestartAfter) return false;
         *this = ImmTrack(config_, m);
         return true;

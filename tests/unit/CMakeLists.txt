@@ -33,7 +33,7 @@ navint_strict(navint_unit_tests)
 if(NAVINT_SANITIZE)
   set(NAVINT_UNIT_TIMEOUT 900)
 else()
-  set(NAVINT_UNIT_TIMEOUT 120)
+  set(NAVINT_UNIT_TIMEOUT 600)  # the training test draws every run under three sensors: 200-250 s on two cores
 endif()
 gtest_discover_tests(navint_unit_tests PROPERTIES TIMEOUT ${NAVINT_UNIT_TIMEOUT} LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -34,10 +34,8 @@ void expect_model_error(const std::function<void(nlohmann::json&)>& mutate, cons
     }
 }
 
-}  // namespace
-
-TEST(Models, CommittedModelsAreWhatTrainingGivesNow) {
-    const ModelSet committed = load_model_set(models_path());
+void expect_training_gives(const std::filesystem::path& path) {
+    const ModelSet committed = load_model_set(path);
     const auto scenarios =
         load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "training");
     const TrainReport report = train(scenarios, train_options_of(committed));
@@ -45,7 +43,19 @@ TEST(Models, CommittedModelsAreWhatTrainingGivesNow) {
     EXPECT_EQ(std::count_if(report.models.models.begin(), report.models.models.end(),
                             [](const HmmModel& h) { return h.background; }),
               1);
-    EXPECT_TRUE(report.models == committed) << "scenarios/models/default.json is stale: run `navint train`";
+    EXPECT_TRUE(report.models == committed) << path << " is stale: train it again (scenarios/models/README.md)";
+}
+
+}  // namespace
+
+TEST(Models, CommittedModelsAreWhatTrainingGivesNow) { expect_training_gives(models_path()); }
+
+// The sensors' models: every training run's symbols drawn under the perfect, AIS and radar
+// profiles (the training record names them), the cones and speed trend with margins.
+TEST(Models, CommittedSensorModelsAreWhatTrainingGivesNow) {
+    const auto path = std::filesystem::path(NAVINT_SCENARIOS_DIR) / "models" / "sensors.json";
+    EXPECT_EQ(train_options_of(load_model_set(path)).sensors.size(), 3U);
+    expect_training_gives(path);
 }
 
 TEST(Models, TrainingOptionsAreReadBackFromTheRecord) {
@@ -179,6 +189,23 @@ TEST(Evaluation, TestSetMeetsTheThesisBars) {
         EXPECT_DOUBLE_EQ(s.accuracy, 100.0) << to_string(intention);
         EXPECT_LE(s.early_detection, thesis.at(intention).first) << to_string(intention);
         EXPECT_GE(s.correct_duration, thesis.at(intention).second) << to_string(intention);
+    }
+}
+
+// What a shore station's AIS receiver or radar gives, through the tracker, with the sensors' own
+// models (the profiles name them): every intention recognized in the end on the committed test set.
+TEST(Evaluation, UnderAisAndRadarEveryIntentionIsRecognized) {
+    const auto scenarios = load_labelled_scenarios(std::filesystem::path(NAVINT_SCENARIOS_DIR) / "generated" / "test");
+    for (const std::string name : {"ais", "radar"}) {
+        Noise sensor;
+        sensor.sensor = perception::resolve_sensor(name);
+        ASSERT_FALSE(sensor.sensor->models.empty()) << name;
+        const ModelSet models = load_model_set(sensor.sensor->models);
+        for (const auto& [intention, runs] : evaluate_scenarios(scenarios, models, sensor)) {
+            const IntentionScore s = score(runs);
+            EXPECT_GE(s.accuracy, name == "ais" ? 95.0 : 90.0) << name << ": " << to_string(intention);
+            EXPECT_GE(s.correct_duration, 84.0) << name << ": " << to_string(intention);
+        }
     }
 }
 

@@ -22,6 +22,7 @@
 #include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
 #include "navint/kernels/frame_recognizer.hpp"
+#include "navint/perception/recording.hpp"
 #include "navint/simulator/ais_world.hpp"
 #include "navint/visibility/visibility.hpp"
 
@@ -43,6 +44,7 @@ struct AisEvalCli {
     std::optional<double> duration_s;
     bool json = false;
     bool no_visibility = false;
+    bool interpolated = false;
 };
 
 int run_ais(const AisEvalCli& c) {
@@ -50,8 +52,12 @@ int run_ais(const AisEvalCli& c) {
     const Scenario scenario =
         load_scenario(c.scenario.empty() ? scenarios_dir() / "solent.json" : std::filesystem::path(c.scenario));
     if (!scenario.ais) throw ConfigError("navint eval ais: " + scenario.name + " replays no AIS (no \"ais\" section)");
-    const ModelSet models = load_model_set(c.models.empty() ? scenarios_dir() / "models" / "default.json"
-                                                            : std::filesystem::path(c.models));
+    // The recording through the tracker takes the AIS profile's models; interpolated, the default.
+    const perception::SensorProfile ais_profile = perception::resolve_sensor("ais");
+    const ModelSet models =
+        load_model_set(!c.models.empty()                                ? std::filesystem::path(c.models)
+                       : !c.interpolated && !ais_profile.models.empty() ? ais_profile.models
+                                                                        : scenarios_dir() / "models" / "default.json");
     sim::AisWorld world(scenario);
     double duration = scenario.duration_s > 0 ? std::min(scenario.duration_s, world.duration_s()) : world.duration_s();
     if (c.duration_s) duration = std::min(duration, *c.duration_s);
@@ -65,6 +71,10 @@ int run_ais(const AisEvalCli& c) {
     std::map<Intention, std::uint64_t> pair_steps;
     std::vector<kernels::AgentSample> agents;
     std::vector<visibility::ShipState> ships;
+    // The recording's reports through the tracker (the AIS profile's errors assumed): what a live
+    // feed would give, each frame from the reports before it.
+    perception::RecordedPicture picture(world.tracks(), world.tracks().start_s() + scenario.ais->start_s, ais_profile);
+    std::vector<perception::TrackEstimate> estimates;
     std::uint64_t steps = 0;
     app::StatusLine status(stderr, std::chrono::seconds(2));
     const auto started = std::chrono::steady_clock::now();
@@ -73,9 +83,17 @@ int run_ais(const AisEvalCli& c) {
         const double t = world.sim_time_s();
         agents.clear();
         ships.clear();
-        for (const ais::Sample& s : world.present()) {
-            agents.push_back({s.mmsi, {s.position, s.heading_rad, s.speed_mps}});
-            ships.push_back({s.mmsi, s.position, s.heading_rad, s.speed_mps});
+        if (c.interpolated) {
+            for (const ais::Sample& s : world.present()) {
+                agents.push_back({s.mmsi, {s.position, s.heading_rad, s.speed_mps}});
+                ships.push_back({s.mmsi, s.position, s.heading_rad, s.speed_mps});
+            }
+        } else {
+            picture.advance(t, estimates);
+            for (const perception::TrackEstimate& e : estimates) {
+                agents.push_back({e.contact, {e.position, e.course_rad, e.speed_mps, e.velocity_sigma_mps()}});
+                ships.push_back({e.contact, e.position, e.course_rad, e.speed_mps});
+            }
         }
         if (!observe_frame(recognizer, sight ? &*sight : nullptr, t, agents, ships)) continue;
         ++steps;
@@ -102,16 +120,21 @@ int run_ais(const AisEvalCli& c) {
     // Per ordered pair, its calls over time as runs of one intention: [from s, to s, intention].
     nlohmann::json timeline = nlohmann::json::object();
     const double period = models.symbol_period_s;
+    // Ordered pairs held as "intercept" for 20 s or more without a break: what would alarm a watch.
+    std::size_t intercepts_held = 0;
     for (const auto& [pair, list] : calls) {
         nlohmann::json runs = nlohmann::json::array();
+        bool held = false;
         for (std::size_t i = 0; i < list.size();) {
             std::size_t j = i;
             while (j + 1 < list.size() && list[j + 1].second == list[i].second &&
                    list[j + 1].first - list[j].first <= period * 1.5)
                 ++j;
             runs.push_back({list[i].first, list[j].first, to_string(list[i].second)});
+            held = held || (list[i].second == Intention::intercept && list[j].first - list[i].first + period >= 20.0);
             i = j + 1;
         }
+        if (held) ++intercepts_held;
         timeline[fmt::format("{}>{}", pair.first, pair.second)] = runs;
     }
     nlohmann::json recognized = nlohmann::json::object();
@@ -125,11 +148,13 @@ int run_ais(const AisEvalCli& c) {
                              {"symbol_steps", steps},
                              {"frames_per_s", std::round(static_cast<double>(frames + 1) / wall)},
                              {"visibility", sight.has_value()},
+                             {"tracker", !c.interpolated},
                              {"pairs_recognized", calls.size()},
                              {"pair_steps", recognized},
                              {"close_passes", judgement.passes.size()},
                              {"judged", judgement.judged},
                              {"agreement", std::round(10.0 * judgement.agreement_percent()) / 10.0},
+                             {"intercepts_held_20s", intercepts_held},
                              {"confusion", judgement.confusion},
                              {"encounters", encounters},
                              {"timeline", timeline}};
@@ -137,14 +162,15 @@ int run_ais(const AisEvalCli& c) {
         std::printf("%s\n", out.dump().c_str());
         return 0;
     }
-    std::printf("%s: %zu vessels, %.0f s of recording, %llu frames at %.0f Hz (%.0f frames/s in-process, %s)\n",
+    std::printf("%s: %zu vessels, %.0f s of recording, %llu frames at %.0f Hz (%.0f frames/s in-process, %s, %s)\n",
                 scenario.name.c_str(), world.agents().size(), duration, static_cast<unsigned long long>(frames + 1),
                 1.0 / world.time_step_s(), static_cast<double>(frames + 1) / wall,
-                sight ? "local views" : "global knowledge");
+                sight ? "local views" : "global knowledge",
+                c.interpolated ? "interpolated between reports" : "through the tracker");
     std::printf("recognized: %zu ordered pairs;", calls.size());
     for (const auto& [i, n] : pair_steps)
         std::printf(" %s %llu", to_string(i).data(), static_cast<unsigned long long>(n));
-    std::printf(" pair-steps\n");
+    std::printf(" pair-steps; %zu ordered pairs held as intercept for 20 s or more\n", intercepts_held);
     std::printf(
         "close passes (under way, within 0.25 nm): %zu; ordered pairs with a geometric truth: %d, the recognizer "
         "agreed on %d (%.1f%%)\n",
@@ -173,6 +199,9 @@ void add_ais_eval_command(CLI::App& eval) {
                   "one JSON object instead of the summary: every encounter, and every ordered pair's intentions "
                   "over time (\"timeline\": \"actor>target\": [[from s, to s, intention], ...])");
     cmd->add_flag("--no-visibility", c->no_visibility, "recognize every pair (global knowledge)");
+    cmd->add_flag("--interpolated", c->interpolated,
+                  "the recording interpolated between reports (which knows each vessel's next report) instead of "
+                  "through the tracker");
     cmd->callback([c] { command_result() = app::guarded_main("navint eval ais", [&] { return run_ais(*c); }); });
 }
 

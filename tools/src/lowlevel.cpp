@@ -84,7 +84,21 @@ perception::SensorProfile Noise::profile() const {
 
 PerceivedShips::PerceivedShips(const Scenario& scenario, const perception::SensorProfile& profile, std::uint64_t seed)
     : scenario_(scenario),
-      perception_(profile, perception_seed(scenario, seed), 0, perception::station_for(profile, scenario)) {}
+      perception_(profile, perception_seed(scenario, seed), 0, perception::station_for(profile, scenario)) {
+    if (profile.perfect()) return;
+    const auto frames = static_cast<int>(std::llround(kPerceptionPrerollS * scenario.physics_hz));
+    truth_.resize(scenario.agents.size());
+    for (int f = frames; f > 0; --f) {
+        const double t = -f * scenario.time_step_s();
+        for (std::size_t i = 0; i < scenario.agents.size(); ++i) {
+            const AgentSpec& a = scenario.agents[i];
+            const double heading = deg_to_rad(a.start_heading_deg);
+            truth_[i] = perception::true_state(a, a.start_position + heading_vector(heading) * (a.start_speed_mps * t),
+                                               heading, a.start_speed_mps);
+        }
+        perception_.observe(t, truth_, estimates_);
+    }
+}
 
 void PerceivedShips::frame(const sim::World& world, std::vector<kernels::AgentSample>& out) {
     const auto states = world.states();

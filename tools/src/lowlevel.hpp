@@ -36,6 +36,12 @@ struct Noise {
 
 /// A scenario's ships each frame as the recognizer takes them: the truth through a shore station's
 /// sensor and tracker (perfect: the truth itself). Ships without a confirmed track are left out.
+/// The station has watched the waters before the scenario's first frame: its sensor sees the ships
+/// for kPerceptionPrerollS before it, each on its start course at its start speed, so that the
+/// tracks exist at the start as a traffic service's do (and a run is not judged on how soon a
+/// sensor first reports a ship it has never seen, which the simulator's tracks are spared).
+inline constexpr double kPerceptionPrerollS = 30.0;
+
 class PerceivedShips {
 public:
     PerceivedShips(const Scenario& scenario, const perception::SensorProfile& profile, std::uint64_t seed);

@@ -10,6 +10,7 @@
 #include "navint/common/error.hpp"
 #include "navint/common/logging.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -33,7 +34,8 @@ struct TrainCli {
     // by 2.5 m/s, which tells an overtake from a follower still settling onto its station, and
     // whether the actor speeds up, slows down or holds its speed (by 0.2 m/s over a symbol), which
     // tells a boat gathering way onto a collision course from a ship passing at a steady speed:
-    // 3·3·2·2·2·4·3·3·3 = 7776 symbols.
+    // 3·3·2·2·2·4·3·3·3 = 7776 symbols. (The sensors' models, scenarios/models/sensors.json, widen
+    // the two cones and the speed trend by two σ of the tracks' velocity error: scenarios/sensors/README.md.)
     std::vector<std::string> features{"distance_trend",     "bearing_trend:0.15", "actor_faces_target:1",
                                       "target_faces_actor", "headings_alike:30",  "target_aspect",
                                       "closest_approach",   "relative_speed:2.5", "actor_speed_trend:0.2"};
@@ -83,23 +85,41 @@ void apply_sensor(const std::string& sensor, Noise& noise) {
     noise.sensor = perception::resolve_sensor(sensor);
 }
 
+/// --models, else the sensor's own (its profile's "models"), else the shipped default.
+std::filesystem::path models_for(const std::string& models, const Noise& noise) {
+    if (!models.empty()) return models;
+    if (noise.sensor && !noise.sensor->models.empty()) return noise.sensor->models;
+    return scenarios_dir() / "models" / "default.json";
+}
+
 std::vector<FeatureSpec> parse_features(const std::vector<std::string>& names) {
     std::vector<FeatureSpec> out;
     for (const std::string& item : names) {
-        // NAME or NAME:THRESHOLD
+        // NAME, NAME:THRESHOLD or NAME:THRESHOLD:MARGIN_SIGMAS
         const auto colon = item.find(':');
         const std::string n = item.substr(0, colon);
         const auto f = feature_from_string(n);
         if (!f) throw ConfigError("--features: unknown feature '" + n + "' (expected " + feature_names() + ")");
-        double threshold = default_threshold(*f);
-        if (colon != std::string::npos) {
+        FeatureSpec spec{*f, default_threshold(*f), 0.0};
+        const auto number = [&](const std::string& text, const char* what) {
+            std::size_t used = 0;
+            double v = 0.0;
             try {
-                threshold = std::stod(item.substr(colon + 1));
+                v = std::stod(text, &used);
             } catch (const std::exception&) {
-                throw ConfigError("--features: '" + item + "': the threshold after ':' is not a number");
+                used = 0;
             }
+            if (used == 0 || used != text.size() || !(v >= 0.0))
+                throw ConfigError("--features: '" + item + "': the " + what + " is not a number ≥ 0");
+            return v;
+        };
+        if (colon != std::string::npos) {
+            const auto second = item.find(':', colon + 1);
+            spec.threshold = number(item.substr(colon + 1, second - colon - 1), "threshold after ':'");
+            if (second != std::string::npos)
+                spec.margin_sigmas = number(item.substr(second + 1), "margin after the second ':'");
         }
-        out.push_back({*f, threshold});
+        out.push_back(spec);
     }
     return out;
 }
@@ -200,8 +220,9 @@ LinePlot correct_over_time_plot(const std::map<Intention, IntentionScore>& score
 
 int run_eval(const EvalCli& c) {
     logging::setup("warn");
-    const std::filesystem::path models_path =
-        c.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.models);
+    Noise noise = c.noise;
+    apply_sensor(c.sensor, noise);
+    const std::filesystem::path models_path = models_for(c.models, noise);
     const ModelSet models = load_model_set(models_path);
     std::vector<Scenario> scenarios;
     std::string source;
@@ -217,8 +238,6 @@ int run_eval(const EvalCli& c) {
         scenarios = load_labelled_scenarios(dir);
         source = dir.string();
     }
-    Noise noise = c.noise;
-    apply_sensor(c.sensor, noise);
     app::StatusLine status(stderr, std::chrono::seconds(2));
     const auto traces = evaluate_scenarios(scenarios, models, noise, [&](const Scenario& s, std::size_t done) {
         status.update(s.name, static_cast<double>(done) / static_cast<double>(scenarios.size()));
@@ -302,8 +321,9 @@ struct TraceCli {
 /// say pass?".
 int run_trace(const TraceCli& c) {
     logging::setup("warn");
-    const std::filesystem::path models_path =
-        c.models.empty() ? scenarios_dir() / "models" / "default.json" : std::filesystem::path(c.models);
+    Noise perceived;
+    apply_sensor(c.sensor, perceived);
+    const std::filesystem::path models_path = models_for(c.models, perceived);
     const ModelSet models = load_model_set(models_path);
     Scenario scenario = load_scenario(c.scenario);
     bool unlabelled = false;
@@ -344,8 +364,6 @@ int run_trace(const TraceCli& c) {
     }
     std::vector<SymbolStep> steps;
     check_symbol_phase(c.symbol_phase_s, models);
-    Noise perceived;
-    apply_sensor(c.sensor, perceived);
     const RunTrace run = evaluate_scenario(scenario, models, perceived, &steps, c.symbol_phase_s);
     std::printf("%s: truth %s over %.0f s; models %s\n", scenario.name.c_str(),
                 unlabelled ? "none (no label for this pair)" : std::string(to_string(run.truth)).c_str(),
@@ -396,6 +414,84 @@ int run_trace(const TraceCli& c) {
     return 0;
 }
 
+struct RobustnessCli {
+    std::string scenarios;
+    std::vector<std::string> sensors{"perfect", "ais", "radar"};
+    std::uint64_t seed = 1;
+    bool json = false;
+};
+
+/// Table 4.1 under each sensor (a shore station's picture through the tracker, each sensor with
+/// its own models), beside the thesis: what robustness to real sensors costs, in one table.
+int run_robustness(const RobustnessCli& c) {
+    logging::setup("warn");
+    const std::filesystem::path dir =
+        c.scenarios.empty() ? scenarios_dir() / "generated" / "test" : std::filesystem::path(c.scenarios);
+    const auto scenarios = load_labelled_scenarios(dir);
+    struct Row {
+        std::string sensor;
+        std::filesystem::path models;
+        std::map<Intention, IntentionScore> scores;
+    };
+    std::vector<Row> rows;
+    app::StatusLine status(stderr, std::chrono::seconds(2));
+    for (std::size_t k = 0; k < c.sensors.size(); ++k) {
+        Noise noise;
+        noise.seed = c.seed;
+        apply_sensor(c.sensors[k], noise);
+        Row row{noise.profile().name, models_for("", noise), {}};
+        const ModelSet models = load_model_set(row.models);
+        const auto traces = evaluate_scenarios(scenarios, models, noise, [&](const Scenario& s, std::size_t done) {
+            status.update(row.sensor + ": " + s.name,
+                          (static_cast<double>(k) + static_cast<double>(done) / static_cast<double>(scenarios.size())) /
+                              static_cast<double>(c.sensors.size()));
+        });
+        for (const auto& [intention, runs] : traces) row.scores[intention] = score(runs);
+        rows.push_back(std::move(row));
+    }
+    status.finish();
+    if (c.json) {
+        nlohmann::json out = {{"scenarios", dir.string()}, {"sensor_seed", c.seed}};
+        for (const Row& r : rows) {
+            nlohmann::json& j = out["sensors"][r.sensor];
+            j["models"] = r.models.string();
+            for (const auto& [intention, sc] : r.scores) {
+                j["intentions"][std::string(to_string(intention))] = {
+                    {"accuracy", std::round(sc.accuracy * 100) / 100},
+                    {"early_detection", std::round(sc.early_detection * 100) / 100},
+                    {"correct_duration", std::round(sc.correct_duration * 100) / 100},
+                    {"runs", sc.runs}};
+            }
+        }
+        std::printf("%s\n", out.dump().c_str());
+        return 0;
+    }
+    std::printf("Table 4.1 under each sensor, %zu scenarios (%s): accuracy / early detection / correct duration, %%\n",
+                scenarios.size(), dir.string().c_str());
+    std::printf("%-10s", "intention");
+    for (const Row& r : rows) std::printf(" | %-20s", r.sensor.c_str());
+    std::printf(" | %-20s\n", "(thesis, perfect)");
+    for (const auto& [intention, thesis] : thesis_lowlevel()) {
+        std::printf("%-10s", std::string(to_string(intention)).c_str());
+        for (const Row& r : rows) {
+            const auto it = r.scores.find(intention);
+            if (it == r.scores.end()) {
+                std::printf(" | %-20s", "-");
+                continue;
+            }
+            const std::string cell = fmt::format("{:.0f} / {:.1f} / {:.1f}", it->second.accuracy,
+                                                 it->second.early_detection, it->second.correct_duration);
+            std::printf(" | %-20s", cell.c_str());
+        }
+        const std::string t = fmt::format("{:.0f} / {:.1f} / {:.1f}", thesis[0], thesis[1], thesis[2]);
+        std::printf(" | %-20s\n", t.c_str());
+    }
+    std::printf("models:");
+    for (const Row& r : rows) std::printf(" %s %s;", r.sensor.c_str(), r.models.filename().string().c_str());
+    std::printf(" early detection: lower is better\n");
+    return 0;
+}
+
 }  // namespace
 
 void add_recognition_commands(CLI::App& app) {
@@ -405,7 +501,9 @@ void add_recognition_commands(CLI::App& app) {
     train_cmd->add_option("--out", t->out, "model file to write (default: scenarios/models/default.json)");
     train_cmd->add_option("--scenarios", t->scenarios, "training scenarios (default: scenarios/generated/training)");
     train_cmd
-        ->add_option("--features", t->features, "evidence variables, NAME or NAME:THRESHOLD (" + feature_names() + ")")
+        ->add_option(
+            "--features", t->features,
+            "evidence variables, NAME, NAME:THRESHOLD or NAME:THRESHOLD:MARGIN_SIGMAS (" + feature_names() + ")")
         ->delimiter(',')
         ->capture_default_str();
     train_cmd->add_option("--symbol-period", t->symbol_period_s, "seconds of simulated time per symbol")
@@ -525,6 +623,18 @@ void add_recognition_commands(CLI::App& app) {
                       "what the recognizer perceives: NAME (perfect, ais, radar) or a profile FILE");
     trace->callback(
         [tr] { command_result() = app::guarded_main("navint eval trace", [&] { return run_trace(*tr); }); });
+    auto rb = std::make_shared<RobustnessCli>();
+    auto* robustness = eval->add_subcommand(
+        "robustness", "Table 4.1 under each sensor (a shore station's picture through the tracker) beside the thesis");
+    robustness->add_option("--scenarios", rb->scenarios,
+                           "directory of scenarios with ground truth (default: scenarios/generated/test)");
+    robustness->add_option("--sensors", rb->sensors, "sensors, NAME (perfect, ais, radar) or FILE")
+        ->delimiter(',')
+        ->capture_default_str();
+    robustness->add_option("--sensor-seed", rb->seed, "seed of the sensors' errors and losses")->capture_default_str();
+    robustness->add_flag("--json", rb->json, "one JSON object");
+    robustness->callback(
+        [rb] { command_result() = app::guarded_main("navint eval robustness", [&] { return run_robustness(*rb); }); });
     low->callback([e] { command_result() = app::guarded_main("navint eval lowlevel", [&] { return run_eval(*e); }); });
 }
 

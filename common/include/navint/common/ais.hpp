@@ -122,6 +122,16 @@ struct TrackOptions {
     double linger_s = 30.0;       // after its last report a vessel stays this long, dead-reckoned
 };
 
+/// One accepted report of a vessel, in local metres.
+struct TrackPoint {
+    double t = 0.0;
+    Vec2 p;
+    double heading_rad = 0.0;  // the course over ground under way, else the true heading (Sample's)
+    double speed_mps = 0.0;
+    std::optional<double> sog_mps;  // as reported (none: not available)
+    std::optional<double> cog_rad;  // as reported (none: not available)
+};
+
 /// Every vessel's reports in local metres, outliers removed, ready to sample at any time.
 class Tracks {
 public:
@@ -136,14 +146,11 @@ public:
     /// within linger_s of the last one), interpolated linearly (position, speed; heading along
     /// the shorter turn), sorted by MMSI.
     void sample(double time_s, std::vector<Sample>& out) const;
+    /// Every vessel's accepted reports in time order, by MMSI (what a tracker takes in).
+    const std::map<std::uint32_t, std::vector<TrackPoint>>& points() const { return tracks_; }
 
 private:
-    struct Point {
-        double t = 0.0;
-        Vec2 p;
-        double heading_rad = 0.0;
-        double speed_mps = 0.0;
-    };
+    using Point = TrackPoint;
     std::map<std::uint32_t, std::vector<Point>> tracks_;
     TrackOptions options_;
     double start_s_ = 0.0, end_s_ = 0.0;

@@ -44,6 +44,10 @@ int alphabet_size(Feature feature);
 struct FeatureSpec {
     Feature kind = Feature::distance_trend;
     double threshold = 0.0;  // unit per kind (see Feature); 0: the default of default_threshold()
+    // The threshold widened by this many σ of the ships' track uncertainty (their velocity's σ):
+    // a cone, a trend or a rate called only where the track's error could not have made it. 0: the
+    // threshold alone, as for the simulator's exact tracks (whose σ is 0 anyway).
+    double margin_sigmas = 0.0;
 
     friend bool operator==(const FeatureSpec&, const FeatureSpec&) = default;
 };

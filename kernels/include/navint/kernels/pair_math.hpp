@@ -29,10 +29,6 @@ struct Ship {
     double vs = 0.0;     // the velocity's σ per axis, m/s (a track's uncertainty; 0: exact)
 };
 
-/// Margins are this many σ of the ships' velocity uncertainty: an evidence variable calls a trend or
-/// a cone only where the track's error could not have made it.
-inline constexpr double kMarginSigmas = 2.0;
-
 /// Feature codes, in the order of navint::Feature.
 enum Code : int {
     distance_trend = 0,
@@ -58,6 +54,7 @@ struct FeatureParams {
     double tan_threshold = 0.0;  // bearing trend: tan(threshold), threshold < 90°
     double sin_threshold = 0.0;  // angle features: sin(threshold)
     double rad_threshold = 0.0;  // bearing rate: threshold in rad/s
+    double margin = 0.0;         // σ of the tracks' uncertainty added to the threshold (FeatureSpec::margin_sigmas)
 };
 
 inline constexpr int kMaxFeatures = 12;
@@ -110,17 +107,14 @@ NAVINT_HD double closest_approach_m(double r1x, double r1y, const Ship& a1, cons
 }
 
 /// Whether the line of sight (rx, ry) of length d lies within the cone of half-angle θ (cos_t, sin_t)
-/// around a ship's heading, widened by the ship's course uncertainty: atan(kσ/speed), no trigonometry.
+/// around a ship's heading, widened by the ship's course uncertainty δ = atan(kσ/speed). With
+/// cos(θ + δ) = (cos θ·speed − kσ·sin θ) / √(speed² + k²σ²), the test needs no division (a float64
+/// division is a subroutine on the card, and its registers spill) and holds at a standstill (δ = 90°).
 NAVINT_HD bool within_cone(double hx, double hy, double rx, double ry, double d, double cos_t, double sin_t,
-                           double speed, double vs) {
-    double c = cos_t;
-    if (vs > 0.0) {
-        // cos(θ + δ) with tan δ = kσ/speed: (cos θ − x sin θ) / √(1 + x²); δ = 90° at a standstill.
-        const double x = speed > 1e-9 ? kMarginSigmas * vs / speed : 1e9;
-        c = (cos_t - x * sin_t) / sqrt(1.0 + x * x);
-        if (sin_t < 0.0) c = cos_t;  // (thresholds beyond 180° are not cones)
-    }
-    return hx * rx + hy * ry >= c * d;
+                           double speed, double k_vs) {
+    const double along = hx * rx + hy * ry;
+    if (k_vs <= 0.0) return along >= cos_t * d;
+    return along * sqrt(speed * speed + k_vs * k_vs) >= (cos_t * speed - k_vs * sin_t) * d;
 }
 
 NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const Ship& a1, const Ship& t1) {
@@ -139,10 +133,13 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
             return 2;
         }
         case actor_faces_target:  // the target within the cone around the actor's heading
-            return within_cone(a1.hx, a1.hy, g.r1x, g.r1y, g.d1, f.cos_threshold, f.sin_threshold, a1.speed, a1.vs) ? 1
-                                                                                                                    : 0;
+            return within_cone(a1.hx, a1.hy, g.r1x, g.r1y, g.d1, f.cos_threshold, f.sin_threshold, a1.speed,
+                               f.margin * a1.vs)
+                       ? 1
+                       : 0;
         case target_faces_actor:  // the actor within the cone around the target's heading
-            return within_cone(t1.hx, t1.hy, -g.r1x, -g.r1y, g.d1, f.cos_threshold, f.sin_threshold, t1.speed, t1.vs)
+            return within_cone(t1.hx, t1.hy, -g.r1x, -g.r1y, g.d1, f.cos_threshold, f.sin_threshold, t1.speed,
+                               f.margin * t1.vs)
                        ? 1
                        : 0;
         case headings_alike:
@@ -167,21 +164,20 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
             return 2;
         }
         case range_rate: {
-            // ṙ = r·(v_t − v_a)/|r|, steady within the threshold plus the relative velocity's error.
+            // ṙ = r·(v_t − v_a)/|r|, steady within the threshold plus the relative velocity's error:
+            // compared as r·v against the margin times |r| (no division).
             const double vx = t1.hx * t1.speed - a1.hx * a1.speed, vy = t1.hy * t1.speed - a1.hy * a1.speed;
-            const double margin = f.threshold + kMarginSigmas * sqrt(a1.vs * a1.vs + t1.vs * t1.vs);
-            const double rr = g.d1 > 0.0 ? (g.r1x * vx + g.r1y * vy) / g.d1 : 0.0;
-            return trend(rr, margin);
+            const double margin = f.threshold + f.margin * sqrt(a1.vs * a1.vs + t1.vs * t1.vs);
+            return trend(g.r1x * vx + g.r1y * vy, margin * g.d1);
         }
         case bearing_rate: {
             // dθ/dt = (r_y v_x − r_x v_y)/|r|² (nautical: clockwise, drawing right, positive), steady
-            // within the threshold plus what the relative velocity's error across the line of sight makes.
+            // within the threshold plus what the relative velocity's error makes across the line of
+            // sight (kσ/|r|): compared as the cross product against the margin times |r|².
             const double vx = t1.hx * t1.speed - a1.hx * a1.speed, vy = t1.hy * t1.speed - a1.hy * a1.speed;
-            const double d2 = g.d1 * g.d1;
-            if (d2 <= 0.0) return 2;
-            const double rate = (g.r1y * vx - g.r1x * vy) / d2;
-            const double margin = f.rad_threshold + kMarginSigmas * sqrt(a1.vs * a1.vs + t1.vs * t1.vs) / g.d1;
-            return trend(rate, margin);
+            const double margin_d2 =
+                f.rad_threshold * g.d1 * g.d1 + f.margin * sqrt(a1.vs * a1.vs + t1.vs * t1.vs) * g.d1;
+            return trend(g.r1y * vx - g.r1x * vy, margin_d2);
         }
         default:  // actor_speed_trend: the actor's own, below
             return 0;
@@ -194,7 +190,7 @@ NAVINT_HD int feature_value(const FeatureParams& f, const PairGeometry& g, const
 /// the switch above, which keeps the actor's speed before live across the loop. Read where it is
 /// used, it is one more load.
 NAVINT_HD int actor_speed_trend_value(const FeatureParams& f, const Ship& a0, const Ship& a1) {
-    return trend(a1.speed - a0.speed, f.threshold + a1.vs);
+    return trend(a1.speed - a0.speed, f.threshold + f.margin * a1.vs);
 }
 
 NAVINT_HD int feature_value(const FeatureParams& f, const Ship& a0, const Ship& t0, const Ship& a1, const Ship& t1) {

@@ -22,7 +22,7 @@ namespace navint::perception {
 /// How the tracker behind a sensor is tuned (tracker.hpp); a profile may override the defaults.
 struct TrackerConfig {
     double cv_accel_mps2 = 0.02;           // constant-velocity model: white acceleration noise, σ
-    double ct_accel_mps2 = 0.1;            // coordinated-turn model: white acceleration noise, σ
+    double ct_accel_mps2 = 0.2;            // coordinated-turn model: white acceleration noise, σ
     double ct_turn_accel_deg_s2 = 0.2;     // coordinated-turn model: turn-rate noise, σ per √s
     double cv_sojourn_s = 60.0;            // mean time in the constant-velocity model before a turn
     double ct_sojourn_s = 30.0;            // mean time in a turn
@@ -65,6 +65,9 @@ struct SensorProfile {
     // all but perfect
     double loss = 0.0;  // fraction of reports or detections lost
     TrackerConfig tracker;
+    // The recognizer's model file for this sensor's tracks (empty: the caller's default): resolved,
+    // from "models" as written (a name in scenarios/models/, or a path relative to the profile).
+    std::filesystem::path models;
 
     bool perfect() const { return kind == SensorKind::perfect; }
     friend bool operator==(const SensorProfile&, const SensorProfile&) = default;
@@ -106,6 +109,15 @@ struct Measurement {
     std::optional<double> heading_rad;   // a gyro heading, where the report carries one
 };
 
+/// A received AIS report as the tracker takes it: the position with the profile's GNSS error and,
+/// where SOG and COG both came, the velocity with theirs (COG's growing as the speed falls, the same
+/// velocity error seen from a shorter vector).
+Measurement ais_measurement(const SensorProfile& profile, std::uint32_t mmsi, double time_s, Vec2 position,
+                            std::optional<double> sog_mps, std::optional<double> cog_rad,
+                            std::optional<double> heading_rad = std::nullopt);
+/// σ of an AIS report's COG at `speed_mps`.
+double ais_cog_sigma_rad(const SensorProfile& profile, double speed_mps);
+
 /// Reporting interval of an AIS transponder (ITU-R M.1371-5, Annex 1, Tables 1 and 2): Class A by
 /// speed and whether it is changing course, Class B "CS" by speed.
 double ais_report_interval_s(bool class_b, double speed_mps, bool changing_course);
@@ -123,7 +135,8 @@ public:
 private:
     struct Contact {
         std::uint64_t stream = 0;  // this contact's random stream
-        double next_report_s = -1.0;
+        bool scheduled = false;    // next_report_s holds a time (times may be negative: a pre-roll)
+        double next_report_s = 0.0;
         double last_heading_rad = 0.0;
         double last_time_s = -1.0;
         double turn_rate_deg_s = 0.0;
