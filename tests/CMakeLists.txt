@@ -133,8 +133,21 @@ add_test(NAME cli.eval_trace_unknown_ship COMMAND ${_expect} 2
          "--pair: .*san_diego.json has no ship 99 [(]its ships: 1, 2, 3, 10, "
          -- $<TARGET_FILE:navint> eval trace ${PROJECT_SOURCE_DIR}/scenarios/san_diego.json --pair 99:1)
 # AIS: the Solent recording through the recognizers in-process and as a live world over DDS.
-add_test(NAME cli.eval_ais COMMAND ${_expect} 0 "\"vessels\":91" "\"close_passes\":[1-9]" "\"pair_steps\":.*\"pass\":[1-9]"
+add_test(NAME cli.eval_ais COMMAND ${_expect} 0 "\"vessels\":91" "\"close_passes\":[1-9]"
+         "\"intercepts_held_20s\":[0-9]+," "\"pair_steps\":.*\"pass\":[1-9]" "\"tracker\":true"
          -- $<TARGET_FILE:navint> eval ais --duration 900 --json)
+# Sensors: a shore station's picture through the tracker, each sensor with its models.
+add_test(NAME cli.eval_robustness COMMAND ${_expect} 0 "^intention +[|] perfect +[|] ais +[|] [(]thesis"
+         "^follow +[|] 100 / " "models: perfect default.json; ais sensors.json;"
+         -- $<TARGET_FILE:navint> eval robustness --sensors perfect,ais)
+set_tests_properties(cli.eval_robustness PROPERTIES TIMEOUT 180)
+add_test(NAME cli.eval_lowlevel_unknown_sensor COMMAND ${_expect} 2
+         "--sensor 'sonar': neither a shipped profile [(]perfect, ais, radar[)] nor a file"
+         -- $<TARGET_FILE:navint> eval lowlevel --sensor sonar)
+add_test(NAME cli.eval_lowlevel_bad_sensor_file COMMAND ${_expect} 1 "sensor_unknown_field.json: /colour: unknown field"
+         -- $<TARGET_FILE:navint> eval lowlevel --sensor ${_bad}/sensor_unknown_field.json)
+add_test(NAME cli.eval_lowlevel_sensor_and_noise COMMAND ${_expect} 2
+         "--sensor excludes --position-noise-m" -- $<TARGET_FILE:navint> eval lowlevel --sensor ais --position-noise-m 5)
 add_test(NAME cli.run_solent COMMAND ${_expect} 0 "replaying AIS from .*solent_2016-01-12.csv: 18623 reports of 91 vessels, 0 bad rows skipped, 1 outliers dropped"
          "recognizer: [0-9]+ frames processed, [0-9]+ skipped \\(newest first\\), [1-9][0-9]* symbol steps"
          "wrote .*solent_report.html"

@@ -8,7 +8,9 @@ set -uo pipefail
 navint=$1 report=$2 seconds=$3
 fail() { echo "ais_report_matches_eval.sh: $*" >&2; exit 1; }
 [ -s "$report" ] || fail "no report at $report (cli.run_solent writes it)"
-expected=$("$navint" eval ais --duration "$seconds" --json 2>/dev/null | python3 -c '
+# The live world replays the recording interpolated between reports (the services take no sensor
+# yet): eval ais --interpolated is what the same recognizer makes of it in-process.
+expected=$("$navint" eval ais --interpolated --duration "$seconds" --json 2>/dev/null | python3 -c '
 import json, sys
 r = json.load(sys.stdin)
 agreed = sum(n for truth, row in r["confusion"].items() for call, n in row.items() if call == truth)

@@ -390,7 +390,8 @@ __global__ void __launch_bounds__(kBlock)
     const std::int32_t old_row = from_row[row];
     std::uint32_t* const mine = to.state + tile_base(p, words);
     if (old_row < 0) {
-        mine[count_word(words) * 32] = 0U;
+        // No history: every word zero (a count of 0 and scores of 0, as the cpu core holds them).
+        for (std::uint32_t w = 0; w < words; ++w) mine[w * 32] = 0U;
         to.symbol[p] = -1;
         to.results[p] = kNoModel;
         return;
@@ -419,7 +420,8 @@ __global__ void __launch_bounds__(kBlock)
     const std::int32_t old_row = a < 0 || t < 0 ? -1 : old_row_of[a];
     std::uint32_t* const mine = to.state + tile_base(p, words);
     if (old_row < 0) {
-        mine[count_word(words) * 32] = 0U;
+        // No history: every word zero (a count of 0 and scores of 0, as the cpu core holds them).
+        for (std::uint32_t w = 0; w < words; ++w) mine[w * 32] = 0U;
         to.symbol[p] = -1;
         to.results[p] = kNoModel;
         return;
