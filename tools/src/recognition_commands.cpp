@@ -218,6 +218,18 @@ LinePlot correct_over_time_plot(const std::map<Intention, IntentionScore>& score
     return plot;
 }
 
+/// Table 4.1's figures per intention as JSON, to 0.01.
+nlohmann::json scores_json(const std::map<Intention, IntentionScore>& scores) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [intention, sc] : scores) {
+        out[std::string(to_string(intention))] = {{"accuracy", std::round(sc.accuracy * 100) / 100},
+                                                  {"early_detection", std::round(sc.early_detection * 100) / 100},
+                                                  {"correct_duration", std::round(sc.correct_duration * 100) / 100},
+                                                  {"runs", sc.runs}};
+    }
+    return out;
+}
+
 int run_eval(const EvalCli& c) {
     logging::setup("warn");
     Noise noise = c.noise;
@@ -249,13 +261,7 @@ int run_eval(const EvalCli& c) {
     if (c.json) {
         nlohmann::json out = {
             {"models", models_path.string()}, {"scenarios", source}, {"sensor", noise.profile().name}};
-        for (const auto& [intention, sc] : scores) {
-            out["intentions"][std::string(to_string(intention))] = {
-                {"accuracy", std::round(sc.accuracy * 100) / 100},
-                {"early_detection", std::round(sc.early_detection * 100) / 100},
-                {"correct_duration", std::round(sc.correct_duration * 100) / 100},
-                {"runs", sc.runs}};
-        }
+        out["intentions"] = scores_json(scores);
         std::printf("%s\n", out.dump().c_str());
     } else {
         std::printf("Table 4.1 — low-level recognition on %zu scenarios (%s), sensor %s\n", scenarios.size(),
@@ -455,13 +461,7 @@ int run_robustness(const RobustnessCli& c) {
         for (const Row& r : rows) {
             nlohmann::json& j = out["sensors"][r.sensor];
             j["models"] = r.models.string();
-            for (const auto& [intention, sc] : r.scores) {
-                j["intentions"][std::string(to_string(intention))] = {
-                    {"accuracy", std::round(sc.accuracy * 100) / 100},
-                    {"early_detection", std::round(sc.early_detection * 100) / 100},
-                    {"correct_duration", std::round(sc.correct_duration * 100) / 100},
-                    {"runs", sc.runs}};
-            }
+            j["intentions"] = scores_json(r.scores);
         }
         std::printf("%s\n", out.dump().c_str());
         return 0;
