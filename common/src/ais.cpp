@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -237,6 +238,25 @@ Recording read_csv(std::istream& in, const std::string& name) {
     return out;
 }
 
+namespace {
+
+/// A VDM or VDO sentence of any talker: AIVDM from a ship's transponder, BSVDM relayed by a base
+/// station, ABVDM, ANVDM and the others that receivers and aggregators send.
+bool is_vdm_or_vdo(std::string_view tag) {
+    return tag.size() == 5 && std::isupper(static_cast<unsigned char>(tag[0])) != 0 &&
+           std::isupper(static_cast<unsigned char>(tag[1])) != 0 && (tag.substr(2) == "VDM" || tag.substr(2) == "VDO");
+}
+
+/// Whether a line holds a VDM/VDO sentence anywhere ('!', a talker, VDM or VDO, a comma).
+bool holds_nmea(std::string_view line) {
+    for (auto bang = line.find('!'); bang != std::string_view::npos; bang = line.find('!', bang + 1)) {
+        if (bang + 6 < line.size() && line[bang + 6] == ',' && is_vdm_or_vdo(line.substr(bang + 1, 5))) return true;
+    }
+    return false;
+}
+
+}  // namespace
+
 void NmeaDecoder::feed(std::string_view line, const std::string& where, Recording& out) {
     line = trim(line);
     if (line.empty()) return;
@@ -279,8 +299,8 @@ void NmeaDecoder::feed(std::string_view line, const std::string& where, Recordin
         return;
     }
     const auto f = split(body, ',');
-    if (f.size() != 7 || (f[0] != "AIVDM" && f[0] != "AIVDO")) {
-        out.stats.skip(where, "not an AIVDM/AIVDO sentence", std::string(body.substr(0, 12)));
+    if (f.size() != 7 || !is_vdm_or_vdo(f[0])) {
+        out.stats.skip(where, "not a VDM/VDO sentence", std::string(body.substr(0, 12)));
         return;
     }
     const auto count = number(f[1]), num = number(f[2]), fill = number(f[6]);
@@ -385,9 +405,11 @@ Recording read_nmea(std::istream& in, const std::string& name) {
 
 Recording read_file(const std::filesystem::path& path) {
     std::ifstream in = open(path);
-    std::string first;
-    std::getline(in, first);
-    const bool nmea = first.find("!AIVD") != std::string::npos;
+    // NMEA wherever a sentence is among the first lines (a recording may open with a time sentence,
+    // a tag block on a line of its own or a comment), not only on the first.
+    bool nmea = false;
+    std::string line;
+    for (int i = 0; i < 100 && !nmea && std::getline(in, line); ++i) nmea = holds_nmea(line);
     in.clear();
     in.seekg(0);
     return nmea ? read_nmea(in, path.string()) : read_csv(in, path.string());

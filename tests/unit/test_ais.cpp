@@ -155,6 +155,22 @@ TEST(Ais, AnNmeaFileIsRecognizedByItsContentAndBadLinesAreNamed) {
     std::filesystem::remove(path);
 }
 
+TEST(Ais, EveryTalkerIsReadAndNmeaIsFoundBelowTheFirstLine) {
+    // A base station's relay (!BSVDM) and an aggregator's (!ABVDM) of the same report; the file opens
+    // with lines that are not sentences (a time sentence of another kind, a comment).
+    const std::string body = "1,1,,A,15RTgt0PAso;90TKcjM8h6g208CQ,0";
+    const auto path =
+        write_file("talkers.nmea", "$PGHP,1,2016,1,12,13,2,11,0,,,,*00\n# relayed\n1452603731 " +
+                                       sentence("BSVDM," + body) + "\n1452603732 " + sentence("ABVDM," + body) +
+                                       "\n1452603733 " + sentence("GPGGA,1,2,3,4,5,6") + "\n");
+    const ais::Recording r = ais::read_file(path);
+    ASSERT_EQ(r.reports.size(), 2U) << (r.stats.first_errors.empty() ? "" : r.stats.first_errors[0]);
+    EXPECT_EQ(r.reports[0].mmsi, 371798000U);
+    EXPECT_DOUBLE_EQ(r.reports[1].time_s, 1452603732.0);
+    EXPECT_EQ(r.stats.why.at("not a VDM/VDO sentence"), 1U);  // the GGA
+    std::filesystem::remove(path);
+}
+
 TEST(Ais, MultiSentenceStaticDataGivesTheNameAndClass) {
     ais::Recording r;
     ais::NmeaDecoder d;

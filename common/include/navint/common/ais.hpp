@@ -68,7 +68,7 @@ Recording read_csv(const std::filesystem::path& path);
 /// The same from a stream; `name` is the file in messages.
 Recording read_csv(std::istream& in, const std::string& name);
 
-/// Raw NMEA, one sentence per line, each with its time: a tag block (\c:EPOCH*hh\!AIVDM…) or a
+/// Raw NMEA VDM/VDO sentences of any talker, one per line, each with its time: a tag block (\c:EPOCH*hh\!AIVDM…) or a
 /// leading time (epoch seconds, or a date as parse_time takes) before the '!'.
 class NmeaDecoder {
 public:
@@ -89,7 +89,8 @@ private:
 /// Throws FileError when the file cannot be read.
 Recording read_nmea(const std::filesystem::path& path);
 Recording read_nmea(std::istream& in, const std::string& name);
-/// By content: a line starting with '!' or '\' (after an optional time) is NMEA, otherwise CSV.
+/// By content: NMEA where any of the first 100 lines holds a VDM/VDO sentence of any talker
+/// (!AIVDM, !BSVDM, !ABVDM…), otherwise CSV.
 Recording read_file(const std::filesystem::path& path);
 
 /// Degrees to local metres and back around an origin: y along the meridian (the WGS84 meridian
