@@ -8,7 +8,7 @@ FROM debian:bookworm AS build
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       cmake ninja-build g++ pkg-config libfastrtps-dev fastddsgen default-jre-headless \
-      libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev libcpp-httplib-dev \
+      libbullet-dev libspdlog-dev nlohmann-json3-dev libcli11-dev libgtest-dev libcpp-httplib-dev libeigen3-dev \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=Release -DNAVINT_BUILD_TESTS=OFF -DNAVINT_CUDA=OFF \
