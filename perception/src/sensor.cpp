@@ -314,7 +314,6 @@ void Sensor::observe(double time_s, std::span<const TrueState> ships, Vec2 obser
                 break;
         }
     }
-    last_time_s_ = time_s;
 }
 
 void Sensor::measure_ais(const TrueState& s, Contact& c, double t, std::vector<Measurement>& out) {

@@ -150,7 +150,6 @@ private:
     std::uint64_t seed_;
     std::uint32_t observer_id_;
     double antenna_phase_ = 0.0;  // radar: fraction of a scan at time 0
-    double last_time_s_ = -1.0;
     std::unordered_map<std::uint32_t, Contact> contacts_;
 };
 
